@@ -1,0 +1,53 @@
+# Imported targets for every dependency (Debian 12 packages).
+#   Eigen3::Eigen, FFTW3::fftw3, MPI::MPI_CXX, GTest::gtest, LAMMPS::lammps, cfddem::lammps_internal
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+if(NOT TARGET FFTW3::fftw3)
+  add_library(FFTW3::fftw3 INTERFACE IMPORTED)
+  target_link_libraries(FFTW3::fftw3 INTERFACE PkgConfig::FFTW3)
+endif()
+
+if(CFDDEM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+
+if(CFDDEM_BUILD_LAMMPS_PACKAGE)
+  find_package(LAMMPS REQUIRED CONFIG)
+  # Styles need LAMMPS headers that liblammps-dev does not ship (neigh_request.h,
+  # fix_neigh_history.h, math_const.h, lammpsplugin.h, ...). They come from the Debian
+  # source package of the same version; tools/fetch_lammps_source.sh caches it.
+  if(NOT CFDDEM_LAMMPS_SOURCE_DIR)
+    set(_cache ${CMAKE_BINARY_DIR}/_deps/lammps-src)
+    if(NOT EXISTS ${_cache}/src/fix_neigh_history.h)
+      message(STATUS "cfddem: fetching the LAMMPS source headers into ${_cache}")
+      execute_process(COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/../tools/fetch_lammps_source.sh ${_cache}
+                      RESULT_VARIABLE _rc)
+      if(NOT _rc EQUAL 0)
+        message(FATAL_ERROR "cfddem: could not get the LAMMPS source package; set "
+                            "CFDDEM_LAMMPS_SOURCE_DIR to a LAMMPS src/ folder of version "
+                            "29 Sep 2021 (update 2)")
+      endif()
+    endif()
+    set(CFDDEM_LAMMPS_SOURCE_DIR ${_cache}/src CACHE PATH "" FORCE)
+  endif()
+  if(NOT EXISTS ${CFDDEM_LAMMPS_SOURCE_DIR}/fix_neigh_history.h)
+    message(FATAL_ERROR "cfddem: CFDDEM_LAMMPS_SOURCE_DIR=${CFDDEM_LAMMPS_SOURCE_DIR} "
+                        "has no fix_neigh_history.h (expected a LAMMPS src/ folder)")
+  endif()
+  # The installed headers must be the same version as the source ones.
+  file(READ ${CFDDEM_LAMMPS_SOURCE_DIR}/pair.h _src_pair)
+  file(READ /usr/include/lammps/pair.h _inst_pair)
+  if(EXISTS /usr/include/lammps/pair.h AND NOT _src_pair STREQUAL _inst_pair)
+    message(FATAL_ERROR "cfddem: ${CFDDEM_LAMMPS_SOURCE_DIR} does not match the installed "
+                        "LAMMPS headers (different version)")
+  endif()
+  add_library(cfddem_lammps_internal INTERFACE)
+  add_library(cfddem::lammps_internal ALIAS cfddem_lammps_internal)
+  # Installed headers first, then the source tree (GRANULAR for pair_granular.h).
+  target_include_directories(cfddem_lammps_internal SYSTEM INTERFACE
+      ${CFDDEM_LAMMPS_SOURCE_DIR} ${CFDDEM_LAMMPS_SOURCE_DIR}/GRANULAR)
+  target_link_libraries(cfddem_lammps_internal INTERFACE LAMMPS::lammps MPI::MPI_CXX)
+endif()

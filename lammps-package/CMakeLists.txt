@@ -1,0 +1,18 @@
+# The LAMMPS package: styles (src/), registration, lmp_cfddem, library examples.
+file(GLOB CFDDEM_STYLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cfddem_lammps SHARED ${CFDDEM_STYLE_SOURCES})
+add_library(cfddem::lammps ALIAS cfddem_lammps)
+target_include_directories(cfddem_lammps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cfddem_lammps PUBLIC cfddem::lammps_internal PRIVATE cfddem::coupler)
+target_compile_options(cfddem_lammps PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(cfddem_lammps PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_executable(lmp_cfddem main/lmp_cfddem.cpp)
+target_link_libraries(lmp_cfddem PRIVATE cfddem::lammps)
+set_target_properties(lmp_cfddem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Library-call examples (C and Python); run by ctest.
+add_executable(library_example_c examples/library_example.c)
+target_link_libraries(library_example_c PRIVATE cfddem::lammps LAMMPS::lammps MPI::MPI_C)
+set_target_properties(library_example_c PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Summarise a LAMMPS log written by a cfddem scene.
+
+Reads every thermo block of log.lammps and prints the run's headline numbers:
+peak injection pressure (column v_p_inlet or f_<id>[1] of fix cfd/coupling),
+bonds intact and broken (columns v_bonds_intact / v_bonds_broken or c_<id>[1], c_<id>[2]
+of compute gran/bonds). Scenes name their columns with these variables.
+"""
+import sys
+
+
+def thermo_blocks(lines):
+    """Yield (header, rows) for each thermo block."""
+    header, rows = None, []
+    for line in lines:
+        words = line.split()
+        if words[:1] == ["Step"]:
+            header, rows = words, []
+            continue
+        if header is None:
+            continue
+        if line.startswith("Loop time"):
+            yield header, rows
+            header = None
+            continue
+        try:
+            values = [float(w) for w in words]
+        except ValueError:
+            continue
+        if len(values) == len(header):
+            rows.append(values)
+    if header is not None and rows:
+        yield header, rows
+
+
+def main(path):
+    with open(path, errors="replace") as f:
+        blocks = list(thermo_blocks(f))
+    if not blocks:
+        print(f"summary: no thermo output in {path}")
+        return 1
+    columns = {}
+    for header, rows in blocks:
+        for i, name in enumerate(header):
+            columns.setdefault(name, []).extend(r[i] for r in rows)
+    steps = columns.get("Step", [])
+    print(f"summary: {len(steps)} thermo rows, last step {int(steps[-1]) if steps else 0}")
+    if "v_p_inlet" in columns:
+        p = columns["v_p_inlet"]
+        i = max(range(len(p)), key=lambda k: p[k])
+        t = columns.get("Time", steps)[i]
+        print(f"summary: peak injection pressure {p[i]:.6g} Pa at time {t:.6g}")
+    for name in ("v_bonds_intact", "v_bonds_broken"):
+        if name in columns:
+            print(f"summary: {name[2:].replace('_', ' ')} {int(columns[name][-1])}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "log.lammps"))
