@@ -1,0 +1,59 @@
+// The structured, cell-centred Cartesian grid shared by every part of the coupler.
+// Cell (i, j, k) spans [lo + i h, lo + (i+1) h) per axis; its linear index is
+// i + nx (j + ny k). nz = 1 means a quasi-2D grid (one cell across the gap): no z
+// derivatives are formed and no third dimension is paid for.
+#ifndef CFDDEM_GRID_H
+#define CFDDEM_GRID_H
+
+#include "cfddem/errors.h"
+
+#include <array>
+#include <cstddef>
+
+namespace cfddem {
+
+enum class Face { XLo = 0, XHi = 1, YLo = 2, YHi = 3, ZLo = 4, ZHi = 5 };
+constexpr int kNumFaces = 6;
+inline int face_axis(Face f) { return static_cast<int>(f) / 2; }
+inline bool face_is_high(Face f) { return static_cast<int>(f) % 2 == 1; }
+const char *face_name(Face f);    // "xlo", ... ; defined in src/core/grid.cpp
+Face face_from_name(const char *name);    // throws ConfigError naming the accepted faces
+
+struct Grid {
+  std::array<int, 3> n{1, 1, 1};          // cells per axis
+  std::array<double, 3> lo{0, 0, 0};      // box lower corner (m)
+  std::array<double, 3> hi{1, 1, 1};      // box upper corner (m)
+
+  Grid() = default;
+  Grid(std::array<int, 3> cells, std::array<double, 3> lower, std::array<double, 3> upper)
+      : n(cells), lo(lower), hi(upper)
+  {
+    for (int a = 0; a < 3; ++a) {
+      CFDDEM_CHECK(n[a] >= 1, ConfigError, "grid: cells along axis " << a << " must be >= 1, got " << n[a]);
+      CFDDEM_CHECK(hi[a] > lo[a], ConfigError, "grid: box extent along axis " << a << " must be positive");
+    }
+  }
+
+  int nx() const { return n[0]; }
+  int ny() const { return n[1]; }
+  int nz() const { return n[2]; }
+  bool is2d() const { return n[2] == 1; }
+  double h(int axis) const { return (hi[axis] - lo[axis]) / n[axis]; }
+  double cell_volume() const { return h(0) * h(1) * h(2); }
+  std::size_t cells() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+  std::size_t index(int i, int j, int k) const
+  {
+    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k);
+  }
+  double centre(int axis, int i) const { return lo[axis] + (i + 0.5) * h(axis); }
+  // Cell holding coordinate x along axis (clamped to the grid).
+  int cell_of(int axis, double x) const
+  {
+    int i = static_cast<int>((x - lo[axis]) / h(axis));
+    return i < 0 ? 0 : (i >= n[axis] ? n[axis] - 1 : i);
+  }
+};
+
+}    // namespace cfddem
+
+#endif
