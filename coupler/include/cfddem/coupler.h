@@ -1,0 +1,199 @@
+// Public API of the coupler: a porous-media (model A) fluid solver for CFD-DEM.
+//
+// A DEM code hands the coupler its particles as plain arrays (positions, velocities,
+// radii, masses), advances the fluid by one coupling interval dt_c and reads back the
+// fluid force on every particle. The coupler knows nothing about the DEM code.
+//
+//   cfddem::CouplerConfig cfg;  cfg.grid = ...; cfg.bc[int(Face::XHi)] = ...;
+//   cfddem::Coupler fluid(cfg);                  // validates everything (ConfigError)
+//   loop: fluid.set_particles(n, x, v, r, m);    // SI units: m, m/s, m, kg
+//         fluid.advance(dt_c);                   // s
+//         fluid.particle_forces(f);              // N, held constant over the interval
+//
+// Physics (see coupler/README.md): locally averaged Navier-Stokes, model A, single phase,
+// p the dynamic pressure (hydrostatics removed), creeping flow (no advection term):
+//   d(alpha)/dt + div(alpha u) = 0
+//   rho d(alpha u)/dt = -alpha grad p + alpha div(mu grad u) + F_pf
+// on a staggered (MAC) grid: p, alpha, mu at cell centres, u normal to each cell face.
+// u is the interstitial velocity; alpha u the superficial velocity (flux per area).
+#ifndef CFDDEM_COUPLER_H
+#define CFDDEM_COUPLER_H
+
+#include "cfddem/grid.h"
+#include "cfddem/pressure_solver.h"
+#include "cfddem/rheology.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+// Fluid boundary condition of one box face.
+struct BoundaryCondition {
+  enum Type { WallNoSlip, WallSlip, Outlet, InletVelocity, InletPressure } type = WallSlip;
+  // InletVelocity: superficial inflow speed U > 0 normal to the face, into the domain (m/s).
+  // InletPressure: the dynamic pressure at the face (Pa). Unused otherwise.
+  double value = 0;
+  // InletVelocity only: restrict the inflow to box coordinates [patch_lo, patch_hi] along the
+  // tangential axis patch_axis (0, 1, 2); the rest of the face is a slip wall.
+  // patch_axis = -1: the whole face. Q = U * patch area.
+  int patch_axis = -1;
+  double patch_lo = 0, patch_hi = 0;    // m
+};
+
+const char *boundary_type_name(BoundaryCondition::Type t);    // "wall/noslip", "outlet", ...
+
+struct CouplerConfig {
+  Grid grid;
+  double density = 1000;           // fluid density rho (kg/m^3), > 0
+  RheologyParams rheology{"newtonian", 1e-3};
+  std::string drag = "powerlaw";   // powerlaw | powerlaw/bk | difelice (see drag.h)
+  // Fluid forces on particles. Only drag and buoyancy go back to the fluid (model A);
+  // gradp (-V_p grad p) and viscous (V_p div tau) act on particles only.
+  bool force_drag = true, force_gradp = false, force_viscous = false, force_buoyancy = false;
+  std::array<double, 3> gravity{0, 0, 0};    // m/s^2, only used by buoyancy (-rho V_p g)
+  std::array<BoundaryCondition, 6> bc{};     // indexed by Face; default slip walls
+  std::string void_fraction = "centre";      // centre | divided (see void_fraction.h)
+  double smooth_length = 0;                  // m; 0: no smoothing of the solid fraction
+  double alpha_min = 0.2;                    // lower clip of the void fraction, in (0, 1)
+  std::string solver = "fft";                // fft | jacobi | eigen-ic (pressure_solver.h)
+  SolverOptions solver_options;
+  // Implicit viscous (momentum) solve: Jacobi-preconditioned CG to this relative residual.
+  double momentum_tol = 1e-10;
+  int momentum_maxiter = 2000;
+  // Optional Hele-Shaw gap friction alpha 12 mu / gap^2 on the in-plane momentum (quasi-2D
+  // cells spanning a gap of width gap, m); mu is the local (lagged) viscosity.
+  bool hele_shaw = false;
+  double gap = 0;
+};
+
+// Seconds spent per phase, summed over all advance() calls.
+struct CouplerTimers {
+  double mapping = 0;     // void fraction and particle-to-cell weights
+  double momentum = 0;    // drag coefficients, viscosity, predictor
+  double pressure = 0;    // pressure equation and correction
+  double forces = 0;      // particle_forces()
+};
+
+// Work done per effect, summed over all advance()/particle_forces() calls. An effect that is
+// switched off stays at zero.
+struct CouplerCounters {
+  long steps = 0;
+  long remaps = 0;                  // void-fraction mappings done
+  long remaps_skipped = 0;          // steps that reused the previous mapping
+  long drag_evaluations = 0;        // DragModel::beta calls
+  long shear_rate_evaluations = 0;  // cells whose shear rate was computed (non-Newtonian only)
+  long gradp_evaluations = 0;       // per-particle pressure-gradient force kernel calls
+  long viscous_evaluations = 0;     // per-particle viscous force kernel calls
+  long buoyancy_evaluations = 0;    // per-particle buoyancy kernel calls
+  long momentum_iterations = 0;     // CG iterations of the viscous predictor
+  long pressure_iterations = 0;     // pressure solver iterations
+};
+
+// Drag (and buoyancy) impulse exchanged over the last advance(), N s, summed over particles.
+// to_particles = dt * sum_i f_i (from particle_forces, drag + buoyancy);
+// from_fluid = the momentum source removed from the fluid in the same step.
+// Newton's third law: to_particles == from_fluid to round-off.
+struct MomentumExchange {
+  std::array<double, 3> to_particles{0, 0, 0};
+  std::array<double, 3> from_fluid{0, 0, 0};
+};
+
+class Coupler {
+ public:
+  // Validates the whole configuration (model names, rho > 0, boundary conditions: at least
+  // one Outlet or InletPressure face, since a pure-Neumann pressure problem with a prescribed
+  // inflow has no solution; patches inside their face). Throws ConfigError.
+  explicit Coupler(const CouplerConfig &config);
+  ~Coupler();
+  Coupler(const Coupler &) = delete;
+  Coupler &operator=(const Coupler &) = delete;
+
+  const CouplerConfig &config() const;
+  const Grid &grid() const;
+
+  // Particles in any fixed order (the LAMMPS fix sorts by atom tag). Arrays are copied.
+  // x, v: 3n (m, m/s); radius: n (m); mass: n (kg), used for the exact-exponential drag
+  // coefficient beta_eff = (m/dt)(1 - exp(-beta dt/m)); mass == nullptr means immobile
+  // particles (beta_eff = beta). positions_changed = false lets advance() reuse the
+  // previous void-fraction mapping (counted in remaps_skipped).
+  // Throws ConfigError if a particle diameter exceeds a cell size.
+  void set_particles(int n, const double *x, const double *v, const double *radius,
+                     const double *mass, bool positions_changed = true);
+
+  // One fluid step of dt (s): void fraction (if positions changed), drag exchange
+  // coefficients, viscosity (non-Newtonian only), implicit momentum predictor, pressure
+  // equation, velocity correction. Throws SolverError on non-convergence or non-finite state.
+  void advance(double dt);
+
+  // Fluid force on each particle from the current fluid state (3n values, N): drag
+  // beta_eff (u(x_i) - v_i) with u the velocity after the last advance(), plus gradp,
+  // viscous and buoyancy as configured. Before any advance() the drag is zero.
+  void particle_forces(double *f) const;
+
+  // ---- probes and diagnostics (after advance()) ----
+  // Mean pressure over the cells adjacent to the inlet face and inside its patch (Pa),
+  // the first InletVelocity or InletPressure face; 0 if there is none.
+  double inlet_pressure() const;
+  double inlet_flow() const;     // volumetric flow into the domain through inlet faces (m^3/s)
+  double outlet_flow() const;    // volumetric flow out through Outlet faces (m^3/s)
+  double face_flow(Face f) const;    // outward volumetric flow through one face (m^3/s)
+  // Volume-weighted mean pressure of the cells whose centres lie in the box [lo, hi] (Pa).
+  double mean_pressure(const std::array<double, 3> &lo, const std::array<double, 3> &hi) const;
+  const SolveStats &last_solve() const;       // last pressure solve
+  double max_viscosity() const;               // Pa s, over cells
+  double min_void_fraction() const;
+  long void_fraction_clips() const;           // cells clipped at alpha_min in the last mapping
+  long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
+  long rheology_clamped_high() const;         // ... at gamma_max (total)
+  // Largest |discrete continuity residual| d(alpha)/dt + div(alpha u) over cells after the
+  // last step (1/s); relative to solver tolerance this is the mass-conservation check.
+  double continuity_residual() const;
+  const CouplerTimers &timers() const;
+  const CouplerCounters &counters() const;
+  const MomentumExchange &momentum_exchange() const;
+  double time() const;    // fluid time (s), sum of dt
+
+  // Fields: cell-centred (cells() values, index i + nx (j + ny k)).
+  const std::vector<double> &void_fraction() const;
+  const std::vector<double> &pressure() const;       // Pa
+  const std::vector<double> &viscosity() const;      // Pa s
+  const std::vector<double> &shear_rate() const;     // 1/s (zeros for Newtonian fluids)
+  std::vector<double> cell_velocity() const;         // 3 * cells, interstitial, m/s
+  // Face velocities (interstitial, m/s) on the MAC grid, layouts as cx, cy, cz in
+  // pressure_solver.h (w is empty when nz == 1).
+  const std::vector<double> &face_velocity(int axis) const;
+
+  // ---- restart ----
+  // Everything the next advance() needs (u, p, alpha and its history, mu, time, drag
+  // coefficients of the current particles), so a restarted run continues bit-identically.
+  // load_state checks the grid matches (ConfigError otherwise).
+  void save_state(std::vector<double> &state) const;
+  void load_state(const std::vector<double> &state);
+
+  // ---- output ----
+  // VTK ImageData (.vti, ASCII) with cell data alpha, u (vector), p, mu, gammadot.
+  void write_vtk(const std::string &path) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Time-series index for ParaView: collects (time, .vti file) pairs and writes a .pvd file.
+class PvdWriter {
+ public:
+  explicit PvdWriter(std::string pvd_path);
+  // Records one snapshot; file is written relative to the .pvd's folder as given.
+  void add(double time, const std::string &vti_file);
+  void write() const;    // (re)writes the .pvd with all snapshots so far
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}    // namespace cfddem
+
+#endif
