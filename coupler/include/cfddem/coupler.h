@@ -128,6 +128,11 @@ class Coupler {
   // equation, velocity correction. Throws SolverError on non-convergence or non-finite state.
   void advance(double dt);
 
+  // Changes the value of the InletVelocity (m/s) or InletPressure (Pa) condition on face f
+  // for the following advance() calls (ramps: fix cfd/coupling evaluates `inlet ... v_name`
+  // at each fluid step). Throws ConfigError if f has no inlet or a velocity value is <= 0.
+  void set_inlet_value(Face f, double value);
+
   // Fluid force on each particle from the current fluid state (3n values, N): drag
   // beta_eff (u(x_i) - v_i) with u the velocity after the last advance(), plus gradp,
   // viscous and buoyancy as configured. Before any advance() the drag is zero.
