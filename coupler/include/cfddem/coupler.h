@@ -130,7 +130,8 @@ class Coupler {
 
   // Changes the value of the InletVelocity (m/s) or InletPressure (Pa) condition on face f
   // for the following advance() calls (ramps: fix cfd/coupling evaluates `inlet ... v_name`
-  // at each fluid step). Throws ConfigError if f has no inlet or a velocity value is <= 0.
+  // at each fluid step). Throws ConfigError if f has no inlet or a velocity value is < 0
+  // (a ramp starts from U = 0).
   void set_inlet_value(Face f, double value);
 
   // Fluid force on each particle from the current fluid state (3n values, N): drag

@@ -41,8 +41,8 @@ void Coupler::set_inlet_value(Face f, double value)
   BoundaryCondition &bc = impl_->config.bc[static_cast<int>(f)];
   CFDDEM_CHECK(bc.type == BoundaryCondition::InletVelocity || bc.type == BoundaryCondition::InletPressure,
                ConfigError, "set_inlet_value: face " << face_name(f) << " has no inlet");
-  CFDDEM_CHECK(bc.type != BoundaryCondition::InletVelocity || value > 0, ConfigError,
-               "set_inlet_value: inlet velocity on " << face_name(f) << " must be > 0, got " << value);
+  CFDDEM_CHECK(bc.type != BoundaryCondition::InletVelocity || value >= 0, ConfigError,
+               "set_inlet_value: inlet velocity on " << face_name(f) << " must be >= 0, got " << value);
   bc.value = value;
 }
 void Coupler::particle_forces(double *f) const
