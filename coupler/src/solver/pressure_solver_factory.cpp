@@ -1,17 +1,25 @@
 // Run-time selection of the pressure solvers by name.
 #include "cfddem/pressure_solver.h"
 
+#include "solver/pcg_solvers.h"
+
 #include "cfddem/errors.h"
+
+#include <cmath>
 
 namespace cfddem {
 
 std::vector<std::string> pressure_solver_names() { return {"fft", "jacobi", "eigen-ic"}; }
 
-std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &)
+std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &options)
 {
+  CFDDEM_CHECK(std::isfinite(options.tol) && options.tol > 0 && options.tol < 1, ConfigError,
+               "pressure solver: tol must be in (0, 1), got " << options.tol);
+  CFDDEM_CHECK(options.maxiter >= 1, ConfigError, "pressure solver: maxiter must be >= 1, got " << options.maxiter);
+  if (name == "fft") return std::make_unique<FftPcgSolver>(options);
+  if (name == "jacobi") return std::make_unique<JacobiPcgSolver>(options);
+  if (name == "eigen-ic") return make_eigen_ic_solver(options);
   throw ConfigError("unknown pressure solver '" + name + "' (use " + join_names(pressure_solver_names()) + ")");
 }
-
-void apply_pressure_operator(const PressureProblem &, const double *, double *) {}
 
 }    // namespace cfddem

@@ -1,0 +1,160 @@
+#include "solver/pcg_solvers.h"
+
+#include "solver/pressure_internal.h"
+
+#include "cfddem/errors.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace cfddem {
+
+using solver_detail::dot;
+
+void PcgPressureSolver::set_operator(const PressureProblem &problem)
+{
+  const bool first = !problem_.has_value();
+  if (!first)
+    CFDDEM_CHECK(solver_detail::same_layout(*problem_, problem), ConfigError,
+                 "pressure solver " << name() << ": grid and boundary conditions are fixed by the first set_operator call");
+  solver_detail::check_problem(problem);
+  problem_ = problem;
+  if (first) {
+    const std::size_t n = problem.grid.cells();
+    singular_ = solver_detail::all_neumann(problem);
+    diag_.resize(n);
+    for (auto *v : {&b_, &r_, &z_, &p_, &q_}) v->resize(n);
+  }
+  solver_detail::operator_diagonal(*problem_, diag_.data());
+  prepare(first);
+}
+
+SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<double> &x)
+{
+  const auto start = std::chrono::steady_clock::now();
+  CFDDEM_CHECK(problem_.has_value(), ConfigError, "pressure solver " << name() << ": solve before set_operator");
+  const PressureProblem &A = *problem_;
+  const std::size_t n = A.grid.cells();
+  CFDDEM_CHECK(b.size() == n, ConfigError, "pressure solver " << name() << ": b has " << b.size() << " values, grid has " << n << " cells");
+  if (x.empty()) x.assign(n, 0.0);
+  CFDDEM_CHECK(x.size() == n, ConfigError, "pressure solver " << name() << ": x has " << x.size() << " values, grid has " << n << " cells");
+  solver_detail::check_finite(name().c_str(), "b", b.data(), n);
+  solver_detail::check_finite(name().c_str(), "initial x", x.data(), n);
+
+  b_ = b;
+  if (singular_) {
+    solver_detail::project_zero_mean(b_);
+    solver_detail::project_zero_mean(x);
+  }
+  SolveStats stats;
+  const double bnorm = std::sqrt(dot(b_.data(), b_.data(), n));
+  if (bnorm == 0.0) {
+    x.assign(n, 0.0);
+    stats.converged = true;
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+  }
+  const double tol = options_.tol, target = tol * bnorm;
+  double *xp = x.data(), *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data();
+  const double *bp = b_.data();
+
+  auto true_residual = [&]() {
+    apply_pressure_operator(A, xp, r);
+    for (std::size_t c = 0; c < n; ++c) r[c] = bp[c] - r[c];
+    return std::sqrt(dot(r, r, n));
+  };
+  auto precondition_projected = [&]() {
+    precondition(r, z);
+    if (singular_) {
+      double mean = 0;
+      for (std::size_t c = 0; c < n; ++c) mean += z[c];
+      mean /= static_cast<double>(n);
+      for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
+    }
+  };
+
+  double rnorm = true_residual();
+  int it = 0;
+  // CG runs on the recursively updated residual; when it reports convergence the true
+  // residual is checked and, if round-off made them drift apart, CG restarts from it.
+  while (true) {
+    precondition_projected();
+    double rz = dot(r, z, n);
+    for (std::size_t c = 0; c < n; ++c) p[c] = z[c];
+    while (rnorm > target && it < options_.maxiter) {
+      apply_pressure_operator(A, p, q);
+      const double pq = dot(p, q, n);
+      CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
+                   "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
+                                      << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
+      const double alpha = rz / pq;
+      double rr = 0;
+      for (std::size_t c = 0; c < n; ++c) {
+        xp[c] += alpha * p[c];
+        r[c] -= alpha * q[c];
+        rr += r[c] * r[c];
+      }
+      rnorm = std::sqrt(rr);
+      ++it;
+      if (rnorm <= target) break;
+      precondition_projected();
+      const double rz_new = dot(r, z, n);
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + beta * p[c];
+    }
+    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
+                 "pressure solver " << name() << ": residual became " << rnorm << " after " << it << " iterations");
+    const double recursive = rnorm;
+    rnorm = true_residual();
+    if (rnorm <= target || it >= options_.maxiter) break;
+    // Restart only if the recursion was at least honest to a factor: otherwise stop.
+    CFDDEM_CHECK(recursive <= target && rnorm < 1e3 * target, SolverError,
+                 "pressure solver " << name() << ": residual drift after " << it << " iterations, residual "
+                                    << rnorm / bnorm << " > tol " << tol);
+  }
+  if (singular_) solver_detail::project_zero_mean(x);
+  stats.iterations = it;
+  stats.residual = rnorm / bnorm;
+  stats.converged = rnorm <= target;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CFDDEM_CHECK(stats.converged, SolverError,
+               "pressure solver " << name() << ": no convergence after " << it << " iterations, residual "
+                                  << stats.residual << " > tol " << tol);
+  return stats;
+}
+
+void JacobiPcgSolver::prepare(bool)
+{
+  inverse_diag_.resize(diag_.size());
+  for (std::size_t c = 0; c < diag_.size(); ++c) inverse_diag_[c] = 1.0 / diag_[c];
+}
+
+void JacobiPcgSolver::precondition(const double *r, double *z)
+{
+  const double *id = inverse_diag_.data();
+  for (std::size_t c = 0; c < diag_.size(); ++c) z[c] = id[c] * r[c];
+}
+
+void FftPcgSolver::prepare(bool first_call)
+{
+  const std::size_t n = diag_.size();
+  if (first_call) {
+    poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_);
+    unit_diag_.resize(n);
+    solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
+    scale_.resize(n);
+  }
+  if (scaling_ == Scaling::Diagonal) {
+    for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
+  } else {
+    double log_mean = 0;
+    for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
+    const double s = std::exp(-0.5 * log_mean / static_cast<double>(n));
+    for (std::size_t c = 0; c < n; ++c) scale_[c] = s;
+  }
+}
+
+void FftPcgSolver::precondition(const double *r, double *z) { poisson_->apply(scale_.data(), r, z); }
+
+}    // namespace cfddem
