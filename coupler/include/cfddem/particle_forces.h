@@ -1,0 +1,92 @@
+// Kernels for the fluid forces on particles (paper eq. 4, DESIGN.md sections 5 and 8) and for
+// moving quantities between cells and particles with the void-fraction weights.
+//
+//   drag       f = beta_eff (u - v)                (beta from drag.h, beta_eff below)
+//   gradp      f = -V_p grad p                     (p the dynamic pressure, hydrostatics removed)
+//   viscous    f =  V_p div tau                    (tau = mu (grad u + grad u^T))
+//   buoyancy   f = -rho_f V_p g                    (Archimedes; p carries no rho g)
+//
+// Drag over a coupling interval dt: the force is held constant for dt, so an explicit
+// f = beta (u - v) overshoots u once beta dt/m > 1 (and is unstable above 2). The effective
+// coefficient
+//   beta_eff = (m/dt) (1 - exp(-beta dt/m))
+// makes the held force move a particle (alone in a steady fluid) exactly as the exact
+// solution v(t) = u + (v0 - u) exp(-beta t/m) does over the interval: v1 - u = (v0 - u) exp(-beta dt/m),
+// never past u. beta_eff -> beta for beta dt/m -> 0 and beta_eff < m/dt always.
+#ifndef CFDDEM_PARTICLE_FORCES_H
+#define CFDDEM_PARTICLE_FORCES_H
+
+#include "cfddem/void_fraction.h"
+
+#include <cmath>
+
+namespace cfddem {
+
+// beta (kg/s) >= 0, mass (kg) > 0, dt (s); dt <= 0 returns beta (the limit).
+inline double effective_drag_coefficient(double beta, double mass, double dt)
+{
+  if (!(dt > 0) || beta <= 0) return beta > 0 ? beta : 0.0;
+  const double x = beta * dt / mass;
+  return -(mass / dt) * std::expm1(-x);
+}
+
+inline void drag_force(double beta, const double u[3], const double v[3], double f[3])
+{
+  for (int k = 0; k < 3; ++k) f[k] = beta * (u[k] - v[k]);
+}
+
+inline void pressure_gradient_force(double volume, const double grad_p[3], double f[3])
+{
+  for (int k = 0; k < 3; ++k) f[k] = -volume * grad_p[k];
+}
+
+inline void viscous_force(double volume, const double div_tau[3], double f[3])
+{
+  for (int k = 0; k < 3; ++k) f[k] = volume * div_tau[k];
+}
+
+inline void buoyancy_force(double rho_f, double volume, const double g[3], double f[3])
+{
+  for (int k = 0; k < 3; ++k) f[k] = -rho_f * volume * g[k];
+}
+
+// Cell field (ncomp interleaved components per cell, cell_field[ncomp c + k]) to particles:
+// out[ncomp p + k] = sum_c w_pc cell_field[ncomp c + k].
+inline void interpolate_to_particles(const ParticleCellWeights &w, const double *cell_field, int ncomp,
+                                     double *out)
+{
+  const int n = w.particles();
+  for (int p = 0; p < n; ++p) {
+    for (int k = 0; k < ncomp; ++k) out[ncomp * p + k] = 0;
+    for (std::size_t e = w.offset[p]; e < w.offset[p + 1]; ++e)
+      for (int k = 0; k < ncomp; ++k) out[ncomp * p + k] += w.weight[e] * cell_field[ncomp * w.cell[e] + k];
+  }
+}
+
+// One component stored as its own array (e.g. u_x of all cells) to particles, written
+// with a stride (out[stride p]); for fields kept component by component.
+inline void interpolate_component(const ParticleCellWeights &w, const double *cell_field, double *out, int stride)
+{
+  const int n = w.particles();
+  for (int p = 0; p < n; ++p) {
+    double s = 0;
+    for (std::size_t e = w.offset[p]; e < w.offset[p + 1]; ++e) s += w.weight[e] * cell_field[w.cell[e]];
+    out[static_cast<std::size_t>(stride) * p] = s;
+  }
+}
+
+// Particle quantities to cells (ADDED to cell_field): cell_field[ncomp c + k] += w_pc q[ncomp p + k].
+// Since the weights of a particle sum to 1, the cell sum equals the particle sum to round-off
+// (spread the force ON the particles and subtract it from the fluid: equal and opposite).
+inline void spread_to_cells(const ParticleCellWeights &w, const double *per_particle, int ncomp,
+                            double *cell_field)
+{
+  const int n = w.particles();
+  for (int p = 0; p < n; ++p)
+    for (std::size_t e = w.offset[p]; e < w.offset[p + 1]; ++e)
+      for (int k = 0; k < ncomp; ++k) cell_field[ncomp * w.cell[e] + k] += w.weight[e] * per_particle[ncomp * p + k];
+}
+
+}    // namespace cfddem
+
+#endif

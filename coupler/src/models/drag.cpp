@@ -1,0 +1,122 @@
+// Drag laws and their name registry (see cfddem/drag.h for the equations and references).
+#include "cfddem/drag.h"
+
+#include "cfddem/errors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace cfddem {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check_input(const char *model, const DragInput &in)
+{
+  CFDDEM_CHECK(in.alpha > 0 && in.alpha <= 1, SolverError,
+               "drag " << model << ": void fraction must be in (0, 1], got " << in.alpha);
+  CFDDEM_CHECK(in.diameter > 0 && std::isfinite(in.diameter), SolverError,
+               "drag " << model << ": particle diameter must be > 0 (m), got " << in.diameter);
+  CFDDEM_CHECK(in.rho_f > 0 && std::isfinite(in.rho_f), SolverError,
+               "drag " << model << ": fluid density must be > 0 (kg/m^3), got " << in.rho_f);
+  CFDDEM_CHECK(in.slip >= 0 && std::isfinite(in.slip), SolverError,
+               "drag " << model << ": slip speed must be finite and >= 0 (m/s), got " << in.slip);
+}
+
+// Christopher-Middleman in the effective-viscosity form of drag.h:
+// beta = 150 mu_eff (1-alpha)^m V_p / (d^2 alpha), m = 2 ("powerlaw") or 1 ("powerlaw/bk"),
+// mu_eff = K gamma_eff^(n-1), gamma_eff = c(n) s(alpha) |w| / d clamped to the rheology bounds.
+class ChristopherMiddleman : public DragModel {
+ public:
+  explicit ChristopherMiddleman(bool blake_kozeny) : bk_(blake_kozeny) {}
+  std::string name() const override { return bk_ ? "powerlaw/bk" : "powerlaw"; }
+  double beta(const DragInput &in, const Rheology &rh) const override
+  {
+    check_input(bk_ ? "powerlaw/bk" : "powerlaw", in);
+    if (in.alpha >= 1) return 0.0;
+    const double d = in.diameter, alpha = in.alpha, solid = 1.0 - alpha;
+    const double n = rh.index(), K = rh.consistency();
+    double mu_eff = K;
+    if (n != 1.0) {
+      const double s = bk_ ? solid / alpha : alpha * alpha / solid;
+      const double gamma = christopher_middleman_shear_factor(n) * s * in.slip / d;
+      mu_eff = K * std::pow(std::clamp(gamma, rh.gamma_min(), rh.gamma_max()), n - 1.0);
+    }
+    const double volume = kPi * d * d * d / 6.0;
+    return 150.0 * mu_eff * (bk_ ? solid : solid * solid) * volume / (d * d * alpha);
+  }
+
+ private:
+  bool bk_;
+};
+
+class DiFelice : public DragModel {
+ public:
+  std::string name() const override { return "difelice"; }
+  void check(const Rheology &rh) const override
+  {
+    CFDDEM_CHECK(rh.index() == 1.0, ConfigError,
+                 "drag difelice needs a Newtonian fluid (rheology newtonian, or powerlaw with n = 1), got n = "
+                     << rh.index());
+  }
+  double beta(const DragInput &in, const Rheology &rh) const override
+  {
+    check(rh);
+    check_input("difelice", in);
+    const double d = in.diameter, alpha = in.alpha, rho = in.rho_f, mu = rh.consistency();
+    const double re = rho * d * alpha * in.slip / mu;
+    const double visc_speed = mu / (rho * d * alpha);    // |w| / Re (m/s)
+    if (re < kStokesRe) return (4.8 * 4.8 / 8.0) * kPi * mu * d * std::pow(alpha, 1.0 - 3.7);
+    const double lg = 1.5 - std::log10(re);
+    const double chi = 3.7 - 0.65 * std::exp(-0.5 * lg * lg);
+    // C_d |w| = (0.63 + 4.8/sqrt(Re))^2 |w|, expanded so that no 1/Re appears.
+    const double cd_w = 0.63 * 0.63 * in.slip + 2.0 * 0.63 * 4.8 * std::sqrt(in.slip * visc_speed) +
+                        4.8 * 4.8 * visc_speed;
+    return 0.5 * cd_w * rho * 0.25 * kPi * d * d * std::pow(alpha, 2.0 - chi);
+  }
+
+ private:
+  static constexpr double kStokesRe = 1e-6;
+};
+
+struct Entry {
+  const char *name;
+  std::function<std::unique_ptr<DragModel>()> make;
+};
+
+const std::vector<Entry> &registry()
+{
+  static const std::vector<Entry> entries = {
+      {"powerlaw", [] { return std::make_unique<ChristopherMiddleman>(false); }},
+      {"powerlaw/bk", [] { return std::make_unique<ChristopherMiddleman>(true); }},
+      {"difelice", [] { return std::make_unique<DiFelice>(); }},
+  };
+  return entries;
+}
+
+}    // namespace
+
+double christopher_middleman_shear_factor(double n)
+{
+  // (n ln(9 + 3/n) - ln 12)/(n - 1) -> ln 12 - 1/4 as n -> 1 (0/0 there).
+  if (std::abs(n - 1.0) < 1e-6) return 12.0 * std::exp(-0.25);
+  return std::exp((n * std::log(9.0 + 3.0 / n) - std::log(12.0)) / (n - 1.0));
+}
+
+std::vector<std::string> drag_names()
+{
+  std::vector<std::string> names;
+  for (const auto &e : registry()) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<DragModel> make_drag(const std::string &name)
+{
+  for (const auto &e : registry())
+    if (name == e.name) return e.make();
+  throw ConfigError("unknown drag model '" + name + "' (use " + join_names(drag_names()) + ")");
+}
+
+}    // namespace cfddem

@@ -1,0 +1,226 @@
+// Void-fraction mappings, clipping and smoothing (see cfddem/void_fraction.h).
+#include "cfddem/void_fraction.h"
+
+#include "cfddem/errors.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+
+namespace cfddem {
+
+namespace {
+
+std::size_t cell_of_point(const Grid &g, double x, double y, double z)
+{
+  return g.index(g.cell_of(0, x), g.cell_of(1, y), g.cell_of(2, z));
+}
+
+class CentreMapping : public VoidFractionModel {
+ public:
+  std::string name() const override { return "centre"; }
+  void map(const Grid &g, int n, const double *x, const double *, ParticleCellWeights &w) const override
+  {
+    w.offset.resize(static_cast<std::size_t>(n) + 1);
+    w.cell.resize(n);
+    w.weight.assign(n, 1.0);
+    w.offset[0] = 0;
+    for (int p = 0; p < n; ++p) {
+      w.cell[p] = cell_of_point(g, x[3 * p], x[3 * p + 1], x[3 * p + 2]);
+      w.offset[p + 1] = p + 1;
+    }
+  }
+};
+
+constexpr int kPieces = 28;
+
+// Sample points of the 28 equal-volume pieces of a unit sphere (see the header).
+std::array<std::array<double, 3>, kPieces> divided_samples()
+{
+  const double phi = 0.5 * (1.0 + std::sqrt(5.0)), iphi = 1.0 / phi;
+  std::vector<std::array<double, 3>> dirs;
+  for (int a : {-1, 1})
+    for (int b : {-1, 1})
+      for (int c : {-1, 1}) dirs.push_back({double(a), double(b), double(c)});
+  for (int a : {-1, 1})
+    for (int b : {-1, 1}) {
+      dirs.push_back({0.0, a * iphi, b * phi});
+      dirs.push_back({a * iphi, b * phi, 0.0});
+      dirs.push_back({b * phi, 0.0, a * iphi});
+    }
+  dirs.insert(dirs.begin(), dirs.begin(), dirs.begin() + 8);    // inner ball: cube directions
+  // Fixed rotation (axis (1,1,2), 0.585 rad): every sample then has |coordinate| >= 0.088 r.
+  const double axis_norm = std::sqrt(6.0), ang = 0.585;
+  const double k[3] = {1.0 / axis_norm, 1.0 / axis_norm, 2.0 / axis_norm};
+  const double c = std::cos(ang), s = std::sin(ang);
+  std::array<std::array<double, 3>, kPieces> out{};
+  for (int i = 0; i < kPieces; ++i) {
+    const auto &d = dirs[i];
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    // median-volume radius of the piece's shell: inner ball [0, 8/28], outer shell [8/28, 1]
+    const double r = std::cbrt(i < 8 ? 4.0 / kPieces : 18.0 / kPieces) / len;
+    const double v[3] = {d[0] * r, d[1] * r, d[2] * r};
+    const double kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+    const double kxv[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]};
+    for (int a = 0; a < 3; ++a) out[i][a] = v[a] * c + kxv[a] * s + k[a] * kv * (1.0 - c);    // Rodrigues
+  }
+  return out;
+}
+
+class DividedMapping : public VoidFractionModel {
+ public:
+  DividedMapping() : samples_(divided_samples()) {}
+  std::string name() const override { return "divided"; }
+  void map(const Grid &g, int n, const double *x, const double *radius, ParticleCellWeights &w) const override
+  {
+    w.clear();
+    w.offset.reserve(static_cast<std::size_t>(n) + 1);
+    std::array<std::size_t, kPieces> cells;
+    for (int p = 0; p < n; ++p) {
+      const double r = radius[p];
+      for (int i = 0; i < kPieces; ++i)
+        cells[i] = cell_of_point(g, x[3 * p] + r * samples_[i][0], x[3 * p + 1] + r * samples_[i][1],
+                                 x[3 * p + 2] + r * samples_[i][2]);
+      // One entry per distinct cell, weight = (pieces in it)/28.
+      std::sort(cells.begin(), cells.end());
+      for (int i = 0; i < kPieces;) {
+        int j = i;
+        while (j < kPieces && cells[j] == cells[i]) ++j;
+        w.cell.push_back(cells[i]);
+        w.weight.push_back(double(j - i) / kPieces);
+        i = j;
+      }
+      w.offset.push_back(w.cell.size());
+    }
+  }
+
+ private:
+  std::array<std::array<double, 3>, kPieces> samples_;
+};
+
+struct Entry {
+  const char *name;
+  std::function<std::unique_ptr<VoidFractionModel>()> make;
+};
+
+const std::vector<Entry> &registry()
+{
+  static const std::vector<Entry> entries = {
+      {"centre", [] { return std::make_unique<CentreMapping>(); }},
+      {"divided", [] { return std::make_unique<DividedMapping>(); }},
+  };
+  return entries;
+}
+
+// Explicit step: tau_step * sum_a 2/h_a^2 = 1/2 (half the stability limit: each new value is a
+// convex combination of old ones with centre weight >= 1/2, so the field stays within its
+// bounds and non-negative).
+double stable_step(const Grid &g)
+{
+  double s = 0;
+  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) s += 2.0 / (g.h(a) * g.h(a));
+  return 0.5 / s;
+}
+
+}    // namespace
+
+std::vector<std::string> void_fraction_names()
+{
+  std::vector<std::string> names;
+  for (const auto &e : registry()) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string &name)
+{
+  for (const auto &e : registry())
+    if (name == e.name) return e.make();
+  throw ConfigError("unknown void fraction model '" + name + "' (use " + join_names(void_fraction_names()) + ")");
+}
+
+void solid_fraction(const Grid &g, const ParticleCellWeights &w, const double *radius, std::vector<double> &solid)
+{
+  solid.assign(g.cells(), 0.0);
+  const double inv_cell = 1.0 / g.cell_volume();
+  const int n = w.particles();
+  for (int p = 0; p < n; ++p) {
+    const double v = sphere_volume(radius[p]) * inv_cell;
+    for (std::size_t e = w.offset[p]; e < w.offset[p + 1]; ++e) solid[w.cell[e]] += w.weight[e] * v;
+  }
+}
+
+VoidFractionResult void_fraction_from_solid(const Grid &g, const std::vector<double> &solid, double alpha_min,
+                                            std::vector<double> &alpha)
+{
+  CFDDEM_CHECK(alpha_min > 0 && alpha_min < 1, ConfigError,
+               "void fraction: alpha_min must be in (0, 1), got " << alpha_min);
+  CFDDEM_CHECK(solid.size() == g.cells(), SolverError,
+               "void fraction: solid field has " << solid.size() << " cells, grid has " << g.cells());
+  VoidFractionResult res;
+  alpha.resize(solid.size());
+  double total = 0;
+  for (std::size_t c = 0; c < solid.size(); ++c) {
+    total += solid[c];
+    const double a = 1.0 - solid[c];
+    if (a < alpha_min) {
+      alpha[c] = alpha_min;
+      ++res.clipped;
+    } else {
+      alpha[c] = std::min(a, 1.0);
+    }
+  }
+  res.solid_volume = total * g.cell_volume();
+  return res;
+}
+
+int smooth_field_sweeps(const Grid &g, double length)
+{
+  CFDDEM_CHECK(length >= 0 && std::isfinite(length), ConfigError,
+               "smooth: length must be >= 0 (m), got " << length);
+  if (length == 0) return 0;
+  return static_cast<int>(std::ceil(0.25 * length * length / stable_step(g)));
+}
+
+void smooth_field(const Grid &g, double length, std::vector<double> &field)
+{
+  const int sweeps = smooth_field_sweeps(g, length);
+  if (sweeps == 0) return;
+  CFDDEM_CHECK(field.size() == g.cells(), SolverError,
+               "smooth: field has " << field.size() << " cells, grid has " << g.cells());
+  const double dtau = 0.25 * length * length / sweeps;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const int axes = g.is2d() ? 2 : 3;
+  std::vector<double> old;
+  for (int s = 0; s < sweeps; ++s) {
+    old = field;
+    // Flux form: each interior face moves the same amount out of one cell and into the other.
+    for (int a = 0; a < axes; ++a) {
+      const double coef = dtau / (g.h(a) * g.h(a));
+      const std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(nx) : std::size_t(nx) * ny);
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const int idx[3] = {i, j, k};
+            if (idx[a] + 1 >= g.n[a]) continue;    // no flux through the box face
+            const std::size_t c = g.index(i, j, k);
+            const double flux = coef * (old[c + stride] - old[c]);
+            field[c] += flux;
+            field[c + stride] -= flux;
+          }
+    }
+  }
+}
+
+VoidFractionResult compute_void_fraction(const Grid &g, const VoidFractionModel &model, int n, const double *x,
+                                         const double *radius, double smooth_length, double alpha_min,
+                                         ParticleCellWeights &w, std::vector<double> &alpha)
+{
+  model.map(g, n, x, radius, w);
+  std::vector<double> solid;
+  solid_fraction(g, w, radius, solid);
+  smooth_field(g, smooth_length, solid);
+  return void_fraction_from_solid(g, solid, alpha_min, alpha);
+}
+
+}    // namespace cfddem
