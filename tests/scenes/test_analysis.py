@@ -1,0 +1,167 @@
+#!/usr/bin/python3
+"""Unit tests of tools/analysis on synthetic logs with hand-computed answers.
+
+Numbers are chosen so the hand computation is exact:
+  K = 10 Pa s^n, n = 0.5, k = 1e-8 m^2, U = 1e-4 m/s, l = 0.05 m, b = 0.002 m
+  Q = U l b = 1e-8 m^3/s, k^(3/2)/Q = 1e-12/1e-8 = 1e-4 s, (1e-4)^0.5 = 1e-2
+  Pi1 = (5000/10) 1e-2 = 5,  Pi2 = (1000/10) 1e-2 = 1
+  mu = K gdot^(n-1) at gdot = 4 1/s (the peak row): 10/2 = 5 Pa s
+  tau2 = mu phi_i U/(l E) = 5 * 0.6 * 1e-4/(0.05 * 1e6) = 6e-9
+Permeability: Q = 6e-7 m^3/s, mu = 1e-3 Pa s, L = 0.5 m, A = 6e-4 m^2, dp = 25 Pa:
+  k = 6e-7 * 1e-3 * 0.5/(6e-4 * 25) = 2e-8 m^2.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ANALYSIS = os.path.join(HERE, "..", "..", "tools", "analysis")
+sys.path.insert(0, ANALYSIS)
+
+import groups  # noqa: E402
+import permeability  # noqa: E402
+from scene_log import LogError, SceneLog  # noqa: E402
+
+# Two thermo blocks as LAMMPS writes them: compaction (no fluid columns) then injection.
+# The peak (5000 Pa) is in the middle of the second block where v_gdot_inlet = 4.
+INJECTION_LOG = """LAMMPS (29 Sep 2021 - Update 2)
+print "cfddem: param K ${K} n ${n}"
+cfddem: param K 10 n 0.5 fluid guar
+cfddem: param U 1e-4 l 0.05 b 0.002 sigma3 1000 E 1e6 k 1e-8
+Step Time v_wall
+       0            0        0.001
+     100        0.001        0.002
+Loop time of 1.0 on 1 procs for 100 steps with 10 atoms
+
+cfddem: param phi_i 0.6
+Step Time v_p_inlet v_gdot_inlet v_bonds_intact v_bonds_broken
+     100        0.001            0          100          500            0
+     200        0.002         3000            9          500            0
+     300        0.003         5000            4          490           10
+     400        0.004         4000            1          450           50
+Loop time of 1.0 on 1 procs for 300 steps with 10 atoms
+"""
+
+PERM_LOG = """cfddem: param mu 1e-3 L 0.5 A 6e-4 U 1e-3 E 1e6 sigma3 1000
+Step Time v_p_inlet v_q_inlet
+       0            0            0            0
+      10        0.001         24.9         6e-7
+      20        0.002       24.999         6e-7
+      30        0.003           25         6e-7
+Loop time of 1.0 on 1 procs for 30 steps with 10 atoms
+"""
+
+
+def write(tmp, name, text):
+    path = os.path.join(tmp, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+class Formulas(unittest.TestCase):
+    def test_pi_groups(self):
+        Q = groups.flow_rate(1e-4, 0.05, 0.002)
+        self.assertAlmostEqual(Q, 1e-8, delta=1e-22)
+        self.assertAlmostEqual(groups.pi_group(5000, 10, 0.5, 1e-8, Q), 5.0, places=12)
+        self.assertAlmostEqual(groups.pi_group(1000, 10, 0.5, 1e-8, Q), 1.0, places=12)
+
+    def test_pi_group_newtonian_is_linear_in_k_to_three_halves_over_Q(self):
+        # n = 1: Pi = (P/K) k^(3/2)/Q = (3000/3) (8e-12/1e-8) = 0.8
+        self.assertAlmostEqual(groups.pi_group(3000, 3, 1.0, 4e-8, 1e-8), 0.8, places=12)
+
+    def test_viscosity_and_tau2(self):
+        self.assertAlmostEqual(groups.powerlaw_viscosity(10, 0.5, 4.0), 5.0, places=14)
+        self.assertAlmostEqual(groups.powerlaw_viscosity(3, 1.0, 123.0), 3.0, places=14)
+        self.assertAlmostEqual(groups.tau2(5.0, 0.6, 1e-4, 0.05, 1e6), 6e-9, delta=1e-22)
+
+    def test_darcy(self):
+        self.assertAlmostEqual(permeability.darcy_permeability(6e-7, 1e-3, 0.5, 6e-4, 25), 2e-8,
+                               delta=1e-22)
+
+    def test_bad_values_raise(self):
+        with self.assertRaises(ValueError):
+            groups.pi_group(1000, 10, 0.5, -1e-8, 1e-8)
+        with self.assertRaises(ValueError):
+            permeability.darcy_permeability(6e-7, 1e-3, 0.5, 6e-4, 0.0)
+
+
+class Logs(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_injection_log(self):
+        log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
+        r = groups.analyse(log)
+        self.assertEqual(r["P_peak"], 5000.0)
+        self.assertEqual(r["t_peak"], 0.003)
+        self.assertAlmostEqual(r["ratio"], 5.0, places=12)
+        self.assertAlmostEqual(r["Pi1"], 5.0, places=12)
+        self.assertAlmostEqual(r["Pi2"], 1.0, places=12)
+        self.assertAlmostEqual(r["inv_Pi1"], 0.2, places=12)
+        self.assertAlmostEqual(r["mu"], 5.0, places=12)          # at the peak row, gdot = 4
+        self.assertAlmostEqual(r["tau2"], 6e-9, delta=1e-22)
+        self.assertFalse(r["fracture_expected"])                 # tau2 below 2e-7
+        self.assertEqual(r["bonds_broken"], 50.0)
+        self.assertEqual(log.params["fluid"], "guar")
+
+    def test_k_and_mu_overrides(self):
+        log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
+        r = groups.analyse(log, k=4e-8, mu=2.0)
+        # (4e-8)^1.5 = 8e-12, /1e-8 = 8e-4, sqrt = 0.028284271247461905
+        self.assertAlmostEqual(r["Pi1"], 500 * 0.028284271247461905, places=10)
+        self.assertAlmostEqual(r["tau2"], 2.4e-9, delta=1e-22)
+
+    def test_permeability_log(self):
+        r = permeability.analyse(SceneLog(write(self.tmp.name, "log.perm", PERM_LOG)))
+        self.assertAlmostEqual(r["k"], 2e-8, delta=1e-22)
+        self.assertEqual(r["q_source"], "v_q_inlet")
+        self.assertTrue(r["steady"])
+        self.assertEqual(r["paper_k"], 2.23e-8)                 # Table 2, E 1 MPa, sigma3 1000 Pa
+
+    def test_permeability_without_flow_column_uses_U_A(self):
+        text = "\n".join(line.rsplit(None, 1)[0] if line[:1] in (" ", "S") else line
+                         for line in PERM_LOG.splitlines())
+        r = permeability.analyse(SceneLog(write(self.tmp.name, "log.perm", text)))
+        self.assertEqual(r["q_source"], "U A")
+        self.assertAlmostEqual(r["k"], 2e-8, delta=1e-22)
+
+    def test_unsteady_run_is_flagged(self):
+        text = PERM_LOG.replace("24.999", "20.0")
+        r = permeability.analyse(SceneLog(write(self.tmp.name, "log.perm", text)))
+        self.assertFalse(r["steady"])
+
+    def test_missing_column_names_it(self):
+        path = write(self.tmp.name, "log.bad", INJECTION_LOG.replace("v_p_inlet", "v_other"))
+        with self.assertRaises(LogError) as cm:
+            groups.analyse(SceneLog(path))
+        self.assertIn("v_p_inlet", str(cm.exception))
+        proc = subprocess.run([sys.executable, os.path.join(ANALYSIS, "groups.py"), path],
+                              capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("no thermo column v_p_inlet", proc.stderr)
+
+    def test_command_line_and_plots(self):
+        inj = write(self.tmp.name, "log.inj", INJECTION_LOG)
+        perm = write(self.tmp.name, "log.perm", PERM_LOG)
+        proc = subprocess.run([sys.executable, os.path.join(ANALYSIS, "groups.py"), inj,
+                               "--perm-log", perm], capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        # k = 2e-8 from the permeability log: (2e-8)^1.5/1e-8 = 2.828427e-4, sqrt = 0.016818
+        self.assertIn("Pi1 = 8.40896", proc.stdout)
+        for tool, extra in (("plot_pressure.py", []), ("plot_map.py", ["--k", "1e-8"])):
+            png = os.path.join(self.tmp.name, tool + ".png")
+            proc = subprocess.run([sys.executable, os.path.join(ANALYSIS, tool), "-o", png, inj]
+                                  + extra, capture_output=True, text=True)
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            with open(png, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+
+if __name__ == "__main__":
+    unittest.main()

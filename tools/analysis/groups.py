@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""Peak pressure and the paper's dimensionless groups from an injection run.
+
+Formulas (Kazidenov & Amanbek, eqs 11-13 and the tau2 equation; DESIGN.md sections 6, 8):
+  Pi1  = (P_peak / K) (k^(3/2) / Q)^n
+  Pi2  = (sigma3 / K) (k^(3/2) / Q)^n
+  tau2 = mu' v / (l E),  mu' = mu phi_i
+with Q = U l b the volumetric injection rate (m^3/s), k the permeability (m^2) of a
+permeability run at the same sigma3 and E, mu the power-law viscosity K gammadot^(n-1)
+at the solver's shear rate averaged over the inlet cells at the time of the peak
+pressure, phi_i the mean 3D solid fraction of the sample before injection, v = U and
+l the inlet length. The paper's fracture-initiation threshold: 1/Pi1 = 0.06 and
+tau2 = 2e-7 (abstract and section 3.5).
+
+Usage: groups.py LOG [--k K_M2 | --perm-log PERM_LOG] [--mu MU]
+Needs the thermo column v_p_inlet and the scene's 'cfddem: param' lines (K n U l b
+sigma3 E phi_i; k unless given). The inlet viscosity comes from column v_mu_inlet, else
+from v_gdot_inlet through the power law, else --mu.
+"""
+import argparse
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scene_log import LogError, SceneLog  # noqa: E402
+
+THRESHOLD_INV_PI1 = 0.06   # paper, abstract and section 3.5
+THRESHOLD_TAU2 = 2e-7      # paper, abstract and section 3.5
+
+
+def flow_rate(U, l, b):
+    """Volumetric rate (m^3/s) through the inlet patch of length l (m) across gap b (m)."""
+    return U * l * b
+
+
+def pi_group(stress, K, n, k, Q):
+    """(stress/K) (k^(3/2)/Q)^n: Pi1 with stress = P_peak, Pi2 with stress = sigma3."""
+    if K <= 0 or n <= 0 or k <= 0 or Q <= 0:
+        raise ValueError(f"pi_group needs K, n, k, Q > 0 (got K={K}, n={n}, k={k}, Q={Q})")
+    return stress / K * (k ** 1.5 / Q) ** n
+
+
+def powerlaw_viscosity(K, n, gamma_dot):
+    """mu = K gammadot^(n-1) (Pa s); n = 1 gives the Newtonian mu = K."""
+    if gamma_dot <= 0:
+        raise ValueError(f"shear rate must be > 0 (got {gamma_dot})")
+    return K * gamma_dot ** (n - 1.0)
+
+
+def tau2(mu, phi_i, v, l, E):
+    """Huang et al.'s dimensionless time mu phi_i v / (l E)."""
+    return mu * phi_i * v / (l * E)
+
+
+def peak(values, times):
+    """(peak value, its time, its row index); NaN rows are ignored."""
+    best = None
+    for i, p in enumerate(values):
+        if not math.isnan(p) and (best is None or p > values[best]):
+            best = i
+    if best is None:
+        raise LogError("no finite pressure value")
+    return values[best], times[best], best
+
+
+def inlet_viscosity(log, row, K, n):
+    """mu at the inlet at thermo row `row`: column v_mu_inlet, else v_gdot_inlet."""
+    if log.has("v_mu_inlet"):
+        return log.columns["v_mu_inlet"][row], "v_mu_inlet"
+    if log.has("v_gdot_inlet"):
+        return powerlaw_viscosity(K, n, log.columns["v_gdot_inlet"][row]), "K gdot^(n-1), v_gdot_inlet"
+    if n == 1.0:
+        return K, "Newtonian"
+    raise LogError(f"{log.path}: no v_mu_inlet or v_gdot_inlet column; pass --mu")
+
+
+def analyse(log, k=None, mu=None):
+    """Dict of the run's headline numbers and groups."""
+    p = log.column("v_p_inlet")
+    times = log.time()
+    p_peak, t_peak, row = peak(p, times)
+    K, n = log.param("K"), log.param("n")
+    U, l, b = log.param("U"), log.param("l"), log.param("b")
+    sigma3, E, phi_i = log.param("sigma3"), log.param("E"), log.param("phi_i")
+    k = k if k is not None else log.param("k")
+    Q = flow_rate(U, l, b)
+    mu_source = "--mu"
+    if mu is None:
+        mu, mu_source = inlet_viscosity(log, row, K, n)
+    result = {
+        "P_peak": p_peak, "t_peak": t_peak, "sigma3": sigma3, "ratio": p_peak / sigma3,
+        "K": K, "n": n, "k": k, "Q": Q, "U": U, "l": l, "E": E, "phi_i": phi_i,
+        "mu": mu, "mu_source": mu_source,
+        "Pi1": pi_group(p_peak, K, n, k, Q), "Pi2": pi_group(sigma3, K, n, k, Q),
+        "tau2": tau2(mu, phi_i, U, l, E),
+    }
+    result["inv_Pi1"] = 1.0 / result["Pi1"] if result["Pi1"] > 0 else float("inf")
+    result["fracture_expected"] = (result["inv_Pi1"] > THRESHOLD_INV_PI1
+                                   and result["tau2"] > THRESHOLD_TAU2)
+    for name in ("v_bonds_intact", "v_bonds_broken"):
+        if log.has(name):
+            result[name[2:]] = log.columns[name][-1]
+    return result
+
+
+def report(r):
+    lines = [
+        f"peak injection pressure P_peak = {r['P_peak']:.6g} Pa at t = {r['t_peak']:.6g} s",
+        f"P_peak/sigma3 = {r['ratio']:.4g} (sigma3 = {r['sigma3']:.6g} Pa)",
+        f"Q = {r['Q']:.6g} m^3/s, k = {r['k']:.6g} m^2, K = {r['K']:.6g} Pa s^n, n = {r['n']:.4g}",
+        f"mu at inlet = {r['mu']:.6g} Pa s ({r['mu_source']}), phi_i = {r['phi_i']:.4g}",
+        f"Pi1 = {r['Pi1']:.6g}  1/Pi1 = {r['inv_Pi1']:.6g}  Pi2 = {r['Pi2']:.6g}  tau2 = {r['tau2']:.6g}",
+        f"paper threshold (1/Pi1 > {THRESHOLD_INV_PI1}, tau2 > {THRESHOLD_TAU2:g}): "
+        + ("fracture initiation regime" if r["fracture_expected"] else "no-fracture regime"),
+    ]
+    if "bonds_broken" in r:
+        lines.append(f"bonds intact {int(r.get('bonds_intact', 0))}, broken {int(r['bonds_broken'])}")
+    return "\n".join("groups: " + s for s in lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("log", help="log.lammps of an injection run")
+    ap.add_argument("--k", type=float, help="permeability (m^2); default: the log's 'k' parameter")
+    ap.add_argument("--perm-log", help="log.lammps of a permeability run to take k from")
+    ap.add_argument("--mu", type=float, help="inlet viscosity (Pa s) instead of the log's")
+    args = ap.parse_args(argv)
+    try:
+        k = args.k
+        if args.perm_log:
+            from permeability import analyse as perm_analyse
+            k = perm_analyse(SceneLog(args.perm_log))["k"]
+        print(report(analyse(SceneLog(args.log), k=k, mu=args.mu)))
+    except (LogError, ValueError, OSError) as e:
+        print(f"groups: error: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

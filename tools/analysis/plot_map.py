@@ -1,0 +1,64 @@
+#!/usr/bin/python3
+"""Fracture-initiation map (paper Fig. 11): 1/Pi1 (or Pi2) versus tau2, as PNG.
+
+Usage: plot_map.py -o map.png LOG [LOG ...] [--k K | --perm-log PERM_LOG] [--y inv_pi1|pi2]
+One point per injection run (groups.py computes its numbers); the paper's no-fracture
+region 1/Pi1 < 0.06, tau2 < 2e-7 is shaded. A point is drawn filled when the run broke
+bonds (column v_bonds_broken > 0), hollow otherwise.
+"""
+import argparse
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from groups import THRESHOLD_INV_PI1, THRESHOLD_TAU2, analyse  # noqa: E402
+from scene_log import LogError, SceneLog  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("logs", nargs="+")
+    ap.add_argument("-o", "--output", default="map.png")
+    ap.add_argument("--k", type=float)
+    ap.add_argument("--perm-log")
+    ap.add_argument("--y", choices=("inv_pi1", "pi2"), default="inv_pi1")
+    args = ap.parse_args(argv)
+    try:
+        k = args.k
+        if args.perm_log:
+            from permeability import analyse as perm_analyse
+            k = perm_analyse(SceneLog(args.perm_log))["k"]
+        results = [analyse(SceneLog(p), k=k) for p in args.logs]
+    except (LogError, ValueError, OSError) as e:
+        print(f"plot_map: error: {e}", file=sys.stderr)
+        return 1
+    key = "inv_Pi1" if args.y == "inv_pi1" else "Pi2"
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for r in results:
+        broke = r.get("bonds_broken", 0) > 0
+        ax.plot(r["tau2"], r[key], "o", mfc="C0" if broke else "none", mec="C0")
+        ax.annotate(f"{r['sigma3']:g} Pa", (r["tau2"], r[key]), fontsize=7,
+                    xytext=(3, 3), textcoords="offset points")
+    if args.y == "inv_pi1":
+        ax.add_patch(Rectangle((0, 0), THRESHOLD_TAU2, THRESHOLD_INV_PI1, color="orange",
+                               alpha=0.25, label="paper: no fracture"))
+    ax.set_xlabel(r"$\tau_2$")
+    ax.set_ylabel(r"$1/\Pi_1$" if args.y == "inv_pi1" else r"$\Pi_2$")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.grid(True, alpha=0.3)
+    if args.y == "inv_pi1":
+        ax.legend(loc="upper left")
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=120)
+    print(f"plot_map: wrote {args.output} ({len(results)} runs)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,50 @@
+#!/usr/bin/python3
+"""Injection pressure versus time (paper Fig. 4a / 7a) for one or more runs, as PNG.
+
+Usage: plot_pressure.py -o pressure.png LOG [LOG ...] [--label-param sigma3]
+Each curve is the column v_p_inlet against simulated time; the peak is marked. The
+legend shows the value of --label-param from the log's 'cfddem: param' lines.
+"""
+import argparse
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from groups import peak  # noqa: E402
+from scene_log import LogError, SceneLog  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("logs", nargs="+")
+    ap.add_argument("-o", "--output", default="pressure.png")
+    ap.add_argument("--label-param", default="sigma3")
+    args = ap.parse_args(argv)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    try:
+        for path in args.logs:
+            log = SceneLog(path)
+            t, p = log.time(), log.column("v_p_inlet")
+            label = f"{args.label_param} = {log.params.get(args.label_param, '?')}"
+            line, = ax.plot(t, p, label=label)
+            p_peak, t_peak, _ = peak(p, t)
+            ax.plot([t_peak], [p_peak], "o", color=line.get_color())
+    except (LogError, OSError) as e:
+        print(f"plot_pressure: error: {e}", file=sys.stderr)
+        return 1
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("injection pressure (Pa)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=120)
+    print(f"plot_pressure: wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
