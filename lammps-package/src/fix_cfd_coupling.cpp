@@ -1,0 +1,842 @@
+// fix cfd/coupling: LAMMPS side of the CFD-DEM coupling (doc/fix_cfd_coupling.md).
+//
+// Parallel design: the fluid is replicated. At a fluid step every rank gathers all
+// particles of the group (MPI_Allgatherv), orders them by atom tag and advances the same
+// fluid with the same input, so every rank holds the same fluid state bit for bit and the
+// result does not depend on the number of ranks or the decomposition. Each rank then keeps
+// the forces of its own atoms in a per-atom array that migrates with the atoms and is added
+// at every DEM step.
+#include "fix_cfd_coupling.h"
+
+#include "style_registry.h"
+
+#include "cfddem/coupler.h"
+#include "cfddem/drag.h"
+#include "cfddem/errors.h"
+#include "cfddem/rheology.h"
+#include "cfddem/void_fraction.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+#include "utils.h"
+#include "variable.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <set>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+CFDDEM_FIX_STYLE("cfd/coupling", FixCfdCoupling,
+                 "CFD-DEM coupling to the cfddem porous power-law fluid");
+
+namespace {
+
+const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
+                                 "inlet",        "outlet",    "wall",     "voidfraction",
+                                 "solver",       "vtk",       "hele-shaw", "alpha_min",
+                                 "gravity"};
+
+bool is_keyword(const char *word)
+{
+  for (const char *k : kKeywords)
+    if (std::strcmp(word, k) == 0) return true;
+  return false;
+}
+
+std::string keyword_list()
+{
+  std::vector<std::string> names(std::begin(kKeywords), std::end(kKeywords));
+  return cfddem::join_names(names);
+}
+
+const char *const kForceNames[] = {"drag", "gradp", "viscous", "buoyancy"};
+
+int axis_from_name(const char *name)
+{
+  if (std::strcmp(name, "x") == 0) return 0;
+  if (std::strcmp(name, "y") == 0) return 1;
+  if (std::strcmp(name, "z") == 0) return 2;
+  return -1;
+}
+
+const char *const kAxisNames[] = {"x", "y", "z"};
+
+constexpr double kRestartMagic = 4.0416e7;    // marks a cfd/coupling restart record
+constexpr int kRestartVersion = 1;
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), config_(new cfddem::CouplerConfig)
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "fix cfd/coupling requires per-atom radius and mass (atom_style sphere)");
+  if (atom->tag_enable == 0)
+    error->all(FLERR, "fix cfd/coupling requires atom IDs (atom_modify id yes)");
+  if (std::strcmp(update->unit_style, "si") != 0)
+    error->all(FLERR, "fix cfd/coupling requires units si (got units {})", update->unit_style);
+
+  parse(narg, arg);
+
+  try {
+    coupler_.reset(new cfddem::Coupler(*config_));
+  } catch (const std::exception &e) {
+    error->all(FLERR, "fix cfd/coupling: {}", e.what());
+  }
+  if (vtk_every_ > 0) pvd_.reset(new cfddem::PvdWriter(vtk_prefix_ + ".pvd"));
+
+  restart_global = 1;
+  restart_peratom = 1;
+  vector_flag = 1;
+  size_vector = NumEntries;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 3;
+  peratom_freq = 1;
+  dynamic_group_allow = 0;
+
+  FixCfdCoupling::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; ++i) FixCfdCoupling::set_arrays(i);
+}
+
+FixCfdCoupling::~FixCfdCoupling()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(fluid_force_);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixCfdCoupling::config_error(const std::string &keyword, const std::string &message)
+{
+  error->all(FLERR, fmt::format("fix cfd/coupling {}: {}", keyword, message));
+}
+
+// Parses 'every N keyword values ...' into config_. Every value is checked here, naming its
+// keyword; the Coupler constructor then checks the combination.
+void FixCfdCoupling::parse(int narg, char **arg)
+{
+  if (narg < 5 || std::strcmp(arg[3], "every") != 0)
+    error->all(FLERR, "fix cfd/coupling: expected 'fix ID group cfd/coupling every N keyword "
+                      "values ...' (keywords: {})",
+               keyword_list());
+  if (!utils::is_integer(arg[4]) || (every_ = std::atoi(arg[4])) < 1)
+    config_error("every", fmt::format("N must be an integer >= 1, got '{}'", arg[4]));
+
+  cfddem::CouplerConfig &cfg = *config_;
+  const double *boxlo = domain->boxlo, *boxhi = domain->boxhi;
+  std::array<int, 3> cells{0, 0, 0};
+  bool have_grid = false;
+  std::array<bool, 6> face_set{};
+  std::set<std::string> drag_names, vf_names;
+  for (const auto &n : cfddem::drag_names()) drag_names.insert(n);
+  for (const auto &n : cfddem::void_fraction_names()) vf_names.insert(n);
+
+  int iarg = 5;
+  // Value k (0-based) of the current keyword, or an error saying what is missing.
+  auto value = [&](const char *keyword, int k, const char *what) -> const char * {
+    if (iarg + 1 + k >= narg) config_error(keyword, fmt::format("missing {}", what));
+    return arg[iarg + 1 + k];
+  };
+  auto number = [&](const char *keyword, const char *text, const char *what) {
+    if (!utils::is_double(text))
+      config_error(keyword, fmt::format("{} must be a number, got '{}'", what, text));
+    const double v = std::atof(text);
+    if (!std::isfinite(v)) config_error(keyword, fmt::format("{} must be finite, got '{}'", what, text));
+    return v;
+  };
+  auto positive = [&](const char *keyword, const char *text, const char *what) {
+    const double v = number(keyword, text, what);
+    if (v <= 0) config_error(keyword, fmt::format("{} must be > 0, got {}", what, text));
+    return v;
+  };
+  auto face_of = [&](const char *keyword, const char *text) {
+    cfddem::Face f;
+    try {
+      f = cfddem::face_from_name(text);
+    } catch (const cfddem::ConfigError &e) {
+      config_error(keyword, e.what());
+    }
+    if (face_set[static_cast<int>(f)])
+      config_error(keyword, fmt::format("face {} already has a boundary condition (one of inlet, "
+                                        "outlet or wall per face)",
+                                        text));
+    face_set[static_cast<int>(f)] = true;
+    return f;
+  };
+
+  while (iarg < narg) {
+    const char *kw = arg[iarg];
+    if (std::strcmp(kw, "grid") == 0) {
+      for (int a = 0; a < 3; ++a) {
+        const char *t = value(kw, a, "cell counts nx ny nz");
+        if (!utils::is_integer(t) || std::atoi(t) < 1)
+          config_error(kw, fmt::format("n{} must be an integer >= 1, got '{}'", kAxisNames[a], t));
+        cells[a] = std::atoi(t);
+      }
+      have_grid = true;
+      iarg += 4;
+    } else if (std::strcmp(kw, "density") == 0) {
+      cfg.density = positive(kw, value(kw, 0, "RHO (kg/m^3)"), "RHO (kg/m^3)");
+      iarg += 2;
+    } else if (std::strcmp(kw, "rheology") == 0) {
+      const std::string model = value(kw, 0, "a model (newtonian MU or powerlaw K n)");
+      cfddem::RheologyParams p;
+      p.name = model;
+      int used = 1;
+      if (model == "newtonian") {
+        p.mu = positive(kw, value(kw, 1, "MU (Pa s)"), "newtonian MU (Pa s)");
+        used = 2;
+      } else if (model == "powerlaw") {
+        p.K = positive(kw, value(kw, 1, "K (Pa s^n)"), "powerlaw K (Pa s^n)");
+        p.n = positive(kw, value(kw, 2, "n"), "powerlaw n");
+        if (p.n > 2) config_error(kw, fmt::format("powerlaw n must be in (0, 2], got {}", p.n));
+        used = 3;
+      } else if (model != "guar" && model != "xanthan") {
+        config_error(kw, fmt::format("unknown model '{}' (use newtonian MU, powerlaw K n [gmin G1] "
+                                     "[gmax G2], guar or xanthan)",
+                                     model));
+      }
+      while (model != "newtonian" && iarg + 1 + used < narg) {
+        const std::string opt = arg[iarg + 1 + used];
+        if (opt == "gmin")
+          p.gamma_min = positive(kw, value(kw, used + 1, "gmin G1 (1/s)"), "gmin (1/s)");
+        else if (opt == "gmax")
+          p.gamma_max = positive(kw, value(kw, used + 1, "gmax G2 (1/s)"), "gmax (1/s)");
+        else
+          break;
+        used += 2;
+      }
+      if (p.gamma_min >= p.gamma_max)
+        config_error(kw, fmt::format("gmin ({}) must be below gmax ({})", p.gamma_min, p.gamma_max));
+      try {
+        cfddem::make_rheology(p);
+      } catch (const cfddem::ConfigError &e) {
+        config_error(kw, e.what());
+      }
+      cfg.rheology = p;
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "drag") == 0) {
+      const std::string model = value(kw, 0, "a drag model");
+      if (!drag_names.count(model))
+        config_error(kw, fmt::format("unknown model '{}' (use {})", model,
+                                     cfddem::join_names(cfddem::drag_names())));
+      cfg.drag = model;
+      iarg += 2;
+    } else if (std::strcmp(kw, "forces") == 0) {
+      cfg.force_drag = cfg.force_gradp = cfg.force_viscous = cfg.force_buoyancy = false;
+      int used = 0;
+      while (iarg + 1 + used < narg && !is_keyword(arg[iarg + 1 + used])) {
+        const std::string f = arg[iarg + 1 + used];
+        if (f == "drag") cfg.force_drag = true;
+        else if (f == "gradp") cfg.force_gradp = true;
+        else if (f == "viscous") cfg.force_viscous = true;
+        else if (f == "buoyancy") cfg.force_buoyancy = true;
+        else
+          config_error(kw, fmt::format("unknown force '{}' (use any of drag, gradp, viscous, "
+                                       "buoyancy)",
+                                       f));
+        ++used;
+      }
+      if (used == 0) config_error(kw, "list at least one of drag, gradp, viscous, buoyancy");
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "inlet") == 0) {
+      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
+      const int fi = static_cast<int>(face);
+      cfddem::BoundaryCondition bc;
+      const std::string kind = value(kw, 1, "'velocity U' or 'pressure P'");
+      const char *v = value(kw, 2, kind == "pressure" ? "P (Pa)" : "U (m/s)");
+      if (kind != "velocity" && kind != "pressure")
+        config_error(kw, fmt::format("unknown inlet type '{}' (use velocity U or pressure P)", kind));
+      bc.type = kind == "velocity" ? cfddem::BoundaryCondition::InletVelocity
+                                   : cfddem::BoundaryCondition::InletPressure;
+      if (std::strncmp(v, "v_", 2) == 0 && v[2] != '\0') {
+        inlet_variable_[fi] = v + 2;
+        bc.value = kind == "velocity" ? 1.0 : 0.0;    // placeholder until the first fluid step
+      } else if (kind == "velocity") {
+        bc.value = positive(kw, v, "velocity U (m/s, into the domain)");
+      } else {
+        bc.value = number(kw, v, "pressure P (Pa)");
+      }
+      int used = 3;
+      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "patch") == 0) {
+        if (kind != "velocity") config_error(kw, "patch is only accepted with 'velocity U'");
+        const char *ax = value(kw, used + 1, "patch AXIS lo hi");
+        const int axis = axis_from_name(ax);
+        if (axis < 0) config_error(kw, fmt::format("patch axis '{}' (use x, y or z)", ax));
+        if (axis == cfddem::face_axis(face))
+          config_error(kw, fmt::format("patch axis {} is normal to face {}; use a tangential axis",
+                                       ax, cfddem::face_name(face)));
+        bc.patch_axis = axis;
+        bc.patch_lo = number(kw, value(kw, used + 2, "patch lo (m)"), "patch lo (m)");
+        bc.patch_hi = number(kw, value(kw, used + 3, "patch hi (m)"), "patch hi (m)");
+        if (!(bc.patch_lo < bc.patch_hi) || bc.patch_lo < boxlo[axis] || bc.patch_hi > boxhi[axis])
+          config_error(kw, fmt::format("patch {} {} {} must satisfy {} <= lo < hi <= {} (box "
+                                       "coordinates, m)",
+                                       ax, bc.patch_lo, bc.patch_hi, boxlo[axis], boxhi[axis]));
+        used += 4;
+      }
+      cfg.bc[fi] = bc;
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "outlet") == 0) {
+      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
+      cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::Outlet;
+      iarg += 2;
+    } else if (std::strcmp(kw, "wall") == 0) {
+      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
+      const std::string kind = value(kw, 1, "noslip or slip");
+      if (kind == "noslip")
+        cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::WallNoSlip;
+      else if (kind == "slip")
+        cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::WallSlip;
+      else
+        config_error(kw, fmt::format("unknown wall type '{}' (use noslip or slip)", kind));
+      iarg += 3;
+    } else if (std::strcmp(kw, "voidfraction") == 0) {
+      const std::string model = value(kw, 0, "a model");
+      if (!vf_names.count(model))
+        config_error(kw, fmt::format("unknown model '{}' (use {})", model,
+                                     cfddem::join_names(cfddem::void_fraction_names())));
+      cfg.void_fraction = model;
+      int used = 1;
+      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "smooth") == 0) {
+        cfg.smooth_length = number(kw, value(kw, used + 1, "smooth L (m)"), "smooth L (m)");
+        if (cfg.smooth_length < 0)
+          config_error(kw, fmt::format("smooth L must be >= 0 (m), got {}", cfg.smooth_length));
+        used += 2;
+      }
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "solver") == 0) {
+      const std::string name = value(kw, 0, "a solver");
+      const auto names = cfddem::pressure_solver_names();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        config_error(kw, fmt::format("unknown solver '{}' (use {})", name, cfddem::join_names(names)));
+      cfg.solver = name;
+      int used = 1;
+      while (iarg + 1 + used < narg) {
+        const std::string opt = arg[iarg + 1 + used];
+        if (opt == "tol") {
+          const double tol = positive(kw, value(kw, used + 1, "tol T"), "tol T");
+          if (tol >= 1) config_error(kw, fmt::format("tol T must be in (0, 1), got {}", tol));
+          cfg.solver_options.tol = tol;
+        } else if (opt == "maxiter") {
+          const char *t = value(kw, used + 1, "maxiter M");
+          if (!utils::is_integer(t) || std::atoi(t) < 1)
+            config_error(kw, fmt::format("maxiter M must be an integer >= 1, got '{}'", t));
+          cfg.solver_options.maxiter = std::atoi(t);
+        } else {
+          break;
+        }
+        used += 2;
+      }
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "vtk") == 0) {
+      const char *t = value(kw, 0, "EVERY (DEM steps) and PREFIX");
+      if (!utils::is_integer(t) || std::atoi(t) < 1)
+        config_error(kw, fmt::format("EVERY must be an integer >= 1, got '{}'", t));
+      vtk_every_ = std::atoi(t);
+      if (vtk_every_ % every_ != 0)
+        config_error(kw, fmt::format("EVERY ({}) must be a multiple of the coupling interval "
+                                     "every N ({}): files are written at fluid steps",
+                                     vtk_every_, every_));
+      vtk_prefix_ = value(kw, 1, "PREFIX (file name prefix)");
+      iarg += 3;
+    } else if (std::strcmp(kw, "hele-shaw") == 0) {
+      const std::string yn = value(kw, 0, "yes or no");
+      if (yn != "yes" && yn != "no")
+        config_error(kw, fmt::format("'{}' (use yes or no)", yn));
+      cfg.hele_shaw = yn == "yes";
+      cfg.gap = boxhi[2] - boxlo[2];
+      int used = 1;
+      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "gap") == 0) {
+        cfg.gap = positive(kw, value(kw, used + 1, "gap B (m)"), "gap B (m)");
+        used += 2;
+      }
+      iarg += 1 + used;
+    } else if (std::strcmp(kw, "alpha_min") == 0) {
+      cfg.alpha_min = number(kw, value(kw, 0, "A"), "A");
+      if (!(cfg.alpha_min > 0 && cfg.alpha_min < 1))
+        config_error(kw, fmt::format("A must be in (0, 1), got {}", cfg.alpha_min));
+      iarg += 2;
+    } else if (std::strcmp(kw, "gravity") == 0) {
+      for (int a = 0; a < 3; ++a)
+        cfg.gravity[a] = number(kw, value(kw, a, "GX GY GZ (m/s^2)"), "g component (m/s^2)");
+      gravity_given_ = true;
+      iarg += 4;
+    } else {
+      error->all(FLERR, "fix cfd/coupling: unknown keyword '{}' (use {})", kw, keyword_list());
+    }
+  }
+
+  if (!have_grid) error->all(FLERR, "fix cfd/coupling: keyword 'grid nx ny nz' is required");
+  cfg.grid = cfddem::Grid(cells, {boxlo[0], boxlo[1], boxlo[2]}, {boxhi[0], boxhi[1], boxhi[2]});
+  if (cfg.hele_shaw && cells[2] != 1)
+    config_error("hele-shaw", fmt::format("needs one cell across the gap (grid nz = 1), got nz = {}",
+                                          cells[2]));
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixCfdCoupling::setmask()
+{
+  return POST_FORCE | POST_RUN;
+}
+
+void FixCfdCoupling::init()
+{
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix cfd/coupling does not support run_style respa");
+
+  for (int f = 0; f < 6; ++f) {
+    if (inlet_variable_[f].empty()) continue;
+    inlet_ivar_[f] = input->variable->find(inlet_variable_[f].c_str());
+    if (inlet_ivar_[f] < 0)
+      config_error("inlet", fmt::format("variable v_{} does not exist", inlet_variable_[f]));
+    if (!input->variable->equalstyle(inlet_ivar_[f]))
+      config_error("inlet", fmt::format("variable v_{} must be equal-style", inlet_variable_[f]));
+  }
+
+  // Buoyancy uses the gravity of fix gravity unless the 'gravity' keyword gave one. The
+  // coupler takes gravity at construction, so a change rebuilds it around the saved state.
+  if (config_->force_buoyancy && !gravity_given_) {
+    std::array<double, 3> g{0, 0, 0};
+    const int ifix = modify->find_fix_by_style("^gravity");
+    if (ifix >= 0) {
+      int dim = 0;
+      auto *gvec = static_cast<double *>(modify->fix[ifix]->extract("gvec", dim));
+      if (gvec) g = {gvec[0], gvec[1], gvec[2]};
+    } else if (comm->me == 0) {
+      error->warning(FLERR, "fix cfd/coupling: forces buoyancy without fix gravity or the "
+                            "gravity keyword: g = 0, no buoyancy");
+    }
+    if (g != config_->gravity) {
+      config_->gravity = g;
+      std::vector<double> state;
+      coupler_->save_state(state);
+      try {
+        coupler_.reset(new cfddem::Coupler(*config_));
+        coupler_->load_state(state);
+      } catch (const std::exception &e) {
+        error->all(FLERR, "fix cfd/coupling: {}", e.what());
+      }
+    }
+  }
+}
+
+void FixCfdCoupling::setup(int vflag)
+{
+  if (nfluid_steps_ == 0 && last_fluid_step_ < 0) print_summary();
+  run_start_ = MPI_Wtime();
+  time_gather_ = time_fluid_ = time_scatter_ = time_apply_ = 0;
+  const cfddem::CouplerTimers &t = coupler_->timers();
+  coupler_time_at_setup_ = {t.mapping, t.momentum, t.pressure, t.forces};
+  post_force(vflag);
+}
+
+void FixCfdCoupling::print_summary()
+{
+  if (comm->me != 0) return;
+  const cfddem::CouplerConfig &c = *config_;
+  const cfddem::Grid &g = c.grid;
+  std::string rheo = c.rheology.name == "newtonian"
+      ? fmt::format("newtonian mu = {} Pa s (no shear rates computed)", c.rheology.mu)
+      : fmt::format("{} K = {} Pa s^n, n = {}, shear rate clamped to [{}, {}] 1/s", c.rheology.name,
+                    c.rheology.K, c.rheology.n, c.rheology.gamma_min, c.rheology.gamma_max);
+  std::string forces;
+  const bool on[4] = {c.force_drag, c.force_gradp, c.force_viscous, c.force_buoyancy};
+  for (int k = 0; k < 4; ++k)
+    if (on[k]) forces += std::string(forces.empty() ? "" : " ") + kForceNames[k];
+  std::string bcs;
+  for (int f = 0; f < 6; ++f) {
+    const cfddem::BoundaryCondition &b = c.bc[f];
+    bcs += fmt::format("  {} {}", cfddem::face_name(static_cast<cfddem::Face>(f)),
+                       cfddem::boundary_type_name(b.type));
+    if (b.type == cfddem::BoundaryCondition::InletVelocity ||
+        b.type == cfddem::BoundaryCondition::InletPressure) {
+      if (!inlet_variable_[f].empty())
+        bcs += fmt::format(" v_{}", inlet_variable_[f]);
+      else
+        bcs += fmt::format(" {}", b.value);
+      bcs += b.type == cfddem::BoundaryCondition::InletVelocity ? " m/s" : " Pa";
+      if (b.patch_axis >= 0)
+        bcs += fmt::format(" on {} in [{}, {}] m", kAxisNames[b.patch_axis], b.patch_lo, b.patch_hi);
+    }
+    bcs += "\n";
+  }
+  utils::logmesg(lmp,
+                 "fix cfd/coupling {} (group {}): fluid replicated on each of {} rank(s)\n"
+                 "  coupling: fluid every {} steps, dt_CFD = {} s; forces held between fluid steps\n"
+                 "  grid: {} x {} x {} cells of {} x {} x {} m{}\n"
+                 "  fluid: density {} kg/m^3, {}\n"
+                 "  drag model: {}; forces on particles: {}{}\n"
+                 "  void fraction: {}, smoothing length {} m, alpha_min {}\n"
+                 "  pressure solver: {} (tol {}, maxiter {})\n"
+                 "  hele-shaw gap friction: {}\n"
+                 "  boundaries:\n{}"
+                 "  vtk: {}\n",
+                 id, group->names[igroup], comm->nprocs, every_, every_ * update->dt, g.nx(),
+                 g.ny(), g.nz(), g.h(0), g.h(1), g.h(2), g.is2d() ? " (2D solve, nz = 1)" : "",
+                 c.density, rheo, c.drag, forces,
+                 c.force_buoyancy ? fmt::format(" (g = {} {} {} m/s^2)", c.gravity[0], c.gravity[1],
+                                                c.gravity[2])
+                                  : std::string(),
+                 c.void_fraction, c.smooth_length, c.alpha_min, c.solver, c.solver_options.tol,
+                 c.solver_options.maxiter,
+                 c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"), bcs,
+                 vtk_every_ > 0 ? fmt::format("every {} steps to {}_<step>.vti, index {}.pvd",
+                                              vtk_every_, vtk_prefix_, vtk_prefix_)
+                                : std::string("off"));
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixCfdCoupling::post_force(int)
+{
+  const bigint step = update->ntimestep;
+  if (last_fluid_step_ > step) last_fluid_step_ = -1;    // time step was reset backwards
+  if (last_fluid_step_ < 0 || step - last_fluid_step_ >= every_) fluid_step();
+
+  const double t0 = MPI_Wtime();
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i)
+    if (mask[i] & groupbit) {
+      f[i][0] += fluid_force_[i][0];
+      f[i][1] += fluid_force_[i][1];
+      f[i][2] += fluid_force_[i][2];
+    }
+  time_apply_ += MPI_Wtime() - t0;
+}
+
+void FixCfdCoupling::fluid_step()
+{
+  double t0 = MPI_Wtime();
+  for (int f = 0; f < 6; ++f) {
+    if (inlet_ivar_[f] < 0) continue;
+    const double u = input->variable->compute_equal(inlet_ivar_[f]);
+    const bool velocity = config_->bc[f].type == cfddem::BoundaryCondition::InletVelocity;
+    if (!std::isfinite(u) || (velocity && u < 0))
+      config_error("inlet", fmt::format("variable v_{} gave {} {} on face {} (velocity must be "
+                                        ">= 0 m/s, pressure finite)",
+                                        inlet_variable_[f], velocity ? "U =" : "P =", u,
+                                        cfddem::face_name(static_cast<cfddem::Face>(f))));
+    coupler_->set_inlet_value(static_cast<cfddem::Face>(f), u);
+  }
+  gather_particles();
+  double t1 = MPI_Wtime();
+  time_gather_ += t1 - t0;
+
+  const int n = static_cast<int>(radius_.size());
+  const bool moved = previous_x_ != x_ || previous_radius_ != radius_;
+  if (moved) {
+    ++nremap_requests_;
+    previous_x_ = x_;
+    previous_radius_ = radius_;
+  }
+  force_.assign(3 * static_cast<size_t>(n), 0.0);
+  try {
+    coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(), mass_.data(), moved);
+    coupler_->advance(every_ * update->dt);
+    coupler_->particle_forces(force_.data());
+  } catch (const std::exception &e) {
+    error->all(FLERR, "fix cfd/coupling: step {}: {}", update->ntimestep, e.what());
+  }
+  last_fluid_step_ = update->ntimestep;
+  ++nfluid_steps_;
+  t0 = MPI_Wtime();
+  time_fluid_ += t0 - t1;
+
+  scatter_forces();
+
+  const cfddem::Coupler &c = *coupler_;
+  vector_[InletPressure] = c.inlet_pressure();
+  vector_[InletFlow] = c.inlet_flow();
+  vector_[OutletFlow] = c.outlet_flow();
+  vector_[PressureIterations] = c.last_solve().iterations;
+  vector_[PressureResidual] = c.last_solve().residual;
+  vector_[MaxViscosity] = c.max_viscosity();
+  vector_[MinVoidFraction] = c.min_void_fraction();
+  vector_[ClippedCells] = static_cast<double>(c.void_fraction_clips());
+  vector_[ShearRateBoundHits] =
+      static_cast<double>(c.rheology_clamped_low() + c.rheology_clamped_high());
+  double total[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) total[a] += force_[3 * i + a];
+  const cfddem::MomentumExchange &ex = c.momentum_exchange();
+  for (int a = 0; a < 3; ++a) {
+    vector_[FluidForceX + a] = total[a];
+    vector_[ImpulseToParticlesX + a] = ex.to_particles[a];
+    vector_[ImpulseFromFluidX + a] = ex.from_fluid[a];
+  }
+  vector_[FluidSteps] = static_cast<double>(nfluid_steps_);
+  vector_[FluidTime] = c.time();
+  vector_[ContinuityResidual] = c.continuity_residual();
+  for (double v : vector_)
+    if (!std::isfinite(v))
+      error->all(FLERR, "fix cfd/coupling: non-finite fluid diagnostics at step {}",
+                 update->ntimestep);
+
+  if (vtk_every_ > 0 && update->ntimestep % vtk_every_ == 0) write_vtk_snapshot();
+  time_scatter_ += MPI_Wtime() - t0;
+}
+
+// All particles of the group on every rank, in atom-tag order: x, v, radius, mass.
+void FixCfdCoupling::gather_particles()
+{
+  constexpr int kRecord = 9;    // tag, x[3], v[3], radius, mass
+  const double *const *x = atom->x;
+  const double *const *v = atom->v;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const tagint *tag = atom->tag;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+
+  local_index_.clear();
+  send_.clear();
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    local_index_.push_back(i);
+    const double rec[kRecord] = {static_cast<double>(tag[i]), x[i][0], x[i][1], x[i][2],
+                                 v[i][0], v[i][1], v[i][2], radius[i], rmass[i]};
+    send_.insert(send_.end(), rec, rec + kRecord);
+  }
+  const int nprocs = comm->nprocs;
+  counts_.assign(nprocs, 0);
+  displs_.assign(nprocs, 0);
+  const int nsend = static_cast<int>(send_.size());
+  MPI_Allgather(&nsend, 1, MPI_INT, counts_.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; ++p) displs_[p] = displs_[p - 1] + counts_[p - 1];
+  const int ntotal = displs_[nprocs - 1] + counts_[nprocs - 1];
+  recv_.resize(ntotal);
+  MPI_Allgatherv(send_.data(), nsend, MPI_DOUBLE, recv_.data(), counts_.data(), displs_.data(),
+                 MPI_DOUBLE, world);
+
+  const int n = ntotal / kRecord;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return recv_[kRecord * a] < recv_[kRecord * b]; });
+  x_.resize(3 * static_cast<size_t>(n));
+  v_.resize(3 * static_cast<size_t>(n));
+  radius_.resize(n);
+  mass_.resize(n);
+  std::vector<tagint> tags(n);
+  std::vector<int> rank_of(n);
+  for (int s = 0; s < n; ++s) {
+    const double *r = &recv_[kRecord * static_cast<size_t>(order[s])];
+    tags[s] = static_cast<tagint>(r[0]);
+    for (int a = 0; a < 3; ++a) {
+      x_[3 * s + a] = r[1 + a];
+      v_[3 * s + a] = r[4 + a];
+    }
+    radius_[s] = r[7];
+    mass_[s] = r[8];
+    rank_of[order[s]] = s;
+  }
+  const int first = displs_[comm->me] / kRecord;
+  sorted_index_.resize(local_index_.size());
+  for (size_t j = 0; j < local_index_.size(); ++j) sorted_index_[j] = rank_of[first + j];
+  // Tags are part of "moved": a different set of particles needs a new mapping.
+  if (tags != previous_tags_) {
+    previous_tags_ = tags;
+    previous_x_.clear();
+  }
+}
+
+void FixCfdCoupling::scatter_forces()
+{
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i) fluid_force_[i][0] = fluid_force_[i][1] = fluid_force_[i][2] = 0;
+  for (size_t j = 0; j < local_index_.size(); ++j) {
+    const double *fs = &force_[3 * static_cast<size_t>(sorted_index_[j])];
+    double *fl = fluid_force_[local_index_[j]];
+    fl[0] = fs[0];
+    fl[1] = fs[1];
+    fl[2] = fs[2];
+  }
+}
+
+void FixCfdCoupling::write_vtk_snapshot()
+{
+  if (comm->me != 0) return;
+  const std::string file = fmt::format("{}_{}.vti", vtk_prefix_, update->ntimestep);
+  try {
+    coupler_->write_vtk(file);
+    const size_t slash = file.find_last_of('/');
+    pvd_->add(coupler_->time(), slash == std::string::npos ? file : file.substr(slash + 1));
+    pvd_->write();
+  } catch (const std::exception &e) {
+    error->one(FLERR, "fix cfd/coupling vtk: cannot write {}: {}", file, e.what());
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixCfdCoupling::post_run()
+{
+  const cfddem::CouplerTimers &t = coupler_->timers();
+  const double mapping = t.mapping - coupler_time_at_setup_[0];
+  const double momentum = t.momentum - coupler_time_at_setup_[1];
+  const double pressure = t.pressure - coupler_time_at_setup_[2];
+  const double forces = t.forces - coupler_time_at_setup_[3];
+  const double own = time_gather_ + time_fluid_ + time_scatter_ + time_apply_;
+  const double loop = MPI_Wtime() - run_start_;
+  double mine[2] = {own, loop}, most[2];
+  MPI_Allreduce(mine, most, 2, MPI_DOUBLE, MPI_MAX, world);
+  utils::logmesg(lmp,
+                 "fix cfd/coupling {} timing (rank 0, s): mapping {:.4g}, momentum {:.4g}, "
+                 "pressure {:.4g}, forces {:.4g}, gather {:.4g}, scatter+output {:.4g}, "
+                 "apply {:.4g}\n"
+                 "  fix total {:.4g} s = {:.1f}% of the run ({:.4g} s; LAMMPS counts it under "
+                 "Modify); {} fluid steps so far, last solve {} iterations\n",
+                 id, mapping, momentum, pressure, forces, time_gather_, time_scatter_, time_apply_,
+                 most[0], most[1] > 0 ? 100.0 * most[0] / most[1] : 0.0, most[1], nfluid_steps_,
+                 coupler_->last_solve().iterations);
+}
+
+double FixCfdCoupling::compute_vector(int n)
+{
+  return vector_[n];
+}
+
+/* ---------------------------------------------------------------------- */
+// Restart: the replicated fluid state (identical on all ranks, rank 0 writes it), the
+// coupling clock and the diagnostics; the per-atom forces go with the atoms.
+
+void FixCfdCoupling::write_restart(FILE *fp)
+{
+  std::vector<double> state;
+  coupler_->save_state(state);
+  std::vector<double> buf = {kRestartMagic,
+                             static_cast<double>(kRestartVersion),
+                             static_cast<double>(last_fluid_step_),
+                             static_cast<double>(nfluid_steps_),
+                             static_cast<double>(nremap_requests_),
+                             static_cast<double>(NumEntries)};
+  buf.insert(buf.end(), vector_.begin(), vector_.end());
+  buf.push_back(static_cast<double>(state.size()));
+  buf.insert(buf.end(), state.begin(), state.end());
+  if (comm->me == 0) {
+    const int size = static_cast<int>(buf.size() * sizeof(double));
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(buf.data(), sizeof(double), buf.size(), fp);
+  }
+}
+
+void FixCfdCoupling::restart(char *raw)
+{
+  const auto *buf = reinterpret_cast<const double *>(raw);
+  if (buf[0] != kRestartMagic || static_cast<int>(buf[1]) != kRestartVersion)
+    error->all(FLERR, "fix cfd/coupling: restart record is not from this version of the fix");
+  last_fluid_step_ = static_cast<bigint>(buf[2]);
+  nfluid_steps_ = static_cast<long>(buf[3]);
+  nremap_requests_ = static_cast<long>(buf[4]);
+  const int nvec = static_cast<int>(buf[5]);
+  size_t m = 6;
+  for (int k = 0; k < nvec && k < NumEntries; ++k) vector_[k] = buf[m + k];
+  m += nvec;
+  const size_t nstate = static_cast<size_t>(buf[m++]);
+  std::vector<double> state(buf + m, buf + m + nstate);
+  try {
+    coupler_->load_state(state);
+  } catch (const std::exception &e) {
+    error->all(FLERR, "fix cfd/coupling: cannot restore the fluid from the restart file: {}",
+               e.what());
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixCfdCoupling::memory_usage()
+{
+  double bytes = 3.0 * atom->nmax * sizeof(double);
+  bytes += (x_.capacity() + v_.capacity() + radius_.capacity() + mass_.capacity() +
+            force_.capacity() + previous_x_.capacity() + previous_radius_.capacity() +
+            send_.capacity() + recv_.capacity()) *
+      sizeof(double);
+  return bytes;
+}
+
+void FixCfdCoupling::grow_arrays(int nmax)
+{
+  memory->grow(fluid_force_, nmax, 3, "cfd/coupling:fluid_force");
+  array_atom = fluid_force_;
+}
+
+void FixCfdCoupling::copy_arrays(int i, int j, int)
+{
+  fluid_force_[j][0] = fluid_force_[i][0];
+  fluid_force_[j][1] = fluid_force_[i][1];
+  fluid_force_[j][2] = fluid_force_[i][2];
+}
+
+void FixCfdCoupling::set_arrays(int i)
+{
+  fluid_force_[i][0] = fluid_force_[i][1] = fluid_force_[i][2] = 0;
+}
+
+int FixCfdCoupling::pack_exchange(int i, double *buf)
+{
+  buf[0] = fluid_force_[i][0];
+  buf[1] = fluid_force_[i][1];
+  buf[2] = fluid_force_[i][2];
+  return 3;
+}
+
+int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
+{
+  fluid_force_[nlocal][0] = buf[0];
+  fluid_force_[nlocal][1] = buf[1];
+  fluid_force_[nlocal][2] = buf[2];
+  return 3;
+}
+
+int FixCfdCoupling::pack_restart(int i, double *buf)
+{
+  buf[0] = 4;    // count first: other fixes skip this record by it
+  buf[1] = fluid_force_[i][0];
+  buf[2] = fluid_force_[i][1];
+  buf[3] = fluid_force_[i][2];
+  return 4;
+}
+
+void FixCfdCoupling::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
+  ++m;
+  fluid_force_[nlocal][0] = extra[nlocal][m++];
+  fluid_force_[nlocal][1] = extra[nlocal][m++];
+  fluid_force_[nlocal][2] = extra[nlocal][m];
+}
+
+int FixCfdCoupling::size_restart(int)
+{
+  return 4;
+}
+
+int FixCfdCoupling::maxsize_restart()
+{
+  return 4;
+}

@@ -1,0 +1,124 @@
+// fix cfd/coupling: couples the particles of a group to the cfddem porous-media fluid
+// (cfddem::Coupler). Every N DEM steps the particles of the group are gathered on every
+// rank (sorted by atom tag, so the fluid input does not depend on the domain
+// decomposition), the replicated fluid advances by N dt, and the fluid force on each
+// particle is stored; that force is added to the particles at every DEM step.
+// Doc page: lammps-package/doc/fix_cfd_coupling.md.
+#ifndef CFDDEM_FIX_CFD_COUPLING_H
+#define CFDDEM_FIX_CFD_COUPLING_H
+
+#include "fix.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+class Coupler;
+struct CouplerConfig;
+class PvdWriter;
+}    // namespace cfddem
+
+namespace LAMMPS_NS {
+
+class FixCfdCoupling : public Fix {
+ public:
+  // Global vector entries (1-based in the input: f_ID[k] is entry k-1 here).
+  enum Entry {
+    InletPressure = 0,
+    InletFlow,
+    OutletFlow,
+    PressureIterations,
+    PressureResidual,
+    MaxViscosity,
+    MinVoidFraction,
+    ClippedCells,
+    ShearRateBoundHits,
+    FluidForceX,
+    FluidForceY,
+    FluidForceZ,
+    ImpulseToParticlesX,
+    ImpulseToParticlesY,
+    ImpulseToParticlesZ,
+    ImpulseFromFluidX,
+    ImpulseFromFluidY,
+    ImpulseFromFluidZ,
+    FluidSteps,
+    FluidTime,
+    ContinuityResidual,
+    NumEntries
+  };
+
+  FixCfdCoupling(class LAMMPS *, int, char **);
+  ~FixCfdCoupling() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void post_run() override;
+  double compute_vector(int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+  // For tests and tools linked to the package.
+  const cfddem::Coupler &coupler() const { return *coupler_; }
+  int coupling_interval() const { return every_; }
+  long fluid_steps() const { return nfluid_steps_; }
+  long remaps_requested() const { return nremap_requests_; }
+
+ private:
+  void parse(int narg, char **arg);
+  void print_summary();
+  void fluid_step();
+  void gather_particles();
+  void scatter_forces();
+  void write_vtk_snapshot();
+  [[noreturn]] void config_error(const std::string &keyword, const std::string &message);
+
+  int every_ = 1;                                // coupling interval N (DEM steps)
+  std::unique_ptr<cfddem::CouplerConfig> config_;
+  std::unique_ptr<cfddem::Coupler> coupler_;
+  bool gravity_given_ = false;                   // 'gravity' keyword, else fix gravity
+  std::array<std::string, 6> inlet_variable_;    // per face: name of an equal-style variable
+  std::array<int, 6> inlet_ivar_{{-1, -1, -1, -1, -1, -1}};
+
+  int vtk_every_ = 0;                            // DEM steps between .vti files, 0: off
+  std::string vtk_prefix_;
+  std::unique_ptr<cfddem::PvdWriter> pvd_;
+
+  double **fluid_force_ = nullptr;               // per-atom force of the last fluid step (N)
+  bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
+  long nfluid_steps_ = 0;
+  long nremap_requests_ = 0;                     // fluid steps on which particles had moved
+
+  // Gathered particles of the group in atom-tag order (identical on every rank).
+  std::vector<double> x_, v_, radius_, mass_, force_;
+  std::vector<double> previous_x_, previous_radius_;
+  std::vector<tagint> previous_tags_;
+  // This rank's group atoms at the last gather: local index and position in tag order.
+  std::vector<int> local_index_, sorted_index_;
+  std::vector<double> send_, recv_;
+  std::vector<int> counts_, displs_;
+
+  std::array<double, NumEntries> vector_{};
+  double time_gather_ = 0, time_fluid_ = 0, time_scatter_ = 0, time_apply_ = 0;
+  double run_start_ = 0;
+  std::array<double, 4> coupler_time_at_setup_{};
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
