@@ -1,0 +1,407 @@
+// fix wall/servo: stress-controlled frictionless Hertz wall on a box face.
+#include "fix_wall_servo.h"
+#include "style_registry.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "input.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+
+CFDDEM_FIX_STYLE("wall/servo", FixWallServo,
+                 "stress-controlled frictionless Hertz wall on a box face (sigma1, sigma3)");
+
+namespace {
+
+constexpr const char *kFaces = "xlo, xhi, ylo, yhi, zlo or zhi";
+constexpr double kDefaultVmaxFraction = 0.002;    // of the smallest radius per time step
+
+}    // namespace
+
+FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), axis_(0), side_(-1), sigma_target_(0.0), sigma_var_(-1),
+    particle_E_(-1.0), particle_nu_(0.0), wall_E_(-1.0), wall_nu_(0.0), estar_(0.0),
+    damping_(0.0), alpha_(0.5), gain_(0.0), vmax_(0.0), vmax_used_(0.0), hold_(false),
+    area_mode_(AREA_AUTO), area_fixed_(0.0), position_(0.0), velocity_(0.0),
+    force_(0.0), stiffness_(0.0), damping_sum_(0.0), ncontact_(0.0), area_(0.0), stress_(0.0),
+    target_(0.0)
+{
+  if (narg < 5)
+    error->all(FLERR, "fix wall/servo: expected 'fix ID group wall/servo FACE SIGMA "
+                      "particle E nu [keyword value ...]'");
+
+  const std::string face = arg[3];
+  if (face.size() != 3 || face[0] < 'x' || face[0] > 'z' ||
+      (face.substr(1) != "lo" && face.substr(1) != "hi"))
+    bad_value("FACE", face, kFaces);
+  axis_ = face[0] - 'x';
+  side_ = face.substr(1) == "lo" ? -1 : 1;
+
+  if (std::strncmp(arg[4], "v_", 2) == 0) {
+    sigma_varname_ = arg[4] + 2;
+    if (sigma_varname_.empty()) bad_value("SIGMA", arg[4], "a stress in Pa > 0 or v_name");
+  } else {
+    sigma_target_ = parse_number("SIGMA", arg[4]);
+    if (!(sigma_target_ > 0.0))
+      bad_value("SIGMA", arg[4], "a compressive stress in Pa > 0, or v_name");
+  }
+
+  bool position_given = false;
+  double position_arg = 0.0;
+  int iarg = 5;
+  auto need = [&](const char *keyword, int nvalues, const char *what) {
+    if (iarg + nvalues >= narg)
+      error->all(FLERR, "fix wall/servo: keyword '{}' needs {} value(s): {}", keyword, nvalues,
+                 what);
+  };
+  while (iarg < narg) {
+    const std::string keyword = arg[iarg];
+    if (keyword == "particle" || keyword == "wall") {
+      need(arg[iarg], 2, "E (Pa, > 0) and nu (-1 < nu < 0.5)");
+      const double E = parse_number(keyword + " E", arg[iarg + 1]);
+      const double nu = parse_number(keyword + " nu", arg[iarg + 2]);
+      if (!(E > 0.0)) bad_value(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
+      if (!(nu > -1.0 && nu < 0.5))
+        bad_value(keyword + " nu", arg[iarg + 2], "a Poisson ratio in (-1, 0.5)");
+      (keyword == "particle" ? particle_E_ : wall_E_) = E;
+      (keyword == "particle" ? particle_nu_ : wall_nu_) = nu;
+      iarg += 3;
+    } else if (keyword == "damping") {
+      need(arg[iarg], 1, "eta_n0 (1/(m s), >= 0)");
+      damping_ = parse_number(keyword, arg[iarg + 1]);
+      if (!(damping_ >= 0.0))
+        bad_value(keyword, arg[iarg + 1], "a viscoelastic damping coefficient >= 0");
+      iarg += 2;
+    } else if (keyword == "alpha") {
+      need(arg[iarg], 1, "the servo relaxation factor, 0 < alpha <= 1");
+      alpha_ = parse_number(keyword, arg[iarg + 1]);
+      if (!(alpha_ > 0.0 && alpha_ <= 1.0))
+        bad_value(keyword, arg[iarg + 1], "a relaxation factor with 0 < alpha <= 1");
+      iarg += 2;
+    } else if (keyword == "gain") {
+      need(arg[iarg], 1, "auto or a gain in m/(s Pa) > 0");
+      if (std::strcmp(arg[iarg + 1], "auto") == 0) {
+        gain_ = 0.0;
+      } else {
+        gain_ = parse_number(keyword, arg[iarg + 1]);
+        if (!(gain_ > 0.0)) bad_value(keyword, arg[iarg + 1], "auto or a gain in m/(s Pa) > 0");
+      }
+      iarg += 2;
+    } else if (keyword == "vmax") {
+      need(arg[iarg], 1, "auto or a wall speed in m/s > 0");
+      if (std::strcmp(arg[iarg + 1], "auto") == 0) {
+        vmax_ = 0.0;
+      } else {
+        vmax_ = parse_number(keyword, arg[iarg + 1]);
+        if (!(vmax_ > 0.0)) bad_value(keyword, arg[iarg + 1], "auto or a speed in m/s > 0");
+      }
+      iarg += 2;
+    } else if (keyword == "position") {
+      need(arg[iarg], 1, "box or a coordinate in m");
+      if (std::strcmp(arg[iarg + 1], "box") == 0) {
+        position_given = false;
+      } else {
+        position_arg = parse_number(keyword, arg[iarg + 1]);
+        position_given = true;
+      }
+      iarg += 2;
+    } else if (keyword == "area") {
+      need(arg[iarg], 1, "auto, box or an area in m^2 > 0");
+      if (std::strcmp(arg[iarg + 1], "auto") == 0) {
+        area_mode_ = AREA_AUTO;
+      } else if (std::strcmp(arg[iarg + 1], "box") == 0) {
+        area_mode_ = AREA_BOX;
+      } else {
+        area_fixed_ = parse_number(keyword, arg[iarg + 1]);
+        if (!(area_fixed_ > 0.0))
+          bad_value(keyword, arg[iarg + 1], "auto, box or an area in m^2 > 0");
+        area_mode_ = AREA_FIXED;
+      }
+      iarg += 2;
+    } else if (keyword == "hold") {
+      need(arg[iarg], 1, "yes or no");
+      if (std::strcmp(arg[iarg + 1], "yes") == 0)
+        hold_ = true;
+      else if (std::strcmp(arg[iarg + 1], "no") == 0)
+        hold_ = false;
+      else
+        bad_value(keyword, arg[iarg + 1], "yes or no");
+      iarg += 2;
+    } else {
+      error->all(FLERR,
+                 "fix wall/servo: unknown keyword '{}' (use particle, wall, damping, alpha, "
+                 "gain, vmax, position, area or hold)",
+                 keyword);
+    }
+  }
+
+  if (particle_E_ < 0.0)
+    error->all(FLERR, "fix wall/servo: keyword 'particle E nu' is required (Young's modulus "
+                      "in Pa and Poisson ratio of the particles)");
+  if (wall_E_ < 0.0) {
+    wall_E_ = particle_E_;
+    wall_nu_ = particle_nu_;
+  }
+  estar_ = 1.0 / ((1.0 - particle_nu_ * particle_nu_) / particle_E_ +
+                  (1.0 - wall_nu_ * wall_nu_) / wall_E_);
+
+  if (domain->triclinic) error->all(FLERR, "fix wall/servo: requires an orthogonal box");
+  if (domain->periodicity[axis_])
+    error->all(FLERR, "fix wall/servo: FACE {} lies on a periodic dimension (use a fixed or "
+                      "shrink-wrapped boundary there)",
+               face);
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "fix wall/servo: requires per-atom radius and mass (atom_style sphere)");
+
+  const double lo = domain->boxlo[axis_], hi = domain->boxhi[axis_];
+  position_ = side_ < 0 ? lo : hi;
+  if (position_given) {
+    if (position_arg < lo || position_arg > hi)
+      error->all(FLERR, "fix wall/servo: position {} is outside the box ({} to {} m along {})",
+                 position_arg, lo, hi, face.substr(0, 1));
+    position_ = position_arg;
+  }
+
+  vector_flag = 1;
+  size_vector = 7;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  dynamic_group_allow = 1;
+}
+
+FixWallServo::~FixWallServo() = default;
+
+int FixWallServo::setmask()
+{
+  return FixConst::POST_FORCE;
+}
+
+void FixWallServo::bad_value(const std::string &keyword, const std::string &value,
+                             const std::string &accepted)
+{
+  error->all(FLERR,
+             fmt::format("fix wall/servo: invalid {} '{}' (use {})", keyword, value, accepted));
+}
+
+double FixWallServo::parse_number(const std::string &keyword, const char *value)
+{
+  char *end = nullptr;
+  const double x = std::strtod(value, &end);
+  if (end == value || *end != '\0' || !std::isfinite(x))
+    error->all(FLERR, "fix wall/servo: {} expects a number, got '{}'", keyword, value);
+  return x;
+}
+
+void FixWallServo::init()
+{
+  if (!sigma_varname_.empty()) {
+    sigma_var_ = input->variable->find(sigma_varname_.c_str());
+    if (sigma_var_ < 0)
+      error->all(FLERR, "fix wall/servo: variable '{}' for SIGMA does not exist",
+                 sigma_varname_);
+    if (!input->variable->equalstyle(sigma_var_))
+      error->all(FLERR, "fix wall/servo: variable '{}' for SIGMA must be equal-style",
+                 sigma_varname_);
+  }
+
+  vmax_used_ = vmax_;
+  if (vmax_used_ <= 0.0) {
+    double rmin = std::numeric_limits<double>::max();
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (atom->mask[i] & groupbit) rmin = std::min(rmin, atom->radius[i]);
+    double rmin_all = rmin;
+    MPI_Allreduce(&rmin, &rmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (rmin_all == std::numeric_limits<double>::max() || !(rmin_all > 0.0))
+      error->all(FLERR, "fix wall/servo: vmax auto needs particles with radius > 0 in the "
+                        "group (or give vmax in m/s)");
+    vmax_used_ = kDefaultVmaxFraction * rmin_all / update->dt;
+  }
+}
+
+void FixWallServo::setup(int /*vflag*/)
+{
+  compute_wall_forces();
+  update_velocity();
+}
+
+void FixWallServo::post_force(int /*vflag*/)
+{
+  if (!hold_) {
+    // The velocity was chosen after the previous force evaluation; move first so the
+    // stress reported below belongs to the position reported.
+    position_ -= side_ * velocity_ * update->dt;
+    const double lo = domain->boxlo[axis_], hi = domain->boxhi[axis_];
+    position_ = std::min(std::max(position_, lo), hi);
+  }
+  compute_wall_forces();
+  update_velocity();
+}
+
+double FixWallServo::current_target()
+{
+  if (sigma_var_ < 0) return sigma_target_;
+  const double value = input->variable->compute_equal(sigma_var_);
+  if (!(value >= 0.0) || !std::isfinite(value))
+    error->all(FLERR, "fix wall/servo: variable '{}' for SIGMA gave {} (need a stress >= 0 Pa)",
+               sigma_varname_, value);
+  return value;
+}
+
+double FixWallServo::current_area()
+{
+  if (area_mode_ == AREA_FIXED) return area_fixed_;
+  double area = 1.0;
+  for (int t = 0; t < 3; ++t) {
+    if (t == axis_) continue;
+    double lo = domain->boxlo[t], hi = domain->boxhi[t];
+    if (area_mode_ == AREA_AUTO) {
+      for (int i = 0; i < modify->nfix; ++i) {
+        auto *other = dynamic_cast<FixWallServo *>(modify->fix[i]);
+        if (!other || other == this || other->axis() != t) continue;
+        if (other->side() < 0)
+          lo = other->position();
+        else
+          hi = other->position();
+      }
+    }
+    if (!(hi > lo))
+      error->all(FLERR, "fix wall/servo: the walls along {} have met (face area is zero)",
+                 static_cast<char>('x' + t));
+    area *= hi - lo;
+  }
+  return area;
+}
+
+void FixWallServo::compute_wall_forces()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double normal = -side_;    // unit normal from the wall into the sample, along axis_
+  const double wall_speed = hold_ ? 0.0 : velocity_;    // along the normal
+
+  double local[4] = {0.0, 0.0, 0.0, 0.0};    // force, stiffness, damping, contacts
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double gap = (x[i][axis_] - position_) * normal;
+    const double overlap = radius[i] - gap;
+    if (overlap <= 0.0) continue;
+    // Hertz sphere-plane: F = 4/3 E* a delta with contact radius a = sqrt(R delta).
+    const double a = std::sqrt(radius[i] * overlap);
+    const double approach = v[i][axis_] * normal - wall_speed;
+    const double fn = (4.0 / 3.0) * estar_ * a * overlap - damping_ * a * rmass[i] * approach;
+    f[i][axis_] += fn * normal;
+    local[0] += fn;
+    local[1] += 2.0 * estar_ * a;    // dF/d(delta) of the elastic part
+    local[2] += damping_ * a * rmass[i];    // dF/d(wall speed) of the damping part
+    local[3] += 1.0;
+  }
+  double global[4];
+  MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_SUM, world);
+  force_ = global[0];
+  stiffness_ = global[1];
+  damping_sum_ = global[2];
+  ncontact_ = global[3];
+  area_ = current_area();
+  stress_ = force_ / area_;
+  target_ = current_target();
+}
+
+void FixWallServo::update_velocity()
+{
+  if (hold_) {
+    velocity_ = 0.0;
+    return;
+  }
+  const double error_stress = target_ - stress_;    // > 0: push further in
+  double speed;
+  if (gain_ > 0.0)
+    speed = gain_ * error_stress;
+  else if (stiffness_ > 0.0)
+    // Linearised wall force at the next step: F + k v dt + c (v - v_old), with k the
+    // contact stiffness and c the damping coefficient summed over the wall contacts.
+    // Choosing v so that this removes the fraction alpha of the error keeps the loop gain
+    // below one whatever E, the damping or the number of contacts (c alone, ignored,
+    // drives a period-2 oscillation once c > k dt).
+    speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_) /
+        (stiffness_ * update->dt + damping_sum_);
+  else
+    speed = error_stress > 0.0 ? vmax_used_ : (error_stress < 0.0 ? -vmax_used_ : 0.0);
+  velocity_ = std::max(-vmax_used_, std::min(vmax_used_, speed));
+}
+
+double FixWallServo::compute_vector(int n)
+{
+  switch (n) {
+    case 0: return position_;
+    case 1: return stress_;
+    case 2: return target_;
+    case 3: return force_;
+    case 4: return area_;
+    case 5: return velocity_;
+    case 6: return ncontact_;
+    default: return 0.0;
+  }
+}
+
+int FixWallServo::modify_param(int narg, char **arg)
+{
+  if (std::strcmp(arg[0], "hold") == 0) {
+    if (narg < 2) error->all(FLERR, "fix_modify {} hold: needs yes or no", id);
+    if (std::strcmp(arg[1], "yes") == 0)
+      hold_ = true;
+    else if (std::strcmp(arg[1], "no") == 0)
+      hold_ = false;
+    else
+      bad_value("fix_modify hold", arg[1], "yes or no");
+    if (hold_) velocity_ = 0.0;
+    return 2;
+  }
+  if (std::strcmp(arg[0], "sigma") == 0) {
+    if (narg < 2) error->all(FLERR, "fix_modify {} sigma: needs a stress in Pa or v_name", id);
+    if (std::strncmp(arg[1], "v_", 2) == 0 && arg[1][2] != '\0') {
+      sigma_varname_ = arg[1] + 2;
+    } else {
+      const double value = parse_number("fix_modify sigma", arg[1]);
+      if (!(value > 0.0)) bad_value("fix_modify sigma", arg[1], "a stress in Pa > 0 or v_name");
+      sigma_target_ = value;
+      sigma_varname_.clear();
+      sigma_var_ = -1;
+    }
+    return 2;
+  }
+  return 0;
+}
+
+void FixWallServo::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double state[2] = {position_, velocity_};
+  const int size = sizeof(state);
+  std::fwrite(&size, sizeof(int), 1, fp);
+  std::fwrite(state, sizeof(double), 2, fp);
+}
+
+void FixWallServo::restart(char *buf)
+{
+  const auto *state = reinterpret_cast<const double *>(buf);
+  position_ = state[0];
+  velocity_ = state[1];
+}

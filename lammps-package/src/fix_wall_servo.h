@@ -1,0 +1,83 @@
+// fix ID group wall/servo FACE SIGMA [keywords]: a stress-controlled planar wall.
+//
+// A frictionless Hertz wall on one box face pushes on the particles of the group and moves
+// along the face normal so that the measured normal stress (total wall force over the
+// current face area) follows SIGMA (Pa, > 0 compressive). The servo is a per-step
+// proportional controller whose gain is tied to the current contact stiffness of the wall,
+// so the stress error shrinks by the factor (1 - alpha) per step as seen by the wall
+// contacts, whatever the particles' Young's modulus. See doc/fix_wall_servo.md.
+#ifndef CFDDEM_FIX_WALL_SERVO_H
+#define CFDDEM_FIX_WALL_SERVO_H
+
+#include "fix.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class FixWallServo : public Fix {
+ public:
+  FixWallServo(class LAMMPS *, int, char **);
+  ~FixWallServo() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+  int modify_param(int, char **) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  // Read by other wall/servo fixes to find the current face area.
+  int axis() const { return axis_; }
+  int side() const { return side_; }
+  double position() const { return position_; }
+
+ private:
+  enum AreaMode { AREA_AUTO, AREA_BOX, AREA_FIXED };
+
+  int axis_;    // 0, 1, 2 for x, y, z
+  int side_;    // -1 for a lo face (particles at larger coordinate), +1 for hi
+
+  double sigma_target_;    // Pa, when constant
+  std::string sigma_varname_;
+  int sigma_var_;    // index of the equal-style variable, -1 if constant
+
+  double particle_E_, particle_nu_;    // Pa, -
+  double wall_E_, wall_nu_;            // Pa, -
+  double estar_;                       // Pa, effective contact modulus
+  double damping_;                     // eta_n0 of viscoelastic normal damping, 1/(m s)
+
+  double alpha_;    // servo relaxation factor per step, 0 < alpha <= 1
+  double gain_;     // m/(s Pa), > 0 fixes the gain; <= 0 means tied to contact stiffness
+  double vmax_;     // m/s, max wall speed; <= 0 means 0.002 rmin/dt at init
+  double vmax_used_;
+  bool hold_;
+
+  AreaMode area_mode_;
+  double area_fixed_;    // m^2
+
+  double position_;    // m, wall coordinate along axis_
+  double velocity_;    // m/s, inward positive
+
+  // Results of the last force evaluation (global over ranks).
+  double force_;        // N, total normal force on the particles (>= 0)
+  double stiffness_;    // N/m, sum of the contact tangent stiffnesses
+  double damping_sum_;  // kg/s, sum of the contact damping coefficients
+  double ncontact_;
+  double area_;      // m^2
+  double stress_;    // Pa
+  double target_;    // Pa
+
+  double current_target();
+  double current_area();
+  void compute_wall_forces();
+  void update_velocity();
+  [[noreturn]] void bad_value(const std::string &keyword, const std::string &value,
+                              const std::string &accepted);
+  double parse_number(const std::string &keyword, const char *value);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
