@@ -92,10 +92,12 @@ struct CouplerCounters {
   long pressure_iterations = 0;     // pressure solver iterations
 };
 
-// Drag (and buoyancy) impulse exchanged over the last advance(), N s, summed over particles.
-// to_particles = dt * sum_i f_i (from particle_forces, drag + buoyancy);
-// from_fluid = the momentum source removed from the fluid in the same step.
-// Newton's third law: to_particles == from_fluid to round-off.
+// Drag impulse exchanged over the last advance() (N s), summed over particles.
+// to_particles = dt * sum_i beta_eff_i (u(x_i) - v_i), the drag of particle_forces();
+// from_fluid = dt * the drag momentum sink of the fluid momentum equations in that step
+// (on a quasi-2D grid the z part, which has no fluid unknowns, is taken by the plates).
+// Newton's third law: to_particles == from_fluid to round-off. gradp, viscous and buoyancy
+// act on particles only (model A with the dynamic pressure, DESIGN.md section 8).
 struct MomentumExchange {
   std::array<double, 3> to_particles{0, 0, 0};
   std::array<double, 3> from_fluid{0, 0, 0};
@@ -154,9 +156,12 @@ class Coupler {
   long void_fraction_clips() const;           // cells clipped at alpha_min in the last mapping
   long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
   long rheology_clamped_high() const;         // ... at gamma_max (total)
-  // Largest |discrete continuity residual| d(alpha)/dt + div(alpha u) over cells after the
-  // last step (1/s); relative to solver tolerance this is the mass-conservation check.
+  // 2-norm over cells of the discrete continuity residual d(alpha)/dt + div(alpha u) after
+  // the last step (1/s), and the 2-norm of the pressure right-hand side of that step (the
+  // continuity defect of the predicted velocity, 1/s). Mass conservation to solver
+  // tolerance: continuity_residual() <= tol * pressure_rhs_norm().
   double continuity_residual() const;
+  double pressure_rhs_norm() const;
   const CouplerTimers &timers() const;
   const CouplerCounters &counters() const;
   const MomentumExchange &momentum_exchange() const;

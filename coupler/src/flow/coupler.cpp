@@ -1,82 +1,439 @@
-// Stub of cfddem::Coupler so that dependants compile; replaced by the flow solver.
-#include "cfddem/coupler.h"
+// cfddem::Coupler: configuration checks, particles, probes, diagnostics and restart state.
+// The time step itself is in flow_step.cpp.
+#include "flow/coupler_impl.h"
+
+#include "cfddem/particle_forces.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 
 namespace cfddem {
 
-const char *boundary_type_name(BoundaryCondition::Type t)
+namespace {
+
+using BC = BoundaryCondition;
+
+const char *const kTypeNames[] = {"wall/noslip", "wall/slip", "outlet", "inlet/velocity", "inlet/pressure"};
+
+bool is_dirichlet(BC::Type t) { return t == BC::Outlet || t == BC::InletPressure; }
+
+// Restart layout marker and version.
+constexpr double kStateMagic = 20261213.0;
+constexpr double kStateVersion = 1.0;
+
+void check_config(const CouplerConfig &c)
 {
-  static const char *const names[] = {"wall/noslip", "wall/slip", "outlet", "inlet/velocity", "inlet/pressure"};
-  return names[static_cast<int>(t)];
+  const Grid &g = c.grid;
+  CFDDEM_CHECK(std::isfinite(c.density) && c.density > 0, ConfigError,
+               "coupler: density must be > 0 kg/m^3, got " << c.density);
+  CFDDEM_CHECK(c.alpha_min > 0 && c.alpha_min < 1, ConfigError,
+               "coupler: alpha_min must be in (0, 1), got " << c.alpha_min);
+  CFDDEM_CHECK(std::isfinite(c.smooth_length) && c.smooth_length >= 0, ConfigError,
+               "coupler: smooth length must be >= 0 m, got " << c.smooth_length);
+  for (int a = 0; a < 3; ++a)
+    CFDDEM_CHECK(std::isfinite(c.gravity[a]), ConfigError, "coupler: gravity must be finite");
+  CFDDEM_CHECK(c.momentum_tol > 0 && c.momentum_tol < 1, ConfigError,
+               "coupler: momentum_tol must be in (0, 1), got " << c.momentum_tol);
+  CFDDEM_CHECK(c.momentum_maxiter >= 1, ConfigError,
+               "coupler: momentum_maxiter must be >= 1, got " << c.momentum_maxiter);
+  CFDDEM_CHECK(!c.hele_shaw || (std::isfinite(c.gap) && c.gap > 0), ConfigError,
+               "coupler: hele_shaw needs a gap > 0 m, got " << c.gap);
+  bool open = false;
+  for (int fi = 0; fi < kNumFaces; ++fi) {
+    const Face f = static_cast<Face>(fi);
+    const BC &bc = c.bc[fi];
+    const int axis = face_axis(f);
+    CFDDEM_CHECK(bc.type >= BC::WallNoSlip && bc.type <= BC::InletPressure, ConfigError,
+                 "coupler: face " << face_name(f) << ": unknown boundary type");
+    CFDDEM_CHECK(std::isfinite(bc.value), ConfigError, "coupler: face " << face_name(f) << ": value must be finite");
+    if (g.is2d() && axis == 2)
+      CFDDEM_CHECK(bc.type == BC::WallNoSlip || bc.type == BC::WallSlip, ConfigError,
+                   "coupler: face " << face_name(f) << " of a quasi-2D grid (nz = 1) must be a wall "
+                                    "(wall/noslip or wall/slip), got " << kTypeNames[bc.type]);
+    if (bc.type == BC::InletVelocity)
+      CFDDEM_CHECK(bc.value >= 0, ConfigError,
+                   "coupler: inlet velocity on " << face_name(f) << " must be >= 0 m/s (into the domain), got "
+                                                 << bc.value);
+    if (bc.patch_axis != -1) {
+      CFDDEM_CHECK(bc.type == BC::InletVelocity, ConfigError,
+                   "coupler: face " << face_name(f) << ": a patch is only allowed on an inlet/velocity face");
+      CFDDEM_CHECK(bc.patch_axis >= 0 && bc.patch_axis <= 2 && bc.patch_axis != axis, ConfigError,
+                   "coupler: inlet patch on " << face_name(f) << ": axis must be a tangential axis of the face, got "
+                                              << bc.patch_axis);
+      const int pa = bc.patch_axis;
+      const double tol = 1e-9 * (g.hi[pa] - g.lo[pa]);
+      CFDDEM_CHECK(bc.patch_lo < bc.patch_hi, ConfigError,
+                   "coupler: inlet patch on " << face_name(f) << ": lo " << bc.patch_lo << " must be < hi "
+                                              << bc.patch_hi);
+      CFDDEM_CHECK(bc.patch_lo >= g.lo[pa] - tol && bc.patch_hi <= g.hi[pa] + tol, ConfigError,
+                   "coupler: inlet patch [" << bc.patch_lo << ", " << bc.patch_hi << "] on " << face_name(f)
+                                            << " lies outside the face [" << g.lo[pa] << ", " << g.hi[pa] << "]");
+    }
+    open = open || is_dirichlet(bc.type);
+  }
+  CFDDEM_CHECK(open, ConfigError,
+               "coupler: at least one face must be an outlet or a pressure inlet: with walls and velocity "
+               "inlets only, the pressure is defined up to a constant and a net inflow has no solution");
 }
 
-struct Coupler::Impl {
-  CouplerConfig config;
-  SolveStats stats;
-  CouplerTimers timers;
-  CouplerCounters counters;
-  MomentumExchange exchange;
-  std::vector<double> alpha, p, mu, gamma, u[3];
-  int n = 0;
-};
+}    // namespace
 
-Coupler::Coupler(const CouplerConfig &config) : impl_(new Impl)
+const char *boundary_type_name(BoundaryCondition::Type t) { return kTypeNames[static_cast<int>(t)]; }
+
+Coupler::Impl::Impl(const CouplerConfig &c) : cfg(c), g(c.grid)
 {
-  impl_->config = config;
-  const std::size_t nc = config.grid.cells();
-  impl_->alpha.assign(nc, 1.0);
-  impl_->p.assign(nc, 0.0);
-  impl_->mu.assign(nc, 0.0);
-  impl_->gamma.assign(nc, 0.0);
+  check_config(cfg);
+  rheology = make_rheology(cfg.rheology);
+  drag = make_drag(cfg.drag);
+  drag->check(*rheology);
+  vfmodel = make_void_fraction(cfg.void_fraction);
+  solver = make_pressure_solver(cfg.solver, cfg.solver_options);
+
+  dims = g.is2d() ? 2 : 3;
+  for (int a = 0; a < 3; ++a) h[a] = g.h(a);
+  vol = g.cell_volume();
+  const std::size_t nc = g.cells();
+  alpha.assign(nc, 1.0);
+  alpha_prev = alpha;
+  p.assign(nc, 0.0);
+  gamma.assign(nc, 0.0);
+  mu.assign(nc, rheology->newtonian() ? rheology->viscosity(0.0) : 0.0);
+  rheology->reset_counters();
+
+  for (int a = 0; a < 3; ++a) {
+    layout[a] = flow::face_layout(g, a);
+    const std::size_t nf = a < dims ? layout[a].size() : 0;
+    u[a].assign(nf, 0.0);
+    fixed[a].assign(nf, 0);
+    for (auto *v : {&af[a], &afold[a], &A[a], &K[a], &muf[a]}) v->assign(nf, 0.0);
+    Kv[a].assign(nf, 0.0);
+  }
+
+  // Prescribed faces and per-face-cell patch data.
+  for (int fi = 0; fi < kNumFaces; ++fi) {
+    const Face f = static_cast<Face>(fi);
+    const BC &bc = cfg.bc[fi];
+    const int a = face_axis(f);
+    const int t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+    const int m1 = t1 < t2 ? t1 : t2, m2 = t1 < t2 ? t2 : t1;
+    inlet_frac[fi].assign(static_cast<std::size_t>(g.n[m1]) * g.n[m2], 0.0);
+    tangential_noslip[fi].assign(inlet_frac[fi].size(), bc.type == BC::WallNoSlip ? 1 : 0);
+    if (bc.type == BC::InletVelocity) {
+      for (int j2 = 0; j2 < g.n[m2]; ++j2)
+        for (int j1 = 0; j1 < g.n[m1]; ++j1) {
+          double frac = 1.0;
+          if (bc.patch_axis >= 0) {
+            const int pa = bc.patch_axis;
+            const int ip = pa == m1 ? j1 : j2;
+            frac = flow::overlap_fraction(g.lo[pa] + ip * h[pa], g.lo[pa] + (ip + 1) * h[pa], bc.patch_lo,
+                                          bc.patch_hi);
+          }
+          const std::size_t q = j1 + static_cast<std::size_t>(g.n[m1]) * j2;
+          inlet_frac[fi][q] = frac;
+          // The injected fluid enters normal to the face: no tangential velocity on the patch.
+          tangential_noslip[fi][q] = frac > 0 ? 1 : 0;
+        }
+    }
+    if (a >= dims) continue;
+    const bool fix = !is_dirichlet(bc.type);
+    const flow::FaceLayout &L = layout[a];
+    const int ia = face_is_high(f) ? g.n[a] : 0;
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          const int idx[3] = {i, j, k};
+          if (idx[a] == ia) fixed[a][L.index(i, j, k)] = fix ? 1 : 0;
+        }
+  }
+
+  problem.grid = g;
+  for (int fi = 0; fi < kNumFaces; ++fi)
+    problem.bc[fi] = is_dirichlet(cfg.bc[fi].type) ? PressureBC::Dirichlet : PressureBC::Neumann;
+  ucell.assign(3 * nc, 0.0);
 }
+
+int Coupler::Impl::face_cells_index(Face f, int i, int j, int k) const
+{
+  const int a = face_axis(f);
+  const int idx[3] = {i, j, k};
+  const int t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+  const int m1 = t1 < t2 ? t1 : t2, m2 = t1 < t2 ? t2 : t1;
+  return idx[m1] + g.n[m1] * idx[m2];
+}
+
+Coupler::Coupler(const CouplerConfig &config) : impl_(std::make_unique<Impl>(config)) {}
 Coupler::~Coupler() = default;
-const CouplerConfig &Coupler::config() const { return impl_->config; }
-const Grid &Coupler::grid() const { return impl_->config.grid; }
-void Coupler::set_particles(int n, const double *, const double *, const double *, const double *, bool)
+
+const CouplerConfig &Coupler::config() const { return impl_->cfg; }
+const Grid &Coupler::grid() const { return impl_->g; }
+
+void Coupler::set_particles(int n, const double *x, const double *v, const double *radius, const double *mass,
+                            bool positions_changed)
 {
-  impl_->n = n;
+  Impl &m = *impl_;
+  CFDDEM_CHECK(n >= 0, ConfigError, "coupler: particle count must be >= 0, got " << n);
+  CFDDEM_CHECK(n == 0 || (x && v && radius), ConfigError, "coupler: set_particles needs x, v and radius arrays");
+  double hmin = m.h[0];
+  for (int a = 1; a < 3; ++a) hmin = std::min(hmin, m.h[a]);
+  for (int i = 0; i < n; ++i) {
+    CFDDEM_CHECK(std::isfinite(radius[i]) && radius[i] > 0, ConfigError,
+                 "coupler: particle " << i << ": radius must be > 0 m, got " << radius[i]);
+    // A cell must hold at least one particle: unresolved coupling (DESIGN.md section 5).
+    CFDDEM_CHECK(2 * radius[i] <= hmin * (1 + 1e-9), ConfigError,
+                 "coupler: particle " << i << " diameter " << 2 * radius[i] << " m exceeds the smallest cell size "
+                                      << hmin << " m (use fewer, larger cells)");
+    CFDDEM_CHECK(!mass || (std::isfinite(mass[i]) && mass[i] > 0), ConfigError,
+                 "coupler: particle " << i << ": mass must be > 0 kg, got " << mass[i]);
+    for (int a = 0; a < 3; ++a)
+      CFDDEM_CHECK(std::isfinite(x[3 * i + a]) && std::isfinite(v[3 * i + a]), ConfigError,
+                   "coupler: particle " << i << ": non-finite position or velocity");
+  }
+  if (n != m.np) {
+    positions_changed = true;
+    m.beta_eff.clear();
+  }
+  m.np = n;
+  m.px.assign(x, x + 3 * static_cast<std::size_t>(n));
+  m.pv.assign(v, v + 3 * static_cast<std::size_t>(n));
+  m.pr.assign(radius, radius + n);
+  m.have_mass = mass != nullptr;
+  if (mass)
+    m.pm.assign(mass, mass + n);
+  else
+    m.pm.clear();
+  if (positions_changed) m.need_map = true;
 }
-void Coupler::advance(double) {}
+
 void Coupler::set_inlet_value(Face f, double value)
 {
-  BoundaryCondition &bc = impl_->config.bc[static_cast<int>(f)];
+  BoundaryCondition &bc = impl_->cfg.bc[static_cast<int>(f)];
   CFDDEM_CHECK(bc.type == BoundaryCondition::InletVelocity || bc.type == BoundaryCondition::InletPressure,
                ConfigError, "set_inlet_value: face " << face_name(f) << " has no inlet");
+  CFDDEM_CHECK(std::isfinite(value), ConfigError, "set_inlet_value: value on " << face_name(f) << " must be finite");
   CFDDEM_CHECK(bc.type != BoundaryCondition::InletVelocity || value >= 0, ConfigError,
                "set_inlet_value: inlet velocity on " << face_name(f) << " must be >= 0, got " << value);
   bc.value = value;
 }
+
 void Coupler::particle_forces(double *f) const
 {
-  for (int i = 0; i < 3 * impl_->n; ++i) f[i] = 0;
+  const Impl &m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = static_cast<std::size_t>(m.np);
+  for (std::size_t i = 0; i < 3 * n; ++i) f[i] = 0;
+  const bool mapped = m.w.particles() == m.np && !m.need_map;
+  if (m.cfg.force_drag && mapped && m.beta_eff.size() == n) {
+    std::vector<double> fd;
+    m.particle_drag(fd);
+    for (std::size_t i = 0; i < 3 * n; ++i) f[i] += fd[i];
+  }
+  if (m.cfg.force_gradp && mapped && !m.gradp_cell.empty()) {
+    std::vector<double> gp(3 * n);
+    interpolate_to_particles(m.w, m.gradp_cell.data(), 3, gp.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      double fi[3];
+      pressure_gradient_force(sphere_volume(m.pr[i]), &gp[3 * i], fi);
+      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+    }
+    m.counters.gradp_evaluations += m.np;
+  }
+  if (m.cfg.force_viscous && mapped && !m.divtau_cell.empty()) {
+    std::vector<double> dt(3 * n);
+    interpolate_to_particles(m.w, m.divtau_cell.data(), 3, dt.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      double fi[3];
+      viscous_force(sphere_volume(m.pr[i]), &dt[3 * i], fi);
+      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+    }
+    m.counters.viscous_evaluations += m.np;
+  }
+  if (m.cfg.force_buoyancy) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double fi[3];
+      buoyancy_force(m.cfg.density, sphere_volume(m.pr[i]), m.cfg.gravity.data(), fi);
+      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+    }
+    m.counters.buoyancy_evaluations += m.np;
+  }
+  m.timers.forces += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-double Coupler::inlet_pressure() const { return 0; }
-double Coupler::inlet_flow() const { return 0; }
-double Coupler::outlet_flow() const { return 0; }
-double Coupler::face_flow(Face) const { return 0; }
-double Coupler::mean_pressure(const std::array<double, 3> &, const std::array<double, 3> &) const { return 0; }
+
+double Coupler::face_flow(Face f) const
+{
+  const Impl &m = *impl_;
+  const int a = face_axis(f);
+  if (a >= m.dims) return 0.0;    // quasi-2D plates: walls
+  const flow::FaceLayout &L = m.layout[a];
+  const int ia = face_is_high(f) ? m.g.n[a] : 0;
+  const double sign = face_is_high(f) ? 1.0 : -1.0;
+  double q = 0;
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j)
+      for (int i = 0; i < L.n[0]; ++i) {
+        const int idx[3] = {i, j, k};
+        if (idx[a] != ia) continue;
+        const std::size_t fi = L.index(i, j, k);
+        q += m.af[a][fi] * m.u[a][fi];
+      }
+  return sign * q * m.face_area(a);
+}
+
+double Coupler::inlet_flow() const
+{
+  double q = 0;
+  for (int fi = 0; fi < kNumFaces; ++fi) {
+    const auto t = impl_->cfg.bc[fi].type;
+    if (t == BoundaryCondition::InletVelocity || t == BoundaryCondition::InletPressure)
+      q -= face_flow(static_cast<Face>(fi));
+  }
+  return q;
+}
+
+double Coupler::outlet_flow() const
+{
+  double q = 0;
+  for (int fi = 0; fi < kNumFaces; ++fi)
+    if (impl_->cfg.bc[fi].type == BoundaryCondition::Outlet) q += face_flow(static_cast<Face>(fi));
+  return q;
+}
+
+double Coupler::inlet_pressure() const
+{
+  const Impl &m = *impl_;
+  for (int fi = 0; fi < kNumFaces; ++fi) {
+    const BoundaryCondition &bc = m.cfg.bc[fi];
+    if (bc.type != BoundaryCondition::InletVelocity && bc.type != BoundaryCondition::InletPressure) continue;
+    const Face f = static_cast<Face>(fi);
+    const int a = face_axis(f);
+    const int ia = face_is_high(f) ? m.g.n[a] - 1 : 0;
+    double sum = 0, wsum = 0;
+    for (int k = 0; k < m.g.nz(); ++k)
+      for (int j = 0; j < m.g.ny(); ++j)
+        for (int i = 0; i < m.g.nx(); ++i) {
+          const int idx[3] = {i, j, k};
+          if (idx[a] != ia) continue;
+          const double wgt = bc.type == BoundaryCondition::InletVelocity
+                                 ? m.inlet_frac[fi][m.face_cells_index(f, i, j, k)]
+                                 : 1.0;
+          sum += wgt * m.p[m.g.index(i, j, k)];
+          wsum += wgt;
+        }
+    return wsum > 0 ? sum / wsum : 0.0;
+  }
+  return 0.0;
+}
+
+double Coupler::mean_pressure(const std::array<double, 3> &lo, const std::array<double, 3> &hi) const
+{
+  const Impl &m = *impl_;
+  double sum = 0;
+  long count = 0;
+  for (int k = 0; k < m.g.nz(); ++k)
+    for (int j = 0; j < m.g.ny(); ++j)
+      for (int i = 0; i < m.g.nx(); ++i) {
+        const double c[3] = {m.g.centre(0, i), m.g.centre(1, j), m.g.centre(2, k)};
+        bool in = true;
+        for (int a = 0; a < 3; ++a) in = in && c[a] >= lo[a] && c[a] <= hi[a];
+        if (!in) continue;
+        sum += m.p[m.g.index(i, j, k)];
+        ++count;
+      }
+  CFDDEM_CHECK(count > 0, ConfigError, "mean_pressure: no cell centre lies in the given box");
+  return sum / count;
+}
+
 const SolveStats &Coupler::last_solve() const { return impl_->stats; }
-double Coupler::max_viscosity() const { return 0; }
-double Coupler::min_void_fraction() const { return 1; }
-long Coupler::void_fraction_clips() const { return 0; }
-long Coupler::rheology_clamped_low() const { return 0; }
-long Coupler::rheology_clamped_high() const { return 0; }
-double Coupler::continuity_residual() const { return 0; }
+double Coupler::max_viscosity() const
+{
+  double mx = 0;
+  for (double v : impl_->mu) mx = std::max(mx, v);
+  return mx;
+}
+double Coupler::min_void_fraction() const
+{
+  double mn = 1;
+  for (double v : impl_->alpha) mn = std::min(mn, v);
+  return mn;
+}
+long Coupler::void_fraction_clips() const { return impl_->clips; }
+long Coupler::rheology_clamped_low() const { return impl_->rheology->clamped_low; }
+long Coupler::rheology_clamped_high() const { return impl_->rheology->clamped_high; }
+double Coupler::continuity_residual() const { return impl_->cont_residual; }
+double Coupler::pressure_rhs_norm() const { return impl_->rhs_norm; }
 const CouplerTimers &Coupler::timers() const { return impl_->timers; }
 const CouplerCounters &Coupler::counters() const { return impl_->counters; }
 const MomentumExchange &Coupler::momentum_exchange() const { return impl_->exchange; }
-double Coupler::time() const { return 0; }
+double Coupler::time() const { return impl_->t; }
 const std::vector<double> &Coupler::void_fraction() const { return impl_->alpha; }
 const std::vector<double> &Coupler::pressure() const { return impl_->p; }
 const std::vector<double> &Coupler::viscosity() const { return impl_->mu; }
 const std::vector<double> &Coupler::shear_rate() const { return impl_->gamma; }
-std::vector<double> Coupler::cell_velocity() const { return std::vector<double>(3 * impl_->config.grid.cells(), 0.0); }
-const std::vector<double> &Coupler::face_velocity(int axis) const { return impl_->u[axis]; }
-void Coupler::save_state(std::vector<double> &state) const { state.clear(); }
-void Coupler::load_state(const std::vector<double> &) {}
-void Coupler::write_vtk(const std::string &) const {}
+std::vector<double> Coupler::cell_velocity() const
+{
+  std::vector<double> uc;
+  impl_->cell_velocity(uc);
+  return uc;
+}
+const std::vector<double> &Coupler::face_velocity(int axis) const
+{
+  CFDDEM_CHECK(axis >= 0 && axis < 3, ConfigError, "face_velocity: axis must be 0, 1 or 2, got " << axis);
+  return impl_->u[axis];
+}
 
-PvdWriter::PvdWriter(std::string pvd_path) : path_(std::move(pvd_path)) {}
-void PvdWriter::add(double time, const std::string &vti_file) { entries_.emplace_back(time, vti_file); }
-void PvdWriter::write() const {}
+void Coupler::save_state(std::vector<double> &state) const
+{
+  const Impl &m = *impl_;
+  state.clear();
+  state.push_back(kStateMagic);
+  state.push_back(kStateVersion);
+  for (int a = 0; a < 3; ++a) state.push_back(m.g.n[a]);
+  state.push_back(m.t);
+  state.push_back(m.mapped_once ? 1.0 : 0.0);
+  state.push_back(static_cast<double>(m.beta_eff.size()));
+  auto put = [&state](const std::vector<double> &v) { state.insert(state.end(), v.begin(), v.end()); };
+  for (int a = 0; a < 3; ++a) put(m.u[a]);
+  put(m.p);
+  put(m.alpha);
+  put(m.mu);
+  put(m.gamma);
+  put(m.beta_eff);
+}
+
+void Coupler::load_state(const std::vector<double> &state)
+{
+  Impl &m = *impl_;
+  const std::size_t head = 8;
+  CFDDEM_CHECK(state.size() >= head && state[0] == kStateMagic && state[1] == kStateVersion, ConfigError,
+               "load_state: not a coupler state (version " << kStateVersion << ")");
+  for (int a = 0; a < 3; ++a)
+    CFDDEM_CHECK(state[2 + a] == m.g.n[a], ConfigError,
+                 "load_state: saved grid has " << state[2 + a] << " cells along axis " << a << ", this one "
+                                               << m.g.n[a]);
+  const std::size_t nbeta = static_cast<std::size_t>(state[7]);
+  std::size_t need = head + 4 * m.g.cells() + nbeta;
+  for (int a = 0; a < 3; ++a) need += m.u[a].size();
+  CFDDEM_CHECK(state.size() == need, ConfigError,
+               "load_state: state holds " << state.size() << " values, expected " << need);
+  m.t = state[5];
+  m.mapped_once = state[6] != 0;
+  std::size_t pos = head;
+  auto get = [&state, &pos](std::vector<double> &v) {
+    std::copy(state.begin() + pos, state.begin() + pos + v.size(), v.begin());
+    pos += v.size();
+  };
+  for (int a = 0; a < 3; ++a) get(m.u[a]);
+  get(m.p);
+  get(m.alpha);
+  get(m.mu);
+  get(m.gamma);
+  m.beta_eff.assign(nbeta, 0.0);
+  get(m.beta_eff);
+  m.alpha_prev = m.alpha;
+  m.face_averages();
+  m.cell_velocity(m.ucell);
+  // The particle-to-cell weights are not saved: rebuilt from the particles at the next step.
+  m.need_map = true;
+}
 
 }    // namespace cfddem

@@ -1,0 +1,97 @@
+// State of cfddem::Coupler (private to the library). See coupler/README.md for the numerics.
+#ifndef CFDDEM_COUPLER_IMPL_H
+#define CFDDEM_COUPLER_IMPL_H
+
+#include "cfddem/coupler.h"
+#include "cfddem/drag.h"
+#include "cfddem/void_fraction.h"
+#include "flow/flow_kernels.h"
+
+#include <memory>
+#include <vector>
+
+namespace cfddem {
+
+struct Coupler::Impl {
+  explicit Impl(const CouplerConfig &c);
+
+  CouplerConfig cfg;
+  Grid g;
+  int dims = 3;                 // 2 when nz == 1: no z velocity, no z derivatives
+  std::array<double, 3> h{};    // cell size per axis (m)
+  double vol = 0;               // cell volume (m^3)
+  flow::FaceLayout layout[3];
+
+  std::unique_ptr<Rheology> rheology;
+  std::unique_ptr<DragModel> drag;
+  std::unique_ptr<VoidFractionModel> vfmodel;
+  std::unique_ptr<PressureSolver> solver;
+  PressureProblem problem;
+
+  // Cell fields.
+  std::vector<double> alpha, alpha_prev, p, mu, gamma;
+  // Face fields per axis (layout[a]).
+  std::vector<double> u[3];          // interstitial velocity normal to the face (m/s)
+  std::vector<char> fixed[3];        // 1: prescribed (wall or velocity inlet)
+  std::vector<double> af[3], afold[3], A[3], K[3], Kv[3], muf[3];
+  // Per box face, per cell of that face (2D index over the two tangential axes): inflow
+  // fraction of the velocity inlet patch, and whether u tangential to the face is held at 0.
+  std::vector<double> inlet_frac[6];
+  std::vector<char> tangential_noslip[6];
+
+  // Momentum system of one component (rebuilt per step): row scaling s * (A/alpha) + BC on
+  // the diagonal, couplings to the + neighbour along each axis.
+  std::vector<double> diag, coef[3], rhs, cg_r, cg_z, cg_d, cg_q;
+
+  // Particles.
+  int np = 0;
+  std::vector<double> px, pv, pr, pm;
+  bool have_mass = false;
+  bool need_map = true;
+  bool mapped_once = false;     // alpha holds a mapped field (false: the first map has no history)
+  ParticleCellWeights w;
+  std::vector<double> beta_eff;    // per particle, of the last step (kg/s)
+  std::vector<double> ucell, gradp_cell, divtau_cell;    // 3 * cells, for particle forces
+  std::vector<double> kcell;    // 4 * cells: K and K v (x, y, z) per cell volume
+
+  // Diagnostics.
+  double t = 0;
+  SolveStats stats;
+  long clips = 0;
+  double cont_residual = 0, rhs_norm = 0;
+  mutable CouplerTimers timers;
+  mutable CouplerCounters counters;
+  MomentumExchange exchange;
+
+  // Geometry helpers.
+  int face_cells_index(Face f, int i, int j, int k) const;    // index into inlet_frac[f]
+  double face_area(int axis) const { return vol / h[axis]; }
+
+  // Steps of advance() (flow_step.cpp).
+  void map_particles();
+  void apply_inlet_values();
+  void face_averages();
+  void drag_coefficients(double dt);
+  void shear_rate_and_viscosity();
+  void momentum_predictor(double dt);
+  void build_momentum_system(int a, double dt, bool with_inertia);
+  void solve_momentum_component(int a);
+  void apply_momentum(int a, const std::vector<double> &x, std::vector<double> &y) const;
+  void pressure_correction(double dt);
+  void cell_velocity(std::vector<double> &uc) const;
+  void force_fields();
+  void drag_exchange(double dt);
+  double face_pressure_gradient(int a, std::size_t f, int ia, const std::vector<double> &pp,
+                                bool with_bc_values) const;
+  void particle_drag(std::vector<double> &fd) const;
+  // -1 if u_a is held at 0 on box face bface (no-slip ghost), +1 otherwise (zero gradient);
+  // fc: face coordinates of the u_a face.
+  double tangential_sign(Face bface, int a, const int fc[3]) const;
+  double edge_derivative(int a, int b, const int fc[3]) const;    // du_a/dx_b at an edge
+  std::size_t face_to_cell(int a, std::size_t f, int ia_cell) const;
+  double divergence(int i, int j, int k) const;    // div(alpha u) of a cell (1/s)
+};
+
+}    // namespace cfddem
+
+#endif

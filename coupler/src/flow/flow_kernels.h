@@ -1,0 +1,62 @@
+// Pointwise kernels of the MAC-grid flow solver: face indexing, face averages, inlet patch
+// overlap, the power-law-free pieces of the momentum stencil. Data and boundary conditions
+// live in Coupler::Impl (coupler_impl.h).
+#ifndef CFDDEM_FLOW_KERNELS_H
+#define CFDDEM_FLOW_KERNELS_H
+
+#include "cfddem/grid.h"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+
+namespace cfddem {
+namespace flow {
+
+// Face layout of axis a: n[b] + (a == b) faces along b (the layout of cx, cy, cz in
+// pressure_solver.h). Face index i_a is the face between cells i_a - 1 and i_a.
+struct FaceLayout {
+  std::array<int, 3> n{1, 1, 1};
+  std::size_t size() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+  std::size_t index(int i, int j, int k) const
+  {
+    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k);
+  }
+  // Index stride along axis b.
+  std::size_t stride(int b) const
+  {
+    return b == 0 ? 1 : (b == 1 ? static_cast<std::size_t>(n[0]) : static_cast<std::size_t>(n[0]) * n[1]);
+  }
+};
+
+inline FaceLayout face_layout(const Grid &g, int axis)
+{
+  FaceLayout l;
+  l.n = g.n;
+  l.n[axis] += 1;
+  return l;
+}
+
+// Stride of the cell index along axis b.
+inline std::size_t cell_stride(const Grid &g, int b)
+{
+  return b == 0 ? 1 : (b == 1 ? static_cast<std::size_t>(g.n[0]) : static_cast<std::size_t>(g.n[0]) * g.n[1]);
+}
+
+// Fraction of the extent [a, b] covered by [lo, hi].
+inline double overlap_fraction(double a, double b, double lo, double hi)
+{
+  const double len = std::min(b, hi) - std::max(a, lo);
+  return len > 0 ? len / (b - a) : 0.0;
+}
+
+// Control-volume fraction of a face-velocity unknown: a boundary face owns half a cell.
+inline double face_volume_fraction(int index_along_axis, int cells_along_axis)
+{
+  return (index_along_axis == 0 || index_along_axis == cells_along_axis) ? 0.5 : 1.0;
+}
+
+}    // namespace flow
+}    // namespace cfddem
+
+#endif

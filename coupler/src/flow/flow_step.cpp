@@ -1,0 +1,597 @@
+// One fluid step of cfddem::Coupler on the MAC grid (coupler/README.md, "Numerics"):
+//   1. void fraction from the particles (skipped when positions did not change)
+//   2. viscosity from the lagged shear rate (non-Newtonian only)
+//   3. exchange coefficients K = sum_i w_ic beta_eff,i / V_cell, spread to faces
+//   4. momentum predictor, implicit in drag and viscosity, with the old pressure gradient:
+//        (rho alpha/dt + K) u* - alpha div(mu grad u*) = rho alpha_old u/dt + K v - alpha grad p
+//   5. pressure increment: -div(alpha^2/A grad dp) = -(div(alpha u*) + d(alpha)/dt)
+//   6. correction u = u* - (alpha/A) grad dp, p += dp: discrete continuity to solver tolerance.
+#include "flow/coupler_impl.h"
+
+#include "cfddem/particle_forces.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace cfddem {
+
+namespace {
+
+using BC = BoundaryCondition;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Calls fn(i, j, k, face_index) for every face of a layout.
+template <class Fn> void for_each_face(const flow::FaceLayout &L, Fn fn)
+{
+  std::size_t f = 0;
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j)
+      for (int i = 0; i < L.n[0]; ++i, ++f) fn(i, j, k, f);
+}
+
+Face lo_face(int axis) { return static_cast<Face>(2 * axis); }
+Face hi_face(int axis) { return static_cast<Face>(2 * axis + 1); }
+
+}    // namespace
+
+void Coupler::advance(double dt)
+{
+  Impl &m = *impl_;
+  CFDDEM_CHECK(std::isfinite(dt) && dt > 0, ConfigError, "coupler: time step must be > 0 s, got " << dt);
+  auto t0 = Clock::now();
+  m.map_particles();
+  m.timers.mapping += seconds_since(t0);
+
+  t0 = Clock::now();
+  m.shear_rate_and_viscosity();
+  m.face_averages();
+  m.apply_inlet_values();
+  m.drag_coefficients(dt);
+  m.momentum_predictor(dt);
+  m.timers.momentum += seconds_since(t0);
+
+  t0 = Clock::now();
+  m.pressure_correction(dt);
+  m.cell_velocity(m.ucell);
+  m.timers.pressure += seconds_since(t0);
+
+  t0 = Clock::now();
+  m.drag_exchange(dt);
+  m.force_fields();
+  m.timers.forces += seconds_since(t0);
+
+  for (double v : m.p)
+    CFDDEM_CHECK(std::isfinite(v), SolverError, "coupler: non-finite pressure after step at t = " << m.t);
+  m.t += dt;
+  ++m.counters.steps;
+}
+
+void Coupler::Impl::map_particles()
+{
+  if (!need_map) {
+    alpha_prev = alpha;
+    ++counters.remaps_skipped;
+    return;
+  }
+  std::vector<double> mapped;
+  const VoidFractionResult r = compute_void_fraction(g, *vfmodel, np, px.data(), pr.data(), cfg.smooth_length,
+                                                     cfg.alpha_min, w, mapped);
+  clips = r.clipped;
+  // The first mapping has no history: the bed is there from the start, d(alpha)/dt = 0.
+  alpha_prev = mapped_once ? alpha : mapped;
+  alpha = mapped;
+  mapped_once = true;
+  need_map = false;
+  ++counters.remaps;
+}
+
+void Coupler::Impl::face_averages()
+{
+  for (int a = 0; a < dims; ++a) {
+    const std::size_t cs = flow::cell_stride(g, a);
+    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
+      const int idx[3] = {i, j, k};
+      const int ia = idx[a];
+      int c[3] = {i, j, k};
+      c[a] = ia == g.n[a] ? ia - 1 : ia;
+      const std::size_t cr = g.index(c[0], c[1], c[2]);
+      if (ia == 0 || ia == g.n[a]) {
+        af[a][f] = alpha[cr];
+        afold[a][f] = alpha_prev[cr];
+        muf[a][f] = mu[cr];
+      } else {
+        const std::size_t cl = cr - cs;
+        af[a][f] = 0.5 * (alpha[cl] + alpha[cr]);
+        afold[a][f] = 0.5 * (alpha_prev[cl] + alpha_prev[cr]);
+        muf[a][f] = 0.5 * (mu[cl] + mu[cr]);
+      }
+    });
+  }
+}
+
+void Coupler::Impl::apply_inlet_values()
+{
+  for (int fi = 0; fi < kNumFaces; ++fi) {
+    const BC &bc = cfg.bc[fi];
+    const Face face = static_cast<Face>(fi);
+    const int a = face_axis(face);
+    if (bc.type != BC::InletVelocity || a >= dims) continue;
+    const int ia = face_is_high(face) ? g.n[a] : 0;
+    const double sign = face_is_high(face) ? -1.0 : 1.0;    // into the domain
+    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
+      const int idx[3] = {i, j, k};
+      if (idx[a] != ia) return;
+      // Superficial inflow U on the covered part of the face: alpha_f u_f = U * fraction.
+      u[a][f] = sign * bc.value * inlet_frac[fi][face_cells_index(face, i, j, k)] / af[a][f];
+    });
+  }
+}
+
+void Coupler::Impl::drag_coefficients(double dt)
+{
+  const std::size_t nc = g.cells();
+  kcell.assign(4 * nc, 0.0);
+  for (int a = 0; a < dims; ++a) {
+    std::fill(K[a].begin(), K[a].end(), 0.0);
+    std::fill(Kv[a].begin(), Kv[a].end(), 0.0);
+  }
+  beta_eff.assign(np, 0.0);
+  if (!cfg.force_drag || np == 0) return;
+  std::vector<double> up(3 * static_cast<std::size_t>(np)), ap(np);
+  interpolate_to_particles(w, ucell.data(), 3, up.data());
+  interpolate_to_particles(w, alpha.data(), 1, ap.data());
+  std::vector<double> q(4 * static_cast<std::size_t>(np));
+  for (int i = 0; i < np; ++i) {
+    double s2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = up[3 * i + k] - pv[3 * i + k];
+      s2 += d * d;
+    }
+    DragInput in;
+    in.slip = std::sqrt(s2);
+    in.alpha = ap[i];
+    in.diameter = 2 * pr[i];
+    in.rho_f = cfg.density;
+    const double beta = drag->beta(in, *rheology);
+    const double be = have_mass ? effective_drag_coefficient(beta, pm[i], dt) : beta;
+    beta_eff[i] = be;
+    q[4 * i] = be;
+    for (int k = 0; k < 3; ++k) q[4 * i + 1 + k] = be * pv[3 * i + k];
+  }
+  counters.drag_evaluations += np;
+  spread_to_cells(w, q.data(), 4, kcell.data());
+  for (double &v : kcell) v /= vol;
+  // Faces: half of each adjacent cell (a boundary face owns half a cell, see face_volume_fraction),
+  // the same weights as the cell-centre interpolation of u, so fluid and particles exchange
+  // exactly opposite momentum.
+  for (int a = 0; a < dims; ++a) {
+    const std::size_t cs = flow::cell_stride(g, a);
+    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
+      const int idx[3] = {i, j, k};
+      const int ia = idx[a];
+      int c[3] = {i, j, k};
+      c[a] = ia == g.n[a] ? ia - 1 : ia;
+      const std::size_t cr = g.index(c[0], c[1], c[2]);
+      if (ia == 0 || ia == g.n[a]) {
+        K[a][f] = kcell[4 * cr];
+        Kv[a][f] = kcell[4 * cr + 1 + a];
+      } else {
+        const std::size_t cl = cr - cs;
+        K[a][f] = 0.5 * (kcell[4 * cl] + kcell[4 * cr]);
+        Kv[a][f] = 0.5 * (kcell[4 * cl + 1 + a] + kcell[4 * cr + 1 + a]);
+      }
+    });
+  }
+}
+
+double Coupler::Impl::tangential_sign(Face bface, int a, const int fc[3]) const
+{
+  int c[3] = {fc[0], fc[1], fc[2]};
+  if (c[a] >= g.n[a]) c[a] = g.n[a] - 1;
+  return tangential_noslip[static_cast<int>(bface)][face_cells_index(bface, c[0], c[1], c[2])] ? -1.0 : 1.0;
+}
+
+double Coupler::Impl::edge_derivative(int a, int b, const int fc[3]) const
+{
+  // du_a/dx_b at the edge with coordinate fc[b] along b (0..n_b), u_a faces at fc[a].
+  int c[3] = {fc[0], fc[1], fc[2]};
+  const int e = fc[b], nb = g.n[b];
+  auto at = [&](int jb) {
+    c[b] = jb;
+    return u[a][layout[a].index(c[0], c[1], c[2])];
+  };
+  const double lower = e > 0 ? at(e - 1) : tangential_sign(lo_face(b), a, fc) * at(0);
+  const double upper = e < nb ? at(e) : tangential_sign(hi_face(b), a, fc) * at(nb - 1);
+  return (upper - lower) / h[b];
+}
+
+void Coupler::Impl::shear_rate_and_viscosity()
+{
+  if (rheology->newtonian()) return;
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const int c[3] = {i, j, k};
+        const std::size_t cell = g.index(i, j, k);
+        double two_dd = 0;
+        for (int a = 0; a < dims; ++a) {
+          const double d = (u[a][layout[a].index(c[0] + (a == 0), c[1] + (a == 1), c[2] + (a == 2))] -
+                            u[a][layout[a].index(c[0], c[1], c[2])]) /
+                           h[a];
+          two_dd += 2 * d * d;
+        }
+        for (int a = 0; a < dims; ++a)
+          for (int b = a + 1; b < dims; ++b) {
+            // Mean of D_ab^2 over the four cell edges parallel to the third axis.
+            double s2 = 0;
+            for (int ea = 0; ea < 2; ++ea)
+              for (int eb = 0; eb < 2; ++eb) {
+                int fa[3] = {c[0], c[1], c[2]};
+                fa[a] += ea;
+                fa[b] += eb;
+                const double dab = 0.5 * (edge_derivative(a, b, fa) + edge_derivative(b, a, fa));
+                s2 += 0.25 * dab * dab;
+              }
+            two_dd += 4 * s2;
+          }
+        if (cfg.hele_shaw) {
+          // Wall shear rate of the flow across the gap (Newtonian plane Poiseuille estimate).
+          double s2 = 0;
+          for (int a = 0; a < 2; ++a) s2 += ucell[3 * cell + a] * ucell[3 * cell + a];
+          const double gg = 6 * std::sqrt(s2) / cfg.gap;
+          two_dd += gg * gg;
+        }
+        gamma[cell] = std::sqrt(two_dd);
+        mu[cell] = rheology->viscosity(gamma[cell]);
+      }
+  counters.shear_rate_evaluations += static_cast<long>(g.cells());
+}
+
+double Coupler::Impl::face_pressure_gradient(int a, std::size_t f, int ia, const std::vector<double> &pp,
+                                             bool with_bc_values) const
+{
+  const int na = g.n[a];
+  const std::size_t cs = flow::cell_stride(g, a);
+  if (ia > 0 && ia < na) {
+    const std::size_t cr = face_to_cell(a, f, ia);
+    return (pp[cr] - pp[cr - cs]) / h[a];
+  }
+  const Face face = ia == 0 ? lo_face(a) : hi_face(a);
+  const BC &bc = cfg.bc[static_cast<int>(face)];
+  if (bc.type != BC::Outlet && bc.type != BC::InletPressure) return 0.0;
+  const double pb = (with_bc_values && bc.type == BC::InletPressure) ? bc.value : 0.0;
+  const std::size_t c = face_to_cell(a, f, ia == 0 ? 0 : na - 1);
+  return ia == 0 ? (pp[c] - pb) / (0.5 * h[a]) : (pb - pp[c]) / (0.5 * h[a]);
+}
+
+std::size_t Coupler::Impl::face_to_cell(int a, std::size_t f, int ia_cell) const
+{
+  // Decompose the face index into (i, j, k), replace the coordinate along a.
+  const flow::FaceLayout &L = layout[a];
+  int c[3];
+  c[0] = static_cast<int>(f % L.n[0]);
+  c[1] = static_cast<int>((f / L.n[0]) % L.n[1]);
+  c[2] = static_cast<int>(f / (static_cast<std::size_t>(L.n[0]) * L.n[1]));
+  c[a] = ia_cell;
+  return g.index(c[0], c[1], c[2]);
+}
+
+void Coupler::Impl::build_momentum_system(int a, double dt, bool with_inertia)
+{
+  const flow::FaceLayout &L = layout[a];
+  const std::size_t nf = L.size();
+  diag.assign(nf, 0.0);
+  rhs.assign(nf, 0.0);
+  for (int b = 0; b < 3; ++b) coef[b].assign(nf, 0.0);
+  const int na = g.n[a];
+  for_each_face(L, [&](int i, int j, int k, std::size_t f) {
+    if (fixed[a][f]) {
+      diag[f] = 1.0;
+      return;
+    }
+    const int idx[3] = {i, j, k};
+    const double s = flow::face_volume_fraction(idx[a], na);
+    if (with_inertia) {
+      diag[f] += s * A[a][f] / af[a][f];
+      const double gp = face_pressure_gradient(a, f, idx[a], p, true);
+      rhs[f] = s * (cfg.density * afold[a][f] * u[a][f] / dt + Kv[a][f] - af[a][f] * gp) / af[a][f];
+    }
+    for (int b = 0; b < 3; ++b) {
+      const double hb2 = h[b] * h[b];
+      if (b == a) {
+        // Normal direction: viscosity of the cell between the two faces; an open boundary
+        // face has no outer neighbour (zero normal gradient).
+        if (idx[a] < na) {
+          const double cc = mu[face_to_cell(a, f, idx[a])] / hb2;
+          coef[b][f] = cc;
+          diag[f] += cc;
+          diag[f + L.stride(b)] += cc;
+        }
+        continue;
+      }
+      if (idx[b] + 1 < g.n[b]) {
+        const std::size_t fn = f + L.stride(b);
+        const double cc = s * 0.5 * (muf[a][f] + muf[a][fn]) / hb2;
+        coef[b][f] = cc;
+        diag[f] += cc;
+        diag[fn] += cc;
+      }
+      // Box faces normal to b: no-slip holds u_a = 0 at the wall (ghost -u), slip none.
+      if (idx[b] == 0 && tangential_sign(lo_face(b), a, idx) < 0) diag[f] += s * 2 * muf[a][f] / hb2;
+      if (idx[b] == g.n[b] - 1 && tangential_sign(hi_face(b), a, idx) < 0) diag[f] += s * 2 * muf[a][f] / hb2;
+    }
+  });
+  // Couplings added to fixed rows above are irrelevant: those rows are identity.
+  for (std::size_t f = 0; f < nf; ++f)
+    if (fixed[a][f]) diag[f] = 1.0;
+}
+
+void Coupler::Impl::apply_momentum(int a, const std::vector<double> &x, std::vector<double> &y) const
+{
+  const flow::FaceLayout &L = layout[a];
+  const std::size_t nf = L.size();
+  y.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) y[f] = diag[f] * x[f];
+  for (int b = 0; b < 3; ++b) {
+    const std::size_t st = L.stride(b);
+    const std::vector<double> &cb = coef[b];
+    for (std::size_t f = 0; f + st < nf; ++f) {
+      const double cc = cb[f];
+      if (cc == 0) continue;
+      y[f] -= cc * x[f + st];
+      y[f + st] -= cc * x[f];
+    }
+  }
+  for (std::size_t f = 0; f < nf; ++f)
+    if (fixed[a][f]) y[f] = 0;
+}
+
+void Coupler::Impl::momentum_predictor(double dt)
+{
+  for (int a = 0; a < dims; ++a) {
+    for_each_face(layout[a], [&](int, int, int, std::size_t f) {
+      double Af = cfg.density * af[a][f] / dt + K[a][f];
+      if (cfg.hele_shaw) Af += af[a][f] * 12 * muf[a][f] / (cfg.gap * cfg.gap);
+      A[a][f] = Af;
+    });
+    build_momentum_system(a, dt, true);
+    solve_momentum_component(a);
+  }
+}
+
+void Coupler::Impl::solve_momentum_component(int a)
+{
+  const std::size_t nf = layout[a].size();
+  std::vector<double> &x = u[a];
+  // Known part: the prescribed faces; b' = rhs - A x_fixed on the unknown rows.
+  std::vector<double> xfix(nf, 0.0);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (fixed[a][f]) xfix[f] = x[f];
+  apply_momentum(a, xfix, cg_q);
+  double bnorm = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    rhs[f] = fixed[a][f] ? 0.0 : rhs[f] - cg_q[f];
+    bnorm += rhs[f] * rhs[f];
+  }
+  bnorm = std::sqrt(bnorm);
+  std::vector<double> xu(nf, 0.0);
+  if (bnorm > 0)
+    for (std::size_t f = 0; f < nf; ++f)
+      if (!fixed[a][f]) xu[f] = x[f];
+  apply_momentum(a, xu, cg_q);
+  cg_r.resize(nf);
+  cg_z.resize(nf);
+  double rnorm = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    cg_r[f] = rhs[f] - cg_q[f];
+    rnorm += cg_r[f] * cg_r[f];
+  }
+  rnorm = std::sqrt(rnorm);
+  const double target = cfg.momentum_tol * bnorm;
+  int it = 0;
+  if (rnorm > target) {
+    double rz = 0;
+    for (std::size_t f = 0; f < nf; ++f) {
+      cg_z[f] = cg_r[f] / diag[f];
+      rz += cg_r[f] * cg_z[f];
+    }
+    cg_d = cg_z;
+    while (rnorm > target) {
+      CFDDEM_CHECK(it < cfg.momentum_maxiter, SolverError,
+                   "coupler: momentum predictor (axis " << a << "): no convergence after " << it
+                                                        << " iterations, residual " << rnorm / bnorm << " > tol "
+                                                        << cfg.momentum_tol);
+      apply_momentum(a, cg_d, cg_q);
+      double dq = 0;
+      for (std::size_t f = 0; f < nf; ++f) dq += cg_d[f] * cg_q[f];
+      const double step = rz / dq;
+      rnorm = 0;
+      for (std::size_t f = 0; f < nf; ++f) {
+        xu[f] += step * cg_d[f];
+        cg_r[f] -= step * cg_q[f];
+        rnorm += cg_r[f] * cg_r[f];
+      }
+      rnorm = std::sqrt(rnorm);
+      CFDDEM_CHECK(std::isfinite(rnorm), SolverError, "coupler: momentum predictor (axis " << a << ") diverged");
+      double rz_new = 0;
+      for (std::size_t f = 0; f < nf; ++f) {
+        cg_z[f] = cg_r[f] / diag[f];
+        rz_new += cg_r[f] * cg_z[f];
+      }
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (std::size_t f = 0; f < nf; ++f) cg_d[f] = cg_z[f] + beta * cg_d[f];
+      ++it;
+    }
+  }
+  counters.momentum_iterations += it;
+  for (std::size_t f = 0; f < nf; ++f)
+    if (!fixed[a][f]) x[f] = xu[f];
+}
+
+double Coupler::Impl::divergence(int i, int j, int k) const
+{
+  double div = 0;
+  for (int a = 0; a < dims; ++a) {
+    const int c[3] = {i, j, k};
+    const std::size_t f0 = layout[a].index(c[0], c[1], c[2]);
+    const std::size_t f1 = f0 + layout[a].stride(a);
+    div += (af[a][f1] * u[a][f1] - af[a][f0] * u[a][f0]) / h[a];
+  }
+  return div;
+}
+
+void Coupler::Impl::pressure_correction(double dt)
+{
+  const std::size_t nc = g.cells();
+  std::vector<double> *cs[3] = {&problem.cx, &problem.cy, &problem.cz};
+  for (int a = 0; a < 3; ++a) {
+    if (a >= dims) {
+      cs[a]->clear();
+      continue;
+    }
+    cs[a]->resize(layout[a].size());
+    for (std::size_t f = 0; f < layout[a].size(); ++f) (*cs[a])[f] = af[a][f] * af[a][f] / A[a][f];
+  }
+  solver->set_operator(problem);
+  std::vector<double> b(nc), dp(nc, 0.0);
+  double bn = 0;
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const std::size_t c = g.index(i, j, k);
+        b[c] = -(divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt);
+        bn += b[c] * b[c];
+      }
+  rhs_norm = std::sqrt(bn);
+  if (rhs_norm > 0) {
+    stats = solver->solve(b, dp);
+  } else {
+    stats = SolveStats();
+    stats.converged = true;
+  }
+  counters.pressure_iterations += stats.iterations;
+  for (int a = 0; a < dims; ++a)
+    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
+      if (fixed[a][f]) return;
+      const int idx[3] = {i, j, k};
+      u[a][f] -= af[a][f] / A[a][f] * face_pressure_gradient(a, f, idx[a], dp, false);
+    });
+  for (std::size_t c = 0; c < nc; ++c) p[c] += dp[c];
+  double rn = 0;
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const std::size_t c = g.index(i, j, k);
+        const double r = divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt;
+        rn += r * r;
+      }
+  cont_residual = std::sqrt(rn);
+}
+
+void Coupler::Impl::cell_velocity(std::vector<double> &uc) const
+{
+  uc.assign(3 * g.cells(), 0.0);
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const std::size_t c = g.index(i, j, k);
+        for (int a = 0; a < dims; ++a) {
+          const std::size_t f0 = layout[a].index(i, j, k);
+          uc[3 * c + a] = 0.5 * (u[a][f0] + u[a][f0 + layout[a].stride(a)]);
+        }
+      }
+}
+
+void Coupler::Impl::particle_drag(std::vector<double> &fd) const
+{
+  const std::size_t n = static_cast<std::size_t>(np);
+  std::vector<double> up(3 * n);
+  interpolate_to_particles(w, ucell.data(), 3, up.data());
+  fd.assign(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) drag_force(beta_eff[i], &up[3 * i], &pv[3 * i], &fd[3 * i]);
+}
+
+void Coupler::Impl::drag_exchange(double dt)
+{
+  exchange = MomentumExchange();
+  if (!cfg.force_drag || np == 0) return;
+  std::vector<double> fd;
+  particle_drag(fd);
+  for (int i = 0; i < np; ++i)
+    for (int k = 0; k < 3; ++k) exchange.to_particles[k] += dt * fd[3 * i + k];
+  for (int a = 0; a < dims; ++a) {
+    double sum = 0;
+    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
+      const int idx[3] = {i, j, k};
+      const double s = flow::face_volume_fraction(idx[a], g.n[a]);
+      sum += s * (K[a][f] * u[a][f] - Kv[a][f]);
+    });
+    exchange.from_fluid[a] = dt * vol * sum;
+  }
+  if (dims == 2) {
+    // No z momentum on a quasi-2D grid: the fluid is at rest across the gap.
+    double sum = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c) sum -= kcell[4 * c + 3];
+    exchange.from_fluid[2] = dt * vol * sum;
+  }
+}
+
+void Coupler::Impl::force_fields()
+{
+  const std::size_t nc = g.cells();
+  if (cfg.force_gradp) {
+    gradp_cell.assign(3 * nc, 0.0);
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i) {
+          const std::size_t c = g.index(i, j, k);
+          const int idx[3] = {i, j, k};
+          for (int a = 0; a < dims; ++a) {
+            // Mean of the two face gradients; a wall face (Neumann) does not count.
+            const std::size_t f0 = layout[a].index(i, j, k), f1 = f0 + layout[a].stride(a);
+            double sum = 0;
+            int count = 0;
+            if (!(idx[a] == 0 && fixed[a][f0])) {
+              sum += face_pressure_gradient(a, f0, idx[a], p, true);
+              ++count;
+            }
+            if (!(idx[a] + 1 == g.n[a] && fixed[a][f1])) {
+              sum += face_pressure_gradient(a, f1, idx[a] + 1, p, true);
+              ++count;
+            }
+            gradp_cell[3 * c + a] = count ? sum / count : 0.0;
+          }
+        }
+  }
+  if (cfg.force_viscous) {
+    // div(mu grad u) at the faces from the viscous part of the momentum operator, averaged
+    // to cell centres (walls excluded).
+    divtau_cell.assign(3 * nc, 0.0);
+    std::vector<double> lu;
+    for (int a = 0; a < dims; ++a) {
+      build_momentum_system(a, 1.0, false);
+      apply_momentum(a, u[a], lu);
+      for (int k = 0; k < g.nz(); ++k)
+        for (int j = 0; j < g.ny(); ++j)
+          for (int i = 0; i < g.nx(); ++i) {
+            const int idx[3] = {i, j, k};
+            const std::size_t c = g.index(i, j, k);
+            const std::size_t f0 = layout[a].index(i, j, k), f1 = f0 + layout[a].stride(a);
+            double sum = 0;
+            int count = 0;
+            for (const std::size_t f : {f0, f1}) {
+              if (fixed[a][f]) continue;
+              const int ia = f == f0 ? idx[a] : idx[a] + 1;
+              sum -= lu[f] / flow::face_volume_fraction(ia, g.n[a]);
+              ++count;
+            }
+            divtau_cell[3 * c + a] = count ? sum / count : 0.0;
+          }
+    }
+  }
+}
+
+}    // namespace cfddem
