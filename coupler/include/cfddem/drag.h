@@ -27,7 +27,7 @@
 // Bounds of the power-law laws: both can be written beta = B(alpha, d) mu_eff with
 // mu_eff = K gamma_eff^(n-1) and an in-situ shear rate gamma_eff = c(n) s(alpha) |w| / d,
 // c(n) = ((9 + 3/n)^n / 12)^(1/(n-1)) (9.35 at n -> 1, 9.60 at n = 0.5, 10.3 at n = 0.15),
-// s = alpha^2/(1-alpha) for "powerlaw", s = (1-alpha)/alpha for "powerlaw/bk" (for n in [0.3, 1] the latter
+// s = (1-alpha)/alpha^2 for "powerlaw", s = (1-alpha)/alpha for "powerlaw/bk" (for n in [0.3, 1] the latter
 // is Christopher-Middleman's 0.78 U/sqrt(k alpha) to within 4 %). gamma_eff is clamped to the
 // rheology's [gamma_min, gamma_max], so the drag sees the same bounded viscosity as the fluid:
 // for n != 1 the slip is floored at w_min = gamma_min d / (c(n) s(alpha)) (and capped at

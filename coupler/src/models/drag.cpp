@@ -40,7 +40,7 @@ class ChristopherMiddleman : public DragModel {
     const double n = rh.index(), K = rh.consistency();
     double mu_eff = K;
     if (n != 1.0) {
-      const double s = bk_ ? solid / alpha : alpha * alpha / solid;
+      const double s = bk_ ? solid / alpha : solid / (alpha * alpha);
       const double gamma = christopher_middleman_shear_factor(n) * s * in.slip / d;
       mu_eff = K * std::pow(std::clamp(gamma, rh.gamma_min(), rh.gamma_max()), n - 1.0);
     }
