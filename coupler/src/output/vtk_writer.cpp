@@ -1,0 +1,86 @@
+// VTK XML output of the coupler: ImageData (.vti, ASCII) snapshots and a .pvd time-series
+// index (ParaView opens the .pvd as one dataset with a time axis).
+#include "cfddem/coupler.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+
+namespace cfddem {
+
+namespace {
+
+void write_array(std::ofstream &os, const char *name, int components, const std::vector<double> &values)
+{
+  os << "        <DataArray type=\"Float64\" Name=\"" << name << "\"";
+  if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
+  os << " format=\"ascii\">\n";
+  for (std::size_t i = 0; i < values.size(); ++i) os << (i % 6 == 0 ? "          " : " ") << values[i]
+                                                    << (i % 6 == 5 || i + 1 == values.size() ? "\n" : "");
+  os << "        </DataArray>\n";
+}
+
+// XML attribute-safe file names (ParaView reads them verbatim).
+std::string xml_escape(const std::string &s)
+{
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}    // namespace
+
+void Coupler::write_vtk(const std::string &path) const
+{
+  std::ofstream os(path);
+  CFDDEM_CHECK(os.good(), ConfigError, "write_vtk: cannot open '" << path << "' for writing");
+  const Grid &g = grid();
+  os << std::setprecision(10);
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+     << "  <ImageData WholeExtent=\"0 " << g.nx() << " 0 " << g.ny() << " 0 " << g.nz() << "\" Origin=\""
+     << g.lo[0] << " " << g.lo[1] << " " << g.lo[2] << "\" Spacing=\"" << g.h(0) << " " << g.h(1) << " " << g.h(2)
+     << "\">\n"
+     << "    <Piece Extent=\"0 " << g.nx() << " 0 " << g.ny() << " 0 " << g.nz() << "\">\n"
+     << "      <CellData Scalars=\"p\" Vectors=\"u\">\n";
+  write_array(os, "alpha", 1, void_fraction());
+  write_array(os, "u", 3, cell_velocity());
+  write_array(os, "p", 1, pressure());
+  write_array(os, "mu", 1, viscosity());
+  write_array(os, "gammadot", 1, shear_rate());
+  os << "      </CellData>\n"
+     << "    </Piece>\n"
+     << "  </ImageData>\n"
+     << "</VTKFile>\n";
+  CFDDEM_CHECK(os.good(), SolverError, "write_vtk: error while writing '" << path << "'");
+}
+
+PvdWriter::PvdWriter(std::string pvd_path) : path_(std::move(pvd_path)) {}
+
+void PvdWriter::add(double time, const std::string &vti_file) { entries_.emplace_back(time, vti_file); }
+
+void PvdWriter::write() const
+{
+  std::ofstream os(path_);
+  CFDDEM_CHECK(os.good(), ConfigError, "PvdWriter: cannot open '" << path_ << "' for writing");
+  os << std::setprecision(12);
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+     << "  <Collection>\n";
+  for (const auto &e : entries_)
+    os << "    <DataSet timestep=\"" << e.first << "\" group=\"\" part=\"0\" file=\"" << xml_escape(e.second)
+       << "\"/>\n";
+  os << "  </Collection>\n"
+     << "</VTKFile>\n";
+  CFDDEM_CHECK(os.good(), SolverError, "PvdWriter: error while writing '" << path_ << "'");
+}
+
+}    // namespace cfddem
