@@ -1,0 +1,936 @@
+// pair_style gran/jkr/bond. Contact laws (see gran_jkr_bond_kernels.h and the doc page):
+//   bonded pairs: JKR normal force, Mindlin tangential, optional SDS rolling and Marshall
+//     twisting, all as LAMMPS pair granular "jkr ... tangential mindlin" computes them;
+//   other pairs: the same with gamma = 0 (Hertz-Mindlin, no cohesion).
+// History per pair (FixNeighHistory): tangential displacement (3), rolling (3, optional),
+// twisting (1, optional), bond state (1: 1 = bonded, 0 = not). The list of broken pairs is
+// kept replicated on every rank (it changes rarely) so that no later bond/form can re-bond
+// them, whatever happened to their neighbor history since.
+#include "pair_gran_jkr_bond.h"
+
+#include "gran_jkr_bond_kernels.h"
+#include "style_registry.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_dummy.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <utility>
+
+using namespace LAMMPS_NS;
+using cfddem::gran::kPi;
+
+CFDDEM_PAIR_STYLE("gran/jkr/bond", PairGranJKRBond,
+                  "JKR-bonded granular contacts, irreversible breakage, Hertz-Mindlin otherwise");
+
+namespace {
+
+constexpr double kFrameEpsilon = 1e-10;    // as pair granular: skip negligible re-projections
+const char *const kHistoryFixId = "NEIGH_HISTORY_GRAN_JKR_BOND";
+const char *const kDummyFixId = "NEIGH_HISTORY_GRAN_JKR_BOND_DUMMY";
+const char *const kSupportedWords =
+    "jkr E eta_n0 nu gamma | hertz/material E eta_n0 nu | damping "
+    "velocity|mass_velocity|viscoelastic|tsuji | tangential mindlin kt|NULL xgammat mu | "
+    "rolling none|sds kR gammaR muR | twisting none|marshall | cutoff VALUE";
+
+const char *damping_name(int d)
+{
+  static const char *names[] = {"velocity", "mass_velocity", "viscoelastic", "tsuji"};
+  return names[d];
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairGranJKRBond::PairGranJKRBond(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  no_virial_fdotr_compute = 1;
+  centroidstressflag = CENTROID_NOTAVAIL;
+  finitecutflag = 1;
+  beyond_contact = 1;    // bonded pairs interact beyond r = Ri + Rj: keep their history
+  nondefault_history_transfer = 1;    // the bond state must not change sign i <-> j
+  dt = update->dt;
+  // placeholder so the history fix keeps this position in the fix list (as pair granular)
+  fix_dummy = dynamic_cast<FixDummy *>(modify->add_fix(std::string(kDummyFixId) + " all DUMMY"));
+}
+
+PairGranJKRBond::~PairGranJKRBond()
+{
+  if (fix_history)
+    modify->delete_fix(kHistoryFixId);
+  else if (modify->find_fix(kDummyFixId) >= 0)
+    modify->delete_fix(kDummyFixId);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+uint64_t PairGranJKRBond::pair_key(tagint a, tagint b)
+{
+  const uint64_t lo = static_cast<uint64_t>(std::min(a, b));
+  const uint64_t hi = static_cast<uint64_t>(std::max(a, b));
+  return (lo << 32) | hi;
+}
+
+void PairGranJKRBond::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  ntypes1 = n + 1;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+  input.assign(ntypes1 * ntypes1, CoeffInput{});
+  contact.assign(ntypes1 * ntypes1, Contact{});
+  cut_type.assign(ntypes1 * ntypes1, -1.0);
+  maxrad.assign(ntypes1, 0.0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranJKRBond::settings(int narg, char **arg)
+{
+  if (narg > 1)
+    error->all(FLERR, "pair_style gran/jkr/bond: expected at most one argument (a global "
+                      "cutoff in m), got {}", narg);
+  cutoff_global = -1.0;
+  if (narg == 1) {
+    cutoff_global = utils::numeric(FLERR, arg[0], false, lmp);
+    if (cutoff_global <= 0.0)
+      error->all(FLERR, "pair_style gran/jkr/bond: cutoff must be > 0 m, got {}", arg[0]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
+{
+  in = CoeffInput{};
+  in.normal = in.tangential = -1;
+  in.damping = DAMP_VISCOELASTIC;
+  in.rolling = ROLL_NONE;
+  in.twisting = TWIST_NONE;
+  in.kt = -1.0;
+  in.cutoff = -1.0;
+
+  auto need = [&](int iarg, int count, const char *what) {
+    if (iarg + count >= narg)
+      error->all(FLERR, "pair_coeff gran/jkr/bond: '{}' needs {} values ({})", arg[iarg],
+                 count, what);
+  };
+  auto number = [&](int k) { return utils::numeric(FLERR, arg[k], false, lmp); };
+  auto positive = [&](double v, const char *name) {
+    if (!(v > 0.0)) error->all(FLERR, "pair_coeff gran/jkr/bond: {} must be > 0, got {}", name, v);
+  };
+  auto nonnegative = [&](double v, const char *name) {
+    if (!(v >= 0.0))
+      error->all(FLERR, "pair_coeff gran/jkr/bond: {} must be >= 0, got {}", name, v);
+  };
+
+  int iarg = 2;
+  while (iarg < narg) {
+    const std::string word = arg[iarg];
+    if (word == "jkr" || word == "hertz/material") {
+      const bool jkr = word == "jkr";
+      need(iarg, jkr ? 4 : 3, jkr ? "E eta_n0 nu gamma" : "E eta_n0 nu");
+      in.normal = jkr ? NORMAL_JKR : NORMAL_HERTZ_MATERIAL;
+      in.e = number(iarg + 1);
+      in.eta = number(iarg + 2);
+      in.nu = number(iarg + 3);
+      in.gamma = jkr ? number(iarg + 4) : 0.0;
+      positive(in.e, "Young's modulus E (Pa)");
+      nonnegative(in.eta, "damping eta_n0");
+      if (!(in.nu > -1.0 && in.nu < 0.5))
+        error->all(FLERR, "pair_coeff gran/jkr/bond: Poisson ratio nu must be in (-1, 0.5), "
+                          "got {}", in.nu);
+      nonnegative(in.gamma, "surface energy gamma (J/m^2)");
+      iarg += jkr ? 5 : 4;
+    } else if (word == "hooke" || word == "hertz" || word == "dmt") {
+      error->all(FLERR, "pair_coeff gran/jkr/bond: normal model '{}' is not supported (use jkr "
+                        "E eta_n0 nu gamma, or hertz/material E eta_n0 nu for types that never "
+                        "bond)", word);
+    } else if (word == "damping") {
+      need(iarg, 1, "velocity, mass_velocity, viscoelastic or tsuji");
+      const std::string model = arg[iarg + 1];
+      if (model == "velocity") in.damping = DAMP_VELOCITY;
+      else if (model == "mass_velocity") in.damping = DAMP_MASS_VELOCITY;
+      else if (model == "viscoelastic") in.damping = DAMP_VISCOELASTIC;
+      else if (model == "tsuji") in.damping = DAMP_TSUJI;
+      else
+        error->all(FLERR, "pair_coeff gran/jkr/bond: unknown damping model '{}' (use velocity, "
+                          "mass_velocity, viscoelastic or tsuji)", model);
+      iarg += 2;
+    } else if (word == "tangential") {
+      need(iarg, 1, "mindlin kt|NULL xgammat mu");
+      const std::string model = arg[iarg + 1];
+      if (model != "mindlin")
+        error->all(FLERR, "pair_coeff gran/jkr/bond: tangential model '{}' is not supported "
+                          "(use tangential mindlin kt|NULL xgammat mu)", model);
+      need(iarg, 4, "mindlin kt|NULL xgammat mu");
+      in.tangential = TANGENTIAL_MINDLIN;
+      if (strcmp(arg[iarg + 2], "NULL") == 0) in.kt = -1.0;
+      else {
+        in.kt = number(iarg + 2);
+        positive(in.kt, "tangential stiffness kt (Pa)");
+      }
+      in.xgammat = number(iarg + 3);
+      in.mu = number(iarg + 4);
+      nonnegative(in.xgammat, "tangential damping xgammat");
+      nonnegative(in.mu, "friction coefficient mu");
+      iarg += 5;
+    } else if (word == "rolling") {
+      need(iarg, 1, "none or sds kR gammaR muR");
+      const std::string model = arg[iarg + 1];
+      if (model == "none") {
+        in.rolling = ROLL_NONE;
+        iarg += 2;
+      } else if (model == "sds") {
+        need(iarg, 4, "sds kR gammaR muR");
+        in.rolling = ROLL_SDS;
+        in.kroll = number(iarg + 2);
+        in.gammaroll = number(iarg + 3);
+        in.muroll = number(iarg + 4);
+        positive(in.kroll, "rolling stiffness kR");
+        nonnegative(in.gammaroll, "rolling damping gammaR");
+        nonnegative(in.muroll, "rolling friction muR");
+        iarg += 5;
+      } else
+        error->all(FLERR, "pair_coeff gran/jkr/bond: unknown rolling model '{}' (use none or "
+                          "sds kR gammaR muR)", model);
+    } else if (word == "twisting") {
+      need(iarg, 1, "none or marshall");
+      const std::string model = arg[iarg + 1];
+      if (model == "none") in.twisting = TWIST_NONE;
+      else if (model == "marshall") in.twisting = TWIST_MARSHALL;
+      else
+        error->all(FLERR, "pair_coeff gran/jkr/bond: twisting model '{}' is not supported (use "
+                          "none or marshall)", model);
+      iarg += 2;
+    } else if (word == "cutoff") {
+      need(iarg, 1, "a cutoff in m");
+      in.cutoff = number(iarg + 1);
+      positive(in.cutoff, "cutoff (m)");
+      iarg += 2;
+    } else if (word == "limit_damping") {
+      error->all(FLERR, "pair_coeff gran/jkr/bond: limit_damping is not supported (as in pair "
+                        "granular it cannot be combined with a cohesive jkr model)");
+    } else {
+      error->all(FLERR, "pair_coeff gran/jkr/bond: unknown keyword '{}' (accepted: {})", word,
+                 kSupportedWords);
+    }
+  }
+  if (in.normal < 0)
+    error->all(FLERR, "pair_coeff gran/jkr/bond: a normal model is required (jkr E eta_n0 nu "
+                      "gamma, or hertz/material E eta_n0 nu)");
+  if (in.tangential < 0)
+    error->all(FLERR, "pair_coeff gran/jkr/bond: a tangential model is required (tangential "
+                      "mindlin kt|NULL xgammat mu)");
+  if (in.damping == DAMP_TSUJI && !(in.eta > 0.0 && in.eta <= 1.0))
+    error->all(FLERR, "pair_coeff gran/jkr/bond: with damping tsuji eta_n0 is the coefficient "
+                      "of restitution and must be in (0, 1], got {}", in.eta);
+}
+
+void PairGranJKRBond::coeff(int narg, char **arg)
+{
+  if (narg < 2)
+    error->all(FLERR, "pair_coeff gran/jkr/bond: expected 'I J' followed by sub-models ({})",
+               kSupportedWords);
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  CoeffInput in;
+  parse_coeff_words(narg, arg, in);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      input[i * ntypes1 + j] = input[j * ntypes1 + i] = in;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0)
+    error->all(FLERR, "pair_coeff gran/jkr/bond: no type pairs in '{} {}'", arg[0], arg[1]);
+}
+
+/* ----------------------------------------------------------------------
+   Kernel coefficients of every type pair. Unset pairs mix: E* and G* from both materials
+   (DESIGN.md 8), the other coefficients by geometric mean as pair granular does.
+------------------------------------------------------------------------- */
+
+void PairGranJKRBond::setup_contacts()
+{
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      const CoeffInput &ii = input[i * ntypes1 + i];
+      const CoeffInput &jj = input[j * ntypes1 + j];
+      CoeffInput ij;
+      Contact c{};
+      if (setflag[i][j]) {
+        ij = input[i * ntypes1 + j];
+        c.e_eff = cfddem::gran::effective_modulus(ij.e, ij.nu, ij.e, ij.nu);
+        c.kt = ij.kt > 0.0 ? ij.kt : 8.0 * cfddem::gran::effective_shear_modulus(ij.e, ij.nu, ij.e, ij.nu);
+      } else {
+        if (ii.normal != jj.normal || ii.damping != jj.damping || ii.tangential != jj.tangential ||
+            ii.rolling != jj.rolling || ii.twisting != jj.twisting)
+          error->all(FLERR, "pair gran/jkr/bond: types {} and {} use different sub-models and "
+                            "cannot be mixed: set pair_coeff {} {} explicitly", i, j, i, j);
+        auto geo = [](double a, double b) { return std::sqrt(a * b); };
+        ij = ii;
+        ij.eta = geo(ii.eta, jj.eta);
+        ij.gamma = geo(ii.gamma, jj.gamma);
+        ij.xgammat = geo(ii.xgammat, jj.xgammat);
+        ij.mu = geo(ii.mu, jj.mu);
+        ij.kroll = geo(ii.kroll, jj.kroll);
+        ij.gammaroll = geo(ii.gammaroll, jj.gammaroll);
+        ij.muroll = geo(ii.muroll, jj.muroll);
+        ij.cutoff = -1.0;
+        c.e_eff = cfddem::gran::effective_modulus(ii.e, ii.nu, jj.e, jj.nu);
+        if (ii.kt > 0.0 || jj.kt > 0.0) {
+          auto kt_of = [](const CoeffInput &t) {
+            return t.kt > 0.0 ? t.kt : 8.0 * cfddem::gran::effective_shear_modulus(t.e, t.nu, t.e, t.nu);
+          };
+          ij.kt = geo(kt_of(ii), kt_of(jj));
+          c.kt = ij.kt;
+        } else
+          c.kt = 8.0 * cfddem::gran::effective_shear_modulus(ii.e, ii.nu, jj.e, jj.nu);
+        input[i * ntypes1 + j] = input[j * ntypes1 + i] = ij;
+      }
+      c.e43 = 4.0 / 3.0 * c.e_eff;
+      // tsuji converts the restitution coefficient first, then mixes (as pair granular)
+      auto eta_of = [](const CoeffInput &t) {
+        return t.damping == DAMP_TSUJI ? cfddem::gran::tsuji_damping_from_restitution(t.eta) : t.eta;
+      };
+      c.eta = setflag[i][j] ? eta_of(ij) : std::sqrt(eta_of(ii) * eta_of(jj));
+      c.gamma = ij.normal == NORMAL_JKR ? ij.gamma : 0.0;
+      c.bondable = (ij.normal == NORMAL_JKR && c.gamma > 0.0) ? 1 : 0;
+      c.kr_unit = std::sqrt(kPi * c.gamma / c.e_eff);
+      c.pulloff_unit = c.bondable ? cfddem::gran::jkr_pulloff_distance(1.0, c.e_eff, c.gamma) : 0.0;
+      c.xgammat = ij.xgammat;
+      c.mu = ij.mu;
+      c.kroll = ij.kroll;
+      c.gammaroll = ij.gammaroll;
+      c.muroll = ij.muroll;
+      c.crit_damp = ij.normal == NORMAL_HERTZ_MATERIAL ? 1.0 : 0.0;
+      contact[i * ntypes1 + j] = contact[j * ntypes1 + i] = c;
+      cut_type[i * ntypes1 + j] = cut_type[j * ntypes1 + i] = ij.cutoff;
+    }
+
+  // the kernel is specialised on these, so they must agree over all type pairs
+  const CoeffInput &first = input[1 * ntypes1 + 1];
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      const CoeffInput &ij = input[i * ntypes1 + j];
+      if (ij.damping != first.damping)
+        error->all(FLERR, "pair gran/jkr/bond: all type pairs must use the same damping model "
+                          "(types 1 1 use {}, types {} {} use {})",
+                   damping_name(first.damping), i, j, damping_name(ij.damping));
+      if (ij.rolling != first.rolling || ij.twisting != first.twisting)
+        error->all(FLERR, "pair gran/jkr/bond: all type pairs must use the same rolling and "
+                          "twisting models (types {} {} differ from types 1 1)", i, j);
+    }
+  damping_model = first.damping;
+  rolling = first.rolling == ROLL_SDS;
+  twisting = first.twisting == TWIST_MARSHALL;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranJKRBond::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "pair gran/jkr/bond requires atom attributes radius and rmass (atom_style "
+                      "sphere)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "pair gran/jkr/bond requires ghost atoms to store velocity (comm_modify "
+                      "vel yes)");
+  if (!atom->tag_enable)
+    error->all(FLERR, "pair gran/jkr/bond requires atom IDs");
+
+  setup_contacts();
+
+  roll_index = 3;
+  twist_index = 3 + 3 * rolling;
+  bond_index = twist_index + twisting;
+  size_history = bond_index + 1;
+  transfer_factor.assign(size_history, -1.0);
+  transfer_factor[bond_index] = 1.0;
+
+  static const auto table = kernel_table(std::make_index_sequence<32>{});
+  kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + (force->newton_pair ? 1 : 0)];
+
+  int irequest = neighbor->request(this, instance_me);
+  neighbor->requests[irequest]->size = 1;
+  neighbor->requests[irequest]->history = 1;
+
+  dt = update->dt;
+
+  if (fix_history == nullptr) {
+    fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
+        kDummyFixId, std::string(kHistoryFixId) + " all NEIGH_HISTORY " + std::to_string(size_history), 1));
+    fix_history->pair = this;
+    history_size_created = size_history;
+    fix_dummy = nullptr;
+  } else if (history_size_created != size_history) {
+    error->all(FLERR, "pair gran/jkr/bond: rolling/twisting models cannot change after the "
+                      "first run (the pair history has a fixed layout)");
+  }
+
+  const int ifreeze = modify->find_fix_by_style("^freeze");
+  freeze_group_bit = ifreeze < 0 ? 0 : modify->fix[ifreeze]->groupbit;
+
+  // largest radius present per type: sets the cutoffs (as in pair granular) and, through
+  // init_one, the ghost cutoff, also right after read_restart
+  const int n = atom->ntypes;
+  std::vector<double> mine(n + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    mine[atom->type[i]] = std::max(mine[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(mine.data(), maxrad.data(), n + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  check_skin();
+  if (!rayleigh_warned) check_time_step();
+}
+
+// A bonded pair in tension stays in the size-based neighbor list only within Ri + Rj + skin.
+void PairGranJKRBond::check_skin()
+{
+  double worst = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (maxrad[i] > 0.0 && maxrad[j] > 0.0) worst = std::max(worst, pulloff(maxrad[i], maxrad[j], i, j));
+  if (worst > 0.0 && neighbor->skin <= worst)
+    error->all(FLERR, "pair gran/jkr/bond: neighbor skin {} m must exceed the JKR pull-off "
+                      "distance {} m, or bonded pairs in tension drop out of the neighbor list",
+               neighbor->skin, worst);
+}
+
+void PairGranJKRBond::check_time_step()
+{
+  double dt_min = 1e300;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int t = atom->type[i];
+    const double r = atom->radius[i];
+    if (!setflag[t][t] || r <= 0.0) continue;
+    const CoeffInput &c = input[t * ntypes1 + t];
+    const double rho = atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
+    const double g = c.e / (2.0 * (1.0 + c.nu));
+    dt_min = std::min(dt_min, cfddem::gran::rayleigh_time_step(r, rho, g, c.nu));
+  }
+  double dt_rayleigh;
+  MPI_Allreduce(&dt_min, &dt_rayleigh, 1, MPI_DOUBLE, MPI_MIN, world);
+  if (dt_rayleigh < 1e300 && update->dt > 0.3 * dt_rayleigh) {
+    if (comm->me == 0)
+      error->warning(FLERR, "pair gran/jkr/bond: timestep {} s exceeds 0.3 of the Rayleigh "
+                            "time step {} s (smallest particle); contacts may be unstable",
+                     update->dt, dt_rayleigh);
+    rayleigh_warned = 1;
+  }
+}
+
+double PairGranJKRBond::pulloff(double ri, double rj, int itype, int jtype) const
+{
+  const Contact &c = contact[itype * ntypes1 + jtype];
+  if (!c.bondable || ri <= 0.0 || rj <= 0.0) return 0.0;
+  return c.pulloff_unit * std::cbrt(ri * rj / (ri + rj));
+}
+
+double PairGranJKRBond::init_one(int i, int j)
+{
+  const double given = cut_type[i * ntypes1 + j];
+  if (given > 0.0) return given;
+  if (cutoff_global > 0.0) return cutoff_global;
+  double rmax = 0.0;
+  for (int k = 1; k <= atom->ntypes; k++) rmax = std::max(rmax, maxrad[k]);
+  if (rmax <= 0.0)
+    error->all(FLERR, "pair gran/jkr/bond: no particle with a positive radius; create the "
+                      "particles before the run or give a cutoff (pair_style gran/jkr/bond CUT)");
+  // a type without particles yet gets the largest radius present
+  const double ri = maxrad[i] > 0.0 ? maxrad[i] : rmax;
+  const double rj = maxrad[j] > 0.0 ? maxrad[j] : rmax;
+  return ri + rj + pulloff(ri, rj, i, j);
+}
+
+double PairGranJKRBond::atom2cut(int i)
+{
+  const double r = atom->radius[i];
+  return 2.0 * r + pulloff(r, r, atom->type[i], atom->type[i]);
+}
+
+double PairGranJKRBond::radii2cut(double r1, double r2)
+{
+  double extra = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = 1; j <= atom->ntypes; j++) extra = std::max(extra, pulloff(r1, r2, i, j));
+  return r1 + r2 + extra;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranJKRBond::modify_params(int narg, char **arg)
+{
+  if (narg == 0)
+    error->all(FLERR, "pair_modify: expected keywords (bond/form yes|no, or the generic "
+                      "pair_modify keywords)");
+  std::vector<char *> rest;
+  for (int iarg = 0; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "bond/form") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair_modify bond/form: expected yes or no");
+      const std::string value = arg[iarg + 1];
+      if (value == "yes") bond_form_pending = 1;
+      else if (value == "no") bond_form_pending = 0;
+      else error->all(FLERR, "pair_modify bond/form: expected yes or no, got '{}'", value);
+      ++iarg;
+    } else
+      rest.push_back(arg[iarg]);
+  }
+  if (!rest.empty()) Pair::modify_params(static_cast<int>(rest.size()), rest.data());
+}
+
+/* ----------------------------------------------------------------------
+   bond every bondable pair in contact now, except pairs broken before
+------------------------------------------------------------------------- */
+
+void PairGranJKRBond::form_bonds()
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    int *touch = firsttouch[i];
+    double *hist_all = firsthistory[i];
+    const Contact *crow = &contact[type[i] * ntypes1];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!crow[type[j]].bondable) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
+      if (!broken_keys.empty() &&
+          std::binary_search(broken_keys.begin(), broken_keys.end(), pair_key(tag[i], tag[j])))
+        continue;
+      hist_all[size_history * jj + bond_index] = 1.0;
+      touch[jj] = 1;
+    }
+  }
+}
+
+// Merge the pairs broken on any rank during this force call into the replicated list.
+void PairGranJKRBond::sync_broken(std::vector<uint64_t> &fresh)
+{
+  int mine = static_cast<int>(fresh.size()), total = 0;
+  MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
+  if (total == 0) return;
+  const int nprocs = comm->nprocs;
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<uint64_t> all(total);
+  MPI_Allgatherv(fresh.data(), mine, MPI_UINT64_T, all.data(), counts.data(), displs.data(),
+                 MPI_UINT64_T, world);
+  std::sort(all.begin(), all.end());
+  std::vector<uint64_t> merged;
+  merged.reserve(broken_keys.size() + all.size());
+  std::merge(broken_keys.begin(), broken_keys.end(), all.begin(), all.end(),
+             std::back_inserter(merged));
+  merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+  broken_keys.swap(merged);
+  fresh.clear();
+}
+
+double PairGranJKRBond::local_intact_bonds() const
+{
+  if (!fix_history || !list) return 0.0;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const bool newton = force->newton_pair;
+  double count = 0.0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const int *touch = fix_history->firstflag[i];
+    const double *hist_all = fix_history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (!touch[jj] || hist_all[size_history * jj + bond_index] == 0.0) continue;
+      const int j = jlist[jj] & NEIGHMASK;
+      // newton off stores a pair with a ghost partner on both sides: count it once
+      if (newton || j < nlocal || tag[i] < tag[j]) count += 1.0;
+    }
+  }
+  return count;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranJKRBond::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (bond_form_pending) {
+    form_bonds();
+    bond_form_pending = 0;
+  }
+  (this->*kernel)(eflag, vflag);
+  sync_broken(fresh_local);
+}
+
+template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
+void PairGranJKRBond::compute_kernel(int, int)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int nh = size_history;
+  const int ib = bond_index;
+  const int ir = roll_index;
+  const int it = twist_index;
+  const bool history_update = !update->setupflag;
+  const double step = dt;
+  const int freeze_bit = freeze_group_bit;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+  const Contact *ctab = contact.data();
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double radi = radius[i];
+    const Contact *crow = ctab + type[i] * ntypes1;
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    int *touch = firsttouch[i];
+    double *hist_all = firsthistory[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xi - x[j][0], dely = yi - x[j][1], delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radj = radius[j];
+      const double radsum = radi + radj;
+      double *hist = hist_all + nh * jj;
+
+      if (rsq >= radsum * radsum) {
+        if (!touch[jj]) continue;
+        // a bonded pair beyond contact holds until the JKR pull-off separation
+        bool holds = false;
+        if (hist[ib] != 0.0) {
+          const double dist_po = radsum + crow[type[j]].pulloff_unit * std::cbrt(radi * radj / radsum);
+          holds = rsq < dist_po * dist_po;
+          if (!holds) fresh_local.push_back(pair_key(tag[i], tag[j]));
+        }
+        if (!holds) {
+          touch[jj] = 0;
+          for (int k = 0; k < nh; k++) hist[k] = 0.0;
+          continue;
+        }
+      }
+
+      {
+      const Contact &c = crow[type[j]];
+      touch[jj] = 1;
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
+      const double reff = radi * radj / radsum;
+      const double delta = radsum - r;
+      const bool bonded = hist[ib] != 0.0;
+
+      // normal elastic force and contact radius
+      double a, fne, fcrit_shift;
+      if (bonded) {
+        const double kr = c.kr_unit * reff;
+        const double xs = cfddem::gran::jkr_sqrt_contact_radius(delta * reff, kr);
+        a = xs * xs;
+        const double xs3 = a * xs;
+        fne = c.e43 * a * a * a / reff - 4.0 * c.kr_unit * c.e_eff * xs3;
+        fcrit_shift = 6.0 * kPi * c.gamma * reff;    // 2 x pull-off force
+      } else {
+        a = std::sqrt(delta * reff);
+        fne = c.e43 * a * delta;
+        fcrit_shift = 0.0;
+      }
+
+      // relative velocity
+      const double vr1 = v[i][0] - v[j][0], vr2 = v[i][1] - v[j][1], vr3 = v[i][2] - v[j][2];
+      const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
+
+      double damp_normal;
+      if (DAMPING == DAMP_VELOCITY) {
+        damp_normal = 1.0;
+      } else {
+        double meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+        if (mask[i] & freeze_bit) meff = rmass[j];
+        if (mask[j] & freeze_bit) meff = rmass[i];
+        if (DAMPING == DAMP_MASS_VELOCITY) damp_normal = meff;
+        else if (DAMPING == DAMP_VISCOELASTIC) damp_normal = a * meff;
+        else damp_normal = std::sqrt(meff * c.e43 * a);
+      }
+      const double damp_prefactor = c.eta * damp_normal;
+      const double fdamp = -damp_prefactor * vnnr;
+      const double fntot = fne + fdamp;
+      const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);
+
+      // tangential (Mindlin with history, Coulomb limit)
+      const double wr1 = radi * omega[i][0] + radj * omega[j][0];
+      const double wr2 = radi * omega[i][1] + radj * omega[j][1];
+      const double wr3 = radi * omega[i][2] + radj * omega[j][2];
+      const double vtr1 = vr1 - nx * vnnr - (nz * wr2 - ny * wr3);
+      const double vtr2 = vr2 - ny * vnnr - (nx * wr3 - nz * wr1);
+      const double vtr3 = vr3 - nz * vnnr - (ny * wr1 - nx * wr2);
+
+      const double fscrit = c.mu * fncrit;
+      const double kt = c.kt * a;
+      const double damp_t = c.xgammat * damp_prefactor;
+      if (history_update) {
+        const double rsht = hist[0] * nx + hist[1] * ny + hist[2] * nz;
+        if (std::fabs(rsht) * kt > kFrameEpsilon * fscrit) {
+          // rotate the stored displacement into the current tangent plane, same length
+          const double mag = std::sqrt(hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2]);
+          hist[0] -= rsht * nx;
+          hist[1] -= rsht * ny;
+          hist[2] -= rsht * nz;
+          const double prj = std::sqrt(hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2]);
+          const double scale = prj > 0.0 ? mag / prj : 0.0;
+          hist[0] *= scale;
+          hist[1] *= scale;
+          hist[2] *= scale;
+        }
+        hist[0] += vtr1 * step;
+        hist[1] += vtr2 * step;
+        hist[2] += vtr3 * step;
+      }
+      double fs1 = -kt * hist[0] - damp_t * vtr1;
+      double fs2 = -kt * hist[1] - damp_t * vtr2;
+      double fs3 = -kt * hist[2] - damp_t * vtr3;
+      const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+      if (fs > fscrit) {
+        if (hist[0] != 0.0 || hist[1] != 0.0 || hist[2] != 0.0) {
+          const double ratio = fscrit / fs;
+          hist[0] = -(ratio * fs1 + damp_t * vtr1) / kt;
+          hist[1] = -(ratio * fs2 + damp_t * vtr2) / kt;
+          hist[2] = -(ratio * fs3 + damp_t * vtr3) / kt;
+          fs1 *= ratio;
+          fs2 *= ratio;
+          fs3 *= ratio;
+        } else
+          fs1 = fs2 = fs3 = 0.0;
+      }
+
+      double relrot1 = 0.0, relrot2 = 0.0, relrot3 = 0.0;
+      if (ROLLING || TWISTING) {
+        relrot1 = omega[i][0] - omega[j][0];
+        relrot2 = omega[i][1] - omega[j][1];
+        relrot3 = omega[i][2] - omega[j][2];
+      }
+
+      // rolling resistance (SDS, rolling velocity of Wang et al. 2015)
+      double tr1 = 0.0, tr2 = 0.0, tr3 = 0.0;
+      if (ROLLING) {
+        const double vrl1 = reff * (relrot2 * nz - relrot3 * ny);
+        const double vrl2 = reff * (relrot3 * nx - relrot1 * nz);
+        const double vrl3 = reff * (relrot1 * ny - relrot2 * nx);
+        double *hr = hist + ir;
+        const double frcrit = c.muroll * fncrit;
+        if (history_update) {
+          const double rdn = hr[0] * nx + hr[1] * ny + hr[2] * nz;
+          if (std::fabs(rdn) * c.kroll > kFrameEpsilon * frcrit) {
+            const double mag = std::sqrt(hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]);
+            hr[0] -= rdn * nx;
+            hr[1] -= rdn * ny;
+            hr[2] -= rdn * nz;
+            const double prj = std::sqrt(hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]);
+            const double scale = prj > 0.0 ? mag / prj : 0.0;
+            hr[0] *= scale;
+            hr[1] *= scale;
+            hr[2] *= scale;
+          }
+          hr[0] += vrl1 * step;
+          hr[1] += vrl2 * step;
+          hr[2] += vrl3 * step;
+        }
+        double fr1 = -c.kroll * hr[0] - c.gammaroll * vrl1;
+        double fr2 = -c.kroll * hr[1] - c.gammaroll * vrl2;
+        double fr3 = -c.kroll * hr[2] - c.gammaroll * vrl3;
+        const double fr = std::sqrt(fr1 * fr1 + fr2 * fr2 + fr3 * fr3);
+        if (fr > frcrit) {
+          if (hr[0] != 0.0 || hr[1] != 0.0 || hr[2] != 0.0) {
+            const double ratio = frcrit / fr;
+            hr[0] = -(ratio * fr1 + c.gammaroll * vrl1) / c.kroll;
+            hr[1] = -(ratio * fr2 + c.gammaroll * vrl2) / c.kroll;
+            hr[2] = -(ratio * fr3 + c.gammaroll * vrl3) / c.kroll;
+            fr1 *= ratio;
+            fr2 *= ratio;
+            fr3 *= ratio;
+          } else
+            fr1 = fr2 = fr3 = 0.0;
+        }
+        tr1 = reff * (ny * fr3 - nz * fr2);
+        tr2 = reff * (nz * fr1 - nx * fr3);
+        tr3 = reff * (nx * fr2 - ny * fr1);
+      }
+
+      // twisting (Marshall 2009: stiffness, damping and limit from the Mindlin contact)
+      double tt1 = 0.0, tt2 = 0.0, tt3 = 0.0;
+      if (TWISTING) {
+        const double twist_rate = relrot1 * nx + relrot2 * ny + relrot3 * nz;
+        const double k_twist = 0.5 * kt * a * a;
+        const double damp_twist = 0.5 * damp_t * a * a;
+        const double mtcrit = 2.0 / 3.0 * a * c.mu * fncrit;
+        if (history_update) hist[it] += twist_rate * step;
+        double mt = -k_twist * hist[it] - damp_twist * twist_rate;
+        if (std::fabs(mt) > mtcrit) {
+          const double sign = (twist_rate > 0.0) - (twist_rate < 0.0);
+          hist[it] = (mtcrit * sign - damp_twist * twist_rate) / k_twist;
+          mt = -mtcrit * sign;
+        }
+        tt1 = mt * nx;
+        tt2 = mt * ny;
+        tt3 = mt * nz;
+      }
+
+      const double fx = nx * fntot + fs1;
+      const double fy = ny * fntot + fs2;
+      const double fz = nz * fntot + fs3;
+      f[i][0] += fx;
+      f[i][1] += fy;
+      f[i][2] += fz;
+
+      const double tor1 = ny * fs3 - nz * fs2;
+      const double tor2 = nz * fs1 - nx * fs3;
+      const double tor3 = nx * fs2 - ny * fs1;
+      const double arm_i = radi - 0.5 * delta;
+      torque[i][0] += -arm_i * tor1 + tt1 + tr1;
+      torque[i][1] += -arm_i * tor2 + tt2 + tr2;
+      torque[i][2] += -arm_i * tor3 + tt3 + tr3;
+
+      if (NEWTON || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+        const double arm_j = radj - 0.5 * delta;
+        torque[j][0] += -arm_j * tor1 - tt1 - tr1;
+        torque[j][1] += -arm_j * tor2 - tt2 - tr2;
+        torque[j][2] += -arm_j * tor3 - tt3 - tr3;
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, NEWTON, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
+      }
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <std::size_t... I>
+std::array<PairGranJKRBond::Kernel, sizeof...(I)>
+PairGranJKRBond::kernel_table(std::index_sequence<I...>)
+{
+  return {{&PairGranJKRBond::compute_kernel<int(I / 8), bool((I / 4) % 2), bool((I / 2) % 2),
+                                            bool(I % 2)>...}};
+}
+
+void PairGranJKRBond::transfer_history(double *source, double *target)
+{
+  for (int k = 0; k < size_history; k++) target[k] = transfer_factor[k] * source[k];
+}
+
+void PairGranJKRBond::reset_dt() { dt = update->dt; }
+
+double PairGranJKRBond::memory_usage()
+{
+  return Pair::memory_usage() + broken_keys.capacity() * sizeof(uint64_t) +
+      (input.capacity() * sizeof(CoeffInput) + contact.capacity() * sizeof(Contact));
+}
+
+/* ----------------------------------------------------------------------
+   restart: coefficients as given, global cutoff, pending bond/form and the broken pairs;
+   the per-pair history is saved by its FixNeighHistory
+------------------------------------------------------------------------- */
+
+void PairGranJKRBond::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) fwrite(&input[i * ntypes1 + j], sizeof(CoeffInput), 1, fp);
+    }
+}
+
+void PairGranJKRBond::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        CoeffInput in;
+        if (me == 0) utils::sfread(FLERR, &in, sizeof(CoeffInput), 1, fp, nullptr, error);
+        MPI_Bcast(&in, sizeof(CoeffInput), MPI_BYTE, 0, world);
+        input[i * ntypes1 + j] = input[j * ntypes1 + i] = in;
+      }
+    }
+}
+
+void PairGranJKRBond::write_restart_settings(FILE *fp)
+{
+  fwrite(&cutoff_global, sizeof(double), 1, fp);
+  fwrite(&bond_form_pending, sizeof(int), 1, fp);
+  const bigint nbroken = static_cast<bigint>(broken_keys.size());
+  fwrite(&nbroken, sizeof(bigint), 1, fp);
+  if (nbroken > 0) fwrite(broken_keys.data(), sizeof(uint64_t), broken_keys.size(), fp);
+}
+
+void PairGranJKRBond::read_restart_settings(FILE *fp)
+{
+  bigint nbroken = 0;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &cutoff_global, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &bond_form_pending, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &nbroken, sizeof(bigint), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&cutoff_global, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&bond_form_pending, 1, MPI_INT, 0, world);
+  MPI_Bcast(&nbroken, 1, MPI_LMP_BIGINT, 0, world);
+  broken_keys.resize(nbroken);
+  if (comm->me == 0 && nbroken > 0)
+    utils::sfread(FLERR, broken_keys.data(), sizeof(uint64_t), nbroken, fp, nullptr, error);
+  if (nbroken > 0) MPI_Bcast(broken_keys.data(), static_cast<int>(nbroken), MPI_UINT64_T, 0, world);
+}

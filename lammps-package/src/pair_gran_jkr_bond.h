@@ -1,0 +1,120 @@
+// pair_style gran/jkr/bond: JKR-cohesive granular contacts that are bonded on request
+// (pair_modify bond/form yes) and break irreversibly at the JKR pull-off distance; all
+// other contacts are Hertz-Mindlin without cohesion. pair_coeff follows LAMMPS pair
+// granular for the sub-models supported. See lammps-package/doc/pair_gran_jkr_bond.md.
+#ifndef CFDDEM_PAIR_GRAN_JKR_BOND_H
+#define CFDDEM_PAIR_GRAN_JKR_BOND_H
+
+#include "pair.h"
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairGranJKRBond : public Pair {
+ public:
+  enum NormalModel { NORMAL_JKR = 0, NORMAL_HERTZ_MATERIAL = 1 };
+  enum DampingModel { DAMP_VELOCITY = 0, DAMP_MASS_VELOCITY, DAMP_VISCOELASTIC, DAMP_TSUJI };
+  enum TangentialModel { TANGENTIAL_MINDLIN = 0 };
+  enum RollingModel { ROLL_NONE = 0, ROLL_SDS };
+  enum TwistingModel { TWIST_NONE = 0, TWIST_MARSHALL };
+
+  PairGranJKRBond(class LAMMPS *);
+  ~PairGranJKRBond() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void modify_params(int, char **) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void reset_dt() override;
+  void transfer_history(double *, double *) override;
+  double atom2cut(int) override;
+  double radii2cut(double, double) override;
+  double memory_usage() override;
+
+  // For compute gran/bonds: intact bonds held by this rank, each pair counted once
+  // over all ranks (fractional weights never needed: ties are broken by atom IDs).
+  double local_intact_bonds() const;
+  // Broken pairs so far, identical on every rank: keys (min tag << 32 | max tag), sorted.
+  const std::vector<uint64_t> &broken_pairs() const { return broken_keys; }
+  static uint64_t pair_key(tagint a, tagint b);
+
+ protected:
+  // Per type pair, everything the force kernel needs, in SI units.
+  struct Contact {
+    double e_eff;          // E* (Pa)
+    double e43;            // 4/3 E*
+    double eta;            // damping coefficient (after tsuji conversion)
+    double gamma;          // surface energy (J/m^2); 0 for hertz/material
+    double kr_unit;        // sqrt(pi gamma / E*): kR / R of the JKR closed form
+    double pulloff_unit;   // delta_po / R*^(1/3)
+    double kt;             // Mindlin stiffness per unit contact radius, 8 G* or given (Pa)
+    double xgammat;        // tangential damping relative to normal
+    double mu;             // Coulomb friction
+    double kroll, gammaroll, muroll;    // rolling sds
+    double crit_damp;      // 1 if the Coulomb limit includes the damping force (hertz/material)
+    int bondable;          // jkr with gamma > 0
+  };
+
+  // As given on pair_coeff (for mixing and restart).
+  struct CoeffInput {
+    int normal, damping, tangential, rolling, twisting;
+    double e, eta, nu, gamma;
+    double kt;    // < 0: NULL (from E, nu)
+    double xgammat, mu;
+    double kroll, gammaroll, muroll;
+    double cutoff;    // < 0: from radii
+  };
+
+  template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
+  void compute_kernel(int eflag, int vflag);
+  void form_bonds();
+  void sync_broken(std::vector<uint64_t> &fresh);
+  void allocate();
+  void setup_contacts();
+  void check_skin();
+  double pulloff(double ri, double rj, int itype, int jtype) const;
+  void check_time_step();
+  void parse_coeff_words(int narg, char **arg, CoeffInput &in);
+
+  std::vector<CoeffInput> input;     // (n+1)^2, as given or mixed
+  std::vector<Contact> contact;      // (n+1)^2
+  std::vector<double> cut_type;      // (n+1)^2 cutoff per type pair
+  std::vector<double> maxrad;        // per type, max radius present (m)
+  int ntypes1 = 0;                   // atom->ntypes + 1
+
+  double cutoff_global = -1.0;
+  double dt = 0.0;
+  int damping_model = DAMP_VISCOELASTIC;
+  int rolling = 0, twisting = 0;
+  int size_history = 0, roll_index = 0, twist_index = 0, bond_index = 0;
+  int bond_form_pending = 0;
+  int freeze_group_bit = 0;
+  int rayleigh_warned = 0;
+
+  std::vector<uint64_t> broken_keys;    // sorted, replicated on all ranks
+  std::vector<uint64_t> fresh_local;    // broken on this rank during this force call
+  std::vector<double> transfer_factor;  // history sign under i <-> j exchange
+
+  using Kernel = void (PairGranJKRBond::*)(int, int);
+  Kernel kernel = nullptr;    // chosen once in init_style from the sub-models
+  template <std::size_t... I>
+  static std::array<Kernel, sizeof...(I)> kernel_table(std::index_sequence<I...>);
+  int history_size_created = 0;
+
+  class FixDummy *fix_dummy = nullptr;
+  class FixNeighHistory *fix_history = nullptr;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,197 @@
+#include "gran_pair_helpers.h"
+
+#include "cfddem_lammps.h"
+
+#include "atom.h"
+#include "input.h"
+#include "lammps.h"
+#include "variable.h"
+
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <vector>
+
+namespace gran_test {
+
+namespace {
+
+void ensure_mpi()
+{
+  struct Session {
+    Session()
+    {
+      int up = 0;
+      MPI_Initialized(&up);
+      if (!up) {
+        MPI_Init(nullptr, nullptr);
+        owner = true;
+      }
+    }
+    ~Session()
+    {
+      int down = 0;
+      MPI_Finalized(&down);
+      if (owner && !down) MPI_Finalize();
+    }
+    bool owner = false;
+  };
+  static Session session;
+}
+
+std::string slurp(const std::filesystem::path &p)
+{
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}    // namespace
+
+Lmp::Lmp()
+{
+  ensure_mpi();
+  std::vector<std::string> words = {"gran_test", "-log", "none", "-screen", "none", "-nocite"};
+  std::vector<char *> argv;
+  for (auto &w : words) argv.push_back(w.data());
+  lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
+  if (cfddem_register(lmp_) <= 0) throw std::runtime_error("cfddem_register registered nothing");
+}
+
+Lmp::~Lmp() { delete lmp_; }
+
+void Lmp::cmd(const std::string &line) { lmp_->input->one(line); }
+
+void Lmp::cmds(const std::string &text)
+{
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t") != std::string::npos) cmd(line);
+}
+
+double Lmp::equal(const std::string &expression)
+{
+  return lmp_->input->variable->compute_equal(expression);
+}
+
+PerAtom Lmp::per_atom(const std::string &name)
+{
+  LAMMPS_NS::Atom *atom = lmp_->atom;
+  double **data = name == "x" ? atom->x
+      : name == "v"           ? atom->v
+      : name == "f"           ? atom->f
+      : name == "omega"       ? atom->omega
+      : name == "torque"      ? atom->torque
+                              : nullptr;
+  if (!data) throw std::runtime_error("unknown per-atom field " + name);
+  PerAtom out;
+  for (int i = 0; i < atom->nlocal; i++)
+    out[atom->tag[i]] = {data[i][0], data[i][1], data[i][2]};
+  return out;
+}
+
+double max_rel_diff(const PerAtom &a, const PerAtom &b)
+{
+  double diff = 0.0, scale = 0.0;
+  for (const auto &[id, vb] : b) {
+    auto it = a.find(id);
+    if (it == a.end()) return INFINITY;
+    for (int k = 0; k < 3; k++) {
+      diff = std::fmax(diff, std::fabs(it->second[k] - vb[k]));
+      scale = std::fmax(scale, std::fabs(vb[k]));
+    }
+  }
+  if (a.size() != b.size()) return INFINITY;
+  return scale > 0.0 ? diff / scale : diff;
+}
+
+std::string packing_setup(int nx, int ny, int nz, bool newton, double speed)
+{
+  const double spacing = 1.98e-3;    // m, diameter 2 mm: 1 % overlap
+  std::ostringstream s;
+  s << std::setprecision(17);
+  s << "units si\natom_style sphere\natom_modify map array\nboundary p p p\n"
+    << "newton " << (newton ? "on" : "off") << "\ncomm_modify vel yes\n"
+    << "lattice sc " << spacing << "\n"
+    << "region box block 0 " << nx << " 0 " << ny << " 0 " << nz << "\n"
+    << "create_box 1 box\ncreate_atoms 1 box\n"
+    << "displace_atoms all random 1.5e-5 1.5e-5 1.5e-5 4711 units box\n"
+    << "variable d atom 2.0e-3*(1.0+0.004*(random(-1,1,1234)))\n"
+    << "set group all diameter v_d\nset group all density 2650\n"
+    << "variable vx atom " << speed << "*random(-1,1,11)\n"
+    << "variable vy atom " << speed << "*random(-1,1,12)\n"
+    << "variable vz atom " << speed << "*random(-1,1,13)\n"
+    << "variable wx atom " << 1e3 * speed << "*random(-1,1,14)\n"
+    << "variable wy atom " << 1e3 * speed << "*random(-1,1,15)\n"
+    << "variable wz atom " << 1e3 * speed << "*random(-1,1,16)\n"
+    << "velocity all set v_vx v_vy v_vz\n"
+    << "set group all omega v_wx v_wy v_wz\n"
+    << "neighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
+    << "timestep 1e-6\nfix integrate all nve/sphere\n";
+  return s.str();
+}
+
+std::string pair_lines(const std::string &style, const std::string &coeff_words)
+{
+  return "pair_style " + style + "\npair_coeff * * " + coeff_words + "\n";
+}
+
+Proc run_lmp(const std::string &input_text, int nprocs)
+{
+  namespace fs = std::filesystem;
+  std::string pattern = (fs::temp_directory_path() / "gran_test_XXXXXX").string();
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  if (!mkdtemp(buf.data())) throw std::runtime_error("mkdtemp failed");
+  const fs::path dir = buf.data();
+  std::ofstream(dir / "in.test") << input_text;
+  std::string line = "cd '" + dir.string() + "' && timeout 120 ";
+  if (nprocs > 1) line += "mpirun --oversubscribe -np " + std::to_string(nprocs) + " ";
+  line += std::string("'") + CFDDEM_LMP + "' -in in.test -log none > out.txt 2>&1 < /dev/null";
+  Proc p;
+  const int status = std::system(line.c_str());
+  if (status != -1 && WIFEXITED(status)) p.exit_code = WEXITSTATUS(status);
+  p.output = slurp(dir / "out.txt");
+  fs::remove_all(dir);
+  return p;
+}
+
+void write_reference(const std::string &path, const std::map<std::string, PerAtom> &blocks)
+{
+  std::ofstream out(path);
+  out << "# pair gran/jkr/bond reference (regenerate with CFDDEM_REGENERATE=1)\n";
+  out << std::setprecision(17);
+  for (const auto &[name, block] : blocks)
+    for (const auto &[id, v] : block)
+      out << name << ' ' << id << ' ' << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+}
+
+std::map<std::string, PerAtom> read_reference(const std::string &path)
+{
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read reference " + path);
+  std::map<std::string, PerAtom> blocks;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::string name;
+    int id;
+    std::array<double, 3> v;
+    s >> name >> id >> v[0] >> v[1] >> v[2];
+    blocks[name][id] = v;
+  }
+  return blocks;
+}
+
+}    // namespace gran_test

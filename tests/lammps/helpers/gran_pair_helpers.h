@@ -1,0 +1,61 @@
+// Helpers of the pair gran/jkr/bond and compute gran/bonds tests: an in-process LAMMPS with
+// the cfddem styles, per-atom vectors keyed by atom ID, a small packing, subprocess runs of
+// lmp_cfddem, and a plain-text reference-file format ("name id x y z" lines).
+#ifndef CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
+#define CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
+
+#include <array>
+#include <map>
+#include <string>
+
+namespace LAMMPS_NS {
+class LAMMPS;
+}
+
+namespace gran_test {
+
+using PerAtom = std::map<int, std::array<double, 3>>;    // atom ID -> 3-vector
+
+class Lmp {
+ public:
+  Lmp();
+  ~Lmp();
+  Lmp(const Lmp &) = delete;
+  Lmp &operator=(const Lmp &) = delete;
+  LAMMPS_NS::LAMMPS *get() { return lmp_; }
+  void cmd(const std::string &line);
+  void cmds(const std::string &text);    // one command per line
+  double equal(const std::string &expression);
+  // "x", "v", "f", "omega" or "torque" of the owned atoms (single-rank runs).
+  PerAtom per_atom(const std::string &name);
+
+ private:
+  LAMMPS_NS::LAMMPS *lmp_ = nullptr;
+};
+
+// max |a - b| over atoms and components divided by max |b| (0 if both vanish).
+double max_rel_diff(const PerAtom &a, const PerAtom &b);
+
+// A periodic simple-cubic packing of nx*ny*nz spheres of about 2 mm (SI units), spacing
+// slightly below the diameter so axial neighbours overlap by about 1 %, jittered positions
+// and diameters, small random velocities and spins. Diagonal neighbours never touch, so the
+// contact set is fixed for short runs. Ends before pair_style.
+std::string packing_setup(int nx, int ny, int nz, bool newton, double speed = 1e-3);
+
+// Pair style lines with the pair_coeff words of the tests.
+std::string pair_lines(const std::string &style, const std::string &coeff_words);
+
+struct Proc {
+  int exit_code = -1;
+  std::string output;    // stdout and stderr
+};
+// Runs CFDDEM_LMP on input_text in a new temporary folder ([mpirun -np n] if nprocs > 1).
+Proc run_lmp(const std::string &input_text, int nprocs = 1);
+
+// Reference files: lines "<block> <id> <x> <y> <z>", '#' comments.
+void write_reference(const std::string &path, const std::map<std::string, PerAtom> &blocks);
+std::map<std::string, PerAtom> read_reference(const std::string &path);
+
+}    // namespace gran_test
+
+#endif

@@ -1,0 +1,200 @@
+// pair gran/jkr/bond on two (or three) particles against closed forms: the JKR
+// force-overlap relation across compression and tension (contact radius solved here by
+// bisection, independently of the style's closed form), breakage exactly at the JKR pull-off
+// distance, Hertz without cohesion after breakage and for pairs that were never bonded.
+#include "gran_jkr_bond_kernels.h"
+#include "helpers/gran_pair_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <iomanip>
+
+namespace {
+
+using namespace cfddem::gran;
+
+constexpr double kRadius = 1e-3;     // m
+constexpr double kE = 1e6;           // Pa
+constexpr double kNu = 0.3;
+constexpr double kGamma = 1.0;       // J/m^2
+const double kReff = 0.5 * kRadius;
+const double kEeff = kE / (2.0 * (1.0 - kNu * kNu));
+
+// Contact radius on the stable JKR branch (a above the force minimum) for overlap delta.
+double contact_radius_by_bisection(double delta)
+{
+  double lo = std::cbrt(9.0 * kPi * kGamma * kReff * kReff / (4.0 * kEeff));    // force minimum
+  double hi = 2.0 * lo;
+  while (jkr_overlap(hi, kReff, kEeff, kGamma) < delta) hi *= 2.0;
+  for (int it = 0; it < 200; it++) {
+    const double mid = 0.5 * (lo + hi);
+    (jkr_overlap(mid, kReff, kEeff, kGamma) < delta ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double pulloff() { return jkr_pulloff_distance(kReff, kEeff, kGamma); }
+
+std::string two_particles(double separation, const std::string &extra = "")
+{
+  std::ostringstream s;
+  s << std::setprecision(17)
+    << "units si\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
+    << "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box\ncreate_box 1 box\n"
+    << "create_atoms 1 single 0 0 0 units box\n"
+    << "create_atoms 1 single " << separation << " 0 0 units box\n"
+    << "create_atoms 1 single 0.008 0 0 units box\n"
+    << "set group all diameter " << 2 * kRadius << "\nset group all density 2650\n"
+    << "pair_style gran/jkr/bond\n"
+    << "pair_coeff * * jkr " << kE << " 0.0 " << kNu << " " << kGamma
+    << " tangential mindlin NULL 0.0 0.5\n"
+    << "neighbor 2e-4 bin\ntimestep 1e-6\ncompute bonds all gran/bonds\n"
+    << "thermo_style custom step c_bonds[1] c_bonds[2]\n" << extra;
+  return s.str();
+}
+
+struct TwoBody {
+  gran_test::Lmp lmp;
+  explicit TwoBody(double separation) { lmp.cmds(two_particles(separation)); }
+  void place(int id, double x)
+  {
+    std::ostringstream s;
+    s << std::setprecision(17) << "set atom " << id << " x " << x;
+    lmp.cmd(s.str());
+  }
+  // Normal force on atom 1 from atom 2 along +x, repulsive positive (N).
+  double normal_force()
+  {
+    lmp.cmd("run 0");
+    return -lmp.per_atom("f").at(1)[0];
+  }
+  double intact() { return lmp.equal("c_bonds[1]"); }
+  double broken() { return lmp.equal("c_bonds[2]"); }
+};
+
+TEST(JkrKernels, ClosedFormContactRadiusInvertsOverlap)
+{
+  for (double ratio : {-0.9999, -0.9, -0.5, 0.0, 0.3, 1.0, 5.0, 50.0, 500.0}) {
+    const double delta = ratio * pulloff();
+    const double a = jkr_contact_radius(delta, kReff, kEeff, kGamma);
+    EXPECT_NEAR(jkr_overlap(a, kReff, kEeff, kGamma), delta, 1e-12 * kReff) << ratio;
+    EXPECT_NEAR(a, contact_radius_by_bisection(delta), 1e-11 * a) << ratio;
+  }
+}
+
+TEST(JkrKernels, PulloffDistanceIsOverlapAtForceMinimum)
+{
+  const double a_c = std::cbrt(9.0 * kPi * kGamma * kReff * kReff / (4.0 * kEeff));
+  EXPECT_NEAR(-jkr_overlap(a_c, kReff, kEeff, kGamma), pulloff(), 1e-12 * pulloff());
+  EXPECT_NEAR(jkr_normal_force(a_c, kReff, kEeff, kGamma), -jkr_pulloff_force(kReff, kGamma),
+              1e-12 * jkr_pulloff_force(kReff, kGamma));
+  // DESIGN.md 5 numbers: 2 mm spheres, E = 1 MPa, gamma = 1 J/m^2 -> about 14.5 um
+  EXPECT_NEAR(pulloff(), 1.453e-5, 0.01e-5);
+}
+
+TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)
+{
+  TwoBody sys(2 * kRadius - 0.2 * pulloff());
+  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.normal_force();
+  ASSERT_EQ(sys.intact(), 1.0);
+  for (double ratio : {5.0, 2.0, 1.0, 0.2, 0.0, -0.3, -0.7, -0.95, -0.999}) {
+    const double delta = ratio * pulloff();
+    sys.place(2, 2 * kRadius - delta);
+    const double expected = jkr_normal_force(contact_radius_by_bisection(delta), kReff, kEeff, kGamma);
+    EXPECT_NEAR(sys.normal_force(), expected, 1e-9 * std::fabs(expected) + 1e-14) << ratio;
+    EXPECT_EQ(sys.intact(), 1.0) << ratio;
+  }
+  EXPECT_EQ(sys.broken(), 0.0);
+}
+
+TEST(PairGranJkrBond, BreaksAtPulloffDistanceThenHertzWithoutCohesion)
+{
+  TwoBody sys(2 * kRadius - 0.5 * pulloff());
+  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.normal_force();
+  // just inside the pull-off separation: bonded, force at the pull-off force
+  sys.place(2, 2 * kRadius + pulloff() * (1.0 - 1e-6));
+  EXPECT_NEAR(sys.normal_force(), -jkr_pulloff_force(kReff, kGamma),
+              1e-4 * jkr_pulloff_force(kReff, kGamma));
+  EXPECT_EQ(sys.intact(), 1.0);
+  EXPECT_EQ(sys.broken(), 0.0);
+  // just beyond: broken for good
+  sys.place(2, 2 * kRadius + pulloff() * (1.0 + 1e-6));
+  EXPECT_EQ(sys.normal_force(), 0.0);
+  EXPECT_EQ(sys.intact(), 0.0);
+  EXPECT_EQ(sys.broken(), 1.0);
+  // back to a shallow overlap and in tension again: Hertz, no cohesion
+  const double delta = 0.3 * pulloff();
+  sys.place(2, 2 * kRadius - delta);
+  const double hertz = 4.0 / 3.0 * kEeff * std::sqrt(kReff) * std::pow(delta, 1.5);
+  EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
+  sys.place(2, 2 * kRadius + 0.5 * pulloff());
+  EXPECT_EQ(sys.normal_force(), 0.0);
+  // a new bond/form while the broken pair touches again does not re-bond it
+  sys.place(2, 2 * kRadius - delta);
+  sys.lmp.cmd("pair_modify bond/form yes");
+  EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
+  EXPECT_EQ(sys.intact(), 0.0);
+  EXPECT_EQ(sys.broken(), 1.0);
+}
+
+TEST(PairGranJkrBond, BreakageSurvivesSeparationBeyondNeighborRange)
+{
+  TwoBody sys(2 * kRadius - 0.5 * pulloff());
+  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.normal_force();
+  sys.place(2, 2 * kRadius + 2.0 * pulloff());
+  sys.normal_force();
+  ASSERT_EQ(sys.broken(), 1.0);
+  sys.place(2, 0.004);    // far outside the neighbor list: the pair history is gone
+  sys.normal_force();
+  const double delta = 0.3 * pulloff();
+  sys.place(2, 2 * kRadius - delta);
+  sys.lmp.cmd("pair_modify bond/form yes");
+  const double hertz = 4.0 / 3.0 * kEeff * std::sqrt(kReff) * std::pow(delta, 1.5);
+  EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
+  EXPECT_EQ(sys.intact(), 0.0);
+}
+
+TEST(PairGranJkrBond, NeverBondedPairIsHertzWithoutCohesion)
+{
+  const double delta = 0.4 * pulloff();
+  TwoBody sys(2 * kRadius - delta);
+  const double hertz = 4.0 / 3.0 * kEeff * std::sqrt(kReff) * std::pow(delta, 1.5);
+  EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
+  sys.place(2, 2 * kRadius + 0.2 * pulloff());
+  EXPECT_EQ(sys.normal_force(), 0.0);
+  // bond/form while apart bonds nothing; the later contact stays Hertz
+  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.normal_force();
+  sys.place(2, 2 * kRadius - delta);
+  EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
+  sys.place(2, 2 * kRadius + 0.2 * pulloff());
+  EXPECT_EQ(sys.normal_force(), 0.0);
+  EXPECT_EQ(sys.intact(), 0.0);
+  EXPECT_EQ(sys.broken(), 0.0);
+}
+
+TEST(PairGranJkrBond, ContactsMadeAfterBondFormDoNotBond)
+{
+  TwoBody sys(2 * kRadius - 0.3 * pulloff());
+  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.normal_force();
+  ASSERT_EQ(sys.intact(), 1.0);
+  // atom 3 comes into contact with atom 2 later
+  const double x2 = 2 * kRadius - 0.3 * pulloff();
+  const double delta = 0.3 * pulloff();
+  sys.place(3, x2 + 2 * kRadius - delta);
+  sys.lmp.cmd("run 0");
+  const double hertz = 4.0 / 3.0 * kEeff * std::sqrt(kReff) * std::pow(delta, 1.5);
+  EXPECT_NEAR(sys.lmp.per_atom("f").at(3)[0], hertz, 1e-12 * hertz);
+  EXPECT_EQ(sys.intact(), 1.0);
+  sys.place(3, x2 + 2 * kRadius + 0.2 * pulloff());
+  sys.lmp.cmd("run 0");
+  EXPECT_EQ(sys.lmp.per_atom("f").at(3)[0], 0.0);
+}
+
+}    // namespace
