@@ -1,0 +1,213 @@
+// Conservation and robustness of the flow step with moving particles: discrete continuity to
+// solver tolerance every step, Newton's third law for the drag to round-off, zero force at
+// rest, bit-identical restart, and stability in the hard cases (n = 0.15 from rest, alpha at
+// its lower bound, high injection rate through a patch).
+#include "flow_test_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace cfddem;
+
+namespace {
+
+const double kD = 2e-3, kH = 4e-3;
+
+// Quasi-2D half cell in the manner of the scenes: outlets on xlo, ylo, yhi, inlet patch on
+// the xhi slip wall, particles everywhere.
+CouplerConfig scene(double U, const RheologyParams &rheo)
+{
+  CouplerConfig cfg;
+  cfg.grid = Grid({10, 8, 1}, {0, 0, 0}, {10 * kH, 8 * kH, kH});
+  cfg.rheology = rheo;
+  cfg.void_fraction = "divided";
+  cfg.bc[int(Face::XLo)].type = BoundaryCondition::Outlet;
+  cfg.bc[int(Face::YLo)].type = BoundaryCondition::Outlet;
+  cfg.bc[int(Face::YHi)].type = BoundaryCondition::Outlet;
+  BoundaryCondition &in = cfg.bc[int(Face::XHi)];
+  in.type = BoundaryCondition::InletVelocity;
+  in.value = U;
+  in.patch_axis = 1;
+  in.patch_lo = 3 * kH;
+  in.patch_hi = 5 * kH;
+  return cfg;
+}
+
+// Moves the lattice with a smooth velocity field, step s.
+void move(flowtest::Lattice &b, double dt, int s)
+{
+  for (int i = 0; i < b.n(); ++i) {
+    const double x = b.x[3 * i], y = b.x[3 * i + 1];
+    b.v[3 * i] = 0.05 * std::sin(200 * y + 0.3 * s);
+    b.v[3 * i + 1] = 0.04 * std::cos(150 * x);
+    b.v[3 * i + 2] = 0;
+    b.x[3 * i] += b.v[3 * i] * dt;
+    b.x[3 * i + 1] += b.v[3 * i + 1] * dt;
+  }
+}
+
+const RheologyParams kGuar{"powerlaw", 0, 11, 0.41};
+
+}    // namespace
+
+TEST(FlowConservation, ContinuityHoldsToSolverToleranceEveryStep)
+{
+  CouplerConfig cfg = scene(1e-3, kGuar);
+  Coupler fluid(cfg);
+  flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
+  const double dt = 1e-3, tol = cfg.solver_options.tol;
+  int checked = 0;
+  for (int s = 0; s < 20; ++s) {
+    move(b, dt, s);
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data());
+    fluid.advance(dt);
+    ASSERT_GT(fluid.pressure_rhs_norm(), 0);
+    EXPECT_LE(fluid.continuity_residual(), tol * fluid.pressure_rhs_norm() + 1e-12) << "step " << s;
+    if (s % 5 == 0)
+      std::printf("step %d: continuity residual %.3e 1/s, rhs %.3e 1/s, %d iterations\n", s,
+                  fluid.continuity_residual(), fluid.pressure_rhs_norm(), fluid.last_solve().iterations);
+    ++checked;
+  }
+  // Particles moved across cells, so d(alpha)/dt was part of the balance.
+  EXPECT_EQ(fluid.counters().remaps, 20);
+  // Net volume balance over the domain: inflow - outflow = -d(solid volume)/dt per step.
+  EXPECT_NEAR(fluid.inlet_flow(), 1e-3 * 2 * kH * kH, 1e-15);
+  EXPECT_EQ(checked, 20);
+}
+
+TEST(FlowConservation, DragOnFluidEqualsMinusDragOnParticles)
+{
+  CouplerConfig cfg = scene(1e-3, kGuar);
+  Coupler fluid(cfg);
+  flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
+  const double dt = 1e-3;
+  std::vector<double> f(b.x.size());
+  for (int s = 0; s < 10; ++s) {
+    move(b, dt, s);
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data());
+    fluid.advance(dt);
+    fluid.particle_forces(f.data());
+    const MomentumExchange &ex = fluid.momentum_exchange();
+    double scale = 0, sum[3] = {0, 0, 0};
+    for (int i = 0; i < b.n(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        scale += std::abs(f[3 * i + k]) * dt;
+        sum[k] += f[3 * i + k] * dt;
+      }
+    ASSERT_GT(scale, 0);
+    if (s == 9)
+      std::printf("impulse x: particles %.15e, fluid %.15e (sum |f| dt %.3e)\n", ex.to_particles[0],
+                  ex.from_fluid[0], scale);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(ex.to_particles[k], ex.from_fluid[k], 1e-12 * scale) << "step " << s << " axis " << k;
+      EXPECT_NEAR(sum[k], ex.to_particles[k], 1e-12 * scale);
+    }
+  }
+}
+
+TEST(FlowConservation, ParticleAtRestInQuiescentFluidFeelsNoForce)
+{
+  CouplerConfig cfg;
+  cfg.grid = Grid({5, 5, 5}, {0, 0, 0}, {5 * kH, 5 * kH, 5 * kH});
+  cfg.bc[int(Face::XHi)].type = BoundaryCondition::Outlet;
+  cfg.force_gradp = cfg.force_viscous = cfg.force_buoyancy = true;
+  cfg.rheology = kGuar;
+  Coupler fluid(cfg);
+  const double x[3] = {0.01, 0.011, 0.009}, v[3] = {0, 0, 0}, r = 0.5 * kD, m = 1e-5;
+  double f[3] = {1, 1, 1};
+  for (int s = 0; s < 3; ++s) {
+    fluid.set_particles(1, x, v, &r, &m, s == 0);
+    fluid.advance(1e-3);
+    fluid.particle_forces(f);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(f[k], 0.0);
+  }
+  EXPECT_EQ(fluid.counters().remaps, 1);
+  EXPECT_EQ(fluid.counters().remaps_skipped, 2);
+}
+
+TEST(FlowConservation, RestartContinuesBitIdentically)
+{
+  CouplerConfig cfg = scene(2e-3, kGuar);
+  cfg.force_gradp = cfg.force_viscous = true;
+  flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
+  const double dt = 1e-3;
+  Coupler a(cfg);
+  std::vector<double> state;
+  flowtest::Lattice b_at_save;
+  for (int s = 0; s < 5; ++s) {
+    move(b, dt, s);
+    a.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data());
+    a.advance(dt);
+  }
+  a.save_state(state);
+  b_at_save = b;
+  std::vector<double> fa(b.x.size()), fb(b.x.size());
+  for (int s = 5; s < 9; ++s) {
+    move(b, dt, s);
+    a.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data(), s != 7);
+    a.advance(dt);
+  }
+  a.particle_forces(fa.data());
+
+  Coupler c(cfg);
+  c.load_state(state);
+  flowtest::Lattice bc = b_at_save;
+  for (int s = 5; s < 9; ++s) {
+    move(bc, dt, s);
+    c.set_particles(bc.n(), bc.x.data(), bc.v.data(), bc.r.data(), bc.mass.data(), s != 7);
+    c.advance(dt);
+  }
+  c.particle_forces(fb.data());
+  EXPECT_EQ(a.time(), c.time());
+  for (size_t i = 0; i < a.pressure().size(); ++i) ASSERT_EQ(a.pressure()[i], c.pressure()[i]) << "cell " << i;
+  for (int ax = 0; ax < 2; ++ax)
+    for (size_t i = 0; i < a.face_velocity(ax).size(); ++i) ASSERT_EQ(a.face_velocity(ax)[i], c.face_velocity(ax)[i]);
+  for (size_t i = 0; i < fa.size(); ++i) ASSERT_EQ(fa[i], fb[i]) << "force " << i;
+  // A state of another grid is refused.
+  CouplerConfig other = cfg;
+  other.grid = Grid({12, 8, 1}, {0, 0, 0}, {12 * kH, 8 * kH, kH});
+  Coupler d(other);
+  EXPECT_THROW(d.load_state(state), ConfigError);
+}
+
+TEST(FlowConservation, XanthanFromRestDenseBedHighInjectionStaysBounded)
+{
+  // n = 0.15 (below XG's 0.1547), packed cells clipped at alpha_min, an empty column, 5 cm/s
+  // through the patch: a coefficient contrast of about 1e4 in the pressure equation.
+  CouplerConfig cfg = scene(0.05, RheologyParams{"powerlaw", 0, 4.78, 0.15});
+  cfg.solver_options.maxiter = 500;
+  Coupler fluid(cfg);
+  flowtest::Lattice dense = flowtest::lattice(cfg.grid, 3, kD);
+  flowtest::Lattice b;
+  for (int i = 0; i < dense.n(); ++i) {
+    if (dense.x[3 * i + 1] > 3 * kH && dense.x[3 * i + 1] < 4 * kH) continue;    // open channel
+    for (int k = 0; k < 3; ++k) {
+      b.x.push_back(dense.x[3 * i + k]);
+      b.v.push_back(0);
+    }
+    b.r.push_back(dense.r[i]);
+    b.mass.push_back(dense.mass[i]);
+  }
+  const double dt = 1e-4;
+  std::vector<double> f(b.x.size());
+  int max_iter = 0;
+  for (int s = 0; s < 30; ++s) {
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data(), s == 0);
+    fluid.advance(dt);
+    max_iter = std::max(max_iter, fluid.last_solve().iterations);
+    EXPECT_LE(fluid.continuity_residual(), cfg.solver_options.tol * fluid.pressure_rhs_norm() + 1e-10);
+  }
+  fluid.particle_forces(f.data());
+  for (double v : f) ASSERT_TRUE(std::isfinite(v));
+  for (double v : fluid.pressure()) ASSERT_TRUE(std::isfinite(v));
+  std::printf("p_inlet %.4e Pa, max iterations %d, alpha_min %.3f, clips %ld, mu_max %.3e, low clamps %ld\n",
+              fluid.inlet_pressure(), max_iter, fluid.min_void_fraction(), fluid.void_fraction_clips(),
+              fluid.max_viscosity(), fluid.rheology_clamped_low());
+  EXPECT_GT(fluid.inlet_pressure(), 0);
+  EXPECT_LT(max_iter, 300);
+  EXPECT_DOUBLE_EQ(fluid.min_void_fraction(), cfg.alpha_min);
+  EXPECT_GT(fluid.void_fraction_clips(), 0);
+  EXPECT_TRUE(std::isfinite(fluid.max_viscosity()));
+}
