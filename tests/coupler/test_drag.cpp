@@ -163,12 +163,18 @@ TEST(Drag, FiniteAtZeroSlipWithFloorFromGammaMin)
     EXPECT_NEAR(b0, bk_factor * paper_beta(w_min, alpha, d, 1000.0, 4.78, n), 1e-11 * b0);
     EXPECT_NEAR(drag->beta(input(0.5 * w_min, alpha, d), *rh), b0, 1e-12 * b0);    // plateau below the floor
     EXPECT_LT(drag->beta(input(2.0 * w_min, alpha, d), *rh), b0);                   // power law above it
+    EXPECT_EQ(drag->floor_hits, 2);
+    EXPECT_EQ(drag->cap_hits, 0);
   }
   // Above gamma_max the drag stops falling: w beyond w_max gives the same beta.
   auto drag = make_drag("powerlaw");
   const double w_max = rh->gamma_max() * d / (christopher_middleman_shear_factor(n) * (1 - alpha) / (alpha * alpha));
-  EXPECT_NEAR(drag->beta(input(10 * w_max, alpha, d), *rh), drag->beta(input(w_max, alpha, d), *rh),
-              1e-12 * drag->beta(input(w_max, alpha, d), *rh));
+  const double at_cap = drag->beta(input(1.5 * w_max, alpha, d), *rh);
+  EXPECT_NEAR(drag->beta(input(10 * w_max, alpha, d), *rh), at_cap, 1e-12 * at_cap);
+  EXPECT_GT(drag->beta(input(0.5 * w_max, alpha, d), *rh), at_cap);
+  EXPECT_EQ(drag->cap_hits, 2);
+  drag->reset_counters();
+  EXPECT_EQ(drag->floor_hits + drag->cap_hits, 0);
 }
 
 TEST(Drag, ZeroSolidZeroDragAndPositiveOtherwise)

@@ -33,6 +33,13 @@
 // for n != 1 the slip is floored at w_min = gamma_min d / (c(n) s(alpha)) (and capped at
 // w_max = gamma_max d / (c(n) s(alpha))); within these bounds the result is eqs 9-10 exactly.
 // beta is thus finite at zero slip, > 0 for alpha < 1, and 0 for alpha = 1 (no solid).
+// "difelice" at alpha = 1 gives the isolated-sphere drag (2.88 pi mu d in the Stokes limit).
+//
+// References: R.H. Christopher, S. Middleman, Power-law flow through a packed tube, Ind. Eng.
+// Chem. Fundam. 4 (1965) 422-426. R. Di Felice, The voidage function for fluid-particle
+// interaction systems, Int. J. Multiphase Flow 20 (1994) 153-159. D. Kazidenov, Y. Amanbek,
+// CFD-DEM modeling of fracture initiation with polymer injection in granular media, eqs 9-10.
+// Model A: H.P. Zhu et al., Chem. Eng. Sci. 62 (2007) 3378-3396.
 #ifndef CFDDEM_DRAG_H
 #define CFDDEM_DRAG_H
 
@@ -60,6 +67,11 @@ class DragModel {
   // Momentum exchange coefficient beta (kg/s) of one particle; finite, > 0 for alpha < 1.
   // Throws SolverError on non-physical input (alpha outside (0, 1], d <= 0, rho_f <= 0, slip < 0 or NaN).
   virtual double beta(const DragInput &, const Rheology &) const = 0;
+
+  // Diagnostics of the power-law laws: evaluations whose in-situ shear rate was raised to
+  // gamma_min (slip floor active) or lowered to gamma_max.
+  mutable long floor_hits = 0, cap_hits = 0;
+  void reset_counters() const { floor_hits = cap_hits = 0; }
 };
 
 std::vector<std::string> drag_names();    // {"powerlaw", "powerlaw/bk", "difelice"}

@@ -5,6 +5,9 @@
 //                 0 < n <= 2, gammadot = sqrt(2 D:D), D = (grad u + grad u^T)/2.
 //   "guar", "xanthan": power-law presets of the paper (section 3):
 //                 guar K = 11 Pa s^n, n = 0.41; xanthan (XG) K = 4.78 Pa s^n, n = 0.1547.
+//                 A preset fixes K and n (RheologyParams::K, n are not read); the bounds apply.
+// Reference ("the paper"): D. Kazidenov, Y. Amanbek, CFD-DEM modeling of fracture initiation
+// with polymer injection in granular media (arXiv), eq. 8 and section 3.
 //
 // The shear rate entering mu is clamped to [gamma_min, gamma_max] (1/s), so mu is always
 // finite and positive (the power law has mu -> infinity at rest for n < 1 and mu -> 0 at

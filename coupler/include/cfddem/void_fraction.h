@@ -18,6 +18,11 @@
 //
 // alpha = 1 - (solid volume)/(cell volume), clipped to [alpha_min, 1]; each clipped cell is
 // counted. On a quasi-2D grid (nz == 1) a cell spans the gap and alpha is the 3D fraction.
+// Clipping changes alpha only; the deposited solid volume (VoidFractionResult) is unclipped.
+//
+// References: CFDEMcoupling voidFractionModel "divided" (C. Goniva, C. Kloss et al., Particuology
+// 10 (2012) 582-591); diffusion smoothing as in SediFoam: R. Sun, H. Xiao, Diffusion-based
+// coarse graining in hybrid continuum-discrete solvers, Int. J. Multiphase Flow 77 (2015) 142-157.
 #ifndef CFDDEM_VOID_FRACTION_H
 #define CFDDEM_VOID_FRACTION_H
 

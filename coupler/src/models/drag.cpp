@@ -3,7 +3,6 @@
 
 #include "cfddem/errors.h"
 
-#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -41,8 +40,15 @@ class ChristopherMiddleman : public DragModel {
     double mu_eff = K;
     if (n != 1.0) {
       const double s = bk_ ? solid / alpha : solid / (alpha * alpha);
-      const double gamma = christopher_middleman_shear_factor(n) * s * in.slip / d;
-      mu_eff = K * std::pow(std::clamp(gamma, rh.gamma_min(), rh.gamma_max()), n - 1.0);
+      double gamma = christopher_middleman_shear_factor(n) * s * in.slip / d;
+      if (gamma < rh.gamma_min()) {
+        gamma = rh.gamma_min();
+        ++floor_hits;
+      } else if (gamma > rh.gamma_max()) {
+        gamma = rh.gamma_max();
+        ++cap_hits;
+      }
+      mu_eff = K * std::pow(gamma, n - 1.0);
     }
     const double volume = kPi * d * d * d / 6.0;
     return 150.0 * mu_eff * (bk_ ? solid : solid * solid) * volume / (d * d * alpha);
