@@ -35,7 +35,7 @@ Step Time v_wall
      100        0.001        0.002
 Loop time of 1.0 on 1 procs for 100 steps with 10 atoms
 
-cfddem: param phi_i 0.6
+cfddem: param phi_i 0.6 t0 0.001
 Step Time v_p_inlet v_gdot_inlet v_bonds_intact v_bonds_broken
      100        0.001            0          100          500            0
      200        0.002         3000            9          500            0
@@ -99,7 +99,7 @@ class Logs(unittest.TestCase):
         log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
         r = groups.analyse(log)
         self.assertEqual(r["P_peak"], 5000.0)
-        self.assertEqual(r["t_peak"], 0.003)
+        self.assertAlmostEqual(r["t_peak"], 0.002, places=15)   # time since t0
         self.assertAlmostEqual(r["ratio"], 5.0, places=12)
         self.assertAlmostEqual(r["Pi1"], 5.0, places=12)
         self.assertAlmostEqual(r["Pi2"], 1.0, places=12)

@@ -86,8 +86,12 @@ class SceneLog:
                        f"(parameters: {', '.join(self.params) or 'none'})")
 
     def time(self):
-        """Simulated time of each row (s): column Time, else Step times dt."""
+        """Simulated time of each row (s) since the scene's stage start (parameter t0,
+        LAMMPS keeps counting time through compaction): column Time, else Step times dt."""
         if self.has("Time"):
-            return self.columns["Time"]
-        dt = self.param("dt")
-        return [s * dt for s in self.column("Step")]
+            t = self.columns["Time"]
+        else:
+            dt = self.param("dt")
+            t = [s * dt for s in self.column("Step")]
+        t0 = self.params.get("t0", 0.0)
+        return [v - t0 for v in t]
