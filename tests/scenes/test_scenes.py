@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""Scene tests: the reduced injection scene (guar) and the permeability scene run to the
+end with finite, bounded state, and the analysis tools read their logs.
+
+Usage: test_scenes.py LMP_CFDDEM [injection|permeability]
+Reduced sizes (scale 0.15, about 1000 particles, 15 x 7 fluid cells); each well under
+3 minutes on 2 cores.
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+import groups  # noqa: E402
+import permeability  # noqa: E402
+from scene_log import SceneLog  # noqa: E402
+
+FAILURES = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        FAILURES.append(what)
+
+
+def run(lmp, scene, tmp, extra):
+    inputdir = os.path.join(ROOT, "inputs", scene)
+    cmd = [lmp, "-in", os.path.join(inputdir, "in." + scene), "-var", "inputdir", inputdir,
+           "-var", "out", tmp, "-log", os.path.join(tmp, "log.lammps")] + extra
+    proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=600)
+    check(proc.returncode == 0, f"{scene}: lmp_cfddem exit status 0 (got {proc.returncode})")
+    if proc.returncode:
+        print("\n".join((proc.stdout + proc.stderr).splitlines()[-15:]))
+    return SceneLog(os.path.join(tmp, "log.lammps"))
+
+
+def all_finite(log, names):
+    return all(math.isfinite(v) for name in names for v in log.columns.get(name, [float("nan")]))
+
+
+def injection(lmp):
+    U, scale, sigma3 = 3e-3, 0.15, 1000.0
+    with tempfile.TemporaryDirectory() as tmp:
+        log = run(lmp, "injection", tmp,
+                  ["-var", "scale", str(scale), "-var", "n_compact", "8000", "-var", "n_settle",
+                   "2000", "-var", "U", str(U), "-var", "t_inject", "0.2", "-var", "fluid", "guar"])
+        cols = ["v_p_inlet", "v_q_inlet", "v_q_outlet", "v_mu_max", "v_alpha_min",
+                "v_bonds_intact", "v_bonds_broken"]
+        check(all(c in log.columns for c in cols), "injection: thermo has the fluid and bond columns")
+        if FAILURES:
+            return
+        check(all_finite(log, cols), "injection: every thermo value finite")
+        Q = U * 0.05 * scale * 0.002
+        q = log.columns["v_q_inlet"][1:]
+        check(all(abs(v - Q) <= 1e-6 * Q for v in q), f"injection: inlet flow = U l b = {Q:.4g} m^3/s")
+        qo = log.columns["v_q_outlet"][-1]
+        check(abs(qo - Q) <= 1e-3 * Q, f"injection: outlet flow {qo:.4g} balances the inlet (incompressible)")
+        p = log.columns["v_p_inlet"]
+        check(max(abs(v) for v in p) < 1e3 * sigma3, "injection: |p_inlet| < 1000 sigma3")
+        alpha = log.columns["v_alpha_min"]
+        check(all(0 < a <= 1 for a in alpha), "injection: void fraction in (0, 1]")
+        total = [a + b for a, b in zip(log.columns["v_bonds_intact"], log.columns["v_bonds_broken"])]
+        check(total[0] > 0 and all(t == total[0] for t in total),
+              f"injection: intact + broken bonds constant ({int(total[0])}): no bond forms later")
+        r = groups.analyse(log)
+        check(all(math.isfinite(r[k]) and r[k] > 0 for k in ("P_peak", "Pi1", "Pi2", "tau2")),
+              "injection: groups.py gives finite positive P_peak, Pi1, Pi2, tau2")
+        print(groups.report(r))
+        check(os.path.exists(os.path.join(tmp, "bonded.restart")), "injection: bonded sample restart written")
+        check(os.path.exists(os.path.join(tmp, "fluid.pvd")), "injection: fluid VTK series index written")
+
+
+def permeability_scene(lmp):
+    with tempfile.TemporaryDirectory() as tmp:
+        log = run(lmp, "permeability", tmp,
+                  ["-var", "scale", "0.15", "-var", "n_compact", "8000", "-var", "n_settle", "2000",
+                   "-var", "n_fluid", "50"])
+        if FAILURES:
+            return
+        r = permeability.analyse(log)
+        print(permeability.report(r))
+        check(math.isfinite(r["k"]) and r["k"] > 0, "permeability: k finite and > 0")
+        check(r["steady"], "permeability: inlet pressure steady over the last quarter")
+        # 2 mm spheres at 3D solid fraction about 0.55: Kozeny-Carman gives ~1e-8 m^2 and the
+        # paper ~2e-8; a factor 10 either way would mean a broken set-up, not a model choice.
+        check(1e-9 < r["k"] < 2e-7, "permeability: k within a factor 10 of the paper's 2e-8 m^2")
+
+
+def main():
+    lmp = sys.argv[1]
+    which = sys.argv[2:] or ["injection", "permeability"]
+    if "injection" in which:
+        injection(lmp)
+    if "permeability" in which:
+        permeability_scene(lmp)
+    print(f"{len(FAILURES)} failure(s)")
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
