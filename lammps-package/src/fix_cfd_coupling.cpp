@@ -245,8 +245,12 @@ void FixCfdCoupling::parse(int narg, char **arg)
     } else if (std::strcmp(kw, "forces") == 0) {
       cfg.force_drag = cfg.force_gradp = cfg.force_viscous = cfg.force_buoyancy = false;
       int used = 0;
-      while (iarg + 1 + used < narg && !is_keyword(arg[iarg + 1 + used])) {
+      while (iarg + 1 + used < narg) {
         const std::string f = arg[iarg + 1 + used];
+        // "drag" followed by a model name is the next keyword, not a force.
+        const bool drag_keyword = f == "drag" && iarg + 2 + used < narg &&
+            drag_names.count(arg[iarg + 2 + used]);
+        if (drag_keyword || (f != "drag" && is_keyword(f.c_str()))) break;
         if (f == "drag") cfg.force_drag = true;
         else if (f == "gradp") cfg.force_gradp = true;
         else if (f == "viscous") cfg.force_viscous = true;
@@ -555,7 +559,10 @@ void FixCfdCoupling::fluid_step()
   }
   force_.assign(3 * static_cast<size_t>(n), 0.0);
   try {
-    coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(), mass_.data(), moved);
+    // A bed that did not move over a whole interval is held (frozen): its particles do not
+    // respond to the drag within the interval, so the plain beta applies (mass = nullptr).
+    coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(),
+                            moved ? mass_.data() : nullptr, moved);
     coupler_->advance(every_ * update->dt);
     coupler_->particle_forces(force_.data());
   } catch (const std::exception &e) {
@@ -736,6 +743,12 @@ void FixCfdCoupling::write_restart(FILE *fp)
   buf.insert(buf.end(), vector_.begin(), vector_.end());
   buf.push_back(static_cast<double>(state.size()));
   buf.insert(buf.end(), state.begin(), state.end());
+  // The last gathered particles, so "did the bed move" is answered as without a restart.
+  buf.push_back(static_cast<double>(previous_tags_.size()));
+  for (tagint t : previous_tags_) buf.push_back(static_cast<double>(t));
+  buf.push_back(static_cast<double>(previous_x_.size()));
+  buf.insert(buf.end(), previous_x_.begin(), previous_x_.end());
+  buf.insert(buf.end(), previous_radius_.begin(), previous_radius_.end());
   if (comm->me == 0) {
     const int size = static_cast<int>(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -757,6 +770,14 @@ void FixCfdCoupling::restart(char *raw)
   m += nvec;
   const size_t nstate = static_cast<size_t>(buf[m++]);
   std::vector<double> state(buf + m, buf + m + nstate);
+  m += nstate;
+  const size_t ntags = static_cast<size_t>(buf[m++]);
+  previous_tags_.resize(ntags);
+  for (size_t i = 0; i < ntags; ++i) previous_tags_[i] = static_cast<tagint>(buf[m++]);
+  const size_t nx = static_cast<size_t>(buf[m++]);
+  previous_x_.assign(buf + m, buf + m + nx);
+  m += nx;
+  previous_radius_.assign(buf + m, buf + m + (nx > 0 ? ntags : 0));
   try {
     coupler_->load_state(state);
   } catch (const std::exception &e) {

@@ -1,0 +1,377 @@
+// fix cfd/coupling in a LAMMPS instance: Newton's third law of the exchange, rest stays rest,
+// terminal settling velocity, Darcy permeability of a frozen bed, work done per effect, restart
+// continuity. Reduced sizes; every expected value is a closed form or a conservation law.
+#include "fix_cfd_coupling.h"
+#include "helpers/lammps_runner.h"
+
+#include "cfddem/coupler.h"
+#include "cfddem/drag.h"
+#include "cfddem/particle_forces.h"
+#include "cfddem/rheology.h"
+
+#include "atom.h"
+#include "lammps.h"
+#include "modify.h"
+#include "update.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+using cfddem_test::LammpsInstance;
+using LAMMPS_NS::FixCfdCoupling;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A box of spheres (d = 2 mm, 2650 kg/m^3) with no contact model: only the fluid acts.
+std::string box_script(double lx, double ly, double lz)
+{
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "units si\n"
+                "atom_style sphere\n"
+                "atom_modify map array\n"
+                "boundary f f f\n"
+                "region box block 0 %.17g 0 %.17g 0 %.17g units box\n"
+                "create_box 1 box\n",
+                lx, ly, lz);
+  return buf;
+}
+
+const char *kParticleSetup = "set type 1 diameter 0.002 density 2650\n"
+                             "timestep 1e-5\n";
+
+FixCfdCoupling *coupling_fix(LammpsInstance &lmp, const char *id)
+{
+  const int ifix = lmp.lmp()->modify->find_fix(id);
+  if (ifix < 0) return nullptr;
+  return dynamic_cast<FixCfdCoupling *>(lmp.lmp()->modify->fix[ifix]);
+}
+
+// Sum over the local atoms of the per-atom fluid force (one rank in these tests).
+std::array<double, 3> applied_force(LammpsInstance &lmp, FixCfdCoupling *fix)
+{
+  std::array<double, 3> sum{0, 0, 0};
+  for (int i = 0; i < lmp.lmp()->atom->nlocal; ++i)
+    for (int a = 0; a < 3; ++a) sum[a] += fix->array_atom[i][a];
+  return sum;
+}
+
+double total_momentum(LammpsInstance &lmp, int axis)
+{
+  const char *names[] = {"x", "y", "z"};
+  return lmp.equal(std::string("vcm(all,") + names[axis] + ")*mass(all)");
+}
+
+}    // namespace
+
+// Over every coupling interval the drag impulse the coupler gives the particles equals the
+// impulse it takes from the fluid; both equal N dt times the drag the fix applies (applied force
+// minus the closed-form buoyancy); and the particles' momentum changes by exactly the
+// velocity-Verlet sum of the applied forces.
+TEST(FixCfdCoupling, ThirdLawEveryInterval)
+{
+  LammpsInstance lmp;
+  lmp.commands(box_script(0.03, 0.02, 0.02));
+  lmp.commands("lattice sc 0.004 origin 0.4 0.3 0.45\n"
+               "create_atoms 1 region box\n");
+  lmp.commands(kParticleSetup);
+  lmp.commands("velocity all set 1e-3 -2e-3 5e-4\n"
+               "fix move all nve\n"
+               "fix cfd all cfd/coupling every 10 grid 6 4 4 density 1000 "
+               "rheology powerlaw 11 0.41 drag powerlaw forces drag buoyancy gravity 0 0 -9.81 "
+               "inlet xhi velocity 1e-3 outlet xlo wall ylo noslip\n"
+               "run 0 post no\n");
+  FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+  ASSERT_NE(fix, nullptr);
+  const int N = fix->coupling_interval();
+  const double dt = lmp.lmp()->update->dt;
+
+  const double volume = kPi * 0.002 * 0.002 * 0.002 / 6;
+  const std::array<double, 3> buoyancy{0, 0, 1000 * 9.81 * volume * lmp.lmp()->atom->natoms};
+  std::array<double, 3> force_before = applied_force(lmp, fix);
+  for (int interval = 0; interval < 6; ++interval) {
+    std::array<double, 3> p0{};
+    for (int a = 0; a < 3; ++a) p0[a] = total_momentum(lmp, a);
+    lmp.command("run 10 post no");
+    const std::array<double, 3> force_after = applied_force(lmp, fix);
+    const double force_scale = std::abs(force_before[0]) + std::abs(force_before[1]) +
+        std::abs(force_before[2]) + std::abs(force_after[0]) + std::abs(force_after[1]) +
+        std::abs(force_after[2]);
+    const cfddem::MomentumExchange &ex = fix->coupler().momentum_exchange();
+    const double scale = std::abs(ex.to_particles[0]) + std::abs(ex.to_particles[1]) +
+        std::abs(ex.to_particles[2]);
+    ASSERT_GT(scale, 0) << "no momentum exchanged";
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(ex.to_particles[a], ex.from_fluid[a], 1e-12 * scale) << "axis " << a;
+      // The particles get drag plus the Archimedes force -rho_f V_p g (closed form); only the
+      // drag goes back to the fluid (p is the dynamic pressure).
+      const double drag = force_after[a] - buoyancy[a];
+      EXPECT_NEAR(ex.to_particles[a], N * dt * drag, 1e-12 * scale) << "axis " << a;
+      EXPECT_DOUBLE_EQ(fix->compute_vector(FixCfdCoupling::ImpulseToParticlesX + a),
+                       ex.to_particles[a]);
+      EXPECT_DOUBLE_EQ(fix->compute_vector(FixCfdCoupling::ImpulseFromFluidX + a), ex.from_fluid[a]);
+      // Velocity Verlet with the force F_old held for N steps and F_new from the last step.
+      const double expected = dt * ((N - 0.5) * force_before[a] + 0.5 * force_after[a]);
+      const double change = total_momentum(lmp, a) - p0[a];
+      EXPECT_NEAR(change, expected, 1e-9 * N * dt * force_scale)
+          << "axis " << a << " interval " << interval;
+    }
+    force_before = force_after;
+  }
+}
+
+// Particles at rest in fluid at rest with every force switched on but no gravity and no
+// inflow: no force, no motion, no pressure.
+TEST(FixCfdCoupling, RestStaysAtRest)
+{
+  LammpsInstance lmp;
+  lmp.commands(box_script(0.03, 0.02, 0.02));
+  lmp.commands("lattice sc 0.004 origin 0.4 0.3 0.45\n"
+               "create_atoms 1 region box\n");
+  lmp.commands(kParticleSetup);
+  lmp.commands("fix move all nve\n"
+               "fix cfd all cfd/coupling every 10 grid 6 4 4 rheology powerlaw 11 0.41 "
+               "drag powerlaw forces drag gradp viscous outlet xlo wall ylo noslip\n");
+  const double x1 = lmp.equal("x[1]"), x7 = lmp.equal("x[7]");
+  lmp.command("run 200 post no");
+  FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+  ASSERT_NE(fix, nullptr);
+  EXPECT_EQ(fix->fluid_steps(), 21);
+  for (int i = 0; i < lmp.lmp()->atom->nlocal; ++i)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(fix->array_atom[i][a], 0.0);
+      EXPECT_EQ(lmp.lmp()->atom->v[i][a], 0.0);
+    }
+  EXPECT_EQ(lmp.equal("x[1]"), x1);
+  EXPECT_EQ(lmp.equal("x[7]"), x7);
+  EXPECT_EQ(fix->compute_vector(FixCfdCoupling::InletPressure), 0.0);
+  for (double p : fix->coupler().pressure()) EXPECT_EQ(p, 0.0);
+}
+
+// One sphere settling under gravity and buoyancy in a viscous Newtonian fluid reaches the
+// slip w of beta_eff(w) w = (m - rho V) g, with beta from the Di Felice law at its cell's
+// void fraction and beta_eff the exact-exponential coefficient of one interval.
+TEST(FixCfdCoupling, TerminalVelocityOfTheDragLaw)
+{
+  const double d = 0.002, rho_p = 2650, rho_f = 1000, mu = 1.0, g = 9.81;
+  LammpsInstance lmp;
+  lmp.commands(box_script(0.06, 0.06, 0.18));
+  lmp.commands("create_atoms 1 single 0.031 0.029 0.151\n");
+  lmp.commands(kParticleSetup);
+  lmp.commands("fix move all nve\n"
+               "fix grav all gravity 9.81 vector 0 0 -1\n"
+               "fix cfd all cfd/coupling every 10 grid 3 3 9 density 1000 rheology newtonian 1.0 "
+               "drag difelice forces drag buoyancy outlet zhi\n"
+               "run 1500 post no\n");
+  FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+  ASSERT_NE(fix, nullptr);
+  const cfddem::Coupler &c = fix->coupler();
+  const double vz = lmp.lmp()->atom->v[0][2];
+  const double z = lmp.lmp()->atom->x[0][2];
+
+  // Fluid velocity in the particle's cell ("centre" mapping: the particle's weight is there).
+  const cfddem::Grid &grid = c.grid();
+  const size_t cell = grid.index(grid.cell_of(0, 0.031), grid.cell_of(1, 0.029), grid.cell_of(2, z));
+  const double uz = c.cell_velocity()[3 * cell + 2];
+  const double alpha = c.void_fraction()[cell];
+  const double volume = kPi * d * d * d / 6, mass = rho_p * volume;
+  EXPECT_NEAR(alpha, 1 - volume / grid.cell_volume(), 1e-12);
+
+  cfddem::RheologyParams params;
+  params.name = "newtonian";
+  params.mu = mu;
+  const auto rheology = cfddem::make_rheology(params);
+  const auto drag = cfddem::make_drag("difelice");
+  const double dt_c = fix->coupling_interval() * lmp.lmp()->update->dt;
+  const double weight = (mass - rho_f * volume) * g;
+  auto excess = [&](double w) {
+    const double beta = drag->beta({w, alpha, d, rho_f}, *rheology);
+    return cfddem::effective_drag_coefficient(beta, mass, dt_c) * w - weight;
+  };
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) > 0 ? hi : lo) = mid;
+  }
+  const double slip = 0.5 * (lo + hi);
+  std::printf("settling: v_z %.6e m/s, fluid u_z %.3e m/s, drag-law slip %.6e m/s, alpha %.6f\n",
+              vz, uz, slip, alpha);
+  EXPECT_GT(slip, 1e-3);    // a real settling speed (Stokes estimate 3.6 mm/s)
+  EXPECT_LT(std::abs(uz), 0.1 * slip) << "the fluid should stay nearly quiescent";
+  EXPECT_NEAR(vz, uz - slip, 2e-3 * slip) << "slip " << slip << " fluid " << uz;
+}
+
+// Water through a frozen simple-cubic bed with the same void fraction in every cell. Model A
+// with Di Felice drag gives alpha dp/dx = (n_c / V_cell) beta U/alpha, hence
+//   k = mu V_cell alpha^2 / (n_c beta(U/alpha)),
+// and the measured k = Q mu L_eff/(A p_inlet), L_eff = L - h/2 (the inlet pressure is the mean
+// over the cell centres next to the inlet; the outlet holds p = 0 at its face).
+TEST(FixCfdCoupling, PermeabilityOfAFrozenBedMatchesTheDragClosedForm)
+{
+  const double lx = 0.024, ly = 0.012, lz = 0.012, U = 1e-3, mu = 1e-3, rho = 1000, d = 0.002;
+  LammpsInstance lmp;
+  lmp.commands(box_script(lx, ly, lz));
+  lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\n"
+               "create_atoms 1 region box\n");
+  lmp.commands(kParticleSetup);
+  // No time integration: the bed is frozen.
+  lmp.commands("fix cfd all cfd/coupling every 10 grid 4 2 2 density 1000 rheology newtonian 1e-3 "
+               "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo\n"
+               "run 300 post no\n");
+  FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+  ASSERT_NE(fix, nullptr);
+  ASSERT_EQ(lmp.lmp()->atom->natoms, 8 * 4 * 4);
+  const cfddem::Coupler &c = fix->coupler();
+  const double vcell = c.grid().cell_volume();
+  const double alpha = 1 - 8 * kPi * d * d * d / 6 / vcell;
+  for (double a : c.void_fraction()) EXPECT_NEAR(a, alpha, 1e-12);
+
+  cfddem::RheologyParams params;
+  params.name = "newtonian";
+  params.mu = mu;
+  const auto rheology = cfddem::make_rheology(params);
+  const double beta = cfddem::make_drag("difelice")->beta({U / alpha, alpha, d, rho}, *rheology);
+  const double k_model = mu * vcell * alpha * alpha / (8 * beta);
+
+  const double area = ly * lz, Q = fix->compute_vector(FixCfdCoupling::InletFlow);
+  EXPECT_NEAR(Q, U * area, 1e-9 * U * area);
+  EXPECT_NEAR(fix->compute_vector(FixCfdCoupling::OutletFlow), Q, 1e-6 * Q);
+  const double p_in = fix->compute_vector(FixCfdCoupling::InletPressure);
+  ASSERT_GT(p_in, 0);
+  const double l_eff = lx - 0.5 * c.grid().h(0);
+  const double k = Q * mu * l_eff / (area * p_in);
+  std::printf("permeability: alpha %.4f  k = %.6e m^2 (model closed form %.6e), dp %.4g Pa\n",
+              alpha, k, k_model, p_in);
+  EXPECT_NEAR(k / k_model, 1.0, 1e-4);
+}
+
+// Work per effect: what is off is not computed, a Newtonian fluid computes no shear rates, a
+// frozen bed is mapped once, a one-layer grid carries no third velocity component.
+TEST(FixCfdCoupling, WorkPerEffect)
+{
+  {
+    LammpsInstance lmp;
+    lmp.commands(box_script(0.024, 0.012, 0.012));
+    lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\ncreate_atoms 1 region box\n");
+    lmp.commands(kParticleSetup);
+    lmp.commands("fix cfd all cfd/coupling every 5 grid 4 2 2 rheology newtonian 1e-3 "
+                 "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo\n"
+                 "run 50 post no\n");
+    FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+    ASSERT_NE(fix, nullptr);
+    const cfddem::CouplerCounters &n = fix->coupler().counters();
+    EXPECT_EQ(n.steps, 11);
+    EXPECT_EQ(n.remaps, 1) << "a frozen bed is mapped once";
+    EXPECT_EQ(n.remaps_skipped, 10);
+    EXPECT_EQ(fix->remaps_requested(), 1);
+    EXPECT_GT(n.drag_evaluations, 0);
+    EXPECT_EQ(n.shear_rate_evaluations, 0) << "Newtonian: no shear rates";
+    EXPECT_EQ(n.gradp_evaluations, 0);
+    EXPECT_EQ(n.viscous_evaluations, 0);
+    EXPECT_EQ(n.buoyancy_evaluations, 0);
+  }
+  {
+    LammpsInstance lmp;
+    lmp.commands(box_script(0.024, 0.012, 0.002));
+    lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\ncreate_atoms 1 region box\n");
+    lmp.commands(kParticleSetup);
+    lmp.commands("velocity all set 1e-3 0 0\n"
+                 "fix move all nve\n"
+                 "fix cfd all cfd/coupling every 5 grid 4 2 1 rheology powerlaw 11 0.41 "
+                 "drag powerlaw forces drag gradp viscous buoyancy gravity 0 -9.81 0 "
+                 "inlet xhi velocity 1e-3 outlet xlo\n"
+                 "run 50 post no\n");
+    FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+    ASSERT_NE(fix, nullptr);
+    const cfddem::CouplerCounters &n = fix->coupler().counters();
+    EXPECT_EQ(n.steps, 11);
+    EXPECT_EQ(n.remaps, 11) << "a moving bed is remapped at every fluid step";
+    EXPECT_EQ(n.remaps_skipped, 0);
+    EXPECT_GT(n.shear_rate_evaluations, 0);
+    EXPECT_GT(n.gradp_evaluations, 0);
+    EXPECT_GT(n.viscous_evaluations, 0);
+    EXPECT_GT(n.buoyancy_evaluations, 0);
+    EXPECT_TRUE(fix->coupler().grid().is2d());
+    EXPECT_TRUE(fix->coupler().face_velocity(2).empty()) << "nz = 1 pays for no z velocity";
+  }
+}
+
+// 2N steps in one go versus N steps, write_restart, read_restart in a new instance and N more:
+// the inlet pressure at every fluid step and the per-atom forces agree bit for bit.
+TEST(FixCfdCoupling, RestartContinuesAsIfNeverStopped)
+{
+  const std::string dir = cfddem_test::make_temp_dir("cfd_restart_");
+  const std::string restart = dir + "/coupling.restart";
+  const std::string fix_line =
+      "fix cfd all cfd/coupling every 10 grid 6 4 1 density 1000 rheology powerlaw 11 0.41 "
+      "drag powerlaw forces drag gradp buoyancy inlet xhi velocity v_U patch y 0.006 0.014 "
+      "outlet xlo outlet ylo outlet yhi\n";
+  const std::string dynamics = "variable U equal 1e-3*step/100\n"
+                               "fix move all nve\n"
+                               "fix grav all gravity 9.81 vector 0 -1 0\n";
+  auto setup = [&](LammpsInstance &lmp) {
+    lmp.commands(box_script(0.03, 0.02, 0.002));
+    lmp.commands("lattice sc 0.0035 origin 0.5 0.5 0.5\n"
+                 "region fill block 0 0.03 0.003 0.02 0 0.002 units box\n"
+                 "create_atoms 1 region fill\n");
+    lmp.commands(kParticleSetup);
+  };
+  auto record = [](LammpsInstance &lmp, int intervals, std::vector<double> &p) {
+    for (int k = 0; k < intervals; ++k) {
+      lmp.command("run 10 post no");
+      p.push_back(lmp.equal("f_cfd[1]"));
+    }
+  };
+  auto forces_by_tag = [](LammpsInstance &lmp) {
+    FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+    std::map<int, std::array<double, 6>> out;
+    auto *atom = lmp.lmp()->atom;
+    for (int i = 0; i < atom->nlocal; ++i)
+      out[static_cast<int>(atom->tag[i])] = {fix->array_atom[i][0], fix->array_atom[i][1],
+                                             fix->array_atom[i][2], atom->x[i][0], atom->x[i][1],
+                                             atom->v[i][1]};
+    return out;
+  };
+
+  std::vector<double> p_straight, p_restarted;
+  std::map<int, std::array<double, 6>> f_straight, f_restarted;
+  {
+    LammpsInstance lmp;
+    setup(lmp);
+    lmp.commands(dynamics + fix_line);
+    record(lmp, 8, p_straight);
+    f_straight = forces_by_tag(lmp);
+  }
+  {
+    LammpsInstance lmp;
+    setup(lmp);
+    lmp.commands(dynamics + fix_line);
+    record(lmp, 4, p_restarted);
+    lmp.command("write_restart " + restart);
+  }
+  {
+    LammpsInstance lmp;
+    lmp.command("read_restart " + restart);
+    lmp.commands(dynamics + fix_line);
+    FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+    ASSERT_NE(fix, nullptr);
+    EXPECT_EQ(fix->fluid_steps(), 5);    // the setup step at 0 and four intervals
+    EXPECT_EQ(lmp.equal("f_cfd[1]"), p_restarted.back()) << "vector restored before the run";
+    record(lmp, 4, p_restarted);
+    f_restarted = forces_by_tag(lmp);
+  }
+  ASSERT_EQ(p_straight.size(), p_restarted.size());
+  EXPECT_GT(p_straight.back(), 0);
+  for (size_t k = 0; k < p_straight.size(); ++k)
+    EXPECT_EQ(p_straight[k], p_restarted[k]) << "fluid step " << k + 1;
+  ASSERT_EQ(f_straight.size(), f_restarted.size());
+  for (const auto &[tag, values] : f_straight)
+    for (int c = 0; c < 6; ++c) EXPECT_EQ(values[c], f_restarted[tag][c]) << "atom " << tag;
+}
