@@ -15,19 +15,21 @@ struct SlotResult {
   int steps = 0;
 };
 
-// Slot of width W = 0.01 m along y, length L = 0.02 m along x, driven by dp = G L.
-SlotResult run_slot(double n_index, int ny, double G)
+// Slot of width W = 0.01 m along y (quasi-2D grid) or along z (3D grid, slip y walls),
+// length L = 0.02 m along x, driven by dp = G L.
+SlotResult run_slot(double n_index, int ny, double G, int wall_axis = 1)
 {
   const double W = 0.01, L = 0.02, K = 2.0;
   CouplerConfig cfg;
-  cfg.grid = Grid({4, ny, 1}, {0, 0, 0}, {L, W, 0.002});
+  cfg.grid = wall_axis == 1 ? Grid({4, ny, 1}, {0, 0, 0}, {L, W, 0.002})
+                            : Grid({4, 2, ny}, {0, 0, 0}, {L, 0.004, W});
   cfg.density = 1000;
   cfg.rheology = n_index == 1 ? RheologyParams{"newtonian", K} : RheologyParams{"powerlaw", 0, K, n_index};
   cfg.bc[int(Face::XLo)].type = BoundaryCondition::InletPressure;
   cfg.bc[int(Face::XLo)].value = G * L;
   cfg.bc[int(Face::XHi)].type = BoundaryCondition::Outlet;
-  cfg.bc[int(Face::YLo)].type = BoundaryCondition::WallNoSlip;
-  cfg.bc[int(Face::YHi)].type = BoundaryCondition::WallNoSlip;
+  cfg.bc[2 * wall_axis].type = BoundaryCondition::WallNoSlip;
+  cfg.bc[2 * wall_axis + 1].type = BoundaryCondition::WallNoSlip;
   Coupler fluid(cfg);
   const double H = W / 2, e = (n_index + 1) / n_index;
   const double umax = n_index / (n_index + 1) * std::pow(G / K, 1 / n_index) * std::pow(H, e);
@@ -49,10 +51,11 @@ SlotResult run_slot(double n_index, int ny, double G)
   }
   const std::vector<double> uc = fluid.cell_velocity();
   for (int j = 0; j < ny; ++j) {
-    const double y = cfg.grid.centre(1, j);
+    const double y = cfg.grid.centre(wall_axis, j);
     const double exact = n_index / (n_index + 1) * std::pow(G / K, 1 / n_index) *
                          (std::pow(H, e) - std::pow(std::abs(y - H), e));
-    r.error = std::max(r.error, std::abs(uc[3 * cfg.grid.index(2, j, 0)] - exact) / umax);
+    const std::size_t c = wall_axis == 1 ? cfg.grid.index(2, j, 0) : cfg.grid.index(2, 1, j);
+    r.error = std::max(r.error, std::abs(uc[3 * c] - exact) / umax);
   }
   return r;
 }
@@ -73,4 +76,59 @@ TEST(FlowSlot, PowerLawHalfProfileConverges)
   std::printf("n=0.5: error %.3e (ny=16, %d steps), %.3e (ny=32, %d steps)\n", c.error, c.steps, f.error, f.steps);
   EXPECT_LT(f.error, 0.03);
   EXPECT_LT(f.error, 0.7 * c.error);
+}
+
+// The same slot across z on a 3D grid (z derivatives, w unknowns) gives the same profile.
+TEST(FlowSlot, ThreeDimensionalSlotMatchesQuasiTwoDimensional)
+{
+  const SlotResult r2 = run_slot(0.5, 16, 1e4, 1);
+  const SlotResult r3 = run_slot(0.5, 16, 1e4, 2);
+  std::printf("n=0.5 ny=16: error %.6e (y walls, quasi-2D), %.6e (z walls, 3D)\n", r2.error, r3.error);
+  EXPECT_NEAR(r3.error, r2.error, 1e-6);
+  EXPECT_LT(r3.error, 0.01);
+}
+
+// Inlet-driven slot: uniform superficial inflow U at xlo, outlet at xhi. Downstream of the
+// entrance the profile is the developed one for the mean velocity U:
+//   u / U = (2n+1)/(n+1) (1 - |eta|^((n+1)/n)),  eta = (y - H)/H.
+TEST(FlowSlot, InletDrivenProfileDevelops)
+{
+  for (double n_index : {1.0, 0.5}) {
+    const double W = 0.01, L = 0.06, K = 2.0, U = 0.01;
+    const int ny = 16, nx = 24;
+    CouplerConfig cfg;
+    cfg.grid = Grid({nx, ny, 1}, {0, 0, 0}, {L, W, 0.002});
+    cfg.rheology = n_index == 1 ? RheologyParams{"newtonian", K} : RheologyParams{"powerlaw", 0, K, n_index};
+    cfg.bc[int(Face::XLo)].type = BoundaryCondition::InletVelocity;
+    cfg.bc[int(Face::XLo)].value = U;
+    cfg.bc[int(Face::XHi)].type = BoundaryCondition::Outlet;
+    cfg.bc[int(Face::YLo)].type = BoundaryCondition::WallNoSlip;
+    cfg.bc[int(Face::YHi)].type = BoundaryCondition::WallNoSlip;
+    Coupler fluid(cfg);
+    const double hy = W / ny, H = W / 2, e = (n_index + 1) / n_index;
+    const double gw = (2 * n_index + 1) / n_index * U / H;    // wall shear rate of the developed flow
+    const double dt = 10 * cfg.density * hy * hy / (K * std::pow(gw, n_index - 1));
+    std::vector<double> prev;
+    int steps = 0;
+    for (; steps < 4000; ++steps) {
+      fluid.advance(dt);
+      const std::vector<double> &u = fluid.face_velocity(0);
+      double change = 0;
+      if (!prev.empty())
+        for (size_t f = 0; f < u.size(); ++f) change = std::max(change, std::abs(u[f] - prev[f]));
+      if (!prev.empty() && change < 1e-10 * U) break;
+      prev = u;
+    }
+    const std::vector<double> uc = fluid.cell_velocity();
+    double err = 0;
+    for (int j = 0; j < ny; ++j) {
+      const double eta = (cfg.grid.centre(1, j) - H) / H;
+      const double exact = U * (2 * n_index + 1) / (n_index + 1) * (1 - std::pow(std::abs(eta), e));
+      err = std::max(err, std::abs(uc[3 * cfg.grid.index(2 * nx / 3, j, 0)] - exact) / U);
+    }
+    std::printf("inlet-driven n=%.1f: error %.3e at x = 2L/3 after %d steps, outflow/inflow %.12f\n", n_index, err,
+                steps, fluid.outlet_flow() / fluid.inlet_flow());
+    EXPECT_LT(err, 0.02);
+    EXPECT_NEAR(fluid.outlet_flow() / fluid.inlet_flow(), 1.0, 1e-8);
+  }
 }

@@ -287,13 +287,12 @@ void Coupler::Impl::build_momentum_system(int a, double dt, bool with_inertia)
   for (int b = 0; b < 3; ++b) coef[b].assign(nf, 0.0);
   const int na = g.n[a];
   for_each_face(L, [&](int i, int j, int k, std::size_t f) {
-    if (fixed[a][f]) {
-      diag[f] = 1.0;
-      return;
-    }
+    // A prescribed face keeps its couplings (its value enters the neighbours' rows) but has
+    // no equation of its own.
+    const bool own_row = !fixed[a][f];
     const int idx[3] = {i, j, k};
     const double s = flow::face_volume_fraction(idx[a], na);
-    if (with_inertia) {
+    if (with_inertia && own_row) {
       diag[f] += s * A[a][f] / af[a][f];
       const double gp = face_pressure_gradient(a, f, idx[a], p, true);
       rhs[f] = s * (cfg.density * afold[a][f] * u[a][f] / dt + Kv[a][f] - af[a][f] * gp) / af[a][f];
@@ -319,11 +318,12 @@ void Coupler::Impl::build_momentum_system(int a, double dt, bool with_inertia)
         diag[fn] += cc;
       }
       // Box faces normal to b: no-slip holds u_a = 0 at the wall (ghost -u), slip none.
+      if (!own_row) continue;
       if (idx[b] == 0 && tangential_sign(lo_face(b), a, idx) < 0) diag[f] += s * 2 * muf[a][f] / hb2;
       if (idx[b] == g.n[b] - 1 && tangential_sign(hi_face(b), a, idx) < 0) diag[f] += s * 2 * muf[a][f] / hb2;
     }
   });
-  // Couplings added to fixed rows above are irrelevant: those rows are identity.
+  // Fixed rows are identity (apply_momentum zeroes them).
   for (std::size_t f = 0; f < nf; ++f)
     if (fixed[a][f]) diag[f] = 1.0;
 }
