@@ -60,7 +60,10 @@ std::string slurp(const std::filesystem::path &p)
 Lmp::Lmp()
 {
   ensure_mpi();
-  std::vector<std::string> words = {"gran_test", "-log", "none", "-screen", "none", "-nocite"};
+  // CFDDEM_TEST_SCREEN=1 shows the LAMMPS output (error messages) when debugging a test
+  const bool screen = std::getenv("CFDDEM_TEST_SCREEN") != nullptr;
+  std::vector<std::string> words = {"gran_test", "-log", "none", "-nocite"};
+  if (!screen) words.insert(words.end(), {"-screen", "none"});
   std::vector<char *> argv;
   for (auto &w : words) argv.push_back(w.data());
   lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
@@ -125,8 +128,8 @@ std::string packing_setup(int nx, int ny, int nz, bool newton, double speed)
     << "lattice sc " << spacing << "\n"
     << "region box block 0 " << nx << " 0 " << ny << " 0 " << nz << "\n"
     << "create_box 1 box\ncreate_atoms 1 box\n"
-    << "displace_atoms all random 1.5e-5 1.5e-5 1.5e-5 4711 units box\n"
-    << "variable d atom 2.0e-3*(1.0+0.004*(random(-1,1,1234)))\n"
+    << "displace_atoms all random 5e-6 5e-6 5e-6 4711 units box\n"
+    << "variable d atom 2.0e-3*(1.0+0.001*(random(-1,1,1234)))\n"
     << "set group all diameter v_d\nset group all density 2650\n"
     << "variable vx atom " << speed << "*random(-1,1,11)\n"
     << "variable vy atom " << speed << "*random(-1,1,12)\n"

@@ -37,9 +37,10 @@ class Lmp {
 double max_rel_diff(const PerAtom &a, const PerAtom &b);
 
 // A periodic simple-cubic packing of nx*ny*nz spheres of about 2 mm (SI units), spacing
-// slightly below the diameter so axial neighbours overlap by about 1 %, jittered positions
-// and diameters, small random velocities and spins. Diagonal neighbours never touch, so the
-// contact set is fixed for short runs. Ends before pair_style.
+// slightly below the diameter so axial neighbours overlap by about 1 % (20 um), positions
+// jittered by up to 5 um and diameters by 0.1 %, so every axial pair overlaps by 8 um or
+// more; small random velocities and spins. Diagonal neighbours never touch, so the contact
+// set stays fixed for short runs. Ends before pair_style.
 std::string packing_setup(int nx, int ny, int nz, bool newton, double speed = 1e-3);
 
 // Pair style lines with the pair_coeff words of the tests.
