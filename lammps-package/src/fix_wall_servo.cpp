@@ -53,7 +53,7 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
     sigma_varname_ = arg[4] + 2;
     if (sigma_varname_.empty()) bad_value("SIGMA", arg[4], "a stress in Pa > 0 or v_name");
   } else {
-    sigma_target_ = parse_number("SIGMA", arg[4]);
+    sigma_target_ = parse_number("SIGMA", arg[4], "a compressive stress in Pa > 0, or v_name");
     if (!(sigma_target_ > 0.0))
       bad_value("SIGMA", arg[4], "a compressive stress in Pa > 0, or v_name");
   }
@@ -70,8 +70,8 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
     const std::string keyword = arg[iarg];
     if (keyword == "particle" || keyword == "wall") {
       need(arg[iarg], 2, "E (Pa, > 0) and nu (-1 < nu < 0.5)");
-      const double E = parse_number(keyword + " E", arg[iarg + 1]);
-      const double nu = parse_number(keyword + " nu", arg[iarg + 2]);
+      const double E = parse_number(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
+      const double nu = parse_number(keyword + " nu", arg[iarg + 2], "a Poisson ratio in (-1, 0.5)");
       if (!(E > 0.0)) bad_value(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
       if (!(nu > -1.0 && nu < 0.5))
         bad_value(keyword + " nu", arg[iarg + 2], "a Poisson ratio in (-1, 0.5)");
@@ -80,13 +80,13 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       iarg += 3;
     } else if (keyword == "damping") {
       need(arg[iarg], 1, "eta_n0 (1/(m s), >= 0)");
-      damping_ = parse_number(keyword, arg[iarg + 1]);
+      damping_ = parse_number(keyword, arg[iarg + 1], "a viscoelastic damping coefficient >= 0");
       if (!(damping_ >= 0.0))
         bad_value(keyword, arg[iarg + 1], "a viscoelastic damping coefficient >= 0");
       iarg += 2;
     } else if (keyword == "alpha") {
       need(arg[iarg], 1, "the servo relaxation factor, 0 < alpha <= 1");
-      alpha_ = parse_number(keyword, arg[iarg + 1]);
+      alpha_ = parse_number(keyword, arg[iarg + 1], "a relaxation factor with 0 < alpha <= 1");
       if (!(alpha_ > 0.0 && alpha_ <= 1.0))
         bad_value(keyword, arg[iarg + 1], "a relaxation factor with 0 < alpha <= 1");
       iarg += 2;
@@ -95,7 +95,7 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       if (std::strcmp(arg[iarg + 1], "auto") == 0) {
         gain_ = 0.0;
       } else {
-        gain_ = parse_number(keyword, arg[iarg + 1]);
+        gain_ = parse_number(keyword, arg[iarg + 1], "auto or a gain in m/(s Pa) > 0");
         if (!(gain_ > 0.0)) bad_value(keyword, arg[iarg + 1], "auto or a gain in m/(s Pa) > 0");
       }
       iarg += 2;
@@ -104,7 +104,7 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       if (std::strcmp(arg[iarg + 1], "auto") == 0) {
         vmax_ = 0.0;
       } else {
-        vmax_ = parse_number(keyword, arg[iarg + 1]);
+        vmax_ = parse_number(keyword, arg[iarg + 1], "auto or a speed in m/s > 0");
         if (!(vmax_ > 0.0)) bad_value(keyword, arg[iarg + 1], "auto or a speed in m/s > 0");
       }
       iarg += 2;
@@ -113,7 +113,7 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       if (std::strcmp(arg[iarg + 1], "box") == 0) {
         position_given = false;
       } else {
-        position_arg = parse_number(keyword, arg[iarg + 1]);
+        position_arg = parse_number(keyword, arg[iarg + 1], "box or a coordinate in m");
         position_given = true;
       }
       iarg += 2;
@@ -124,7 +124,7 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       } else if (std::strcmp(arg[iarg + 1], "box") == 0) {
         area_mode_ = AREA_BOX;
       } else {
-        area_fixed_ = parse_number(keyword, arg[iarg + 1]);
+        area_fixed_ = parse_number(keyword, arg[iarg + 1], "auto, box or an area in m^2 > 0");
         if (!(area_fixed_ > 0.0))
           bad_value(keyword, arg[iarg + 1], "auto, box or an area in m^2 > 0");
         area_mode_ = AREA_FIXED;
@@ -196,12 +196,12 @@ void FixWallServo::bad_value(const std::string &keyword, const std::string &valu
              fmt::format("fix wall/servo: invalid {} '{}' (use {})", keyword, value, accepted));
 }
 
-double FixWallServo::parse_number(const std::string &keyword, const char *value)
+double FixWallServo::parse_number(const std::string &keyword, const char *value,
+                                  const std::string &accepted)
 {
   char *end = nullptr;
   const double x = std::strtod(value, &end);
-  if (end == value || *end != '\0' || !std::isfinite(x))
-    error->all(FLERR, "fix wall/servo: {} expects a number, got '{}'", keyword, value);
+  if (end == value || *end != '\0' || !std::isfinite(x)) bad_value(keyword, value, accepted);
   return x;
 }
 
@@ -379,7 +379,7 @@ int FixWallServo::modify_param(int narg, char **arg)
     if (std::strncmp(arg[1], "v_", 2) == 0 && arg[1][2] != '\0') {
       sigma_varname_ = arg[1] + 2;
     } else {
-      const double value = parse_number("fix_modify sigma", arg[1]);
+      const double value = parse_number("fix_modify sigma", arg[1], "a stress in Pa > 0 or v_name");
       if (!(value > 0.0)) bad_value("fix_modify sigma", arg[1], "a stress in Pa > 0 or v_name");
       sigma_target_ = value;
       sigma_varname_.clear();

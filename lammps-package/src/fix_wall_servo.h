@@ -75,7 +75,8 @@ class FixWallServo : public Fix {
   void update_velocity();
   [[noreturn]] void bad_value(const std::string &keyword, const std::string &value,
                               const std::string &accepted);
-  double parse_number(const std::string &keyword, const char *value);
+  double parse_number(const std::string &keyword, const char *value,
+                      const std::string &accepted);
 };
 
 }    // namespace LAMMPS_NS

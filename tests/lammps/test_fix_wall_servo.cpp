@@ -1,0 +1,267 @@
+// fix wall/servo: the Hertz wall force against its closed form, the servo on a packing
+// (settles within 2 % of SIGMA, no growing oscillation for E = 1 MPa and 1000 MPa, stress
+// transmitted to the opposite held wall), restart of the wall state, and 1 vs 2 MPI ranks.
+#include "helpers/lammps_runner.h"
+
+#include "atom.h"
+#include "fix.h"
+#include "lammps.h"
+#include "modify.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+#include <string>
+#include <vector>
+
+using cfddem_test::LammpsInstance;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// 1-based element of a fix's global vector, as f_ID[n] in an input.
+double fix_vector(LammpsInstance &lmp, const std::string &id, int n)
+{
+  auto *modify = lmp.lmp()->modify;
+  const int ifix = modify->find_fix(id);
+  if (ifix < 0) ADD_FAILURE() << "no fix " << id;
+  return ifix < 0 ? NAN : modify->fix[ifix]->compute_vector(n - 1);
+}
+
+double effective_modulus(double E1, double nu1, double E2, double nu2)
+{
+  return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2);
+}
+
+double hertz_wall_force(double estar, double radius, double overlap)
+{
+  return 4.0 / 3.0 * estar * std::sqrt(radius) * std::pow(overlap, 1.5);
+}
+
+const char *kTwoParticleBox = R"(
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+region box block 0 0.01 0 0.01 0 0.002
+create_box 1 box
+create_atoms 1 single 0.0009 0.005 0.001
+create_atoms 1 single 0.00915 0.003 0.001
+set atom * diameter 0.002
+set atom * density 2650
+)";
+
+TEST(FixWallServo, HertzWallForceMatchesClosedForm)
+{
+  LammpsInstance lmp;
+  lmp.commands(kTwoParticleBox);
+  lmp.commands("fix lo all wall/servo xlo 1000 particle 1e7 0.3 wall 2e8 0.25 hold yes\n"
+               "fix hi all wall/servo xhi 1000 particle 1e7 0.3 wall 2e8 0.25 hold yes\n"
+               "run 0");
+  const double R = 0.001;
+  const double estar = effective_modulus(1e7, 0.3, 2e8, 0.25);
+  const double f_lo = hertz_wall_force(estar, R, 1e-4);     // centre 0.9 mm from x = 0
+  const double f_hi = hertz_wall_force(estar, R, 1.5e-4);   // centre 0.85 mm from x = 0.01
+  double **f = lmp.lmp()->atom->f;
+  const int i1 = lmp.local_index(1), i2 = lmp.local_index(2);
+  ASSERT_GE(i1, 0);
+  ASSERT_GE(i2, 0);
+  EXPECT_NEAR(f[i1][0], f_lo, 1e-12 * f_lo);
+  EXPECT_NEAR(f[i2][0], -f_hi, 1e-12 * f_hi);
+  EXPECT_EQ(f[i1][1], 0.0);
+  EXPECT_EQ(f[i1][2], 0.0);
+
+  const double area = 0.01 * 0.002;    // box extent along y and z: no other servo walls
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 1), 0.0);
+  EXPECT_NEAR(fix_vector(lmp, "lo", 2), f_lo / area, 1e-12 * f_lo / area);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 3), 1000.0);
+  EXPECT_NEAR(fix_vector(lmp, "lo", 4), f_lo, 1e-12 * f_lo);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 5), area);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 6), 0.0);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 7), 1.0);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "hi", 1), 0.01);
+  EXPECT_NEAR(fix_vector(lmp, "hi", 4), f_hi, 1e-12 * f_hi);
+}
+
+TEST(FixWallServo, PositionKeywordAndDampingForce)
+{
+  LammpsInstance lmp;
+  lmp.commands(kTwoParticleBox);
+  // Wall 0.05 mm inside the box: overlap 0.15 mm; particle 1 approaches at 0.02 m/s.
+  lmp.commands("velocity all set 0 0 0\n"
+               "set atom 1 vx -0.02\n"
+               "fix lo all wall/servo xlo 1000 particle 1e7 0.3 damping 3e6 position 5e-5 "
+               "hold yes\n"
+               "run 0");
+  const double R = 0.001, overlap = 1.5e-4;
+  const double estar = effective_modulus(1e7, 0.3, 1e7, 0.3);    // wall defaults to particle
+  const double mass = 2650.0 * 4.0 / 3.0 * kPi * R * R * R;
+  const double contact_radius = std::sqrt(R * overlap);
+  const double expected = hertz_wall_force(estar, R, overlap) + 3e6 * contact_radius * mass * 0.02;
+  const int i1 = lmp.local_index(1);
+  ASSERT_GE(i1, 0);
+  EXPECT_NEAR(lmp.lmp()->atom->f[i1][0], expected, 1e-12 * expected);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 1), 5e-5);
+}
+
+TEST(FixWallServo, AreaSpansTheOtherServoWalls)
+{
+  LammpsInstance lmp;
+  lmp.commands(kTwoParticleBox);
+  lmp.commands("fix lo all wall/servo xlo 1000 particle 1e7 0.3 hold yes\n"
+               "fix ylo all wall/servo ylo 1000 particle 1e7 0.3 position 0.002 hold yes\n"
+               "fix yhi all wall/servo yhi 1000 particle 1e7 0.3 position 0.009 hold yes\n"
+               "fix box all wall/servo xhi 1000 particle 1e7 0.3 area box hold yes\n"
+               "fix given all wall/servo xhi 1000 particle 1e7 0.3 area 3e-5 hold yes\n"
+               "run 0");
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "lo", 5), (0.009 - 0.002) * 0.002);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "ylo", 5), 0.01 * 0.002);    // no servo walls along x yet
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "box", 5), 0.01 * 0.002);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "given", 5), 3e-5);
+  EXPECT_NEAR(fix_vector(lmp, "given", 2), fix_vector(lmp, "given", 4) / 3e-5, 1e-9);
+}
+
+// A one-layer packing of about 240 particles of 2 mm (loose hexagonal lattice, jittered)
+// compressed by servo walls: sigma1 = 2 sigma3 on xlo, sigma3 on ylo and yhi, xhi held fixed.
+// The damping of pair and walls gives a contact damping ratio near 0.2 whatever E.
+struct PackingCase {
+  const char *name;
+  double E;        // Pa
+  double sigma3;   // Pa
+  double dt;       // s
+};
+
+std::string packing_input(const PackingCase &c)
+{
+  const double R = 0.001, mass = 2650.0 * 4.0 / 3.0 * kPi * R * R * R;
+  const double estar = effective_modulus(c.E, 0.3, c.E, 0.3);
+  // Overlap at the target stress: force per contact ~ sigma3 d^2 (one particle per d^2).
+  const double overlap = std::pow(3.0 * c.sigma3 * 4.0 * R * R / (4.0 * estar * std::sqrt(R)),
+                                  2.0 / 3.0);
+  const double a = std::sqrt(R * overlap);
+  const double eta = 2.0 * 0.2 * std::sqrt(2.0 * estar * a * mass) / (a * mass);
+  const std::string E = std::to_string(c.E), s3 = std::to_string(c.sigma3),
+                    s1 = std::to_string(2.0 * c.sigma3), et = std::to_string(eta);
+  const std::string wall = " particle " + E + " 0.3 damping " + et;
+  return "units si\n"
+         "atom_style sphere\n"
+         "boundary f f f\n"
+         "newton off\n"
+         "comm_modify vel yes\n"
+         "variable pack_lx index 0.04\n"
+         "variable pack_ly index 0.03\n"
+         "include " CFDDEM_INPUTS_DIR "/packing/in.hex_slab\n"
+         "pair_style granular\n"
+         "pair_coeff * * hertz/material " + E + " " + et + " 0.3 damping viscoelastic "
+         "tangential mindlin NULL 1.0 0.5\n"
+         "timestep " + std::to_string(c.dt) + "\n"
+         "fix nve all nve/sphere\n"
+         "fix slab all setforce NULL NULL 0\n"
+         "velocity all set NULL NULL 0\n"
+         "fix wxlo all wall/servo xlo " + s1 + wall + "\n"
+         "fix wxhi all wall/servo xhi " + s1 + wall + " hold yes\n"
+         "fix wylo all wall/servo ylo " + s3 + wall + "\n"
+         "fix wyhi all wall/servo yhi " + s3 + wall + "\n";
+}
+
+class ServoPacking : public ::testing::TestWithParam<PackingCase> {};
+
+TEST_P(ServoPacking, SettlesWithinTwoPercentWithoutGrowingOscillation)
+{
+  const PackingCase c = GetParam();
+  LammpsInstance lmp;
+  lmp.commands(packing_input(c));
+  const double sigma1 = 2.0 * c.sigma3;
+  // Compaction: the walls close in at vmax until the sample carries the load.
+  lmp.command("run 4000");
+  ASSERT_GT(fix_vector(lmp, "wxlo", 7), 5.0) << "the xlo wall never reached the packing";
+
+  // Relative stress error of each wall, sampled every 50 steps over 12000 steps.
+  const std::vector<std::pair<std::string, double>> walls = {
+      {"wxlo", sigma1}, {"wylo", c.sigma3}, {"wyhi", c.sigma3}, {"wxhi", sigma1}};
+  const int nsamples = 240;
+  std::vector<std::vector<double>> err(walls.size());
+  for (int s = 0; s < nsamples; ++s) {
+    lmp.command("run 50 pre no post no");
+    for (size_t w = 0; w < walls.size(); ++w) {
+      const double stress = fix_vector(lmp, walls[w].first, 2);
+      ASSERT_TRUE(std::isfinite(stress));
+      err[w].push_back(std::abs(stress - walls[w].second) / walls[w].second);
+    }
+  }
+  const int window = nsamples / 4;
+  for (size_t w = 0; w < walls.size(); ++w) {
+    std::vector<double> amplitude;
+    for (int k = 0; k < 4; ++k)
+      amplitude.push_back(*std::max_element(err[w].begin() + k * window,
+                                            err[w].begin() + (k + 1) * window));
+    SCOPED_TRACE(walls[w].first + " error amplitude per window: " +
+                 std::to_string(amplitude[0]) + " " + std::to_string(amplitude[1]) + " " +
+                 std::to_string(amplitude[2]) + " " + std::to_string(amplitude[3]));
+    // Bounded and not growing: no later window exceeds the first, the last is the smallest
+    // within noise, and the servo (and, for the held xhi wall, the sample) ends within 2 %.
+    for (int k = 1; k < 4; ++k) EXPECT_LE(amplitude[k], amplitude[0] + 1e-3);
+    EXPECT_LE(amplitude[3], amplitude[1] + 1e-3);
+    EXPECT_LT(amplitude[3], 0.02);
+  }
+  // The walls have stopped: the wall speed is tiny against vmax.
+  EXPECT_LT(std::abs(fix_vector(lmp, "wxlo", 6)), 1e-3 * 0.002 * 0.001 / c.dt);
+}
+
+INSTANTIATE_TEST_SUITE_P(YoungsModulus, ServoPacking,
+                         ::testing::Values(PackingCase{"E1MPa", 1e6, 1000.0, 2e-5},
+                                           PackingCase{"E1000MPa", 1e9, 1e6, 1e-6}),
+                         [](const auto &info) { return std::string(info.param.name); });
+
+TEST(FixWallServo, RestartRestoresWallState)
+{
+  const std::string dir = cfddem_test::make_temp_dir("cfddem_servo_restart_");
+  const std::string file = dir + "/servo.restart";
+  double position = 0.0, velocity = 0.0;
+  {
+    LammpsInstance lmp;
+    lmp.commands(packing_input({"soft", 1e6, 1000.0, 2e-5}));
+    lmp.command("run 3000");
+    position = fix_vector(lmp, "wylo", 1);
+    velocity = fix_vector(lmp, "wylo", 6);
+    lmp.command("write_restart " + file);
+  }
+  ASSERT_GT(position, 0.0005) << "the wall did not move, the test would be vacuous";
+  LammpsInstance lmp;
+  lmp.commands("read_restart " + file + "\n"
+               "fix wylo all wall/servo ylo 1000 particle 1e6 0.3\n");
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "wylo", 1), position);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "wylo", 6), velocity);
+}
+
+double last_printed(const std::string &text, const std::string &tag)
+{
+  const std::regex pattern(tag + " ([-+0-9.eE]+)");
+  double value = NAN;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
+       it != std::sregex_iterator(); ++it)
+    value = std::stod((*it)[1]);
+  return value;
+}
+
+TEST(FixWallServo, OneAndTwoRanksAgree)
+{
+  const std::string input = packing_input({"soft", 1e6, 1000.0, 2e-5}) +
+                            "run 2500\n"
+                            "print \"WALLX $(f_wxlo[1]:%.15g) WALLY $(f_wyhi[1]:%.15g)\"\n";
+  const auto one = cfddem_test::run_lmp(input, {}, 1);
+  const auto two = cfddem_test::run_lmp(input, {}, 2);
+  ASSERT_EQ(one.exit_code, 0) << one.output();
+  ASSERT_EQ(two.exit_code, 0) << two.output();
+  const double x1 = last_printed(one.stdout_text, "WALLX"), x2 = last_printed(two.stdout_text, "WALLX");
+  const double y1 = last_printed(one.stdout_text, "WALLY"), y2 = last_printed(two.stdout_text, "WALLY");
+  ASSERT_TRUE(std::isfinite(x1) && std::isfinite(y1)) << one.stdout_text;
+  EXPECT_GT(x1, 0.002);    // the wall has moved in
+  EXPECT_NEAR(x2, x1, 1e-8 * x1);
+  EXPECT_NEAR(y2, y1, 1e-8 * y1);
+}
+
+}    // namespace
