@@ -132,3 +132,31 @@ TEST(FlowSlot, InletDrivenProfileDevelops)
     EXPECT_NEAR(fluid.outlet_flow() / fluid.inlet_flow(), 1.0, 1e-8);
   }
 }
+
+// Hele-Shaw gap friction, no particles, uniform in-plane flow u between slip side walls:
+// -dp/dx = K ((2n+1)/n u)^n (2/b)^(n+1) (power-law plane Poiseuille across the gap b).
+TEST(FlowSlot, HeleShawGapFrictionMatchesPowerLawSlotFlow)
+{
+  for (double n_index : {1.0, 0.41}) {
+    const double b = 0.002, U = 1e-3, K = 11, L = 0.04;
+    CouplerConfig cfg;
+    cfg.grid = Grid({10, 3, 1}, {0, 0, 0}, {L, 0.012, b});
+    cfg.rheology = n_index == 1 ? RheologyParams{"newtonian", K} : RheologyParams{"powerlaw", 0, K, n_index};
+    cfg.hele_shaw = true;
+    cfg.gap = b;
+    cfg.bc[int(Face::XLo)].type = BoundaryCondition::InletVelocity;
+    cfg.bc[int(Face::XLo)].value = U;
+    cfg.bc[int(Face::XHi)].type = BoundaryCondition::Outlet;
+    Coupler fluid(cfg);
+    double prev = 0;
+    for (int s = 0; s < 500; ++s) {
+      fluid.advance(1e-2);
+      if (s > 2 && std::abs(fluid.inlet_pressure() - prev) < 1e-13 * prev) break;
+      prev = fluid.inlet_pressure();
+    }
+    const double G = K * std::pow((2 * n_index + 1) / n_index * U, n_index) * std::pow(2 / b, n_index + 1);
+    const double expected = G * (L - 0.5 * cfg.grid.h(0));
+    std::printf("Hele-Shaw n=%.2f: p_inlet %.8e, closed form %.8e\n", n_index, fluid.inlet_pressure(), expected);
+    EXPECT_NEAR(fluid.inlet_pressure() / expected, 1.0, 1e-6);
+  }
+}

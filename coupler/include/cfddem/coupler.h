@@ -65,7 +65,9 @@ struct CouplerConfig {
   double momentum_tol = 1e-10;
   int momentum_maxiter = 2000;
   // Optional Hele-Shaw gap friction alpha 12 mu / gap^2 on the in-plane momentum (quasi-2D
-  // cells spanning a gap of width gap, m); mu is the local (lagged) viscosity.
+  // cells spanning a gap of width gap, m); mu is the local (lagged) viscosity. For power-law
+  // fluids the shear rate includes the gap shear c(n)|u|/gap, chosen so that the friction
+  // reproduces power-law plane Poiseuille flow across the gap exactly (coupler/README.md).
   bool hele_shaw = false;
   double gap = 0;
 };

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 namespace cfddem {
@@ -54,6 +55,16 @@ inline double overlap_fraction(double a, double b, double lo, double hi)
 inline double face_volume_fraction(int index_along_axis, int cells_along_axis)
 {
   return (index_along_axis == 0 || index_along_axis == cells_along_axis) ? 0.5 : 1.0;
+}
+
+// Hele-Shaw gap shear rate gammadot_gap = c(n) |u| / b for the gap friction 12 mu / b^2:
+// with mu = K gammadot_gap^(n-1) it reproduces the mean velocity of power-law plane
+// Poiseuille flow across the gap, -dp/dx = K ((2n+1)/n u)^n (2/b)^(n+1), for any n:
+//   c(n) = [((2n+1)/n)^n 2^(n+1) / 12]^(1/(n-1)),  c(1) = 6 exp(-1/3) (the limit).
+inline double hele_shaw_shear_factor(double n)
+{
+  if (std::abs(n - 1) < 1e-6) return 6 * std::exp(-1.0 / 3.0);
+  return std::pow(std::pow((2 * n + 1) / n, n) * std::pow(2.0, n + 1) / 12, 1 / (n - 1));
 }
 
 }    // namespace flow

@@ -210,6 +210,7 @@ double Coupler::Impl::edge_derivative(int a, int b, const int fc[3]) const
 void Coupler::Impl::shear_rate_and_viscosity()
 {
   if (rheology->newtonian()) return;
+  const double gap_factor = flow::hele_shaw_shear_factor(rheology->index());
   for (int k = 0; k < g.nz(); ++k)
     for (int j = 0; j < g.ny(); ++j)
       for (int i = 0; i < g.nx(); ++i) {
@@ -237,10 +238,10 @@ void Coupler::Impl::shear_rate_and_viscosity()
             two_dd += 4 * s2;
           }
         if (cfg.hele_shaw) {
-          // Wall shear rate of the flow across the gap (Newtonian plane Poiseuille estimate).
+          // Shear across the gap, added to the in-plane strain rate (flow_kernels.h).
           double s2 = 0;
           for (int a = 0; a < 2; ++a) s2 += ucell[3 * cell + a] * ucell[3 * cell + a];
-          const double gg = 6 * std::sqrt(s2) / cfg.gap;
+          const double gg = gap_factor * std::sqrt(s2) / cfg.gap;
           two_dd += gg * gg;
         }
         gamma[cell] = std::sqrt(two_dd);
