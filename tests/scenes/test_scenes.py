@@ -54,6 +54,11 @@ def injection(lmp):
         check(all(c in log.columns for c in cols), "injection: thermo has the fluid and bond columns")
         if FAILURES:
             return
+        # Earlier thermo blocks (compaction) lack the fluid columns: keep the injection rows.
+        rows = [i for i, t in enumerate(log.columns["v_q_inlet"]) if not math.isnan(t)]
+        check(len(rows) > 10, f"injection: {len(rows)} thermo rows of injection")
+        for c in cols:
+            log.columns[c] = [log.columns[c][i] for i in rows]
         check(all_finite(log, cols), "injection: every thermo value finite")
         Q = U * 0.05 * scale * 0.002
         q = log.columns["v_q_inlet"][1:]
@@ -67,6 +72,7 @@ def injection(lmp):
         total = [a + b for a, b in zip(log.columns["v_bonds_intact"], log.columns["v_bonds_broken"])]
         check(total[0] > 0 and all(t == total[0] for t in total),
               f"injection: intact + broken bonds constant ({int(total[0])}): no bond forms later")
+        log.columns["Time"] = [log.columns["Time"][i] for i in rows]
         r = groups.analyse(log)
         check(all(math.isfinite(r[k]) and r[k] > 0 for k in ("P_peak", "Pi1", "Pi2", "tau2")),
               "injection: groups.py gives finite positive P_peak, Pi1, Pi2, tau2")

@@ -64,14 +64,19 @@ def peak(values, times):
     return values[best], times[best], best
 
 
-def inlet_viscosity(log, row, K, n):
-    """mu at the inlet at thermo row `row`: column v_mu_inlet, else v_gdot_inlet."""
+def inlet_viscosity(log, row, K, n, U=None, k=None, phi_i=None):
+    """mu at the inlet at thermo row `row`: column v_mu_inlet, else v_gdot_inlet, else
+    the Christopher-Middleman in-situ shear rate 0.78 U/sqrt(k (1 - phi_i)) (an estimate,
+    labelled so; the scenes print the same)."""
     if log.has("v_mu_inlet"):
         return log.columns["v_mu_inlet"][row], "v_mu_inlet"
     if log.has("v_gdot_inlet"):
         return powerlaw_viscosity(K, n, log.columns["v_gdot_inlet"][row]), "K gdot^(n-1), v_gdot_inlet"
     if n == 1.0:
         return K, "Newtonian"
+    if U is not None and k is not None and phi_i is not None:
+        gdot = 0.78 * U / math.sqrt(k * (1.0 - phi_i))
+        return powerlaw_viscosity(K, n, gdot), f"estimate at the CM shear rate {gdot:.4g} 1/s"
     raise LogError(f"{log.path}: no v_mu_inlet or v_gdot_inlet column; pass --mu")
 
 
@@ -87,7 +92,7 @@ def analyse(log, k=None, mu=None):
     Q = flow_rate(U, l, b)
     mu_source = "--mu"
     if mu is None:
-        mu, mu_source = inlet_viscosity(log, row, K, n)
+        mu, mu_source = inlet_viscosity(log, row, K, n, U, k, phi_i)
     result = {
         "P_peak": p_peak, "t_peak": t_peak, "sigma3": sigma3, "ratio": p_peak / sigma3,
         "K": K, "n": n, "k": k, "Q": Q, "U": U, "l": l, "E": E, "phi_i": phi_i,
