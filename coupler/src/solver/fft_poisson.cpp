@@ -72,22 +72,28 @@ FftPoisson::~FftPoisson()
   if (buffer_ != nullptr) fftw_free(buffer_);
 }
 
-void FftPoisson::apply(const double *scale, const double *r, double *z)
+void FftPoisson::apply(const double *r, double *z, double factor)
 {
   double *buf = buffer_;
   const std::size_t n = cells_;
-  if (scale != nullptr)
-    for (std::size_t c = 0; c < n; ++c) buf[c] = scale[c] * r[c];
-  else
-    for (std::size_t c = 0; c < n; ++c) buf[c] = r[c];
+  for (std::size_t c = 0; c < n; ++c) buf[c] = r[c];
+  fftw_execute(forward_plan_);
+  const double *ie = inverse_eigenvalues_.data();
+  for (std::size_t c = 0; c < n; ++c) buf[c] *= factor * ie[c];
+  fftw_execute(inverse_plan_);
+  for (std::size_t c = 0; c < n; ++c) z[c] = buf[c];
+}
+
+void FftPoisson::apply_scaled(const double *scale, const double *r, double *z)
+{
+  double *buf = buffer_;
+  const std::size_t n = cells_;
+  for (std::size_t c = 0; c < n; ++c) buf[c] = scale[c] * r[c];
   fftw_execute(forward_plan_);
   const double *ie = inverse_eigenvalues_.data();
   for (std::size_t c = 0; c < n; ++c) buf[c] *= ie[c];
   fftw_execute(inverse_plan_);
-  if (scale != nullptr)
-    for (std::size_t c = 0; c < n; ++c) z[c] = scale[c] * buf[c];
-  else
-    for (std::size_t c = 0; c < n; ++c) z[c] = buf[c];
+  for (std::size_t c = 0; c < n; ++c) z[c] = scale[c] * buf[c];
 }
 
 }    // namespace cfddem

@@ -28,8 +28,10 @@ class FftPoisson {
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
 
-  // z = S L^-1 S r with S = diag(scale) (scale == nullptr: identity). r and z may alias.
-  void apply(const double *scale, const double *r, double *z);
+  // z = factor L^-1 r. r and z may alias.
+  void apply(const double *r, double *z, double factor = 1.0);
+  // z = S L^-1 S r with S = diag(scale). r and z may alias.
+  void apply_scaled(const double *scale, const double *r, double *z);
 
   // The r2r kinds used along axis a (forward, inverse).
   fftw_r2r_kind forward_kind(int axis) const { return forward_[axis]; }

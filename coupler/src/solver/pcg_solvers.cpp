@@ -143,18 +143,23 @@ void FftPcgSolver::prepare(bool first_call)
     poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_);
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
-    scale_.resize(n);
+    if (scaling_ == Scaling::Diagonal) scale_.resize(n);
   }
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
   } else {
     double log_mean = 0;
     for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
-    const double s = std::exp(-0.5 * log_mean / static_cast<double>(n));
-    for (std::size_t c = 0; c < n; ++c) scale_[c] = s;
+    inverse_cbar_ = std::exp(-log_mean / static_cast<double>(n));
   }
 }
 
-void FftPcgSolver::precondition(const double *r, double *z) { poisson_->apply(scale_.data(), r, z); }
+void FftPcgSolver::precondition(const double *r, double *z)
+{
+  if (scaling_ == Scaling::Diagonal)
+    poisson_->apply_scaled(scale_.data(), r, z);
+  else
+    poisson_->apply(r, z, inverse_cbar_);
+}
 
 }    // namespace cfddem

@@ -48,16 +48,19 @@ class JacobiPcgSolver : public PcgPressureSolver {
 };
 
 // M^-1 = S L^-1 S with L the unit-coefficient Laplacian (FFT, same boundary conditions).
-//   Scaling::Diagonal: S = (D / D_L)^-1/2, D = diag(A), D_L = diag(L): the symmetrically
-//     scaled operator S A S has the diagonal of L, so L^-1 only has to absorb the
-//     neighbour couplings (the default, fewest iterations at high contrast: see README).
-//   Scaling::Constant: S = cbar^-1/2 with cbar the geometric mean of D / D_L, i.e. the
-//     constant-coefficient Laplacian alone (kappa <= c_max / c_min).
+//   Scaling::Constant (default): S = cbar^-1/2, cbar the geometric mean of D / D_L
+//     (D = diag(A), D_L = diag(L)): the constant-coefficient Laplacian cbar L. Since
+//     cmin L <= A <= cmax L, kappa(M^-1 A) <= cmax / cmin for every grid: the iteration
+//     count does not grow with refinement. (CG does not depend on cbar; it only makes the
+//     preconditioner the exact inverse for constant coefficients.)
+//   Scaling::Diagonal: S = (D / D_L)^-1/2, so that S A S has the diagonal of L. Fewer
+//     iterations for smooth coefficients, but across a jump of c the scaled smooth modes jump
+//     too and kappa grows like 1/h (measured: README): kept for that comparison only.
 // Both are exact (one iteration) for constant coefficients.
 class FftPcgSolver : public PcgPressureSolver {
  public:
-  enum class Scaling { Diagonal, Constant };
-  explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Diagonal,
+  enum class Scaling { Constant, Diagonal };
+  explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
                         unsigned planner_flags = FFTW_MEASURE)
       : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags)
   {
@@ -74,6 +77,7 @@ class FftPcgSolver : public PcgPressureSolver {
   unsigned planner_flags_;
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
+  double inverse_cbar_ = 1;
 };
 
 std::unique_ptr<PressureSolver> make_eigen_ic_solver(const SolverOptions &options);

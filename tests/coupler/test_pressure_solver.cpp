@@ -1,0 +1,508 @@
+// Pressure solver: the FFT preconditioner is the exact inverse for constant coefficients with
+// every boundary-condition pair, PCG reaches the tolerance (residual recomputed here with
+// apply_pressure_operator) for all three solvers, a manufactured solution converges at second
+// order, fft-PCG iterations do not grow with the grid, and errors carry their numbers.
+#include "cfddem/errors.h"
+#include "cfddem/pressure_solver.h"
+
+#include "solver/fft_poisson.h"
+#include "solver/pcg_solvers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+
+using namespace cfddem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Coefficient = std::function<double(double, double, double)>;    // c at a face centre
+
+// Face conductances sampled at the face centres of the grid.
+PressureProblem make_problem(const Grid &g, const std::array<PressureBC, 6> &bc, const Coefficient &c)
+{
+  PressureProblem p;
+  p.grid = g;
+  p.bc = bc;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const double zc = 0.5 * (g.lo[2] + g.hi[2]);
+  auto zcen = [&](int k) { return g.is2d() ? zc : g.centre(2, k); };
+  p.cx.resize(static_cast<std::size_t>(nx + 1) * ny * nz);
+  p.cy.resize(static_cast<std::size_t>(nx) * (ny + 1) * nz);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i <= nx; ++i) p.cx[i + (nx + 1) * (j + ny * k)] = c(g.lo[0] + i * g.h(0), g.centre(1, j), zcen(k));
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i < nx; ++i) p.cy[i + nx * (j + (ny + 1) * k)] = c(g.centre(0, i), g.lo[1] + j * g.h(1), zcen(k));
+  if (!g.is2d()) {
+    p.cz.resize(static_cast<std::size_t>(nx) * ny * (nz + 1));
+    for (int k = 0; k <= nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) p.cz[i + nx * (j + ny * k)] = c(g.centre(0, i), g.centre(1, j), g.lo[2] + k * g.h(2));
+  }
+  return p;
+}
+
+// Piecewise-constant field on 8 x 8 (x 8) blocks of the box with log-uniform values in
+// [1, contrast]: the same physical field on every grid.
+Coefficient blocky(const Grid &g, double contrast, unsigned seed = 7)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto values = std::make_shared<std::vector<double>>(512);
+  for (double &v : *values) v = std::pow(contrast, u(rng));
+  (*values)[0] = 1.0;
+  (*values)[1] = contrast;    // both ends of the range present
+  return [g, values](double x, double y, double z) {
+    auto block = [&](int a, double v) {
+      const int b = static_cast<int>(8.0 * (v - g.lo[a]) / (g.hi[a] - g.lo[a]) + 1e-9);
+      return b < 0 ? 0 : (b > 7 ? 7 : b);
+    };
+    const int bz = g.is2d() ? 0 : block(2, z);
+    return (*values)[block(0, x) + 8 * (block(1, y) + 8 * bz)];
+  };
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(n);
+  for (double &x : v) x = u(rng);
+  return v;
+}
+
+double norm(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+double mean(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+bool has_dirichlet(const PressureProblem &p)
+{
+  for (int f = 0; f < (p.grid.is2d() ? 4 : 6); ++f)
+    if (p.bc[f] == PressureBC::Dirichlet) return true;
+  return false;
+}
+
+// ||b' - A x|| / ||b'|| recomputed from the operator, b' = b projected like the solver does.
+double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
+{
+  if (!has_dirichlet(p)) {
+    const double m = mean(b);
+    for (double &v : b) v -= m;
+  }
+  std::vector<double> ax(b.size());
+  apply_pressure_operator(p, x.data(), ax.data());
+  for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
+  return norm(ax) / norm(b);
+}
+
+const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
+// The four (lo, hi) pairs of one axis.
+const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
+std::string pair_name(int pair) { return std::array<const char *, 4>{"NN", "DD", "ND", "DN"}[pair]; }
+
+// Scene-like conditions: outlets p = 0 on xlo, ylo, yhi; a wall on xhi (and on z).
+const std::array<PressureBC, 6> kSceneBC{D, N, D, D, N, N};
+const std::array<PressureBC, 6> kAllNeumann{N, N, N, N, N, N};
+
+// The unit-coefficient FFT inverse, scaled by 1/c, applied to A x for constant c, returns x.
+void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const std::string &label)
+{
+  const double c = 2.5;
+  const PressureProblem p = make_problem(g, bc, [c](double, double, double) { return c; });
+  std::vector<double> x = random_vector(g.cells(), 11);
+  if (!has_dirichlet(p)) {
+    const double m = mean(x);
+    for (double &v : x) v -= m;
+  }
+  std::vector<double> b(g.cells()), z(g.cells());
+  apply_pressure_operator(p, x.data(), b.data());
+  FftPoisson fft(p, FFTW_ESTIMATE);
+  fft.apply(b.data(), z.data(), 1.0 / c);
+  double err = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
+  EXPECT_LT(err, 1e-11) << label;
+}
+
+}    // namespace
+
+TEST(PressureOperator, StencilMatchesHandComputedValues)
+{
+  // 3 x 2 cells, h = (0.5, 0.25); Dirichlet on xlo only; c = 1 + face index.
+  Grid g({3, 2, 1}, {0, 0, 0}, {1.5, 0.5, 1});
+  PressureProblem p = make_problem(g, {D, N, N, N, N, N}, [](double, double, double) { return 1.0; });
+  for (std::size_t f = 0; f < p.cx.size(); ++f) p.cx[f] = 1.0 + f;
+  for (std::size_t f = 0; f < p.cy.size(); ++f) p.cy[f] = 10.0 + f;
+  std::vector<double> x{1, 2, 4, 8, 16, 32}, y(6);
+  apply_pressure_operator(p, x.data(), y.data());
+  // Cell (0,0): Dirichlet xlo face cx[0] = 1: 2*1/0.25*1; east cx[1] = 2: 2/0.25*(1-2);
+  // north cy[3] = 13: 13/0.0625*(1-8).
+  EXPECT_DOUBLE_EQ(y[0], 2.0 * 1 / 0.25 * 1 + 2.0 / 0.25 * (1 - 2) + 13.0 / 0.0625 * (1 - 8));
+  // Cell (1,1): west cx[5] = 6, east cx[6] = 7, south cy[4] = 14, north face is Neumann.
+  EXPECT_DOUBLE_EQ(y[4], 6.0 / 0.25 * (16 - 8) + 7.0 / 0.25 * (16 - 32) + 14.0 / 0.0625 * (16 - 2));
+  // Symmetry: x.A e == e.A x for random vectors.
+  const std::vector<double> u = random_vector(6, 1), v = random_vector(6, 2);
+  std::vector<double> au(6), av(6);
+  apply_pressure_operator(p, u.data(), au.data());
+  apply_pressure_operator(p, v.data(), av.data());
+  double uav = 0, vau = 0;
+  for (int i = 0; i < 6; ++i) {
+    uav += u[i] * av[i];
+    vau += v[i] * au[i];
+  }
+  EXPECT_NEAR(uav, vau, 1e-12 * std::abs(uav));
+}
+
+TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
+{
+  // Unequal spacings and sizes so that a swapped axis or kind shows up.
+  const Grid g({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01});
+  for (int px = 0; px < 4; ++px)
+    for (int py = 0; py < 4; ++py) {
+      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
+      expect_fft_exact(g, bc, "x " + pair_name(px) + ", y " + pair_name(py));
+    }
+}
+
+TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair3D)
+{
+  const Grid g({7, 6, 5}, {0, 0, 0}, {1.0, 0.8, 0.45});
+  for (int px = 0; px < 4; ++px)
+    for (int py = 0; py < 4; ++py)
+      for (int pz = 0; pz < 4; ++pz) {
+        const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first,
+                                           kPairs[py].second, kPairs[pz].first, kPairs[pz].second};
+        expect_fft_exact(g, bc, "x " + pair_name(px) + ", y " + pair_name(py) + ", z " + pair_name(pz));
+      }
+}
+
+TEST(FftPreconditioner, MixedPairsUseQuarterWaveTransforms)
+{
+  const Grid g({8, 8, 8}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, {N, D, D, N, N, N}, [](double, double, double) { return 1.0; });
+  FftPoisson fft(p, FFTW_ESTIMATE);
+  EXPECT_EQ(fft.forward_kind(0), FFTW_REDFT11);
+  EXPECT_EQ(fft.forward_kind(1), FFTW_RODFT11);
+  EXPECT_EQ(fft.forward_kind(2), FFTW_REDFT10);
+  EXPECT_EQ(fft.inverse_kind(2), FFTW_REDFT01);
+}
+
+TEST(PressureSolver, FftPcgSolvesConstantCoefficientInOneIteration)
+{
+  for (const auto &bc : {kSceneBC, kAllNeumann}) {
+    const Grid g({40, 24, 1}, {0, 0, 0}, {2.0, 1.0, 0.002});
+    const PressureProblem p = make_problem(g, bc, [](double, double, double) { return 3e-4; });
+    auto solver = make_pressure_solver("fft", {1e-12, 50});
+    solver->set_operator(p);
+    const std::vector<double> b = random_vector(g.cells(), 5);
+    std::vector<double> x(g.cells(), 0.0);
+    const SolveStats s = solver->solve(b, x);
+    EXPECT_EQ(s.iterations, 1);
+    EXPECT_LT(relative_residual(p, b, x), 1e-12);
+  }
+}
+
+TEST(PressureSolver, AllSolversReachToleranceOnVariableCoefficients)
+{
+  const double tol = 1e-10;
+  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
+  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
+  struct Case {
+    Grid grid;
+    std::array<PressureBC, 6> bc;
+    std::string label;
+  };
+  for (const Case &cs : {Case{g2, kSceneBC, "2D scene"}, Case{g2, kAllNeumann, "2D all-Neumann"},
+                         Case{g3, kSceneBC, "3D scene"}, Case{g3, kAllNeumann, "3D all-Neumann"}}) {
+    const Coefficient block = blocky(cs.grid, 100.0);
+    const PressureProblem p = make_problem(cs.grid, cs.bc, [&](double x, double y, double z) {
+      return block(x, y, z) * (1.0 + 0.3 * std::sin(5 * x) * std::cos(3 * y + z));
+    });
+    const std::vector<double> b = random_vector(cs.grid.cells(), 3);
+    std::vector<std::vector<double>> solutions;
+    for (const std::string &name : pressure_solver_names()) {
+      auto solver = make_pressure_solver(name, {tol, 5000});
+      EXPECT_EQ(solver->name(), name);
+      solver->set_operator(p);
+      std::vector<double> x(cs.grid.cells(), 0.0);
+      const SolveStats s = solver->solve(b, x);
+      EXPECT_TRUE(s.converged);
+      EXPECT_GT(s.iterations, 1) << name;
+      const double res = relative_residual(p, b, x);
+      EXPECT_LT(res, tol) << name << " " << cs.label;
+      EXPECT_NEAR(s.residual, res, 1e-3 * tol) << name << " " << cs.label;
+      if (cs.bc == kAllNeumann) {
+        EXPECT_NEAR(mean(x), 0.0, 1e-12 * norm(x)) << name;
+      }
+      solutions.push_back(x);
+    }
+    for (std::size_t s = 1; s < solutions.size(); ++s) {
+      double diff = 0;
+      for (std::size_t c = 0; c < solutions[0].size(); ++c) diff = std::max(diff, std::abs(solutions[s][c] - solutions[0][c]));
+      EXPECT_LT(diff, 1e-6 * norm(solutions[0]) / std::sqrt(solutions[0].size())) << cs.label;
+    }
+  }
+}
+
+TEST(PressureSolver, InitialGuessAndNewCoefficientsAreUsed)
+{
+  const Grid g({32, 32, 1}, {0, 0, 0}, {1, 1, 1});
+  auto solver = make_pressure_solver("fft", {1e-10, 500});
+  const PressureProblem p1 = make_problem(g, kSceneBC, blocky(g, 10.0, 1));
+  const PressureProblem p2 = make_problem(g, kSceneBC, blocky(g, 10.0, 2));
+  const std::vector<double> b = random_vector(g.cells(), 9);
+  solver->set_operator(p1);
+  std::vector<double> x(g.cells(), 0.0);
+  solver->solve(b, x);
+  // Solved already: the exact solution as the guess needs no iteration.
+  std::vector<double> again = x;
+  EXPECT_EQ(solver->solve(b, again).iterations, 0);
+  solver->set_operator(p2);
+  EXPECT_GT(solver->solve(b, again).iterations, 0);
+  EXPECT_LT(relative_residual(p2, b, again), 1e-10);
+}
+
+namespace {
+// -div(c grad p) = f on [0,1]^2 with p = sin(pi x) cos(pi y) (p = 0 on x = 0, 1; dp/dy = 0 on
+// y = 0, 1) and c = 1 + 0.5 sin(2 pi x + 1) sin(3 y); returns the max error at the centres.
+double manufactured_error_2d(int n)
+{
+  const Grid g({n, n, 1}, {0, 0, 0}, {1, 1, 1});
+  auto c = [](double x, double y) { return 1.0 + 0.5 * std::sin(2 * kPi * x + 1) * std::sin(3 * y); };
+  const PressureProblem p = make_problem(g, {D, D, N, N, N, N}, [&](double x, double y, double) { return c(x, y); });
+  std::vector<double> f(g.cells()), exact(g.cells()), x(g.cells(), 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double X = g.centre(0, i), Y = g.centre(1, j);
+      const double cx = kPi * std::cos(2 * kPi * X + 1) * std::sin(3 * Y);    // dc/dx
+      const double cy = 1.5 * std::sin(2 * kPi * X + 1) * std::cos(3 * Y);    // dc/dy
+      const double px = kPi * std::cos(kPi * X) * std::cos(kPi * Y), py = -kPi * std::sin(kPi * X) * std::sin(kPi * Y);
+      const double lap = -2 * kPi * kPi * std::sin(kPi * X) * std::cos(kPi * Y);
+      f[g.index(i, j, 0)] = -(cx * px + cy * py + c(X, Y) * lap);
+      exact[g.index(i, j, 0)] = std::sin(kPi * X) * std::cos(kPi * Y);
+    }
+  auto solver = make_pressure_solver("fft", {1e-11, 500});
+  solver->set_operator(p);
+  solver->solve(f, x);
+  double err = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(x[i] - exact[i]));
+  return err;
+}
+
+// 3D, all three kinds of axis: p = cos(pi x) sin(pi y/2) cos(pi z/2): Neumann on both x faces,
+// Dirichlet ylo / Neumann yhi, Neumann zlo / Dirichlet zhi; c = exp(x y) + z.
+double manufactured_error_3d(int n)
+{
+  const Grid g({n, n, n}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, {N, N, D, N, N, D}, [](double x, double y, double z) { return std::exp(x * y) + z; });
+  std::vector<double> f(g.cells()), exact(g.cells()), x(g.cells(), 0.0);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double X = g.centre(0, i), Y = g.centre(1, j), Z = g.centre(2, k);
+        const double c = std::exp(X * Y) + Z, cx = Y * std::exp(X * Y), cy = X * std::exp(X * Y), cz = 1.0;
+        const double a = std::cos(kPi * X), b = std::sin(kPi * Y / 2), d = std::cos(kPi * Z / 2);
+        const double px = -kPi * std::sin(kPi * X) * b * d, py = a * kPi / 2 * std::cos(kPi * Y / 2) * d;
+        const double pz = -a * b * kPi / 2 * std::sin(kPi * Z / 2);
+        const double lap = -(kPi * kPi + kPi * kPi / 4 + kPi * kPi / 4) * a * b * d;
+        f[g.index(i, j, k)] = -(cx * px + cy * py + cz * pz + c * lap);
+        exact[g.index(i, j, k)] = a * b * d;
+      }
+  auto solver = make_pressure_solver("fft", {1e-13, 500});
+  solver->set_operator(p);
+  solver->solve(f, x);
+  double err = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(x[i] - exact[i]));
+  return err;
+}
+}    // namespace
+
+TEST(PressureSolver, ManufacturedSolutionConvergesAtSecondOrder2D)
+{
+  const double e1 = manufactured_error_2d(32), e2 = manufactured_error_2d(64), e3 = manufactured_error_2d(128);
+  const double o1 = std::log2(e1 / e2), o2 = std::log2(e2 / e3);
+  RecordProperty("order_32_64", std::to_string(o1));
+  RecordProperty("order_64_128", std::to_string(o2));
+  std::printf("2D max errors %.3e %.3e %.3e, orders %.3f %.3f\n", e1, e2, e3, o1, o2);
+  EXPECT_GT(o1, 1.8) << "errors " << e1 << " " << e2;
+  EXPECT_GT(o2, 1.8) << "errors " << e2 << " " << e3;
+  EXPECT_LT(o2, 2.3);
+  EXPECT_LT(e3, 1e-3);
+}
+
+TEST(PressureSolver, ManufacturedSolutionConvergesAtSecondOrder3D)
+{
+  const double e1 = manufactured_error_3d(12), e2 = manufactured_error_3d(24);
+  const double order = std::log2(e1 / e2);
+  std::printf("3D max errors %.3e %.3e, order %.3f\n", e1, e2, order);
+  EXPECT_GT(order, 1.8) << "errors " << e1 << " " << e2;
+  EXPECT_LT(order, 2.3);
+}
+
+namespace {
+int iterations(const std::string &name, int n, double contrast)
+{
+  const Grid g({n, n, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, blocky(g, contrast));
+  auto solver = make_pressure_solver(name, {1e-10, 20000});
+  solver->set_operator(p);
+  const std::vector<double> b = random_vector(g.cells(), 4);
+  std::vector<double> x(g.cells(), 0.0);
+  const SolveStats s = solver->solve(b, x);
+  EXPECT_LT(relative_residual(p, b, x), 1e-10);
+  for (double v : x) EXPECT_TRUE(std::isfinite(v));
+  return s.iterations;
+}
+}    // namespace
+
+TEST(PressureSolver, FftPcgIterationsDoNotGrowWithTheGrid)
+{
+  const int i32 = iterations("fft", 32, 100.0), i256 = iterations("fft", 256, 100.0);
+  RecordProperty("fft_iterations_32", i32);
+  RecordProperty("fft_iterations_256", i256);
+  std::printf("fft iterations 32^2 -> 256^2: %d -> %d\n", i32, i256);
+  EXPECT_LT(static_cast<double>(i256) / i32, 1.5) << i32 << " -> " << i256;
+  // Jacobi on the same problems grows like 1/h: the test can tell the two apart.
+  const int j32 = iterations("jacobi", 32, 100.0), j256 = iterations("jacobi", 256, 100.0);
+  std::printf("jacobi iterations 32^2 -> 256^2: %d -> %d\n", j32, j256);
+  EXPECT_GT(static_cast<double>(j256) / j32, 4.0) << j32 << " -> " << j256;
+}
+
+TEST(PressureSolver, HighContrastStaysFiniteWithBoundedIterations)
+{
+  // kappa <= contrast: CG iterations grow like sqrt(contrast), so 100x the contrast may cost
+  // up to about 10x the iterations, and no more (finite, converged: checked in iterations()).
+  const int i100 = iterations("fft", 128, 1e2), i10000 = iterations("fft", 128, 1e4);
+  RecordProperty("fft_iterations_128_contrast_1e2", i100);
+  RecordProperty("fft_iterations_128_contrast_1e4", i10000);
+  std::printf("fft iterations 128^2, contrast 1e2 -> 1e4: %d -> %d\n", i100, i10000);
+  EXPECT_LT(i10000, 15 * i100) << i100 << " -> " << i10000;
+  EXPECT_LT(i10000, 2000);
+}
+
+TEST(PressureSolver, UnknownNameListsTheValidOnes)
+{
+  try {
+    make_pressure_solver("multigrid", {});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError &e) {
+    EXPECT_STREQ(e.what(), "unknown pressure solver 'multigrid' (use fft, jacobi or eigen-ic)");
+  }
+  EXPECT_THROW(make_pressure_solver("fft", {0.0, 10}), ConfigError);
+  EXPECT_THROW(make_pressure_solver("fft", {1e-8, 0}), ConfigError);
+}
+
+TEST(PressureSolver, NonConvergenceReportsIterationsResidualAndTolerance)
+{
+  const Grid g({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, blocky(g, 100.0));
+  const std::vector<double> b = random_vector(g.cells(), 4);
+  for (const std::string &name : pressure_solver_names()) {
+    auto solver = make_pressure_solver(name, {1e-10, 2});
+    solver->set_operator(p);
+    std::vector<double> x(g.cells(), 0.0);
+    try {
+      solver->solve(b, x);
+      FAIL() << name << ": no SolverError";
+    } catch (const SolverError &e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(name), std::string::npos) << msg;
+      EXPECT_NE(msg.find("no convergence after 2 iterations, residual "), std::string::npos) << msg;
+      EXPECT_NE(msg.find(" > tol 1e-10"), std::string::npos) << msg;
+      const double r = std::stod(msg.substr(msg.find("residual ") + 9));
+      EXPECT_GT(r, 1e-10) << msg;
+      EXPECT_LT(r, 1.0) << msg;
+    }
+  }
+}
+
+TEST(PressureSolver, NonFiniteOrBadInputIsRejected)
+{
+  const Grid g({16, 8, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, [](double, double, double) { return 1.0; });
+  for (const std::string &name : pressure_solver_names()) {
+    auto solver = make_pressure_solver(name, {});
+    solver->set_operator(p);
+    std::vector<double> b(g.cells(), 1.0), x(g.cells(), 0.0);
+    b[5] = std::nan("");
+    EXPECT_THROW(solver->solve(b, x), SolverError) << name;
+    b[5] = 1.0;
+    x[3] = INFINITY;
+    try {
+      solver->solve(b, x);
+      FAIL() << name;
+    } catch (const SolverError &e) {
+      EXPECT_NE(std::string(e.what()).find("initial x[3] = inf is not finite"), std::string::npos) << e.what();
+    }
+    std::vector<double> short_b(3, 1.0);
+    x.assign(g.cells(), 0.0);
+    EXPECT_THROW(solver->solve(short_b, x), ConfigError) << name;
+
+    PressureProblem bad = p;
+    bad.cy[20] = -1.0;
+    try {
+      solver->set_operator(bad);
+      FAIL() << name;
+    } catch (const SolverError &e) {
+      EXPECT_NE(std::string(e.what()).find("cy[4,1,0] = -1 must be finite and > 0"), std::string::npos) << e.what();
+    }
+    bad = p;
+    bad.cx[7] = std::nan("");
+    EXPECT_THROW(solver->set_operator(bad), SolverError) << name;
+    bad = p;
+    bad.cx.pop_back();
+    EXPECT_THROW(solver->set_operator(bad), ConfigError) << name;
+    bad = p;
+    bad.bc[static_cast<int>(Face::XHi)] = D;
+    EXPECT_THROW(solver->set_operator(bad), ConfigError) << name;    // layout is fixed
+  }
+  // Neumann boundary faces are never read: zero there is fine.
+  PressureProblem q = p;
+  q.cx[static_cast<std::size_t>(g.nx())] = 0.0;    // xhi face of row 0 (Neumann)
+  auto solver = make_pressure_solver("fft", {});
+  EXPECT_NO_THROW(solver->set_operator(q));
+}
+
+TEST(PressureSolver, ConstantLaplacianBeatsDiagonalScalingOnJumpingCoefficients)
+{
+  // The README's choice of preconditioner, kept honest: the same blocky problems with both
+  // scalings. Diagonal scaling makes smooth modes jump at coefficient jumps, so its count
+  // grows with the grid; the constant-coefficient one stays put.
+  int its[2][2];
+  for (int g = 0; g < 2; ++g) {
+    const int n = g == 0 ? 32 : 128;
+    const Grid grid({n, n, 1}, {0, 0, 0}, {1, 1, 1});
+    const PressureProblem p = make_problem(grid, kSceneBC, blocky(grid, 100.0));
+    const std::vector<double> b = random_vector(grid.cells(), 4);
+    for (int s = 0; s < 2; ++s) {
+      FftPcgSolver solver({1e-10, 5000}, s == 0 ? FftPcgSolver::Scaling::Constant : FftPcgSolver::Scaling::Diagonal,
+                          FFTW_ESTIMATE);
+      solver.set_operator(p);
+      std::vector<double> x(grid.cells(), 0.0);
+      its[g][s] = solver.solve(b, x).iterations;
+      EXPECT_LT(relative_residual(p, b, x), 1e-10);
+    }
+  }
+  RecordProperty("constant_32_128", std::to_string(its[0][0]) + " " + std::to_string(its[1][0]));
+  RecordProperty("diagonal_32_128", std::to_string(its[0][1]) + " " + std::to_string(its[1][1]));
+  std::printf("fft iterations 32^2, 128^2: constant %d %d, diagonal %d %d\n", its[0][0], its[1][0], its[0][1], its[1][1]);
+  EXPECT_LT(its[1][0], its[1][1]);
+  EXPECT_LT(static_cast<double>(its[1][0]) / its[0][0], 1.3);
+  EXPECT_GT(static_cast<double>(its[1][1]) / its[0][1], 1.5);
+}

@@ -1,0 +1,239 @@
+// Pressure solver benchmark: FFT-PCG vs Jacobi-PCG vs Eigen IC-PCG on the same problems.
+//
+// Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
+// scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
+// x0 = 0. The cell coefficient is log-uniform in [1, contrast], constant on B x B blocks of
+// the box (--field blocky, the same physical field on every grid) or independent per cell
+// (--field random); face conductances are harmonic means of the two cells.
+// Seconds: one set_operator (new coefficients; FFT plans / patterns made before, untimed) plus
+// one solve, the minimum over --repeat runs. Prints a table with speedups of fft over each
+// baseline.
+#include "cfddem/errors.h"
+#include "cfddem/pressure_solver.h"
+
+#include "solver/pcg_solvers.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace cfddem;
+
+namespace {
+
+struct Options {
+  std::vector<int> grids{64, 128, 256, 512};
+  std::vector<double> contrasts{10, 100, 1e3, 1e4};
+  std::vector<std::string> solvers{"fft", "jacobi", "eigen-ic"};
+  std::string field = "blocky";
+  int blocks = 16;
+  double tol = 1e-10;
+  int maxiter = 100000;
+  int repeat = 1;
+};
+
+void usage()
+{
+  std::puts(
+      "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
+      "                    [--solvers fft,jacobi,eigen-ic,fft-constant] [--field blocky|random]\n"
+      "                    [--blocks B] [--tol T] [--repeat R]\n"
+      "  fft-constant: the FFT preconditioner without diagonal scaling (for comparison)");
+}
+
+template <class T> std::vector<T> parse_list(const char *arg)
+{
+  std::vector<T> out;
+  std::stringstream ss(arg);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::stringstream is(item);
+    T v;
+    if (!(is >> v)) throw ConfigError(std::string("bench_solver: cannot parse '") + item + "'");
+    out.push_back(v);
+  }
+  return out;
+}
+
+Options parse(int argc, char **argv)
+{
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char * {
+      if (i + 1 >= argc) throw ConfigError("bench_solver: " + a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--max-grid") {
+      const int m = std::atoi(value());
+      o.grids.erase(std::remove_if(o.grids.begin(), o.grids.end(), [m](int g) { return g > m; }), o.grids.end());
+    } else if (a == "--grids") {
+      o.grids = parse_list<int>(value());
+    } else if (a == "--contrasts") {
+      o.contrasts = parse_list<double>(value());
+    } else if (a == "--solvers") {
+      o.solvers = parse_list<std::string>(value());
+    } else if (a == "--field") {
+      o.field = value();
+      if (o.field != "blocky" && o.field != "random" && o.field != "twovalue" && o.field != "smooth")
+        throw ConfigError("bench_solver: unknown field '" + o.field + "' (use blocky, twovalue or random)");
+    } else if (a == "--blocks") {
+      o.blocks = std::atoi(value());
+    } else if (a == "--tol") {
+      o.tol = std::atof(value());
+    } else if (a == "--repeat") {
+      o.repeat = std::max(1, std::atoi(value()));
+    } else if (a == "-h" || a == "--help") {
+      usage();
+      std::exit(0);
+    } else {
+      usage();
+      throw ConfigError("bench_solver: unknown option '" + a + "'");
+    }
+  }
+  return o;
+}
+
+PressureProblem make_problem(int n, double contrast, const Options &o)
+{
+  const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
+  PressureProblem p;
+  p.grid = Grid({n, n, 1}, {0, 0, 0}, {1, 1, 1});
+  p.bc = {D, N, D, D, N, N};
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> cell(static_cast<std::size_t>(n) * n);
+  if (o.field == "random") {
+    for (double &c : cell) c = std::pow(contrast, u(rng));
+  } else if (o.field == "smooth") {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x = (i + 0.5) / n, y = (j + 0.5) / n;
+        const double phi = 0.5 + 0.5 * std::sin(2 * M_PI * 2 * x + 1) * std::sin(2 * M_PI * 3 * y + 2);
+        cell[i + static_cast<std::size_t>(n) * j] = std::pow(contrast, phi);
+      }
+  } else {
+    std::vector<double> block(static_cast<std::size_t>(o.blocks) * o.blocks);
+    for (double &c : block) c = o.field == "twovalue" ? (u(rng) < 0.5 ? 1.0 : contrast) : std::pow(contrast, u(rng));
+    block[0] = 1.0;
+    block[1] = contrast;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int bi = static_cast<int>((i + 0.5) * o.blocks / n), bj = static_cast<int>((j + 0.5) * o.blocks / n);
+        cell[i + static_cast<std::size_t>(n) * j] = block[bi + static_cast<std::size_t>(o.blocks) * bj];
+      }
+  }
+  auto harmonic = [](double a, double b) { return 2 * a * b / (a + b); };
+  p.cx.resize(static_cast<std::size_t>(n + 1) * n);
+  p.cy.resize(static_cast<std::size_t>(n) * (n + 1));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double w = cell[std::max(i - 1, 0) + static_cast<std::size_t>(n) * j];
+      const double e = cell[std::min(i, n - 1) + static_cast<std::size_t>(n) * j];
+      p.cx[i + static_cast<std::size_t>(n + 1) * j] = harmonic(w, e);
+    }
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double s = cell[i + static_cast<std::size_t>(n) * std::max(j - 1, 0)];
+      const double t = cell[i + static_cast<std::size_t>(n) * std::min(j, n - 1)];
+      p.cy[i + static_cast<std::size_t>(n) * j] = harmonic(s, t);
+    }
+  return p;
+}
+
+std::unique_ptr<PressureSolver> make_solver(const std::string &name, const SolverOptions &so)
+{
+  if (name == "fft-constant") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant);
+  if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
+  return make_pressure_solver(name, so);
+}
+
+struct Result {
+  int iterations = -1;
+  double seconds = 0;
+  double residual = 0;
+};
+
+Result run(const std::string &name, const PressureProblem &p, const std::vector<double> &b, const Options &o)
+{
+  auto solver = make_solver(name, {o.tol, o.maxiter});
+  solver->set_operator(p);    // first call: FFTW plans (FFTW_MEASURE), workspaces
+  Result best;
+  for (int r = 0; r < o.repeat; ++r) {
+    std::vector<double> x(b.size(), 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    solver->set_operator(p);
+    const SolveStats s = solver->solve(b, x);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Residual recomputed independently of the solver.
+    std::vector<double> ax(b.size());
+    apply_pressure_operator(p, x.data(), ax.data());
+    double rr = 0, bb = 0;
+    for (std::size_t c = 0; c < b.size(); ++c) {
+      rr += (b[c] - ax[c]) * (b[c] - ax[c]);
+      bb += b[c] * b[c];
+    }
+    if (r == 0 || sec < best.seconds) best = {s.iterations, sec, std::sqrt(rr / bb)};
+  }
+  return best;
+}
+
+}    // namespace
+
+int main(int argc, char **argv)
+{
+  try {
+    const Options o = parse(argc, argv);
+    std::printf("# bench_solver: 5-point -div(c grad p), field %s", o.field.c_str());
+    if (o.field == "blocky") std::printf(" (%d x %d blocks)", o.blocks, o.blocks);
+    std::printf(", tol %g, x0 = 0; seconds = set_operator + solve\n", o.tol);
+    std::printf("%6s %9s", "grid", "contrast");
+    for (const auto &s : o.solvers) std::printf(" | %12s it %8s s", s.c_str(), "");
+    for (std::size_t s = 1; s < o.solvers.size(); ++s)
+      if (o.solvers[0] == "fft") std::printf(" | fft vs %s", o.solvers[s].c_str());
+    std::printf("\n");
+    for (int n : o.grids)
+      for (double contrast : o.contrasts) {
+        const PressureProblem p = make_problem(n, contrast, o);
+        std::mt19937 rng(99);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        std::vector<double> b(p.grid.cells());
+        for (double &v : b) v = u(rng);
+        std::printf("%4d^2 %9g", n, contrast);
+        std::fflush(stdout);
+        std::vector<Result> res;
+        for (const auto &s : o.solvers) {
+          try {
+            res.push_back(run(s, p, b, o));
+            std::printf(" | %15d %10.4f", res.back().iterations, res.back().seconds);
+            if (res.back().residual > o.tol) std::printf("!");
+          } catch (const SolverError &e) {
+            res.push_back({});
+            std::printf(" | %26s", "failed");
+            std::fprintf(stderr, "%s\n", e.what());
+          }
+          std::fflush(stdout);
+        }
+        for (std::size_t s = 1; s < res.size(); ++s)
+          if (o.solvers[0] == "fft") {
+            if (res[0].iterations >= 0 && res[s].iterations >= 0)
+              std::printf(" | %9.1fx", res[s].seconds / res[0].seconds);
+            else
+              std::printf(" | %10s", "-");
+          }
+        std::printf("\n");
+      }
+  } catch (const std::exception &e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
