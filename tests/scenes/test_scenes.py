@@ -81,6 +81,19 @@ def injection(lmp):
         check(os.path.exists(os.path.join(tmp, "fluid.pvd")), "injection: fluid VTK series index written")
 
 
+def difelice_permeability(alpha, d=0.002, mu=1e-3, rho=1000.0, U=1e-3):
+    """k of a uniform frozen bed in model A with Di Felice drag (DESIGN.md 8):
+    alpha dp/dx = n_p beta u, u = U/alpha, n_p = (1 - alpha)/V_p, so k = mu alpha^2/(n_p beta)
+    with beta = 0.5 C_d rho (pi d^2/4) |u| alpha^(2 - chi), Re = rho d alpha |u|/mu."""
+    u = U / alpha
+    re = rho * d * alpha * u / mu
+    cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+    chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(re)) ** 2)
+    beta = 0.5 * cd * rho * math.pi * d * d / 4 * u * alpha ** (2 - chi)
+    n_p = (1 - alpha) / (math.pi * d ** 3 / 6)
+    return mu * alpha ** 2 / (n_p * beta)
+
+
 def permeability_scene(lmp):
     with tempfile.TemporaryDirectory() as tmp:
         log = run(lmp, "permeability", tmp,
@@ -95,6 +108,11 @@ def permeability_scene(lmp):
         # 2 mm spheres at 3D solid fraction about 0.55: Kozeny-Carman gives ~1e-8 m^2 and the
         # paper ~2e-8; a factor 10 either way would mean a broken set-up, not a model choice.
         check(1e-9 < r["k"] < 2e-7, "permeability: k within a factor 10 of the paper's 2e-8 m^2")
+        # The bed's mean void fraction in the closed form; the mapped alpha varies from cell
+        # to cell (walls, packing), which the mean does not see: 10 % allowed.
+        k_cf = difelice_permeability(1.0 - log.param("phi"))
+        check(abs(r["k"] / k_cf - 1) < 0.1,
+              f"permeability: k / Di Felice closed form at the mean alpha = {r['k'] / k_cf:.4f} (within 10 %)")
 
 
 def main():
