@@ -1,0 +1,183 @@
+// fix cfd/coupling through lmp_cfddem as a subprocess: every bad keyword or value stops with an
+// error naming the keyword and the accepted values (the Debian LAMMPS exits on error->all), and
+// a good run prints its summary and timing and writes a VTK series ParaView can open.
+#include "helpers/lammps_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+using cfddem_test::run_lmp;
+
+namespace {
+
+const char *kPreamble = "units si\n"
+                        "atom_style sphere\n"
+                        "boundary f f f\n"
+                        "region box block 0 0.02 0 0.01 0 0.01 units box\n"
+                        "create_box 1 box\n"
+                        "create_atoms 1 single 0.005 0.005 0.005 units box\n"
+                        "create_atoms 1 single 0.015 0.005 0.005 units box\n"
+                        "set type 1 diameter 0.002 density 2650\n"
+                        "timestep 1e-5\n";
+
+// A valid fix line that the cases modify; 4 x 2 x 2 cells of 5 mm.
+const std::string kGood = "fix cfd all cfd/coupling every 10 grid 4 2 2 outlet xlo ";
+
+struct BadInput {
+  const char *name;
+  std::string fix_args;    // appended to "fix cfd all cfd/coupling "
+  const char *message;     // expected in the output
+  std::string extra = "";  // commands before the fix (variables)
+};
+
+}    // namespace
+
+class FixCfdCouplingErrors : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(FixCfdCouplingErrors, StopWithAMessageNamingTheKeyword)
+{
+  const BadInput &c = GetParam();
+  const std::string input = std::string(kPreamble) + c.extra + "fix cfd all cfd/coupling " +
+      c.fix_args + "\nrun 10\n";
+  const auto result = run_lmp(input, {}, 1, 60);
+  EXPECT_EQ(result.exit_code, 1) << result.output();
+  EXPECT_NE(result.output().find("ERROR"), std::string::npos) << result.output();
+  EXPECT_NE(result.output().find(c.message), std::string::npos)
+      << "expected '" << c.message << "' in:\n" << result.output();
+  EXPECT_EQ(result.output().find("Segmentation"), std::string::npos);
+}
+
+const BadInput kBadInputs[] = {
+    {"NoEvery", "grid 4 2 2 outlet xlo", "expected 'fix ID group cfd/coupling every N"},
+    {"EveryZero", "every 0 grid 4 2 2 outlet xlo", "fix cfd/coupling every: N must be an integer >= 1"},
+    {"NoGrid", "every 10 outlet xlo", "keyword 'grid nx ny nz' is required"},
+    {"GridZero", "every 10 grid 4 0 2 outlet xlo", "fix cfd/coupling grid: ny must be an integer >= 1"},
+    {"GridMissing", "every 10 grid 4 2", "fix cfd/coupling grid: missing cell counts nx ny nz"},
+    {"UnknownKeyword", "every 10 grid 4 2 2 outlet xlo colour red",
+     "unknown keyword 'colour' (use grid, density, rheology"},
+    {"DensityZero", "every 10 grid 4 2 2 outlet xlo density 0",
+     "fix cfd/coupling density: RHO (kg/m^3) must be > 0"},
+    {"RheologyUnknown", "every 10 grid 4 2 2 outlet xlo rheology bingham 1",
+     "rheology: unknown model 'bingham' (use newtonian MU, powerlaw K n"},
+    {"PowerlawIndex", "every 10 grid 4 2 2 outlet xlo rheology powerlaw 11 3",
+     "rheology: powerlaw n must be in (0, 2]"},
+    {"PowerlawK", "every 10 grid 4 2 2 outlet xlo rheology powerlaw -1 0.5",
+     "rheology: powerlaw K (Pa s^n) must be > 0"},
+    {"ShearBounds", "every 10 grid 4 2 2 outlet xlo rheology powerlaw 11 0.41 gmin 10 gmax 1",
+     "rheology: gmin (10) must be below gmax (1)"},
+    {"NewtonianNotANumber", "every 10 grid 4 2 2 outlet xlo rheology newtonian water",
+     "rheology: newtonian MU (Pa s) must be a number, got 'water'"},
+    {"DragUnknown", "every 10 grid 4 2 2 outlet xlo drag stokes",
+     "drag: unknown model 'stokes' (use powerlaw, powerlaw/bk or difelice)"},
+    {"ForceUnknown", "every 10 grid 4 2 2 outlet xlo forces drag lift",
+     "forces: unknown force 'lift' (use any of drag, gradp, viscous, buoyancy)"},
+    {"ForcesEmpty", "every 10 grid 4 2 2 outlet xlo forces grid 4 2 2",
+     "forces: list at least one of drag, gradp, viscous, buoyancy"},
+    {"InletFace", "every 10 grid 4 2 2 outlet xlo inlet top velocity 1e-3",
+     "fix cfd/coupling inlet: unknown face 'top' (use xlo, xhi, ylo, yhi, zlo or zhi)"},
+    {"InletNegative", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity -1e-3",
+     "inlet: velocity U (m/s, into the domain) must be > 0"},
+    {"InletType", "every 10 grid 4 2 2 outlet xlo inlet xhi flow 1e-3",
+     "inlet: unknown inlet type 'flow' (use velocity U or pressure P)"},
+    {"PatchNormal", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 patch x 0 0.01",
+     "inlet: patch axis x is normal to face xhi"},
+    {"PatchOutside", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 patch y 0.004 0.02",
+     "inlet: patch y 0.004 0.02 must satisfy 0 <= lo < hi <= 0.01"},
+    {"PatchAxis", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 patch w 0 0.01",
+     "inlet: patch axis 'w' (use x, y or z)"},
+    {"FaceTwice", "every 10 grid 4 2 2 outlet xlo wall xlo slip",
+     "wall: face xlo already has a boundary condition"},
+    {"WallType", "every 10 grid 4 2 2 outlet xlo wall ylo sticky",
+     "wall: unknown wall type 'sticky' (use noslip or slip)"},
+    {"VoidFraction", "every 10 grid 4 2 2 outlet xlo voidfraction gaussian",
+     "voidfraction: unknown model 'gaussian' (use centre or divided)"},
+    {"SmoothNegative", "every 10 grid 4 2 2 outlet xlo voidfraction divided smooth -1",
+     "voidfraction: smooth L must be >= 0"},
+    {"Solver", "every 10 grid 4 2 2 outlet xlo solver multigrid",
+     "solver: unknown solver 'multigrid' (use fft, jacobi or eigen-ic)"},
+    {"SolverTol", "every 10 grid 4 2 2 outlet xlo solver fft tol 2",
+     "solver: tol T must be in (0, 1)"},
+    {"SolverMaxiter", "every 10 grid 4 2 2 outlet xlo solver jacobi maxiter 0",
+     "solver: maxiter M must be an integer >= 1"},
+    {"VtkEvery", "every 10 grid 4 2 2 outlet xlo vtk 15 out",
+     "vtk: EVERY (15) must be a multiple of the coupling interval"},
+    {"HeleShaw", "every 10 grid 4 2 1 outlet xlo hele-shaw maybe", "hele-shaw: 'maybe' (use yes or no)"},
+    {"HeleShaw3D", "every 10 grid 4 2 2 outlet xlo hele-shaw yes",
+     "hele-shaw: needs one cell across the gap (grid nz = 1)"},
+    {"AlphaMin", "every 10 grid 4 2 2 outlet xlo alpha_min 1.5", "alpha_min: A must be in (0, 1)"},
+    {"Gravity", "every 10 grid 4 2 2 outlet xlo gravity 0 0 down",
+     "gravity: g component (m/s^2) must be a number, got 'down'"},
+    {"InletVariableMissing", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity v_nope",
+     "inlet: variable v_nope does not exist"},
+    {"InletVariableStyle", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity v_s",
+     "inlet: variable v_s must be equal-style", "variable s string hello\n"},
+    {"InletVariableNegative", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity v_u",
+     "inlet: variable v_u gave U = -0.001", "variable u equal -1e-3\n"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Keywords, FixCfdCouplingErrors, ::testing::ValuesIn(kBadInputs),
+                         [](const auto &info) { return std::string(info.param.name); });
+
+// Conditions only the coupler can judge (combinations) come back as errors too.
+TEST(FixCfdCouplingErrorsFromTheCoupler, ClosedBoxWithInflowAndDifeliceWithPowerLaw)
+{
+  const std::string closed = std::string(kPreamble) +
+      "fix cfd all cfd/coupling every 10 grid 4 2 2 inlet xhi velocity 1e-3\nrun 10\n";
+  auto result = run_lmp(closed, {}, 1, 60);
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output().find("ERROR: fix cfd/coupling"), std::string::npos) << result.output();
+  EXPECT_NE(result.output().find("outlet"), std::string::npos) << result.output();
+
+  const std::string difelice = std::string(kPreamble) + kGood +
+      "rheology powerlaw 11 0.41 drag difelice\nrun 10\n";
+  result = run_lmp(difelice, {}, 1, 60);
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output().find("ERROR: fix cfd/coupling"), std::string::npos) << result.output();
+  EXPECT_NE(result.output().find("difelice"), std::string::npos) << result.output();
+
+  const std::string metal = "units metal\natom_style sphere\nregion box block 0 1 0 1 0 1\n"
+                            "create_box 1 box\n" + kGood + "\n";
+  result = run_lmp(metal, {}, 1, 60);
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output().find("fix cfd/coupling requires units si (got units metal)"),
+            std::string::npos)
+      << result.output();
+}
+
+// A good run: summary of the active effects at setup, the time per part at the end next to
+// LAMMPS's breakdown, and .vti files with a .pvd index.
+TEST(FixCfdCouplingOutput, SummaryTimingAndVtkSeries)
+{
+  const std::string input = std::string(kPreamble) +
+      "fix cfd all cfd/coupling every 10 grid 4 2 2 rheology powerlaw 11 0.41 "
+      "forces drag gradp inlet xhi velocity 1e-3 patch y 0.0 0.005 outlet xlo vtk 20 fluid\n"
+      "thermo 10\nthermo_style custom step f_cfd[1] f_cfd[2] f_cfd[4]\nrun 40\n";
+  const auto result = run_lmp(input, {}, 1, 60);
+  ASSERT_EQ(result.exit_code, 0) << result.output();
+  const std::string out = result.output();
+  for (const char *line : {"fluid replicated on each of 1 rank(s)", "fluid every 10 steps, dt_CFD = 0.0001 s",
+                           "grid: 4 x 2 x 2 cells", "powerlaw K = 11 Pa s^n, n = 0.41",
+                           "forces on particles: drag gradp", "pressure solver: fft",
+                           "xhi inlet/velocity 0.001 m/s on y in [0, 0.005] m",
+                           "fix cfd/coupling cfd timing", "mapping", "pressure", "MPI task timing breakdown"})
+    EXPECT_NE(out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << out;
+  EXPECT_LT(out.find("fix cfd/coupling cfd timing"), out.find("MPI task timing breakdown"));
+
+  namespace fs = std::filesystem;
+  const fs::path dir(result.workdir);
+  for (const char *f : {"fluid_0.vti", "fluid_20.vti", "fluid_40.vti", "fluid.pvd"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream pvd(dir / "fluid.pvd");
+  std::stringstream text;
+  text << pvd.rdbuf();
+  for (const char *f : {"\"fluid_0.vti\"", "\"fluid_20.vti\"", "\"fluid_40.vti\""})
+    EXPECT_NE(text.str().find(f), std::string::npos) << text.str();
+  std::ifstream vti(dir / "fluid_40.vti");
+  std::stringstream vtext;
+  vtext << vti.rdbuf();
+  EXPECT_NE(vtext.str().find("ImageData"), std::string::npos);
+}
