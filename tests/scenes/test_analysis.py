@@ -54,6 +54,34 @@ Loop time of 1.0 on 1 procs for 30 steps with 10 atoms
 """
 
 
+def vti(mu):
+    """A 3 x 4 x 1 ImageData (spacing 0.01 m) with cell field mu given as rows j of 3 values."""
+    flat = " ".join(str(v) for row in mu for v in row)
+    zeros = " ".join("0" for _ in range(12))
+    return f"""<?xml version="1.0"?>
+<VTKFile type="ImageData" version="0.1" byte_order="LittleEndian">
+  <ImageData WholeExtent="0 3 0 4 0 1" Origin="0 0 0" Spacing="0.01 0.01 0.002">
+    <Piece Extent="0 3 0 4 0 1">
+      <CellData Scalars="p" Vectors="u">
+        <DataArray type="Float64" Name="alpha" format="ascii">{zeros}</DataArray>
+        <DataArray type="Float64" Name="mu" format="ascii">{flat}</DataArray>
+      </CellData>
+    </Piece>
+  </ImageData>
+</VTKFile>
+"""
+
+
+PVD = """<?xml version="1.0"?>
+<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">
+  <Collection>
+    <DataSet timestep="0.001" group="" part="0" file="fluid_100.vti"/>
+    <DataSet timestep="0.0021" group="" part="0" file="fluid_210.vti"/>
+  </Collection>
+</VTKFile>
+"""
+
+
 def write(tmp, name, text):
     path = os.path.join(tmp, name)
     with open(path, "w") as f:
@@ -116,6 +144,27 @@ class Logs(unittest.TestCase):
         # (4e-8)^1.5 = 8e-12, /1e-8 = 8e-4, sqrt = 0.028284271247461905
         self.assertAlmostEqual(r["Pi1"], 500 * 0.028284271247461905, places=10)
         self.assertAlmostEqual(r["tau2"], 2.4e-9, delta=1e-22)
+
+    def test_inlet_viscosity_from_the_snapshot_nearest_the_peak(self):
+        # Patch y in [0.01, 0.03] on xhi holds the cells (i = 2, j = 1) and (2, 2): at the
+        # snapshot nearest the peak (t = 0.0021 s vs t_peak = 0.002 s) mu = 6 and 4, mean 5.
+        write(self.tmp.name, "fluid.pvd", PVD)
+        write(self.tmp.name, "fluid_100.vti", vti([[100] * 3] * 4))
+        write(self.tmp.name, "fluid_210.vti", vti([[1, 1, 1], [9, 9, 6], [9, 9, 4], [1, 1, 1]]))
+        text = INJECTION_LOG.replace("v_gdot_inlet", "v_other").replace(
+            "cfddem: param phi_i 0.6", "cfddem: param vtk ./fluid.pvd y_in_lo 0.01 y_in_hi 0.03 phi_i 0.6")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", text)))
+        self.assertAlmostEqual(r["mu"], 5.0, places=12)
+        self.assertIn("fluid_210.vti", r["mu_source"])
+        self.assertAlmostEqual(r["tau2"], 6e-9, delta=1e-22)
+
+    def test_inlet_viscosity_estimate_without_fluid_data(self):
+        # Christopher-Middleman shear rate 0.78 U/sqrt(k (1 - phi_i)) = 0.78e-4/sqrt(0.4e-8)
+        # = 1.2333 1/s; mu = 10 * 1.2333^-0.5 = 9.0045 Pa s.
+        text = INJECTION_LOG.replace("v_gdot_inlet", "v_other")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", text)))
+        self.assertAlmostEqual(r["mu"], 10 * (0.78e-4 / (0.4e-8) ** 0.5) ** -0.5, places=10)
+        self.assertIn("estimate", r["mu_source"])
 
     def test_permeability_log(self):
         r = permeability.analyse(SceneLog(write(self.tmp.name, "log.perm", PERM_LOG)))

@@ -14,8 +14,7 @@ tau2 = 2e-7 (abstract and section 3.5).
 
 Usage: groups.py LOG [--k K_M2 | --perm-log PERM_LOG] [--mu MU]
 Needs the thermo column v_p_inlet and the scene's 'cfddem: param' lines (K n U l b
-sigma3 E phi_i; k unless given). The inlet viscosity comes from column v_mu_inlet, else
-from v_gdot_inlet through the power law, else --mu.
+sigma3 E phi_i; k unless given). The inlet viscosity: see inlet_viscosity(), or --mu.
 """
 import argparse
 import math
@@ -64,20 +63,31 @@ def peak(values, times):
     return values[best], times[best], best
 
 
-def inlet_viscosity(log, row, K, n, U=None, k=None, phi_i=None):
-    """mu at the inlet at thermo row `row`: column v_mu_inlet, else v_gdot_inlet, else
-    the Christopher-Middleman in-situ shear rate 0.78 U/sqrt(k (1 - phi_i)) (an estimate,
-    labelled so; the scenes print the same)."""
+def inlet_viscosity(log, row, t_peak, K, n, U=None, k=None, phi_i=None):
+    """mu averaged over the inlet cells at the peak (thermo row `row`, time t_peak), from the
+    first source available: thermo column v_mu_inlet; v_gdot_inlet through the power law;
+    the fluid snapshot nearest t_peak (parameters vtk, y_in_lo, y_in_hi: the .pvd index
+    relative to the log's folder and the inlet patch on xhi); K for a Newtonian fluid; else
+    the Christopher-Middleman in-situ shear rate 0.78 U/sqrt(k (1 - phi_i)), an estimate
+    (the scenes print the same). Returns (mu, description of the source)."""
     if log.has("v_mu_inlet"):
         return log.columns["v_mu_inlet"][row], "v_mu_inlet"
     if log.has("v_gdot_inlet"):
         return powerlaw_viscosity(K, n, log.columns["v_gdot_inlet"][row]), "K gdot^(n-1), v_gdot_inlet"
+    pvd = log.params.get("vtk")
+    if isinstance(pvd, str):
+        pvd = os.path.join(os.path.dirname(os.path.abspath(log.path)), pvd)
+        if os.path.exists(pvd):
+            from fluid_vtk import ImageData, inlet_mean, nearest_snapshot
+            t_snap, vti = nearest_snapshot(pvd, t_peak)
+            mu = inlet_mean(ImageData(vti), "mu", log.param("y_in_lo"), log.param("y_in_hi"))
+            return mu, f"inlet cells of {os.path.basename(vti)} at t = {t_snap:.4g} s"
     if n == 1.0:
         return K, "Newtonian"
     if U is not None and k is not None and phi_i is not None:
         gdot = 0.78 * U / math.sqrt(k * (1.0 - phi_i))
         return powerlaw_viscosity(K, n, gdot), f"estimate at the CM shear rate {gdot:.4g} 1/s"
-    raise LogError(f"{log.path}: no v_mu_inlet or v_gdot_inlet column; pass --mu")
+    raise LogError(f"{log.path}: no inlet viscosity (v_mu_inlet, v_gdot_inlet, vtk); pass --mu")
 
 
 def analyse(log, k=None, mu=None):
@@ -92,7 +102,7 @@ def analyse(log, k=None, mu=None):
     Q = flow_rate(U, l, b)
     mu_source = "--mu"
     if mu is None:
-        mu, mu_source = inlet_viscosity(log, row, K, n, U, k, phi_i)
+        mu, mu_source = inlet_viscosity(log, row, t_peak, K, n, U, k, phi_i)
     result = {
         "P_peak": p_peak, "t_peak": t_peak, "sigma3": sigma3, "ratio": p_peak / sigma3,
         "K": K, "n": n, "k": k, "Q": Q, "U": U, "l": l, "E": E, "phi_i": phi_i,
