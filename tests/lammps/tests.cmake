@@ -1,0 +1,45 @@
+# ctest entries of the LAMMPS side that are not GoogleTest executables: the library-call
+# examples, lmp_cfddem's command line (-h, -restart2data) and the reduced demo scene.
+# Included from tests/CMakeLists.txt; add mpirun entries in their own section below.
+if(NOT CFDDEM_BUILD_LAMMPS_PACKAGE)
+  return()
+endif()
+
+set(_lmp ${CMAKE_BINARY_DIR}/lmp_cfddem)
+set(_inputs ${CMAKE_SOURCE_DIR}/inputs)
+
+# ---- library-call examples (C and Python) -------------------------------------------------
+add_test(NAME lammps_library_example_c COMMAND library_example_c)
+add_test(NAME lammps_library_example_py
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/lammps-package/examples/library_example.py
+                 $<TARGET_FILE:cfddem_lammps>)
+set_tests_properties(lammps_library_example_c lammps_library_example_py PROPERTIES
+                     ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 120)
+
+# ---- lmp_cfddem command line ----------------------------------------------------------------
+# -h: LAMMPS's help exits inside its constructor, so lmp_cfddem lists our styles first.
+add_test(NAME lammps_lmp_help_lists_styles
+         COMMAND sh -c "out=$(\"$0\" -h) || exit 1; for s in 'pair +gran/jkr/bond' \
+'fix +wall/servo' 'compute +gran/bonds' 'fix +cfd/coupling'; do \
+echo \"$out\" | grep -Eq \"$s\" || { echo \"missing: $s\"; exit 1; }; done" ${_lmp})
+# -restart2data on a restart of a bonded sample written with pair gran/jkr/bond.
+add_test(NAME lammps_lmp_restart2data
+         COMMAND sh -c "d=$(mktemp -d) && cd $d && \
+\"$0\" -in \"$1/in.bonded_sample\" -var inputdir \"$1\" -log none -screen none && \
+\"$0\" -restart2data bonded.restart bonded.data > convert.txt 2>&1 && \
+grep -q 'restoring pair style gran/jkr/bond' convert.txt && \
+grep -Eq '^[1-9][0-9]* atoms$' bonded.data && grep -q '^Atoms # sphere' bonded.data && \
+grep -q '^Velocities' bonded.data && rm -rf $d" ${_lmp} ${_inputs}/packing)
+set_tests_properties(lammps_lmp_help_lists_styles lammps_lmp_restart2data PROPERTIES
+                     ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 120)
+
+# ---- demo scene, reduced (scale 0.5: about 220 particles) ----------------------------------
+# Runs to the end with the servo walls, bonding and loading, and breaks bonds.
+add_test(NAME lammps_demo_reduced
+         COMMAND sh -c "d=$(mktemp -d) && cd $d && \
+\"$0\" -in \"$1/in.demo\" -var inputdir \"$1\" -var scale 0.5 -screen none && \
+/usr/bin/python3 \"$2\" log.lammps && rm -rf $d"
+                 ${_lmp} ${_inputs}/demo ${CMAKE_SOURCE_DIR}/tools/summarize_log.py)
+set_tests_properties(lammps_demo_reduced PROPERTIES
+                     ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "summary: bonds broken [1-9]")
