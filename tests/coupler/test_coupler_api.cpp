@@ -132,7 +132,8 @@ TEST(CouplerApi, DisabledEffectsCostNothing)
   }
   const CouplerCounters &c = fluid.counters();
   EXPECT_EQ(c.drag_evaluations, 0);
-  EXPECT_EQ(c.shear_rate_evaluations, 2L * static_cast<long>(cfg.grid.cells()));
+  // Two steps of two Picard passes each.
+  EXPECT_EQ(c.shear_rate_evaluations, 2L * cfg.picard_passes * static_cast<long>(cfg.grid.cells()));
   EXPECT_EQ(c.gradp_evaluations, 2L * b.n());
   EXPECT_EQ(c.viscous_evaluations, 2L * b.n());
   EXPECT_EQ(c.buoyancy_evaluations, 2L * b.n());

@@ -124,3 +124,30 @@ TEST(FlowBed, QuasiTwoDimensionalBedMatchesThreeDimensional)
   EXPECT_NEAR(r2.p_inlet / r3.p_inlet, 1.0, 1e-8);
   EXPECT_NEAR(r2.p_inlet / r2.expected, 1.0, 1e-6);
 }
+
+// Start from rest with n < 1: the zero-slip drag bound is large, so a fully lagged drag
+// coefficient gives a first-step pressure far above the steady one; the Picard pass
+// evaluates beta at the new slip and removes the spike (injection pressure histories start
+// from below their steady value).
+TEST(FlowBed, NoPressureSpikeAtStartFromRest)
+{
+  const Grid g({kCells, 2, 2}, {0, 0, 0}, {kCells * kH, 2 * kH, 2 * kH});
+  const flowtest::Lattice bed = flowtest::lattice(g, 2, kD);
+  double first[2] = {0, 0}, steady = 0;
+  for (int passes : {1, 2}) {
+    CouplerConfig cfg = flowtest::channel(g, 5e-4);
+    cfg.rheology = RheologyParams{"powerlaw", 0, 11, 0.41};
+    cfg.picard_passes = passes;
+    Coupler fluid(cfg);
+    for (int s = 0; s < 200; ++s) {
+      fluid.set_particles(bed.n(), bed.x.data(), bed.v.data(), bed.r.data(), nullptr, s == 0);
+      fluid.advance(0.01);
+      if (s == 0) first[passes - 1] = fluid.inlet_pressure();
+    }
+    steady = fluid.inlet_pressure();
+  }
+  std::printf("first-step p_inlet: %.4e Pa (lagged), %.4e Pa (Picard); steady %.4e Pa\n", first[0], first[1], steady);
+  EXPECT_GT(first[0], 10 * steady);
+  EXPECT_LT(first[1], 1.0 * steady);
+  EXPECT_GT(first[1], 0.9 * steady);
+}

@@ -64,6 +64,11 @@ struct CouplerConfig {
   // Implicit viscous (momentum) solve: Jacobi-preconditioned CG to this relative residual.
   double momentum_tol = 1e-10;
   int momentum_maxiter = 2000;
+  // Picard passes per step for the nonlinear drag and viscosity (power law, Di Felice): pass k
+  // evaluates beta(slip) and mu(gammadot) at the velocity of pass k-1 and redoes the step from
+  // the same old state. 1 = fully lagged (a start from rest then sees the zero-slip drag bound
+  // for one step: a pressure spike). Linear problems (Newtonian, n = 1 drag) use one pass.
+  int picard_passes = 2;
   // Optional Hele-Shaw gap friction alpha 12 mu / gap^2 on the in-plane momentum (quasi-2D
   // cells spanning a gap of width gap, m); mu is the local (lagged) viscosity. For power-law
   // fluids the shear rate includes the gap shear c(n)|u|/gap, chosen so that the friction

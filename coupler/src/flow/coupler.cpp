@@ -37,6 +37,8 @@ void check_config(const CouplerConfig &c)
                "coupler: momentum_tol must be in (0, 1), got " << c.momentum_tol);
   CFDDEM_CHECK(c.momentum_maxiter >= 1, ConfigError,
                "coupler: momentum_maxiter must be >= 1, got " << c.momentum_maxiter);
+  CFDDEM_CHECK(c.picard_passes >= 1 && c.picard_passes <= 20, ConfigError,
+               "coupler: picard_passes must be in [1, 20], got " << c.picard_passes);
   CFDDEM_CHECK(!c.hele_shaw || (std::isfinite(c.gap) && c.gap > 0), ConfigError,
                "coupler: hele_shaw needs a gap > 0 m, got " << c.gap);
   bool open = false;

@@ -44,18 +44,33 @@ void Coupler::advance(double dt)
   m.map_particles();
   m.timers.mapping += seconds_since(t0);
 
-  t0 = Clock::now();
-  m.shear_rate_and_viscosity();
-  m.face_averages();
-  m.apply_inlet_values();
-  m.drag_coefficients(dt);
-  m.momentum_predictor(dt);
-  m.timers.momentum += seconds_since(t0);
+  const bool nonlinear = !m.rheology->newtonian() || m.cfg.drag == "difelice" || m.rheology->index() != 1;
+  const int passes = nonlinear ? m.cfg.picard_passes : 1;
+  std::vector<double> u_old[3], p_old;
+  if (passes > 1) {
+    for (int a = 0; a < m.dims; ++a) u_old[a] = m.u[a];
+    p_old = m.p;
+  }
+  for (int pass = 0; pass < passes; ++pass) {
+    // mu from the velocity of the previous pass (the old one in pass 0); drag_coefficients
+    // takes the slip from ucell, likewise. Later passes then restart from the old state.
+    t0 = Clock::now();
+    m.shear_rate_and_viscosity();
+    if (pass > 0) {
+      for (int a = 0; a < m.dims; ++a) m.u[a] = u_old[a];
+      m.p = p_old;
+    }
+    m.face_averages();
+    m.apply_inlet_values();
+    m.drag_coefficients(dt);
+    m.momentum_predictor(dt);
+    m.timers.momentum += seconds_since(t0);
 
-  t0 = Clock::now();
-  m.pressure_correction(dt);
-  m.cell_velocity(m.ucell);
-  m.timers.pressure += seconds_since(t0);
+    t0 = Clock::now();
+    m.pressure_correction(dt);
+    m.cell_velocity(m.ucell);
+    m.timers.pressure += seconds_since(t0);
+  }
 
   t0 = Clock::now();
   m.drag_exchange(dt);
