@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+"""DEM speed benchmark: pair gran/jkr/bond against LAMMPS pair granular (jkr, mindlin).
+
+Runs inputs/bench/in.bench (the paper's 0.6 x 0.3 m cell, one layer of about 52000 bonded
+2 mm spheres) once with each pair style and the same pair_coeff line, in this one
+invocation, on one core. It checks that both styles give the same forces right after setup
+(every contact bonded, so gran/jkr/bond must equal pair granular jkr) and prints the ratio
+of LAMMPS's "Pair" timing rows (the speed of the pair styles; neighbour lists,
+communication and integration are shared) and of the whole loop (DESIGN.md section 8).
+
+    /usr/bin/python3 tools/bench_dem.py [--scale 0.05] [--steps 200] [--repeat 3]
+
+--scale is the fraction of the cell area (1 = paper size); --repeat runs each style that
+many times, alternating, and keeps each one's fastest run (the machine may be shared).
+Exit status 1 when the forces disagree or a run fails.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+STYLES = (("ours", "gran/jkr/bond"), ("lammps", "granular"))
+
+
+def parse_log(path):
+    """Loop time, Pair row (avg) and step count of the last run in a LAMMPS log."""
+    loop = pair = steps = atoms = None
+    with open(path, errors="replace") as f:
+        for line in f:
+            m = re.match(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms", line)
+            if m:
+                loop, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3))
+            elif line.startswith("Pair ") and "|" in line:
+                pair = float(line.split("|")[2])
+    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms}
+
+
+def read_forces(path):
+    """Per-atom forces of a sorted custom dump (id fx fy fz) as a list of tuples."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
+    return [tuple(float(w) for w in l.split()) for l in lines[start:] if l.strip()]
+
+
+def printed(path, tag):
+    with open(path, errors="replace") as f:
+        values = re.findall(tag + r" (\S+)", f.read())
+    return float(values[-1]) if values else float("nan")
+
+
+def run_style(lmp, workdir, tag, pair, scale, steps, attempt):
+    log = os.path.join(workdir, f"log.{tag}.{attempt}")
+    cmd = [lmp, "-in", os.path.join(ROOT, "inputs", "bench", "in.bench"),
+           "-var", "inputdir", os.path.join(ROOT, "inputs", "bench"),
+           "-var", "pair", pair, "-var", "tag", tag, "-var", "scale", str(scale),
+           "-var", "nsteps", str(steps), "-log", log, "-screen", "none"]
+    result = subprocess.run(cmd, cwd=workdir)
+    if result.returncode != 0:
+        sys.exit(f"bench_dem: the {pair} run failed (exit {result.returncode}); see {log}")
+    return log
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scale", type=float, default=1.0,
+                        help="fraction of the 0.6 x 0.3 m cell area (default 1)")
+    parser.add_argument("--steps", type=int, default=1000, help="timed steps (default 1000)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="runs per style, fastest kept (default 1)")
+    build = os.environ.get("CFDDEM_BUILD_DIR", os.path.join(ROOT, "build"))
+    parser.add_argument("--lmp", default=os.path.join(build, "lmp_cfddem"),
+                        help="lmp_cfddem to run (default: build/lmp_cfddem)")
+    parser.add_argument("--workdir", default=os.path.join(build, "bench_dem"))
+    parser.add_argument("--tol", type=float, default=1e-9,
+                        help="max force difference relative to the largest force")
+    args = parser.parse_args()
+    args.lmp = os.path.abspath(args.lmp)
+    if not (args.scale > 0.0) or args.steps < 1 or args.repeat < 1:
+        parser.error("need --scale > 0, --steps >= 1 and --repeat >= 1")
+    if not os.access(args.lmp, os.X_OK):
+        sys.exit(f"bench_dem: {args.lmp} not found (build it, or pass --lmp)")
+    os.makedirs(args.workdir, exist_ok=True)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+    best = {}
+    for attempt in range(args.repeat):
+        for tag, pair in STYLES:
+            log = run_style(args.lmp, args.workdir, tag, pair, args.scale, args.steps, attempt)
+            timing = parse_log(log)
+            timing["fsum_end"] = printed(log, "BENCH_FSUM_END")
+            if tag not in best or timing["pair"] < best[tag]["pair"]:
+                best[tag] = timing
+
+    ours = read_forces(os.path.join(args.workdir, "forces.ours.dump"))
+    ref = read_forces(os.path.join(args.workdir, "forces.lammps.dump"))
+    fmax = max(max(abs(c) for c in r[1:]) for r in ref)
+    same_ids = len(ours) == len(ref) and all(a[0] == b[0] for a, b in zip(ours, ref))
+    dmax = max(max(abs(a[k] - b[k]) for k in (1, 2, 3)) for a, b in zip(ours, ref))
+    total = lambda rows: sum((r[1] ** 2 + r[2] ** 2 + r[3] ** 2) ** 0.5 for r in rows)
+
+    o, l = best["ours"], best["lammps"]
+    print(f"bench_dem: {o['atoms']} particles, {o['steps']} steps, 1 core, "
+          f"fastest of {args.repeat} run(s) per style (work folder {args.workdir})")
+    print(f"bench_dem: {'style':<16} {'Pair (s)':>10} {'loop (s)':>10} {'us/particle-step':>17}")
+    for tag, pair in STYLES:
+        t = best[tag]
+        per = 1e6 * t["pair"] / (t["atoms"] * t["steps"])
+        print(f"bench_dem: {pair:<16} {t['pair']:>10.4f} {t['loop']:>10.4f} {per:>17.4f}")
+    print(f"bench_dem: Pair ratio (granular / gran/jkr/bond) {l['pair'] / o['pair']:.2f}x, "
+          f"whole loop {l['loop'] / o['loop']:.2f}x")
+    print(f"bench_dem: forces after setup (all bonded): max |df| {dmax:.3e} N of max |f| "
+          f"{fmax:.3e} N; sum |f| {total(ours):.12g} vs {total(ref):.12g} N")
+    rel_end = abs(o["fsum_end"] - l["fsum_end"]) / max(abs(l["fsum_end"]), 1e-300)
+    print(f"bench_dem: sum |f| after {o['steps']} steps: {o['fsum_end']:.12g} vs "
+          f"{l['fsum_end']:.12g} N (relative difference {rel_end:.2e})")
+    if not same_ids or not dmax <= args.tol * fmax:
+        print("bench_dem: FORCES DISAGREE", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
