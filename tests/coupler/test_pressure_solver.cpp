@@ -133,11 +133,13 @@ void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const 
   }
   std::vector<double> b(g.cells()), z(g.cells());
   apply_pressure_operator(p, x.data(), b.data());
-  FftPoisson fft(p, FFTW_ESTIMATE);
-  fft.apply(b.data(), z.data(), 1.0 / c);
-  double err = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
-  EXPECT_LT(err, 1e-11) << label;
+  for (const auto mode : {FftPoisson::Mode::Transform, FftPoisson::Mode::Tridiagonal}) {
+    FftPoisson fft(p, FFTW_ESTIMATE, mode);
+    fft.apply(b.data(), z.data(), 1.0 / c);
+    double err = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
+    EXPECT_LT(err, 1e-11) << label << (mode == FftPoisson::Mode::Transform ? " (transforms)" : " (tridiagonal)");
+  }
 }
 
 }    // namespace
@@ -173,6 +175,8 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
 {
   // Unequal spacings and sizes so that a swapped axis or kind shows up.
   const Grid g({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01});
+  const Grid line({1, 5, 1}, {0, 0, 0}, {1, 1, 1});    // one cell across: the 1 x n corner
+  for (const auto &bc : {kSceneBC, kAllNeumann}) expect_fft_exact(line, bc, "1 x 5");
   for (int px = 0; px < 4; ++px)
     for (int py = 0; py < 4; ++py) {
       const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
@@ -196,11 +200,16 @@ TEST(FftPreconditioner, MixedPairsUseQuarterWaveTransforms)
 {
   const Grid g({8, 8, 8}, {0, 0, 0}, {1, 1, 1});
   const PressureProblem p = make_problem(g, {N, D, D, N, N, N}, [](double, double, double) { return 1.0; });
-  FftPoisson fft(p, FFTW_ESTIMATE);
+  FftPoisson fft(p, FFTW_ESTIMATE, FftPoisson::Mode::Transform);
+  EXPECT_EQ(fft.transformed_axes(), 3);
   EXPECT_EQ(fft.forward_kind(0), FFTW_REDFT11);
+  EXPECT_EQ(fft.inverse_kind(0), FFTW_REDFT11);
   EXPECT_EQ(fft.forward_kind(1), FFTW_RODFT11);
   EXPECT_EQ(fft.forward_kind(2), FFTW_REDFT10);
   EXPECT_EQ(fft.inverse_kind(2), FFTW_REDFT01);
+  FftPoisson line(p, FFTW_ESTIMATE, FftPoisson::Mode::Tridiagonal);
+  EXPECT_EQ(line.transformed_axes(), 2);    // z by the tridiagonal solve
+  EXPECT_EQ(line.forward_kind(1), FFTW_RODFT11);
 }
 
 TEST(PressureSolver, FftPcgSolvesConstantCoefficientInOneIteration)

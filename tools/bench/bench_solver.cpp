@@ -44,9 +44,11 @@ void usage()
 {
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
-      "                    [--solvers fft,jacobi,eigen-ic,fft-constant] [--field blocky|random]\n"
+      "                    [--solvers fft,jacobi,eigen-ic,fft-diagonal,fft-transform]\n"
+      "                    [--field blocky|twovalue|random|smooth]\n"
       "                    [--blocks B] [--tol T] [--repeat R]\n"
-      "  fft-constant: the FFT preconditioner without diagonal scaling (for comparison)");
+      "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
+      "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal");
 }
 
 template <class T> std::vector<T> parse_list(const char *arg)
@@ -151,7 +153,8 @@ PressureProblem make_problem(int n, double contrast, const Options &o)
 
 std::unique_ptr<PressureSolver> make_solver(const std::string &name, const SolverOptions &so)
 {
-  if (name == "fft-constant") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant);
+  if (name == "fft-transform")
+    return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
   return make_pressure_solver(name, so);
 }

@@ -1,5 +1,6 @@
 #include "solver/fft_poisson.h"
 
+#include "solver/pressure_internal.h"
 #include "solver/pressure_kernels.h"
 
 #include "cfddem/errors.h"
@@ -24,43 +25,79 @@ void transform_kinds(PressureBC lo, PressureBC hi, fftw_r2r_kind &forward, fftw_
 }
 }    // namespace
 
-FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags)
+FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode) : mode_(mode)
 {
   const Grid &g = problem.grid;
   const int dims = g.is2d() ? 2 : 3;
   cells_ = g.cells();
+  singular_ = solver_detail::all_neumann(problem);
+  transformed_ = mode == Mode::Transform ? dims : dims - 1;
+  // Eigenvalues of the transformed axes; the last axis too in Transform mode.
   std::vector<double> eig[3];
   double normalisation = 1.0;
-  for (int a = 0; a < dims; ++a) {
+  for (int a = 0; a < 3; ++a) {
+    if (a >= transformed_) {
+      eig[a].assign(g.n[a], 0.0);
+      continue;
+    }
     const PressureBC lo = problem.bc[2 * a], hi = problem.bc[2 * a + 1];
     transform_kinds(lo, hi, forward_[a], inverse_[a]);
     eig[a].resize(g.n[a]);
     for (int k = 0; k < g.n[a]; ++k) eig[a][k] = solver_kernels::laplacian_eigenvalue(lo, hi, k, g.n[a], g.h(a));
     normalisation *= 2.0 * g.n[a];
   }
-  if (dims == 2) eig[2].assign(1, 0.0);
 
-  inverse_eigenvalues_.resize(cells_);
-  for (int k = 0; k < g.nz(); ++k)
-    for (int j = 0; j < g.ny(); ++j)
-      for (int i = 0; i < g.nx(); ++i) {
-        const double lambda = eig[0][i] + eig[1][j] + eig[2][k];
-        // Only the Neumann-Neumann constant mode has lambda == 0: it is the null space.
-        inverse_eigenvalues_[g.index(i, j, k)] = lambda > 0 ? 1.0 / (lambda * normalisation) : 0.0;
+  factors_.resize(cells_);
+  if (mode == Mode::Transform) {
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i) {
+          const double lambda = eig[0][i] + eig[1][j] + eig[2][k];
+          // Only the all-Neumann constant mode has lambda == 0: it is the null space.
+          factors_[g.index(i, j, k)] = lambda > 0 ? 1.0 / (lambda * normalisation) : 0.0;
+        }
+  } else {
+    // Last axis L: T = (1/h^2) tridiag(-1, 2, -1) with the boundary rows 1 (Neumann) or
+    // 3 (Dirichlet at the face), all times N so the transforms' normalisation is absorbed.
+    const int last = dims - 1;
+    lines_ = g.n[last];
+    plane_ = cells_ / lines_;
+    const double ih2 = 1.0 / (g.h(last) * g.h(last));
+    const double flo = solver_kernels::boundary_face_factor(problem.bc[2 * last]);
+    const double fhi = solver_kernels::boundary_face_factor(problem.bc[2 * last + 1]);
+    offdiag_ = -normalisation * ih2;
+    for (std::size_t q = 0; q < plane_; ++q) {
+      const int i = static_cast<int>(q % g.nx()), j = static_cast<int>(q / g.nx());
+      const double lambda = eig[0][i] + (dims == 3 ? eig[1][j] : 0.0);
+      double w_prev = 0;
+      for (int m = 0; m < lines_; ++m) {
+        const double lo = m > 0 ? 1.0 : flo, hi = m < lines_ - 1 ? 1.0 : fhi;
+        double w = normalisation * (lambda + (lo + hi) * ih2);
+        if (m > 0) w -= offdiag_ * offdiag_ / w_prev;
+        w_prev = w;
+        factors_[q + plane_ * m] = 1.0 / w;
       }
+      // The all-Neumann constant mode: the last pivot is zero; pin that value instead.
+      if (singular_ && q == 0) factors_[plane_ * (lines_ - 1)] = 0.0;
+    }
+  }
 
   buffer_ = fftw_alloc_real(cells_);
   CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
-  // FFTW is row-major: the slowest axis first, x (the contiguous one) last.
+  // FFTW is row-major: the slowest transformed axis first, x (the contiguous one) last.
   int n[3];
   fftw_r2r_kind fk[3], ik[3];
-  for (int a = 0; a < dims; ++a) {
-    n[a] = g.n[dims - 1 - a];
-    fk[a] = forward_[dims - 1 - a];
-    ik[a] = inverse_[dims - 1 - a];
+  for (int a = 0; a < transformed_; ++a) {
+    n[a] = g.n[transformed_ - 1 - a];
+    fk[a] = forward_[transformed_ - 1 - a];
+    ik[a] = inverse_[transformed_ - 1 - a];
   }
-  forward_plan_ = fftw_plan_r2r(dims, n, buffer_, buffer_, fk, planner_flags);
-  inverse_plan_ = fftw_plan_r2r(dims, n, buffer_, buffer_, ik, planner_flags);
+  const int howmany = mode == Mode::Transform ? 1 : lines_;
+  const int dist = static_cast<int>(mode == Mode::Transform ? cells_ : plane_);
+  forward_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
+                                     fk, planner_flags);
+  inverse_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
+                                     ik, planner_flags);
   CFDDEM_CHECK(forward_plan_ != nullptr && inverse_plan_ != nullptr, SolverError,
                "pressure solver fft: FFTW could not plan the r2r transforms");
 }
@@ -72,28 +109,59 @@ FftPoisson::~FftPoisson()
   if (buffer_ != nullptr) fftw_free(buffer_);
 }
 
+void FftPoisson::solve_in_buffer(double factor)
+{
+  double *buf = buffer_;
+  const double *f = factors_.data();
+  fftw_execute(forward_plan_);
+  if (mode_ == Mode::Transform) {
+    for (std::size_t c = 0; c < cells_; ++c) buf[c] *= factor * f[c];
+  } else {
+    const std::size_t P = plane_;
+    const double a = offdiag_;
+    if (singular_) {
+      // Drop the constant mode of the right-hand side (the q = 0 line's mean).
+      double mean = 0;
+      for (int m = 0; m < lines_; ++m) mean += buf[P * m];
+      mean /= lines_;
+      for (int m = 0; m < lines_; ++m) buf[P * m] -= mean;
+    }
+    // Thomas algorithm along the last axis for all modes at once (inner loop contiguous).
+    for (std::size_t q = 0; q < P; ++q) buf[q] *= factor * f[q];
+    for (int m = 1; m < lines_; ++m) {
+      double *g = buf + P * m;
+      const double *gp = g - P, *fm = f + P * m;
+      for (std::size_t q = 0; q < P; ++q) g[q] = (factor * g[q] - a * gp[q]) * fm[q];
+    }
+    for (int m = lines_ - 2; m >= 0; --m) {
+      double *u = buf + P * m;
+      const double *un = u + P, *fm = f + P * m;
+      for (std::size_t q = 0; q < P; ++q) u[q] -= a * fm[q] * un[q];
+    }
+    if (singular_) {
+      double mean = 0;
+      for (int m = 0; m < lines_; ++m) mean += buf[P * m];
+      mean /= lines_;
+      for (int m = 0; m < lines_; ++m) buf[P * m] -= mean;
+    }
+  }
+  fftw_execute(inverse_plan_);
+}
+
 void FftPoisson::apply(const double *r, double *z, double factor)
 {
   double *buf = buffer_;
-  const std::size_t n = cells_;
-  for (std::size_t c = 0; c < n; ++c) buf[c] = r[c];
-  fftw_execute(forward_plan_);
-  const double *ie = inverse_eigenvalues_.data();
-  for (std::size_t c = 0; c < n; ++c) buf[c] *= factor * ie[c];
-  fftw_execute(inverse_plan_);
-  for (std::size_t c = 0; c < n; ++c) z[c] = buf[c];
+  for (std::size_t c = 0; c < cells_; ++c) buf[c] = r[c];
+  solve_in_buffer(factor);
+  for (std::size_t c = 0; c < cells_; ++c) z[c] = buf[c];
 }
 
 void FftPoisson::apply_scaled(const double *scale, const double *r, double *z)
 {
   double *buf = buffer_;
-  const std::size_t n = cells_;
-  for (std::size_t c = 0; c < n; ++c) buf[c] = scale[c] * r[c];
-  fftw_execute(forward_plan_);
-  const double *ie = inverse_eigenvalues_.data();
-  for (std::size_t c = 0; c < n; ++c) buf[c] *= ie[c];
-  fftw_execute(inverse_plan_);
-  for (std::size_t c = 0; c < n; ++c) z[c] = scale[c] * buf[c];
+  for (std::size_t c = 0; c < cells_; ++c) buf[c] = scale[c] * r[c];
+  solve_in_buffer(1.0);
+  for (std::size_t c = 0; c < cells_; ++c) z[c] = scale[c] * buf[c];
 }
 
 }    // namespace cfddem

@@ -6,8 +6,18 @@
 //   Dirichlet-Dirichlet  RODFT10 forward, RODFT01 inverse (DST-II / DST-III)
 //   Dirichlet lo, Neumann hi  RODFT11 both ways (DST-IV)
 //   Neumann lo, Dirichlet hi  REDFT11 both ways (DCT-IV)
-// Each pair multiplies by 2n per axis; the normalisation is folded into the stored inverse
-// eigenvalues. With no Dirichlet face the k = 0 mode (the constant) is set to zero.
+// Each pair multiplies by 2n per axis; the normalisation is folded into the stored factors.
+//
+// Two exact variants (same result to round-off):
+//   Mode::Transform   transforms along every axis (2D transforms when nz == 1), a division
+//                     by the eigenvalue per mode.
+//   Mode::Tridiagonal transforms along all axes but the slowest one (x in 2D, x and y in
+//                     3D); per transformed mode, the remaining 1D problem along the last axis
+//                     (lambda_q I + T) u = r is tridiagonal and solved by the Thomas algorithm
+//                     with pivots precomputed here, vectorised across the modes. It halves
+//                     the transform work in 2D and replaces the strided transforms.
+// With no Dirichlet face, the constant mode is removed from the input and the output
+// (the result is the zero-mean solution: the pseudo-inverse).
 #ifndef CFDDEM_SOLVER_FFT_POISSON_H
 #define CFDDEM_SOLVER_FFT_POISSON_H
 
@@ -21,9 +31,11 @@ namespace cfddem {
 
 class FftPoisson {
  public:
+  enum class Mode { Transform, Tridiagonal };
   // planner_flags: FFTW_MEASURE (default; plans once per grid, the fast choice for many solves)
   // or FFTW_ESTIMATE (instant plans, for one-off use).
-  explicit FftPoisson(const PressureProblem &problem, unsigned planner_flags = FFTW_MEASURE);
+  explicit FftPoisson(const PressureProblem &problem, unsigned planner_flags = FFTW_MEASURE,
+                      Mode mode = Mode::Tridiagonal);
   ~FftPoisson();
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
@@ -33,15 +45,28 @@ class FftPoisson {
   // z = S L^-1 S r with S = diag(scale). r and z may alias.
   void apply_scaled(const double *scale, const double *r, double *z);
 
-  // The r2r kinds used along axis a (forward, inverse).
+  Mode mode() const { return mode_; }
+  // Number of transformed axes (the fastest ones) and their r2r kinds (forward, inverse).
+  int transformed_axes() const { return transformed_; }
   fftw_r2r_kind forward_kind(int axis) const { return forward_[axis]; }
   fftw_r2r_kind inverse_kind(int axis) const { return inverse_[axis]; }
 
  private:
+  // buffer_ = L^-1 buffer_ * factor.
+  void solve_in_buffer(double factor);
+
+  Mode mode_;
+  bool singular_ = false;
+  int transformed_ = 0;
   std::size_t cells_ = 0;
-  double *buffer_ = nullptr;        // fftw_malloc'd, aligned for SIMD transforms
+  std::size_t plane_ = 0;     // Tridiagonal: modes per slice of the last axis
+  int lines_ = 0;             // Tridiagonal: cells along the last axis
+  double offdiag_ = 0;        // Tridiagonal: -N/h^2 of the last axis (N: normalisation)
+  double *buffer_ = nullptr;  // fftw_malloc'd, aligned for SIMD transforms
   fftw_plan forward_plan_ = nullptr, inverse_plan_ = nullptr;
-  std::vector<double> inverse_eigenvalues_;    // 1/(lambda N) per mode, 0 for the null mode
+  // Transform: 1/(lambda N) per mode (0 for the null mode). Tridiagonal: inverse Thomas
+  // pivots per (slice, mode) (0 for the last pivot of the null mode).
+  std::vector<double> factors_;
   fftw_r2r_kind forward_[3]{}, inverse_[3]{};
 };
 

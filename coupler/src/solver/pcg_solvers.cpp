@@ -140,7 +140,7 @@ void FftPcgSolver::prepare(bool first_call)
 {
   const std::size_t n = diag_.size();
   if (first_call) {
-    poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_);
+    poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_, mode_);
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);

@@ -61,8 +61,8 @@ class FftPcgSolver : public PcgPressureSolver {
  public:
   enum class Scaling { Constant, Diagonal };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
-                        unsigned planner_flags = FFTW_MEASURE)
-      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags)
+                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal)
+      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode)
   {
   }
   std::string name() const override { return "fft"; }
@@ -75,6 +75,7 @@ class FftPcgSolver : public PcgPressureSolver {
  private:
   Scaling scaling_;
   unsigned planner_flags_;
+  FftPoisson::Mode mode_;
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
