@@ -489,7 +489,7 @@ void FixCfdCoupling::print_summary()
   utils::logmesg(lmp,
                  "fix cfd/coupling {} (group {}): fluid replicated on each of {} rank(s)\n"
                  "  coupling: fluid every {} steps, dt_CFD = {} s; forces held between fluid steps\n"
-                 "  grid: {} x {} x {} cells of {} x {} x {} m{}\n"
+                 "  grid: {} x {} x {} cells of {:.6g} x {:.6g} x {:.6g} m{}\n"
                  "  fluid: density {} kg/m^3, {}\n"
                  "  drag model: {}; forces on particles: {}{}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}\n"
@@ -619,13 +619,21 @@ void FixCfdCoupling::gather_particles()
   const int nlocal = atom->nlocal;
 
   local_index_.clear();
-  send_.clear();
-  for (int i = 0; i < nlocal; ++i) {
-    if (!(mask[i] & groupbit)) continue;
-    local_index_.push_back(i);
-    const double rec[kRecord] = {static_cast<double>(tag[i]), x[i][0], x[i][1], x[i][2],
-                                 v[i][0], v[i][1], v[i][2], radius[i], rmass[i]};
-    send_.insert(send_.end(), rec, rec + kRecord);
+  for (int i = 0; i < nlocal; ++i)
+    if (mask[i] & groupbit) local_index_.push_back(i);
+  send_.resize(kRecord * local_index_.size());
+  for (size_t j = 0; j < local_index_.size(); ++j) {
+    const int i = local_index_[j];
+    double *rec = &send_[kRecord * j];
+    rec[0] = static_cast<double>(tag[i]);
+    rec[1] = x[i][0];
+    rec[2] = x[i][1];
+    rec[3] = x[i][2];
+    rec[4] = v[i][0];
+    rec[5] = v[i][1];
+    rec[6] = v[i][2];
+    rec[7] = radius[i];
+    rec[8] = rmass[i];
   }
   const int nprocs = comm->nprocs;
   counts_.assign(nprocs, 0);
@@ -638,27 +646,41 @@ void FixCfdCoupling::gather_particles()
   MPI_Allgatherv(send_.data(), nsend, MPI_DOUBLE, recv_.data(), counts_.data(), displs_.data(),
                  MPI_DOUBLE, world);
 
+  // Position of each gathered record in tag order. Atom IDs are unique, so when they span
+  // exactly n consecutive values (the usual case) the position is tag - min, without a sort.
   const int n = ntotal / kRecord;
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return recv_[kRecord * a] < recv_[kRecord * b]; });
+  std::vector<int> rank_of(n);
+  tagint tmin = 0, tmax = -1;
+  for (int r = 0; r < n; ++r) {
+    const auto t = static_cast<tagint>(recv_[kRecord * static_cast<size_t>(r)]);
+    if (r == 0 || t < tmin) tmin = t;
+    if (r == 0 || t > tmax) tmax = t;
+  }
+  if (n > 0 && tmax - tmin + 1 == n) {
+    for (int r = 0; r < n; ++r)
+      rank_of[r] = static_cast<int>(static_cast<tagint>(recv_[kRecord * static_cast<size_t>(r)]) - tmin);
+  } else {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return recv_[kRecord * a] < recv_[kRecord * b]; });
+    for (int s = 0; s < n; ++s) rank_of[order[s]] = s;
+  }
   x_.resize(3 * static_cast<size_t>(n));
   v_.resize(3 * static_cast<size_t>(n));
   radius_.resize(n);
   mass_.resize(n);
   std::vector<tagint> tags(n);
-  std::vector<int> rank_of(n);
-  for (int s = 0; s < n; ++s) {
-    const double *r = &recv_[kRecord * static_cast<size_t>(order[s])];
-    tags[s] = static_cast<tagint>(r[0]);
+  for (int r = 0; r < n; ++r) {
+    const double *rec = &recv_[kRecord * static_cast<size_t>(r)];
+    const int s = rank_of[r];
+    tags[s] = static_cast<tagint>(rec[0]);
     for (int a = 0; a < 3; ++a) {
-      x_[3 * s + a] = r[1 + a];
-      v_[3 * s + a] = r[4 + a];
+      x_[3 * s + a] = rec[1 + a];
+      v_[3 * s + a] = rec[4 + a];
     }
-    radius_[s] = r[7];
-    mass_[s] = r[8];
-    rank_of[order[s]] = s;
+    radius_[s] = rec[7];
+    mass_[s] = rec[8];
   }
   const int first = displs_[comm->me] / kRecord;
   sorted_index_.resize(local_index_.size());
