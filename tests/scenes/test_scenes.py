@@ -67,6 +67,10 @@ def injection(lmp):
         check(abs(qo - Q) <= 1e-3 * Q, f"injection: outlet flow {qo:.4g} balances the inlet (incompressible)")
         p = log.columns["v_p_inlet"]
         check(max(abs(v) for v in p) < 1e3 * sigma3, "injection: |p_inlet| < 1000 sigma3")
+        # Fluid pushed into a bed with p = 0 outlets: the mean inlet pressure is positive
+        # (it is on a frozen bed); sign flips mean the coupling oscillates.
+        negative = sum(1 for v in p[1:] if v < 0) / max(1, len(p) - 1)
+        check(negative <= 0.05, f"injection: p_inlet >= 0 on 95 % of the rows ({100 * negative:.0f} % negative)")
         alpha = log.columns["v_alpha_min"]
         check(all(0 < a <= 1 for a in alpha), "injection: void fraction in (0, 1]")
         total = [a + b for a, b in zip(log.columns["v_bonds_intact"], log.columns["v_bonds_broken"])]
