@@ -226,12 +226,13 @@ void Coupler::particle_forces(double *f) const
   for (std::size_t i = 0; i < 3 * n; ++i) f[i] = 0;
   const bool mapped = m.w.particles() == m.np && !m.need_map;
   if (m.cfg.force_drag && mapped && m.beta_eff.size() == n) {
-    std::vector<double> fd;
+    std::vector<double> &fd = m.scratch_f;
     m.particle_drag(fd);
     for (std::size_t i = 0; i < 3 * n; ++i) f[i] += fd[i];
   }
   if (m.cfg.force_gradp && mapped && !m.gradp_cell.empty()) {
-    std::vector<double> gp(3 * n);
+    std::vector<double> &gp = m.scratch_up;
+    gp.resize(3 * n);
     interpolate_to_particles(m.w, m.gradp_cell.data(), 3, gp.data());
     for (std::size_t i = 0; i < n; ++i) {
       double fi[3];
@@ -241,7 +242,8 @@ void Coupler::particle_forces(double *f) const
     m.counters.gradp_evaluations += m.np;
   }
   if (m.cfg.force_viscous && mapped && !m.divtau_cell.empty()) {
-    std::vector<double> dt(3 * n);
+    std::vector<double> &dt = m.scratch_up;
+    dt.resize(3 * n);
     interpolate_to_particles(m.w, m.divtau_cell.data(), 3, dt.data());
     for (std::size_t i = 0; i < n; ++i) {
       double fi[3];

@@ -53,6 +53,9 @@ struct Coupler::Impl {
   std::vector<double> beta_eff;    // per particle, of the last step (kg/s)
   std::vector<double> ucell, gradp_cell, divtau_cell;    // 3 * cells, for particle forces
   std::vector<double> kcell;    // 4 * cells: K and K v (x, y, z) per cell volume
+  // Per-particle scratch, kept to avoid large allocations (page faults) every step.
+  mutable std::vector<double> scratch_up, scratch_f, scratch_q;
+  std::vector<double> scratch_ap;
 
   // Diagnostics.
   double t = 0;

@@ -154,10 +154,12 @@ void Coupler::Impl::drag_coefficients(double dt)
   }
   beta_eff.assign(np, 0.0);
   if (!cfg.force_drag || np == 0) return;
-  std::vector<double> up(3 * static_cast<std::size_t>(np)), ap(np);
+  std::vector<double> &up = scratch_up, &ap = scratch_ap, &q = scratch_q;
+  up.resize(3 * static_cast<std::size_t>(np));
+  ap.resize(np);
+  q.resize(4 * static_cast<std::size_t>(np));
   interpolate_to_particles(w, ucell.data(), 3, up.data());
   interpolate_to_particles(w, alpha.data(), 1, ap.data());
-  std::vector<double> q(4 * static_cast<std::size_t>(np));
   for (int i = 0; i < np; ++i) {
     double s2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -524,9 +526,10 @@ void Coupler::Impl::cell_velocity(std::vector<double> &uc) const
 void Coupler::Impl::particle_drag(std::vector<double> &fd) const
 {
   const std::size_t n = static_cast<std::size_t>(np);
-  std::vector<double> up(3 * n);
+  std::vector<double> &up = scratch_up;
+  up.resize(3 * n);
   interpolate_to_particles(w, ucell.data(), 3, up.data());
-  fd.assign(3 * n, 0.0);
+  fd.resize(3 * n);
   for (std::size_t i = 0; i < n; ++i) drag_force(beta_eff[i], &up[3 * i], &pv[3 * i], &fd[3 * i]);
 }
 
@@ -534,7 +537,7 @@ void Coupler::Impl::drag_exchange(double dt)
 {
   exchange = MomentumExchange();
   if (!cfg.force_drag || np == 0) return;
-  std::vector<double> fd;
+  std::vector<double> &fd = scratch_f;
   particle_drag(fd);
   for (int i = 0; i < np; ++i)
     for (int k = 0; k < 3; ++k) exchange.to_particles[k] += dt * fd[3 * i + k];
