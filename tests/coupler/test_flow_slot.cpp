@@ -160,3 +160,48 @@ TEST(FlowSlot, HeleShawGapFrictionMatchesPowerLawSlotFlow)
     EXPECT_NEAR(fluid.inlet_pressure() / expected, 1.0, 1e-6);
   }
 }
+
+// Pressure-gradient and viscous forces on a tiny particle in steady slot flow (drag off):
+// -V_p grad p = V_p G downstream, and since the fluid balances grad p = div tau, the viscous
+// force V_p div tau is its exact opposite (model A, DESIGN.md section 8).
+TEST(FlowSlot, GradpAndViscousForcesBalanceInSteadySlotFlow)
+{
+  for (double n_index : {1.0, 0.5}) {
+    const double W = 0.01, L = 0.02, K = 2.0, G = 1e4;
+    const int ny = 16;
+    CouplerConfig cfg;
+    cfg.grid = Grid({4, ny, 1}, {0, 0, 0}, {L, W, 0.002});
+    cfg.rheology = n_index == 1 ? RheologyParams{"newtonian", K} : RheologyParams{"powerlaw", 0, K, n_index};
+    cfg.force_drag = false;
+    cfg.force_gradp = cfg.force_viscous = true;
+    cfg.bc[int(Face::XLo)] = {BoundaryCondition::InletPressure, G * L};
+    cfg.bc[int(Face::XHi)].type = BoundaryCondition::Outlet;
+    cfg.bc[int(Face::YLo)].type = BoundaryCondition::WallNoSlip;
+    cfg.bc[int(Face::YHi)].type = BoundaryCondition::WallNoSlip;
+    Coupler fluid(cfg);
+    const double x[3] = {0.0075, 0.0031, 0.001}, v[3] = {0, 0, 0}, r = 5e-5, m = 1e-9;
+    const double hy = W / ny, H = W / 2;
+    const double mu_wall = K * std::pow(std::pow(G * H / K, 1 / n_index), n_index - 1);
+    const double dt = 10 * cfg.density * hy * hy / mu_wall;
+    fluid.set_particles(1, x, v, &r, &m);
+    for (int s = 0; s < 3000; ++s) {
+      fluid.set_particles(1, x, v, &r, &m, false);
+      fluid.advance(dt);
+    }
+    double f[3];
+    fluid.particle_forces(f);
+    const double vp = 4.0 / 3.0 * M_PI * r * r * r;
+    // grad p at the particle's cell from the computed pressure (the tiny particle perturbs
+    // the linear profile by its solid fraction, 2e-5).
+    std::printf("n=%.1f: f_x %.3e N (gradp + viscous), V_p G %.3e N\n", n_index, f[0], vp * G);
+    EXPECT_LT(std::abs(f[0]), 1e-3 * vp * G);
+    EXPECT_EQ(fluid.counters().gradp_evaluations, 1);
+    cfg.force_viscous = false;
+    Coupler only_gradp(cfg);
+    only_gradp.load_state([&] { std::vector<double> st; fluid.save_state(st); return st; }());
+    only_gradp.set_particles(1, x, v, &r, &m);
+    only_gradp.advance(dt);
+    only_gradp.particle_forces(f);
+    EXPECT_NEAR(f[0], vp * G, 1e-3 * vp * G);
+  }
+}
