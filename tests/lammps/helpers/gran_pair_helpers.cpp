@@ -125,18 +125,30 @@ std::string packing_setup(int nx, int ny, int nz, bool newton, double speed)
   s << std::setprecision(17);
   s << "units si\natom_style sphere\natom_modify map array\nboundary p p p\n"
     << "newton " << (newton ? "on" : "off") << "\ncomm_modify vel yes\n"
-    << "lattice sc " << spacing << "\n"
-    << "region box block 0 " << nx << " 0 " << ny << " 0 " << nz << "\n"
-    << "create_box 1 box\ncreate_atoms 1 box\n"
+    << "region box block 0 " << nx * spacing << " 0 " << ny * spacing << " 0 " << nz * spacing
+    << " units box\ncreate_box 1 box\n";
+  // one create_atoms per site: atom IDs do not depend on the number of ranks
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++)
+        s << "create_atoms 1 single " << (i + 0.5) * spacing << ' ' << (j + 0.5) * spacing << ' '
+          << (k + 0.5) * spacing << " units box\n";
+  s
     << "displace_atoms all random 5e-6 5e-6 5e-6 4711 units box\n"
-    << "variable d atom 2.0e-3*(1.0+0.001*(random(-1,1,1234)))\n"
+    // per-atom uniform numbers in [-1, 1) from the atom ID: the same on any number of ranks
+    // (LAMMPS's random() in atom-style variables is seeded per rank)
+    << "variable h1 atom sin(id*12.9898+1.0)*43758.5453\nvariable u1 atom 2*(v_h1-floor(v_h1))-1\n"
+    << "variable h2 atom sin(id*78.233+2.0)*43758.5453\nvariable u2 atom 2*(v_h2-floor(v_h2))-1\n"
+    << "variable h3 atom sin(id*39.425+3.0)*43758.5453\nvariable u3 atom 2*(v_h3-floor(v_h3))-1\n"
+    << "variable h4 atom sin(id*93.989+4.0)*43758.5453\nvariable u4 atom 2*(v_h4-floor(v_h4))-1\n"
+    << "variable d atom 2.0e-3*(1.0+0.001*v_u1)\n"
     << "set group all diameter v_d\nset group all density 2650\n"
-    << "variable vx atom " << speed << "*random(-1,1,11)\n"
-    << "variable vy atom " << speed << "*random(-1,1,12)\n"
-    << "variable vz atom " << speed << "*random(-1,1,13)\n"
-    << "variable wx atom " << 1e3 * speed << "*random(-1,1,14)\n"
-    << "variable wy atom " << 1e3 * speed << "*random(-1,1,15)\n"
-    << "variable wz atom " << 1e3 * speed << "*random(-1,1,16)\n"
+    << "variable vx atom " << speed << "*v_u2\n"
+    << "variable vy atom " << speed << "*v_u3\n"
+    << "variable vz atom " << speed << "*v_u4\n"
+    << "variable wx atom " << 1e3 * speed << "*v_u3\n"
+    << "variable wy atom " << 1e3 * speed << "*v_u4\n"
+    << "variable wz atom " << 1e3 * speed << "*v_u2\n"
     << "velocity all set v_vx v_vy v_vz\n"
     << "set group all omega v_wx v_wy v_wz\n"
     << "neighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
@@ -159,7 +171,8 @@ Proc run_lmp(const std::string &input_text, int nprocs)
   const fs::path dir = buf.data();
   std::ofstream(dir / "in.test") << input_text;
   std::string line = "cd '" + dir.string() + "' && timeout 120 ";
-  if (nprocs > 1) line += "mpirun --oversubscribe -np " + std::to_string(nprocs) + " ";
+  if (nprocs > 1)
+    line += "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np " + std::to_string(nprocs) + " ";
   line += std::string("'") + CFDDEM_LMP + "' -in in.test -log none > out.txt 2>&1 < /dev/null";
   Proc p;
   const int status = std::system(line.c_str());
