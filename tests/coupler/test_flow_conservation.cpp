@@ -77,15 +77,27 @@ TEST(FlowConservation, ContinuityHoldsToSolverToleranceEveryStep)
   EXPECT_EQ(checked, 20);
 }
 
-TEST(FlowConservation, DragOnFluidEqualsMinusDragOnParticles)
+class ThirdLaw : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ThirdLaw, DragOnFluidEqualsMinusDragOnParticles)
 {
   CouplerConfig cfg = scene(1e-3, kGuar);
+  const bool three_d = GetParam();
+  if (three_d) {
+    // 3D box with z velocities: every component has fluid unknowns.
+    cfg.grid = Grid({6, 5, 4}, {0, 0, 0}, {6 * kH, 5 * kH, 4 * kH});
+    cfg.bc[int(Face::XHi)].patch_lo = 2 * kH;
+    cfg.bc[int(Face::XHi)].patch_hi = 3 * kH;
+    cfg.bc[int(Face::ZLo)].type = BoundaryCondition::WallNoSlip;
+  }
   Coupler fluid(cfg);
   flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
   const double dt = 1e-3;
   std::vector<double> f(b.x.size());
   for (int s = 0; s < 10; ++s) {
     move(b, dt, s);
+    if (three_d)
+      for (int i = 0; i < b.n(); ++i) b.v[3 * i + 2] = 0.03 * std::sin(300 * b.x[3 * i]);
     fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data());
     fluid.advance(dt);
     fluid.particle_forces(f.data());
@@ -98,14 +110,17 @@ TEST(FlowConservation, DragOnFluidEqualsMinusDragOnParticles)
       }
     ASSERT_GT(scale, 0);
     if (s == 9)
-      std::printf("impulse x: particles %.15e, fluid %.15e (sum |f| dt %.3e)\n", ex.to_particles[0],
-                  ex.from_fluid[0], scale);
+      std::printf("impulse x (%s): particles %.15e, fluid %.15e (sum |f| dt %.3e)\n", three_d ? "3D" : "quasi-2D",
+                  ex.to_particles[0], ex.from_fluid[0], scale);
     for (int k = 0; k < 3; ++k) {
       EXPECT_NEAR(ex.to_particles[k], ex.from_fluid[k], 1e-12 * scale) << "step " << s << " axis " << k;
       EXPECT_NEAR(sum[k], ex.to_particles[k], 1e-12 * scale);
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Grids, ThirdLaw, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool> &i) { return i.param ? "ThreeD" : "QuasiTwoD"; });
 
 TEST(FlowConservation, ParticleAtRestInQuiescentFluidFeelsNoForce)
 {
