@@ -73,9 +73,16 @@ TEST(FlowSlot, PowerLawHalfProfileConverges)
 {
   const SlotResult c = run_slot(0.5, 16, 1e4);
   const SlotResult f = run_slot(0.5, 32, 1e4);
-  std::printf("n=0.5: error %.3e (ny=16, %d steps), %.3e (ny=32, %d steps)\n", c.error, c.steps, f.error, f.steps);
+  const SlotResult ff = run_slot(0.5, 64, 1e4);
+  const double order1 = std::log2(c.error / f.error), order2 = std::log2(f.error / ff.error);
+  std::printf("n=0.5: error %.3e (ny=16, %d steps), %.3e (ny=32, %d steps), %.3e (ny=64, %d steps); "
+              "orders %.2f, %.2f\n",
+              c.error, c.steps, f.error, f.steps, ff.error, ff.steps, order1, order2);
   EXPECT_LT(f.error, 0.03);
-  EXPECT_LT(f.error, 0.7 * c.error);
+  // Second order in the interior; the wall ghost and the clamped viscosity at the centreline
+  // cost a little.
+  EXPECT_GT(order1, 1.5);
+  EXPECT_GT(order2, 1.5);
 }
 
 // The same slot across z on a 3D grid (z derivatives, w unknowns) gives the same profile.
