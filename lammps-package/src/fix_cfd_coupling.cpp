@@ -439,6 +439,7 @@ void FixCfdCoupling::init()
       try {
         coupler_.reset(new cfddem::Coupler(*config_));
         coupler_->load_state(state);
+        momentum_iterations_before_ = 0;
       } catch (const std::exception &e) {
         error->all(FLERR, "fix cfd/coupling: {}", e.what());
       }
@@ -598,6 +599,9 @@ void FixCfdCoupling::fluid_step()
   vector_[FluidSteps] = static_cast<double>(nfluid_steps_);
   vector_[FluidTime] = c.time();
   vector_[ContinuityResidual] = c.continuity_residual();
+  vector_[MomentumIterations] =
+      static_cast<double>(c.counters().momentum_iterations - momentum_iterations_before_);
+  momentum_iterations_before_ = c.counters().momentum_iterations;
   for (double v : vector_)
     if (!std::isfinite(v))
       error->all(FLERR, "fix cfd/coupling: non-finite fluid diagnostics at step {}",

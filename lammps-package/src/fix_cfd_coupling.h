@@ -47,6 +47,7 @@ class FixCfdCoupling : public Fix {
     FluidSteps,
     FluidTime,
     ContinuityResidual,
+    MomentumIterations,
     NumEntries
   };
 
@@ -103,6 +104,7 @@ class FixCfdCoupling : public Fix {
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
+  long momentum_iterations_before_ = 0;          // coupler counter before the last fluid step
 
   // Gathered particles of the group in atom-tag order (identical on every rank).
   std::vector<double> x_, v_, radius_, mass_, force_;
