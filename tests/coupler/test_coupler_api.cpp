@@ -208,3 +208,27 @@ TEST(CouplerApi, WritesParseableVtkAndPvd)
   EXPECT_NE(p.find("<VTKFile type=\"Collection\""), std::string::npos);
   EXPECT_NE(p.find("file=\"flow_api_0.vti\""), std::string::npos);
 }
+
+TEST(CouplerApi, NonConvergenceIsAnErrorWithNumbers)
+{
+  CouplerConfig cfg = base();
+  cfg.rheology = RheologyParams{"newtonian", 100.0};
+  cfg.bc[int(Face::YLo)].type = BoundaryCondition::WallNoSlip;
+  cfg.momentum_maxiter = 1;
+  Coupler fluid(cfg);
+  try {
+    fluid.advance(1.0);
+    FAIL() << "no SolverError";
+  } catch (const SolverError &e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("no convergence after 1 iterations"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("> tol"), std::string::npos) << msg;
+  }
+  cfg = base();
+  cfg.bc[int(Face::YLo)].type = BoundaryCondition::WallNoSlip;
+  cfg.solver = "jacobi";
+  cfg.solver_options.maxiter = 1;
+  cfg.solver_options.tol = 1e-12;
+  Coupler p(cfg);
+  EXPECT_THROW(p.advance(1e-3), SolverError);
+}
