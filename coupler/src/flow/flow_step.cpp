@@ -6,6 +6,8 @@
 //        (rho alpha/dt + K) u* - alpha div(mu grad u*) = rho alpha_old u/dt + K v - alpha grad p
 //   5. pressure increment: -div(alpha^2/A grad dp) = -(div(alpha u*) + d(alpha)/dt)
 //   6. correction u = u* - (alpha/A) grad dp, p += dp: discrete continuity to solver tolerance.
+// Steps 2-6 run picard_passes times for a nonlinear drag or rheology, each pass from the old
+// state with beta and mu taken at the previous pass's velocity.
 #include "flow/coupler_impl.h"
 
 #include "cfddem/particle_forces.h"
@@ -78,7 +80,10 @@ void Coupler::advance(double dt)
   m.timers.forces += seconds_since(t0);
 
   for (double v : m.p)
-    CFDDEM_CHECK(std::isfinite(v), SolverError, "coupler: non-finite pressure after step at t = " << m.t);
+    CFDDEM_CHECK(std::isfinite(v), SolverError, "coupler: non-finite pressure after step at t = " << m.t << " s");
+  for (int a = 0; a < m.dims; ++a)
+    for (double v : m.u[a])
+      CFDDEM_CHECK(std::isfinite(v), SolverError, "coupler: non-finite velocity after step at t = " << m.t << " s");
   m.t += dt;
   ++m.counters.steps;
 }
