@@ -26,15 +26,18 @@ STYLES = (("ours", "gran/jkr/bond"), ("lammps", "granular"))
 
 def parse_log(path):
     """Loop time, Pair row (avg) and step count of the last run in a LAMMPS log."""
-    loop = pair = steps = atoms = None
+    loop = pair = steps = atoms = cpu = None
     with open(path, errors="replace") as f:
         for line in f:
+            m = re.match(r"([0-9.]+)% CPU use", line)
+            if m:
+                cpu = float(m.group(1))
             m = re.match(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms", line)
             if m:
                 loop, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3))
             elif line.startswith("Pair ") and "|" in line:
                 pair = float(line.split("|")[2])
-    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms}
+    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms, "cpu": cpu}
 
 
 def read_forces(path):
@@ -104,11 +107,14 @@ def main():
     o, l = best["ours"], best["lammps"]
     print(f"bench_dem: {o['atoms']} particles, {o['steps']} steps, 1 core, "
           f"fastest of {args.repeat} run(s) per style (work folder {args.workdir})")
-    print(f"bench_dem: {'style':<16} {'Pair (s)':>10} {'loop (s)':>10} {'us/particle-step':>17}")
+    print(f"bench_dem: {'style':<16} {'Pair (s)':>10} {'loop (s)':>10} {'us/particle-step':>17}"
+          f" {'CPU use':>8}")
     for tag, pair in STYLES:
         t = best[tag]
         per = 1e6 * t["pair"] / (t["atoms"] * t["steps"])
-        print(f"bench_dem: {pair:<16} {t['pair']:>10.4f} {t['loop']:>10.4f} {per:>17.4f}")
+        # LAMMPS's "% CPU use" below 100 means the core was shared during that run.
+        print(f"bench_dem: {pair:<16} {t['pair']:>10.4f} {t['loop']:>10.4f} {per:>17.4f}"
+              f" {t['cpu']:>7.1f}%")
     print(f"bench_dem: Pair ratio (granular / gran/jkr/bond) {l['pair'] / o['pair']:.2f}x, "
           f"whole loop {l['loop'] / o['loop']:.2f}x")
     print(f"bench_dem: forces after setup (all bonded): max |df| {dmax:.3e} N of max |f| "
