@@ -111,6 +111,8 @@ const BadInput kBadInputs[] = {
     {"AlphaMin", "every 10 grid 4 2 2 outlet xlo alpha_min 1.5", "alpha_min: A must be in (0, 1)"},
     {"Gravity", "every 10 grid 4 2 2 outlet xlo gravity 0 0 down",
      "gravity: g component (m/s^2) must be a number, got 'down'"},
+    {"SolverNoConvergence", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 solver jacobi tol 1e-12 maxiter 1",
+     "fix cfd/coupling: step 0:"},
     {"InletVariableMissing", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity v_nope",
      "inlet: variable v_nope does not exist"},
     {"InletVariableStyle", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity v_s",
@@ -180,4 +182,22 @@ TEST(FixCfdCouplingOutput, SummaryTimingAndVtkSeries)
   std::stringstream vtext;
   vtext << vti.rdbuf();
   EXPECT_NE(vtext.str().find("ImageData"), std::string::npos);
+}
+
+// The example inputs run as they are and print what their headers promise.
+TEST(FixCfdCouplingExamples, SettlingAndPermeabilityRun)
+{
+  const std::string dir = std::string(CFDDEM_INPUTS_DIR) + "/examples/";
+  auto result = cfddem_test::run_lmp_file(dir + "in.coupling_permeability", {}, 1, 120);
+  ASSERT_EQ(result.exit_code, 0) << result.output();
+  const auto at = result.output().find("permeability k = ");
+  ASSERT_NE(at, std::string::npos) << result.output();
+  const double k = std::stod(result.output().substr(at + 17));
+  EXPECT_NEAR(k, 5.0697e-7, 1e-10);
+
+  result = cfddem_test::run_lmp_file(dir + "in.coupling_settling", {}, 1, 120);
+  ASSERT_EQ(result.exit_code, 0) << result.output();
+  EXPECT_NE(result.output().find("drag model: difelice; forces on particles: drag buoyancy (g = 0 0 -9.81"),
+            std::string::npos)
+      << result.output();
 }
