@@ -148,20 +148,30 @@ void FftPoisson::solve_in_buffer(double factor)
   fftw_execute(inverse_plan_);
 }
 
-void FftPoisson::apply(const double *r, double *z, double factor)
+double FftPoisson::apply(const double *r, double *z, double factor)
 {
   double *buf = buffer_;
   for (std::size_t c = 0; c < cells_; ++c) buf[c] = r[c];
   solve_in_buffer(factor);
-  for (std::size_t c = 0; c < cells_; ++c) z[c] = buf[c];
+  double rz = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    z[c] = buf[c];
+    rz += r[c] * buf[c];
+  }
+  return rz;
 }
 
-void FftPoisson::apply_scaled(const double *scale, const double *r, double *z)
+double FftPoisson::apply_scaled(const double *scale, const double *r, double *z)
 {
   double *buf = buffer_;
   for (std::size_t c = 0; c < cells_; ++c) buf[c] = scale[c] * r[c];
   solve_in_buffer(1.0);
-  for (std::size_t c = 0; c < cells_; ++c) z[c] = scale[c] * buf[c];
+  double rz = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    z[c] = scale[c] * buf[c];
+    rz += r[c] * z[c];
+  }
+  return rz;
 }
 
 }    // namespace cfddem

@@ -40,10 +40,10 @@ class FftPoisson {
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
 
-  // z = factor L^-1 r. r and z may alias.
-  void apply(const double *r, double *z, double factor = 1.0);
-  // z = S L^-1 S r with S = diag(scale). r and z may alias.
-  void apply_scaled(const double *scale, const double *r, double *z);
+  // z = factor L^-1 r; returns r.z (from the same pass). r and z must not alias.
+  double apply(const double *r, double *z, double factor = 1.0);
+  // z = S L^-1 S r with S = diag(scale); returns r.z. r and z must not alias.
+  double apply_scaled(const double *scale, const double *r, double *z);
 
   Mode mode() const { return mode_; }
   // Number of transformed axes (the fastest ones) and their r2r kinds (forward, inverse).

@@ -63,14 +63,15 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
     for (std::size_t c = 0; c < n; ++c) r[c] = bp[c] - r[c];
     return std::sqrt(dot(r, r, n));
   };
+  // z = M^-1 r, returns r.z; with the null space, z is kept at zero mean like x.
   auto precondition_projected = [&]() {
-    precondition(r, z);
-    if (singular_) {
-      double mean = 0;
-      for (std::size_t c = 0; c < n; ++c) mean += z[c];
-      mean /= static_cast<double>(n);
-      for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
-    }
+    const double rz = precondition(r, z);
+    if (!singular_) return rz;
+    double mean = 0;
+    for (std::size_t c = 0; c < n; ++c) mean += z[c];
+    mean /= static_cast<double>(n);
+    for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
+    return dot(r, z, n);
   };
 
   double rnorm = true_residual();
@@ -78,12 +79,10 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
   // CG runs on the recursively updated residual; when it reports convergence the true
   // residual is checked and, if round-off made them drift apart, CG restarts from it.
   while (true) {
-    precondition_projected();
-    double rz = dot(r, z, n);
+    double rz = precondition_projected();
     for (std::size_t c = 0; c < n; ++c) p[c] = z[c];
     while (rnorm > target && it < options_.maxiter) {
-      apply_pressure_operator(A, p, q);
-      const double pq = dot(p, q, n);
+      const double pq = solver_detail::apply_operator_dot(A, p, q);
       CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
                    "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
                                       << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
@@ -97,8 +96,7 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
       rnorm = std::sqrt(rr);
       ++it;
       if (rnorm <= target) break;
-      precondition_projected();
-      const double rz_new = dot(r, z, n);
+      const double rz_new = precondition_projected();
       const double beta = rz_new / rz;
       rz = rz_new;
       for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + beta * p[c];
@@ -130,10 +128,15 @@ void JacobiPcgSolver::prepare(bool)
   for (std::size_t c = 0; c < diag_.size(); ++c) inverse_diag_[c] = 1.0 / diag_[c];
 }
 
-void JacobiPcgSolver::precondition(const double *r, double *z)
+double JacobiPcgSolver::precondition(const double *r, double *z)
 {
   const double *id = inverse_diag_.data();
-  for (std::size_t c = 0; c < diag_.size(); ++c) z[c] = id[c] * r[c];
+  double rz = 0;
+  for (std::size_t c = 0; c < diag_.size(); ++c) {
+    z[c] = id[c] * r[c];
+    rz += r[c] * z[c];
+  }
+  return rz;
 }
 
 void FftPcgSolver::prepare(bool first_call)
@@ -154,12 +157,10 @@ void FftPcgSolver::prepare(bool first_call)
   }
 }
 
-void FftPcgSolver::precondition(const double *r, double *z)
+double FftPcgSolver::precondition(const double *r, double *z)
 {
-  if (scaling_ == Scaling::Diagonal)
-    poisson_->apply_scaled(scale_.data(), r, z);
-  else
-    poisson_->apply(r, z, inverse_cbar_);
+  if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), r, z);
+  return poisson_->apply(r, z, inverse_cbar_);
 }
 
 }    // namespace cfddem

@@ -23,7 +23,8 @@ class PcgPressureSolver : public PressureSolver {
  protected:
   // Called by set_operator after the checks; diag_ holds diag(A).
   virtual void prepare(bool first_call) = 0;
-  virtual void precondition(const double *r, double *z) = 0;
+  // z = M^-1 r; returns r.z (computed in the same pass).
+  virtual double precondition(const double *r, double *z) = 0;
 
   SolverOptions options_;
   std::optional<PressureProblem> problem_;
@@ -41,7 +42,7 @@ class JacobiPcgSolver : public PcgPressureSolver {
 
  protected:
   void prepare(bool first_call) override;
-  void precondition(const double *r, double *z) override;
+  double precondition(const double *r, double *z) override;
 
  private:
   std::vector<double> inverse_diag_;
@@ -70,7 +71,7 @@ class FftPcgSolver : public PcgPressureSolver {
 
  protected:
   void prepare(bool first_call) override;
-  void precondition(const double *r, double *z) override;
+  double precondition(const double *r, double *z) override;
 
  private:
   Scaling scaling_;

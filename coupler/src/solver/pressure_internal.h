@@ -20,6 +20,9 @@ bool all_neumann(const PressureProblem &problem);
 // Same grid and boundary conditions (coefficients may differ).
 bool same_layout(const PressureProblem &a, const PressureProblem &b);
 
+// y = A x (as apply_pressure_operator) and returns x.y from the same pass.
+double apply_operator_dot(const PressureProblem &problem, const double *x, double *y);
+
 // diag(A), grid.cells() values.
 void operator_diagonal(const PressureProblem &problem, double *diag);
 

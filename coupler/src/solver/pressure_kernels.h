@@ -18,19 +18,22 @@ constexpr double kPi = 3.14159265358979323846;
 // face, half a cell from the centre, hence 2; a Neumann face carries no flux.
 inline double boundary_face_factor(PressureBC bc) { return bc == PressureBC::Dirichlet ? 2.0 : 0.0; }
 
-// 2D 5-point stencil at one cell: w, e, s, n are the face weights (already divided by h^2
-// and with boundary factors applied), xw.. the neighbour values (0 beyond a boundary).
-inline double stencil5(double xc, double ww, double xw, double we, double xe, double ws, double xs,
-                       double wn, double xn)
+// Contribution of one face of a cell to (A x)_c: c_f (k_in (x_c - x_nb) + k_bd x_c).
+// Interior face: k_in = 1/h^2, k_bd = 0. Boundary face: k_in = 0 (x_nb is not read for its
+// value: any finite number will do), k_bd = boundary_face_factor / h^2. Writing both cases as
+// one expression keeps the row loops branch-free and vectorisable.
+inline double face_term(double c, double k_in, double k_bd, double xc, double xnb)
 {
-  return ww * (xc - xw) + we * (xc - xe) + ws * (xc - xs) + wn * (xc - xn);
+  return c * (k_in * (xc - xnb) + k_bd * xc);
 }
 
-// 3D 7-point stencil: the 5-point one plus the bottom (b) and top (t) faces.
-inline double stencil7(double xc, double ww, double xw, double we, double xe, double ws, double xs,
-                       double wn, double xn, double wb, double xb, double wt, double xt)
+// 2D 5-point stencil: the four faces west, east, south, north.
+inline double stencil5(double xc, double cw, double kw, double bw, double xw, double ce, double ke, double be,
+                       double xe, double cs, double ks, double bs, double xs, double cn, double kn, double bn,
+                       double xn)
 {
-  return stencil5(xc, ww, xw, we, xe, ws, xs, wn, xn) + wb * (xc - xb) + wt * (xc - xt);
+  return face_term(cw, kw, bw, xc, xw) + face_term(ce, ke, be, xc, xe) + face_term(cs, ks, bs, xc, xs) +
+         face_term(cn, kn, bn, xc, xn);
 }
 
 // Eigenvalue k (k = 0 .. n-1) of the 1D constant-coefficient operator

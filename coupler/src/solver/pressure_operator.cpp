@@ -10,112 +10,123 @@
 namespace cfddem {
 
 using solver_kernels::boundary_face_factor;
+using solver_kernels::face_term;
 
 namespace {
 
-// Face weights of one row of cells along x: everything apply and diagonal need.
-struct RowGeometry {
-  int nx, ny, nz;
-  double ihx2, ihy2, ihz2;    // 1/h^2 per axis (1/m^2)
-  double fxlo, fxhi, fylo, fyhi, fzlo, fzhi;
+// Per-face factors (k_in, k_bd) of face_term for the low and high face of a cell along one
+// axis, given whether the neighbour exists.
+struct AxisFactors {
+  double ih2 = 0, flo = 0, fhi = 0;    // 1/h^2 (1/m^2); boundary factors of the two box faces
+  double k_in(bool has_nb) const { return has_nb ? ih2 : 0.0; }
+  double k_lo(bool has_nb) const { return has_nb ? 0.0 : flo * ih2; }
+  double k_hi(bool has_nb) const { return has_nb ? 0.0 : fhi * ih2; }
 };
 
-RowGeometry row_geometry(const PressureProblem &p)
+struct Geometry {
+  int nx, ny, nz;
+  AxisFactors ax[3];
+};
+
+Geometry geometry(const PressureProblem &p)
 {
   const Grid &g = p.grid;
-  RowGeometry r{};
-  r.nx = g.nx();
-  r.ny = g.ny();
-  r.nz = g.nz();
-  r.ihx2 = 1.0 / (g.h(0) * g.h(0));
-  r.ihy2 = 1.0 / (g.h(1) * g.h(1));
-  r.ihz2 = g.is2d() ? 0.0 : 1.0 / (g.h(2) * g.h(2));
-  auto f = [&](Face face) { return boundary_face_factor(p.bc[static_cast<int>(face)]); };
-  r.fxlo = f(Face::XLo);
-  r.fxhi = f(Face::XHi);
-  r.fylo = f(Face::YLo);
-  r.fyhi = f(Face::YHi);
-  r.fzlo = g.is2d() ? 0.0 : f(Face::ZLo);
-  r.fzhi = g.is2d() ? 0.0 : f(Face::ZHi);
+  Geometry r{g.nx(), g.ny(), g.nz(), {}};
+  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) {
+    r.ax[a].ih2 = 1.0 / (g.h(a) * g.h(a));
+    r.ax[a].flo = boundary_face_factor(p.bc[2 * a]);
+    r.ax[a].fhi = boundary_face_factor(p.bc[2 * a + 1]);
+  }
   return r;
 }
 
-// Calls body(...) once per row of cells along x with the row's first cell index, the face
-// coefficient rows (x faces of the row; y faces south and north; z faces below and above,
-// null in 2D), the boundary factors of the row's y and z faces (1 inside) and whether the
-// south, north, bottom and top neighbour rows exist.
-template <class Body> void for_each_cell(const PressureProblem &p, Body body)
+// y = A x on all cells; returns x.y if Dot (the PCG's p.Ap comes for free with the product).
+template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, const double *x, double *y)
 {
-  const RowGeometry g = row_geometry(p);
-  const bool three_d = g.nz > 1;
+  const Geometry g = geometry(p);
+  const AxisFactors &X = g.ax[0], &Y = g.ax[1], &Z = g.ax[2];
+  const std::size_t nx = g.nx, plane = nx * g.ny;
+  double dot = 0;
   for (int k = 0; k < g.nz; ++k) {
+    const bool hb = k > 0, ht = k < g.nz - 1;
     for (int j = 0; j < g.ny; ++j) {
-      const std::size_t row = static_cast<std::size_t>(g.nx) * (j + static_cast<std::size_t>(g.ny) * k);
-      const double *cxr = p.cx.data() + static_cast<std::size_t>(g.nx + 1) * (j + static_cast<std::size_t>(g.ny) * k);
-      const double *cys = p.cy.data() + static_cast<std::size_t>(g.nx) * (j + static_cast<std::size_t>(g.ny + 1) * k);
-      const double *cyn = cys + g.nx;
-      const double *czb = three_d ? p.cz.data() + row : nullptr;
-      const double *czt = three_d ? czb + static_cast<std::size_t>(g.nx) * g.ny : nullptr;
-      const double fs = j > 0 ? 1.0 : g.fylo, fn = j < g.ny - 1 ? 1.0 : g.fyhi;
-      const double fb = k > 0 ? 1.0 : g.fzlo, ft = k < g.nz - 1 ? 1.0 : g.fzhi;
-      body(row, cxr, cys, cyn, czb, czt, g, fs, fn, fb, ft, j > 0, j < g.ny - 1, k > 0, k < g.nz - 1);
+      const bool hs = j > 0, hn = j < g.ny - 1;
+      const std::size_t row = nx * (j + static_cast<std::size_t>(g.ny) * k);
+      const double *cx = p.cx.data() + (nx + 1) * (j + static_cast<std::size_t>(g.ny) * k);
+      const double *cs = p.cy.data() + nx * (j + static_cast<std::size_t>(g.ny + 1) * k), *cn = cs + nx;
+      const double *xr = x + row;
+      // Beyond a boundary the neighbour row is never weighted (k_in = 0): point at xr.
+      const double *xs = hs ? xr - nx : xr, *xn = hn ? xr + nx : xr;
+      const double ks = Y.k_in(hs), bs = Y.k_lo(hs), kn = Y.k_in(hn), bn = Y.k_hi(hn);
+      const double *cb = nullptr, *ct = nullptr, *xb = xr, *xt = xr;
+      double kb = 0, bb = 0, kt = 0, bt = 0;
+      if (ThreeD) {
+        cb = p.cz.data() + row;
+        ct = cb + plane;
+        xb = hb ? xr - plane : xr;
+        xt = ht ? xr + plane : xr;
+        kb = Z.k_in(hb), bb = Z.k_lo(hb), kt = Z.k_in(ht), bt = Z.k_hi(ht);
+      }
+      double *yr = y + row;
+      auto cell = [&](std::size_t i, double kw, double bw, double xw, double ke, double be, double xe) {
+        double v = solver_kernels::stencil5(xr[i], cx[i], kw, bw, xw, cx[i + 1], ke, be, xe, cs[i], ks, bs, xs[i],
+                                            cn[i], kn, bn, xn[i]);
+        if (ThreeD) v += face_term(cb[i], kb, bb, xr[i], xb[i]) + face_term(ct[i], kt, bt, xr[i], xt[i]);
+        yr[i] = v;
+        if (Dot) dot += v * xr[i];
+      };
+      // Peel the two boundary cells of the row so that the interior loop has no branches.
+      const std::size_t last = nx - 1;
+      cell(0, X.k_in(false), X.k_lo(false), xr[0], X.k_in(nx > 1), X.k_hi(nx > 1), xr[nx > 1 ? 1 : 0]);
+      for (std::size_t i = 1; i < last; ++i) cell(i, X.ih2, 0.0, xr[i - 1], X.ih2, 0.0, xr[i + 1]);
+      if (nx > 1) cell(last, X.ih2, 0.0, xr[last - 1], 0.0, X.fhi * X.ih2, xr[last]);
     }
   }
+  return dot;
 }
 
 }    // namespace
 
 void apply_pressure_operator(const PressureProblem &p, const double *x, double *y)
 {
-  const std::size_t plane = static_cast<std::size_t>(p.grid.nx()) * p.grid.ny();
-  for_each_cell(p, [&](std::size_t row, const double *cxr, const double *cys, const double *cyn,
-                       const double *czb, const double *czt, const RowGeometry &g, double fs,
-                       double fn, double fb, double ft, bool has_s, bool has_n, bool has_b,
-                       bool has_t) {
-    const double *xr = x + row;
-    double *yr = y + row;
-    const double *xs = has_s ? xr - g.nx : nullptr;
-    const double *xn = has_n ? xr + g.nx : nullptr;
-    if (czb == nullptr) {
-      for (int i = 0; i < g.nx; ++i) {
-        const double ww = (i > 0 ? 1.0 : g.fxlo) * cxr[i] * g.ihx2;
-        const double we = (i < g.nx - 1 ? 1.0 : g.fxhi) * cxr[i + 1] * g.ihx2;
-        yr[i] = solver_kernels::stencil5(xr[i], ww, i > 0 ? xr[i - 1] : 0.0, we, i < g.nx - 1 ? xr[i + 1] : 0.0,
-                                         fs * cys[i] * g.ihy2, has_s ? xs[i] : 0.0,
-                                         fn * cyn[i] * g.ihy2, has_n ? xn[i] : 0.0);
-      }
-    } else {
-      const double *xb = has_b ? xr - plane : nullptr;
-      const double *xt = has_t ? xr + plane : nullptr;
-      for (int i = 0; i < g.nx; ++i) {
-        const double ww = (i > 0 ? 1.0 : g.fxlo) * cxr[i] * g.ihx2;
-        const double we = (i < g.nx - 1 ? 1.0 : g.fxhi) * cxr[i + 1] * g.ihx2;
-        yr[i] = solver_kernels::stencil7(xr[i], ww, i > 0 ? xr[i - 1] : 0.0, we, i < g.nx - 1 ? xr[i + 1] : 0.0,
-                                         fs * cys[i] * g.ihy2, has_s ? xs[i] : 0.0,
-                                         fn * cyn[i] * g.ihy2, has_n ? xn[i] : 0.0,
-                                         fb * czb[i] * g.ihz2, has_b ? xb[i] : 0.0,
-                                         ft * czt[i] * g.ihz2, has_t ? xt[i] : 0.0);
-      }
-    }
-  });
+  if (p.grid.is2d())
+    apply_impl<false, false>(p, x, y);
+  else
+    apply_impl<false, true>(p, x, y);
 }
 
 namespace solver_detail {
 
+double apply_operator_dot(const PressureProblem &p, const double *x, double *y)
+{
+  return p.grid.is2d() ? apply_impl<true, false>(p, x, y) : apply_impl<true, true>(p, x, y);
+}
+
 namespace {
 void diagonal_impl(const PressureProblem &p, bool unit, double *diag)
 {
-  for_each_cell(p, [&](std::size_t row, const double *cxr, const double *cys, const double *cyn,
-                       const double *czb, const double *czt, const RowGeometry &g, double fs,
-                       double fn, double fb, double ft, bool, bool, bool, bool) {
-    for (int i = 0; i < g.nx; ++i) {
-      const double fw = i > 0 ? 1.0 : g.fxlo, fe = i < g.nx - 1 ? 1.0 : g.fxhi;
-      double d = unit ? (fw + fe) * g.ihx2 + (fs + fn) * g.ihy2
-                      : (fw * cxr[i] + fe * cxr[i + 1]) * g.ihx2 + (fs * cys[i] + fn * cyn[i]) * g.ihy2;
-      if (czb != nullptr) d += unit ? (fb + ft) * g.ihz2 : (fb * czb[i] + ft * czt[i]) * g.ihz2;
-      diag[row + i] = d;
-    }
-  });
+  const Geometry g = geometry(p);
+  const std::size_t nx = g.nx;
+  auto c = [unit](const std::vector<double> &v, std::size_t i) { return unit ? 1.0 : v[i]; };
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t cell = i + nx * (j + static_cast<std::size_t>(g.ny) * k);
+        const std::size_t fx = i + (nx + 1) * (j + static_cast<std::size_t>(g.ny) * k);
+        const std::size_t fy = i + nx * (j + static_cast<std::size_t>(g.ny + 1) * k);
+        // face_term with x_c = 1, x_nb = 0 is the face's diagonal contribution.
+        const AxisFactors &X = g.ax[0], &Y = g.ax[1];
+        double d = face_term(c(p.cx, fx), X.k_in(i > 0), X.k_lo(i > 0), 1, 0) +
+                   face_term(c(p.cx, fx + 1), X.k_in(i < g.nx - 1), X.k_hi(i < g.nx - 1), 1, 0) +
+                   face_term(c(p.cy, fy), Y.k_in(j > 0), Y.k_lo(j > 0), 1, 0) +
+                   face_term(c(p.cy, fy + nx), Y.k_in(j < g.ny - 1), Y.k_hi(j < g.ny - 1), 1, 0);
+        if (!p.grid.is2d()) {
+          const AxisFactors &Z = g.ax[2];
+          d += face_term(c(p.cz, cell), Z.k_in(k > 0), Z.k_lo(k > 0), 1, 0) +
+               face_term(c(p.cz, cell + nx * g.ny), Z.k_in(k < g.nz - 1), Z.k_hi(k < g.nz - 1), 1, 0);
+        }
+        diag[cell] = d;
+      }
 }
 
 void check_coefficients(const char *name, const std::vector<double> &c, int n0, int n1, int n2,
