@@ -252,6 +252,42 @@ TEST(FixCfdCoupling, PermeabilityOfAFrozenBedMatchesTheDragClosedForm)
   EXPECT_NEAR(k / k_model, 1.0, 1e-4);
 }
 
+// The same bed driven by a pressure inlet (p = P at the xhi face, p = 0 at xlo): the flow obeys
+// Q = k(U) A P/(mu L) with k(U) the closed form at the resulting superficial speed U = Q/A.
+TEST(FixCfdCoupling, PressureInletDrivesTheDarcyFlowOfTheClosedForm)
+{
+  const double lx = 0.024, ly = 0.012, lz = 0.012, P = 0.05, mu = 1e-3, rho = 1000, d = 0.002;
+  LammpsInstance lmp;
+  lmp.commands(box_script(lx, ly, lz));
+  lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\n"
+               "create_atoms 1 region box\n");
+  lmp.commands(kParticleSetup);
+  // Pressure-driven flow through the bed accelerates with the time constant rho alpha/K_sl
+  // (about 0.8 s here); the frozen bed allows a long step, dt_CFD = 0.01 s, run for 10 s.
+  lmp.commands("timestep 1e-3\n"
+               "fix cfd all cfd/coupling every 10 grid 4 2 2 density 1000 rheology newtonian 1e-3 "
+               "drag difelice forces drag inlet xhi pressure 0.05 outlet xlo\n"
+               "run 10000 post no\n");
+  FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+  ASSERT_NE(fix, nullptr);
+  const cfddem::Coupler &c = fix->coupler();
+  const double vcell = c.grid().cell_volume();
+  const double alpha = 1 - 8 * kPi * d * d * d / 6 / vcell;
+  const double area = ly * lz, Q = fix->compute_vector(FixCfdCoupling::InletFlow);
+  ASSERT_GT(Q, 0);
+  EXPECT_NEAR(fix->compute_vector(FixCfdCoupling::OutletFlow), Q, 1e-6 * Q);
+  cfddem::RheologyParams params;
+  params.name = "newtonian";
+  params.mu = mu;
+  const auto rheology = cfddem::make_rheology(params);
+  const double U = Q / area;
+  const double beta = cfddem::make_drag("difelice")->beta({U / alpha, alpha, d, rho}, *rheology);
+  const double k_model = mu * vcell * alpha * alpha / (8 * beta);
+  const double k = Q * mu * lx / (area * P);
+  std::printf("pressure inlet: U %.6e m/s, k = %.6e m^2 (closed form %.6e)\n", U, k, k_model);
+  EXPECT_NEAR(k / k_model, 1.0, 1e-4);
+}
+
 // Work per effect: what is off is not computed, a Newtonian fluid computes no shear rates, a
 // frozen bed is mapped once, a one-layer grid carries no third velocity component.
 TEST(FixCfdCoupling, WorkPerEffect)
