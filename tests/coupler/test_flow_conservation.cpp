@@ -189,15 +189,16 @@ TEST(FlowConservation, RestartContinuesBitIdentically)
 
 TEST(FlowConservation, XanthanFromRestDenseBedHighInjectionStaysBounded)
 {
-  // n = 0.15 (below XG's 0.1547), packed cells clipped at alpha_min, an empty column, 5 cm/s
-  // through the patch: a coefficient contrast of about 1e4 in the pressure equation.
+  // n = 0.15 (below XG's 0.1547), packed cells clipped at alpha_min, an empty channel, 5 cm/s
+  // through the patch: a coefficient contrast of about 1e6 in the pressure equation.
   CouplerConfig cfg = scene(0.05, RheologyParams{"powerlaw", 0, 4.78, 0.15});
+  cfg.void_fraction = "centre";    // keeps the channel cells empty (K = 0)
   cfg.solver_options.maxiter = 500;
   Coupler fluid(cfg);
   flowtest::Lattice dense = flowtest::lattice(cfg.grid, 3, kD);
   flowtest::Lattice b;
   for (int i = 0; i < dense.n(); ++i) {
-    if (dense.x[3 * i + 1] > 3 * kH && dense.x[3 * i + 1] < 4 * kH) continue;    // open channel
+    if (dense.x[3 * i + 1] > 3 * kH && dense.x[3 * i + 1] < 5 * kH) continue;    // open channel
     for (int k = 0; k < 3; ++k) {
       b.x.push_back(dense.x[3 * i + k]);
       b.v.push_back(0);
@@ -208,18 +209,24 @@ TEST(FlowConservation, XanthanFromRestDenseBedHighInjectionStaysBounded)
   const double dt = 1e-4;
   std::vector<double> f(b.x.size());
   int max_iter = 0;
+  double contrast = 0;
   for (int s = 0; s < 30; ++s) {
-    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data(), s == 0);
+    // Immobile bed (beta_eff = beta): with masses beta_eff <= m/dt caps the contrast near
+    // (1 + rho_s (1 - alpha)/(rho alpha))/alpha, about 60 here.
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), nullptr, s == 0);
     fluid.advance(dt);
     max_iter = std::max(max_iter, fluid.last_solve().iterations);
+    contrast = std::max(contrast, fluid.pressure_coefficient_contrast());
     EXPECT_LE(fluid.continuity_residual(), cfg.solver_options.tol * fluid.pressure_rhs_norm() + 1e-10);
   }
   fluid.particle_forces(f.data());
   for (double v : f) ASSERT_TRUE(std::isfinite(v));
   for (double v : fluid.pressure()) ASSERT_TRUE(std::isfinite(v));
-  std::printf("p_inlet %.4e Pa, max iterations %d, alpha_min %.3f, clips %ld, mu_max %.3e, low clamps %ld\n",
-              fluid.inlet_pressure(), max_iter, fluid.min_void_fraction(), fluid.void_fraction_clips(),
+  std::printf("p_inlet %.4e Pa, max iterations %d, coefficient contrast %.3e, alpha_min %.3f, clips %ld, "
+              "mu_max %.3e, low clamps %ld\n",
+              fluid.inlet_pressure(), max_iter, contrast, fluid.min_void_fraction(), fluid.void_fraction_clips(),
               fluid.max_viscosity(), fluid.rheology_clamped_low());
+  EXPECT_GT(contrast, 1e4);
   EXPECT_GT(fluid.inlet_pressure(), 0);
   EXPECT_LT(max_iter, 300);
   EXPECT_DOUBLE_EQ(fluid.min_void_fraction(), cfg.alpha_min);

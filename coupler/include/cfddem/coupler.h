@@ -159,6 +159,9 @@ class Coupler {
   // Volume-weighted mean pressure of the cells whose centres lie in the box [lo, hi] (Pa).
   double mean_pressure(const std::array<double, 3> &lo, const std::array<double, 3> &hi) const;
   const SolveStats &last_solve() const;       // last pressure solve
+  // max/min of the face conductances alpha_f^2/A_f of the last pressure equation (what the
+  // PCG iteration count depends on).
+  double pressure_coefficient_contrast() const;
   double max_viscosity() const;               // Pa s, over cells
   double min_void_fraction() const;
   long void_fraction_clips() const;           // cells clipped at alpha_min in the last mapping

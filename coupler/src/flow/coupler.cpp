@@ -348,6 +348,16 @@ double Coupler::mean_pressure(const std::array<double, 3> &lo, const std::array<
 }
 
 const SolveStats &Coupler::last_solve() const { return impl_->stats; }
+double Coupler::pressure_coefficient_contrast() const
+{
+  double lo = 0, hi = 0;
+  for (const std::vector<double> *c : {&impl_->problem.cx, &impl_->problem.cy, &impl_->problem.cz})
+    for (double v : *c) {
+      lo = (lo == 0 || v < lo) ? v : lo;
+      hi = std::max(hi, v);
+    }
+  return lo > 0 ? hi / lo : 1.0;
+}
 double Coupler::max_viscosity() const
 {
   double mx = 0;
