@@ -350,9 +350,13 @@ double Coupler::mean_pressure(const std::array<double, 3> &lo, const std::array<
 const SolveStats &Coupler::last_solve() const { return impl_->stats; }
 double Coupler::pressure_coefficient_contrast() const
 {
+  const Impl &m = *impl_;
+  const std::vector<double> *cs[3] = {&m.problem.cx, &m.problem.cy, &m.problem.cz};
   double lo = 0, hi = 0;
-  for (const std::vector<double> *c : {&impl_->problem.cx, &impl_->problem.cy, &impl_->problem.cz})
-    for (double v : *c) {
+  for (int a = 0; a < m.dims; ++a)
+    for (std::size_t f = 0; f < cs[a]->size(); ++f) {
+      if (m.fixed[a][f]) continue;    // Neumann boundary faces: not part of the operator
+      const double v = (*cs[a])[f];
       lo = (lo == 0 || v < lo) ? v : lo;
       hi = std::max(hi, v);
     }
