@@ -46,8 +46,8 @@ namespace {
 
 const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
                                  "inlet",        "outlet",    "wall",     "voidfraction",
-                                 "solver",       "vtk",       "hele-shaw", "alpha_min",
-                                 "gravity"};
+                                 "solver",       "momentum",  "vtk",      "hele-shaw",
+                                 "alpha_min",    "gravity"};
 
 bool is_keyword(const char *word)
 {
@@ -353,6 +353,26 @@ void FixCfdCoupling::parse(int narg, char **arg)
         used += 2;
       }
       iarg += 1 + used;
+    } else if (std::strcmp(kw, "momentum") == 0) {
+      int used = 0;
+      while (iarg + 1 + used < narg) {
+        const std::string opt = arg[iarg + 1 + used];
+        if (opt == "tol") {
+          const double tol = positive(kw, value(kw, used + 1, "tol T"), "tol T");
+          if (tol >= 1) config_error(kw, fmt::format("tol T must be in (0, 1), got {}", tol));
+          cfg.momentum_tol = tol;
+        } else if (opt == "maxiter") {
+          const char *t = value(kw, used + 1, "maxiter M");
+          if (!utils::is_integer(t) || std::atoi(t) < 1)
+            config_error(kw, fmt::format("maxiter M must be an integer >= 1, got '{}'", t));
+          cfg.momentum_maxiter = std::atoi(t);
+        } else {
+          break;
+        }
+        used += 2;
+      }
+      if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
+      iarg += 1 + used;
     } else if (std::strcmp(kw, "vtk") == 0) {
       const char *t = value(kw, 0, "EVERY (DEM steps) and PREFIX");
       if (!utils::is_integer(t) || std::atoi(t) < 1)
@@ -494,7 +514,7 @@ void FixCfdCoupling::print_summary()
                  "  fluid: density {} kg/m^3, {}\n"
                  "  drag model: {}; forces on particles: {}{}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}\n"
-                 "  pressure solver: {} (tol {}, maxiter {})\n"
+                 "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
                  "  hele-shaw gap friction: {}\n"
                  "  boundaries:\n{}"
                  "  vtk: {}\n",
@@ -505,7 +525,7 @@ void FixCfdCoupling::print_summary()
                                                 c.gravity[2])
                                   : std::string(),
                  c.void_fraction, c.smooth_length, c.alpha_min, c.solver, c.solver_options.tol,
-                 c.solver_options.maxiter,
+                 c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
                  c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"), bcs,
                  vtk_every_ > 0 ? fmt::format("every {} steps to {}_<step>.vti, index {}.pvd",
                                               vtk_every_, vtk_prefix_, vtk_prefix_)
