@@ -63,6 +63,26 @@ inline double jkr_sqrt_contact_radius(double r_delta, double kr)
   return 0.5 * (s + std::sqrt(std::fmax(0.0, 4.0 * kr / s - 2.0 * m)));
 }
 
+// The same root by Newton's method from a nearby root x0 (the previous time step's value):
+// usually two steps instead of a cube root, three square roots and three divisions. Returns
+// 0 when x0 is not on the stable branch or the iteration has not settled within four
+// steps; the caller then takes the closed form. Accepting |dx| < 1e-9 x leaves a relative
+// error below about 2.25 (dx/x)^2 < 3e-18 (quadratic convergence, f''/(2f') <= 2.25/x on
+// the stable branch).
+inline double jkr_sqrt_contact_radius_newton(double r_delta, double kr, double x0)
+{
+  double x = x0;
+  for (int it = 0; it < 4; it++) {
+    const double x2 = x * x;
+    const double slope = 4.0 * x2 * x - 2.0 * kr;
+    if (!(slope > 0.0)) return 0.0;
+    const double dx = (x2 * x2 - 2.0 * kr * x - r_delta) / slope;
+    x -= dx;
+    if (std::fabs(dx) < 1e-9 * x) return x;
+  }
+  return 0.0;
+}
+
 inline double jkr_contact_radius(double delta, double r_eff, double e_eff, double gamma)
 {
   const double x = jkr_sqrt_contact_radius(r_eff * delta, std::sqrt(kPi * gamma / e_eff) * r_eff);

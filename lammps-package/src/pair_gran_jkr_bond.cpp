@@ -3,7 +3,8 @@
 //     twisting, all as LAMMPS pair granular "jkr ... tangential mindlin" computes them;
 //   other pairs: the same with gamma = 0 (Hertz-Mindlin, no cohesion).
 // History per pair (FixNeighHistory): tangential displacement (3), rolling (3, optional),
-// twisting (1, optional), bond state (1: 1 = bonded, 0 = not). The list of broken pairs is
+// twisting (1, optional), bond state (1: 1 = bonded, 0 = not), and the square root of the
+// JKR contact radius of the last step (a warm start for the next, not a physical state). The list of broken pairs is
 // kept replicated on every rank (it changes rarely) so that no later bond/form can re-bond
 // them, whatever happened to their neighbor history since.
 #include "pair_gran_jkr_bond.h"
@@ -374,9 +375,11 @@ void PairGranJKRBond::init_style()
   roll_index = 3;
   twist_index = 3 + 3 * rolling;
   bond_index = twist_index + twisting;
-  size_history = bond_index + 1;
+  guess_index = bond_index + 1;
+  size_history = bond_index + 2;
   transfer_factor.assign(size_history, -1.0);
   transfer_factor[bond_index] = 1.0;
+  transfer_factor[guess_index] = 1.0;
 
   static const auto table = kernel_table(std::make_index_sequence<32>{});
   kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + (force->newton_pair ? 1 : 0)];
@@ -617,6 +620,7 @@ void PairGranJKRBond::compute_kernel(int, int)
   const int nlocal = atom->nlocal;
   const int nh = size_history;
   const int ib = bond_index;
+  const int ig = guess_index;
   const int ir = roll_index;
   const int it = twist_index;
   const bool history_update = !update->setupflag;
@@ -674,7 +678,12 @@ void PairGranJKRBond::compute_kernel(int, int)
       double a, fne, fcrit_shift;
       if (bonded) {
         const double kr = c.kr_unit * reff;
-        const double xs = cfddem::gran::jkr_sqrt_contact_radius(delta * reff, kr);
+        // warm start from the previous step's root; closed form when there is none
+        double xs = hist[ig] > 0.0
+            ? cfddem::gran::jkr_sqrt_contact_radius_newton(delta * reff, kr, hist[ig])
+            : 0.0;
+        if (xs == 0.0) xs = cfddem::gran::jkr_sqrt_contact_radius(delta * reff, kr);
+        hist[ig] = xs;
         a = xs * xs;
         const double xs3 = a * xs;
         fne = c.e43 * a * a * a / reff - 4.0 * c.kr_unit * c.e_eff * xs3;

@@ -96,7 +96,7 @@ class PairGranJKRBond : public Pair {
   double dt = 0.0;
   int damping_model = DAMP_VISCOELASTIC;
   int rolling = 0, twisting = 0;
-  int size_history = 0, roll_index = 0, twist_index = 0, bond_index = 0;
+  int size_history = 0, roll_index = 0, twist_index = 0, bond_index = 0, guess_index = 0;
   int bond_form_pending = 0;
   int freeze_group_bit = 0;
   int rayleigh_warned = 0;

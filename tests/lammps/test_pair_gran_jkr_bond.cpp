@@ -84,6 +84,21 @@ TEST(JkrKernels, ClosedFormContactRadiusInvertsOverlap)
   }
 }
 
+TEST(JkrKernels, WarmStartedNewtonGivesTheClosedFormRoot)
+{
+  const double kr = std::sqrt(kPi * kGamma / kEeff) * kReff;
+  for (double ratio : {-0.999, -0.5, 0.0, 1.0, 20.0}) {
+    const double rd = ratio * pulloff() * kReff;
+    const double exact = jkr_sqrt_contact_radius(rd, kr);
+    for (double offset : {1e-6, -1e-4, 1e-2}) {
+      const double x = jkr_sqrt_contact_radius_newton(rd, kr, exact * (1.0 + offset));
+      EXPECT_NEAR(x, exact, 4e-16 * exact) << ratio << " " << offset;
+    }
+  }
+  // a start on the unstable branch (below the minimum of the overlap) is refused
+  EXPECT_EQ(jkr_sqrt_contact_radius_newton(0.0, kr, 0.3 * std::cbrt(0.5 * kr)), 0.0);
+}
+
 TEST(JkrKernels, PulloffDistanceIsOverlapAtForceMinimum)
 {
   const double a_c = std::cbrt(9.0 * kPi * kGamma * kReff * kReff / (4.0 * kEeff));
