@@ -216,6 +216,28 @@ INSTANTIATE_TEST_SUITE_P(YoungsModulus, ServoPacking,
                                            PackingCase{"E1000MPa", 1e9, 1e6, 1e-6}),
                          [](const auto &info) { return std::string(info.param.name); });
 
+TEST(FixWallServo, FixModifyChangesTargetAndHolds)
+{
+  LammpsInstance lmp;
+  lmp.commands(packing_input({"soft", 1e6, 1000.0, 2e-5}));
+  lmp.command("run 6000");
+  // New side targets, one constant and one from an equal-style variable; freeze the back.
+  lmp.commands("variable s equal 1500\n"
+               "fix_modify wylo sigma 1500\n"
+               "fix_modify wyhi sigma v_s\n"
+               "fix_modify wxlo hold yes\n");
+  const double back = fix_vector(lmp, "wxlo", 1);
+  lmp.command("run 8000");
+  EXPECT_EQ(fix_vector(lmp, "wxlo", 1), back);
+  EXPECT_EQ(fix_vector(lmp, "wxlo", 6), 0.0);
+  EXPECT_DOUBLE_EQ(fix_vector(lmp, "wyhi", 3), 1500.0);
+  EXPECT_NEAR(fix_vector(lmp, "wylo", 2), 1500.0, 0.02 * 1500.0);
+  EXPECT_NEAR(fix_vector(lmp, "wyhi", 2), 1500.0, 0.02 * 1500.0);
+  // Released again, the back wall moves.
+  lmp.commands("fix_modify wxlo hold no\nfix_modify wxlo sigma 3000\nrun 2000");
+  EXPECT_GT(fix_vector(lmp, "wxlo", 1), back);
+}
+
 TEST(FixWallServo, RestartRestoresWallState)
 {
   const std::string dir = cfddem_test::make_temp_dir("cfddem_servo_restart_");
