@@ -1,15 +1,24 @@
 // cfddem_register(): puts the package's styles into the creator maps of a LAMMPS instance.
 // lammpsplugin_init(): the same styles for LAMMPS builds that have the PLUGIN package.
 #include "cfddem_lammps.h"
+#include "cfddem_command.h"
 #include "style_registry.h"
 
 #include "force.h"
+#include "input.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
 #include "modify.h"
 #include "version.h"
 
 #include <cstdio>
+
+namespace {
+LAMMPS_NS::Command *create_cfddem_command(LAMMPS_NS::LAMMPS *lmp)
+{
+  return new LAMMPS_NS::CfddemCommand(lmp);
+}
+}    // namespace
 
 namespace cfddem {
 
@@ -46,6 +55,9 @@ extern "C" int cfddem_register(void *handle)
     }
     ++count;
   }
+  // The input's command table survives `clear` (the style tables do not), so scripts can
+  // restore our styles with `cfddem register`.
+  if (lmp->input) (*lmp->input->command_map)["cfddem"] = &create_cfddem_command;
   return count;
 }
 
