@@ -233,3 +233,69 @@ TEST(FlowConservation, XanthanFromRestDenseBedHighInjectionStaysBounded)
   EXPECT_GT(fluid.void_fraction_clips(), 0);
   EXPECT_TRUE(std::isfinite(fluid.max_viscosity()));
 }
+
+// Particles moved by the fluid force alone (no contacts), the force held over each interval
+// as the LAMMPS fix does: a bed translating in a box with one outlet drives a backflow
+// through itself; with the exact-exponential coefficient the coupled motion decays (no
+// growing, sign-alternating mode), for a stiff n < 1 drag (beta dt/m >> 1 at rest).
+TEST(FlowConservation, HeldDragForceDampsCoupledBedMotion)
+{
+  const double dt = 1e-4;
+  CouplerConfig cfg;
+  cfg.grid = Grid({10, 4, 1}, {0, 0, 0}, {10 * kH, 4 * kH, kH});
+  cfg.bc[int(Face::XLo)].type = BoundaryCondition::Outlet;
+  cfg.rheology = kGuar;
+  cfg.void_fraction = "divided";
+  Coupler fluid(cfg);
+  flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
+  for (int i = 0; i < b.n(); ++i) b.v[3 * i] = 1e-4;
+  std::vector<double> f(b.x.size());
+  double vmax_prev = 1e-4;
+  for (int s = 0; s < 20; ++s) {
+    for (size_t k = 0; k < b.x.size(); ++k) b.x[k] += b.v[k] * dt;
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), b.mass.data());
+    fluid.advance(dt);
+    fluid.particle_forces(f.data());
+    double vmax = 0;
+    for (int i = 0; i < b.n(); ++i)
+      for (int k = 0; k < 2; ++k) {
+        b.v[3 * i + k] += f[3 * i + k] * dt / b.mass[i];
+        vmax = std::max(vmax, std::abs(b.v[3 * i + k]));
+      }
+    EXPECT_LT(vmax, std::max(vmax_prev, 1e-12)) << "step " << s;    // below 1e-12: round-off
+    if (s == 0) std::printf("coupled bed: max |v| %.3e m/s after one interval (from 1e-4)\n", vmax);
+    vmax_prev = vmax;
+  }
+  std::printf("coupled bed: max |v| %.3e m/s after 20 intervals (from 1e-4)\n", vmax_prev);
+  EXPECT_LT(vmax_prev, 1e-7);
+}
+
+// The same bed with mass = nullptr (plain beta, meant for particles the DEM holds fixed):
+// beta dt/m >> 1 overshoots, which is why mobile particles must come with their masses.
+TEST(FlowConservation, PlainBetaOnMobileParticlesOvershoots)
+{
+  const double dt = 1e-4;
+  CouplerConfig cfg;
+  cfg.grid = Grid({10, 4, 1}, {0, 0, 0}, {10 * kH, 4 * kH, kH});
+  cfg.bc[int(Face::XLo)].type = BoundaryCondition::Outlet;
+  cfg.rheology = kGuar;
+  cfg.void_fraction = "divided";
+  Coupler fluid(cfg);
+  flowtest::Lattice b = flowtest::lattice(cfg.grid, 2, kD);
+  for (int i = 0; i < b.n(); ++i) b.v[3 * i] = 1e-4;
+  std::vector<double> f(b.x.size());
+  double vmax_all = 0;
+  for (int s = 0; s < 5; ++s) {
+    for (size_t k = 0; k < b.x.size(); ++k) b.x[k] += b.v[k] * dt;
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), nullptr);
+    fluid.advance(dt);
+    fluid.particle_forces(f.data());
+    for (int i = 0; i < b.n(); ++i)
+      for (int k = 0; k < 2; ++k) {
+        b.v[3 * i + k] += f[3 * i + k] * dt / b.mass[i];
+        vmax_all = std::max(vmax_all, std::abs(b.v[3 * i + k]));
+      }
+  }
+  std::printf("plain beta on mobile particles: max |v| %.3e m/s (from 1e-4)\n", vmax_all);
+  EXPECT_GT(vmax_all, 1e-4);
+}

@@ -127,7 +127,11 @@ class Coupler {
   // Particles in any fixed order (the LAMMPS fix sorts by atom tag). Arrays are copied.
   // x, v: 3n (m, m/s); radius: n (m); mass: n (kg), used for the exact-exponential drag
   // coefficient beta_eff = (m/dt)(1 - exp(-beta dt/m)); mass == nullptr means immobile
-  // particles (beta_eff = beta). positions_changed = false lets advance() reuse the
+  // particles (beta_eff = beta): only for particles the DEM holds fixed whatever force they
+  // get. A mobile particle given the plain beta overshoots once beta dt/m > 1 (n < 1 drag at
+  // small slip: always), and the coupled velocity and pressure then alternate in sign and
+  // grow (test_flow_conservation: PlainBetaOnMobileParticlesOvershoots), even if the particle
+  // barely moved in the last interval. positions_changed = false lets advance() reuse the
   // previous void-fraction mapping (counted in remaps_skipped).
   // Throws ConfigError if a particle diameter exceeds a cell size.
   void set_particles(int n, const double *x, const double *v, const double *radius,
