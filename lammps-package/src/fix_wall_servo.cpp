@@ -159,8 +159,14 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
 
   if (domain->triclinic) error->all(FLERR, "fix wall/servo: requires an orthogonal box");
   if (domain->periodicity[axis_])
-    error->all(FLERR, "fix wall/servo: FACE {} lies on a periodic dimension (use a fixed or "
-                      "shrink-wrapped boundary there)",
+    error->all(FLERR, "fix wall/servo: FACE {} lies on a periodic dimension (use boundary f "
+                      "there)",
+               face);
+  // The wall never leaves the box; a shrink-wrapped face would follow the particles and
+  // drag the wall into them.
+  if (domain->boundary[axis_][side_ < 0 ? 0 : 1] != 1)
+    error->all(FLERR, "fix wall/servo: FACE {} needs a fixed boundary (boundary f), not "
+                      "shrink-wrapped",
                face);
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "fix wall/servo: requires per-atom radius and mass (atom_style sphere)");
