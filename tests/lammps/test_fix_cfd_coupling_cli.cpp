@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -33,6 +34,12 @@ struct BadInput {
   const char *message;     // expected in the output
   std::string extra = "";  // commands before the fix (variables)
 };
+
+// Keeps ctest's test names short (gtest appends the printed parameter).
+void PrintTo(const BadInput &input, std::ostream *os)
+{
+  *os << input.name;
+}
 
 }    // namespace
 
