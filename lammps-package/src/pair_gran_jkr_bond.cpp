@@ -729,12 +729,12 @@ void PairGranJKRBond::compute_kernel(int, int)
         const double rsht = hist[0] * nx + hist[1] * ny + hist[2] * nz;
         if (std::fabs(rsht) * kt > kFrameEpsilon * fscrit) {
           // rotate the stored displacement into the current tangent plane, same length
-          const double mag = std::sqrt(hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2]);
+          const double mag2 = hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2];
           hist[0] -= rsht * nx;
           hist[1] -= rsht * ny;
           hist[2] -= rsht * nz;
-          const double prj = std::sqrt(hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2]);
-          const double scale = prj > 0.0 ? mag / prj : 0.0;
+          const double prj2 = hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2];
+          const double scale = prj2 > 0.0 ? std::sqrt(mag2 / prj2) : 0.0;
           hist[0] *= scale;
           hist[1] *= scale;
           hist[2] *= scale;
@@ -746,10 +746,11 @@ void PairGranJKRBond::compute_kernel(int, int)
       double fs1 = -kt * hist[0] - damp_t * vtr1;
       double fs2 = -kt * hist[1] - damp_t * vtr2;
       double fs3 = -kt * hist[2] - damp_t * vtr3;
-      const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
-      if (fs > fscrit) {
+      // the square root only for sliding contacts
+      const double fs_sq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
+      if (fs_sq > fscrit * fscrit) {
         if (hist[0] != 0.0 || hist[1] != 0.0 || hist[2] != 0.0) {
-          const double ratio = fscrit / fs;
+          const double ratio = fscrit / std::sqrt(fs_sq);
           hist[0] = -(ratio * fs1 + damp_t * vtr1) / kt;
           hist[1] = -(ratio * fs2 + damp_t * vtr2) / kt;
           hist[2] = -(ratio * fs3 + damp_t * vtr3) / kt;
@@ -778,12 +779,12 @@ void PairGranJKRBond::compute_kernel(int, int)
         if (history_update) {
           const double rdn = hr[0] * nx + hr[1] * ny + hr[2] * nz;
           if (std::fabs(rdn) * c.kroll > kFrameEpsilon * frcrit) {
-            const double mag = std::sqrt(hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]);
+            const double mag2 = hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2];
             hr[0] -= rdn * nx;
             hr[1] -= rdn * ny;
             hr[2] -= rdn * nz;
-            const double prj = std::sqrt(hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]);
-            const double scale = prj > 0.0 ? mag / prj : 0.0;
+            const double prj2 = hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2];
+            const double scale = prj2 > 0.0 ? std::sqrt(mag2 / prj2) : 0.0;
             hr[0] *= scale;
             hr[1] *= scale;
             hr[2] *= scale;
