@@ -1,6 +1,7 @@
 // pair gran/jkr/bond on 1 and 2 MPI ranks (lmp_cfddem under mpirun): the stretched bonded
 // packing gives the same force and position checksums and the same bond counts, with newton
-// on and off. Bonds break during the run, so migration of bond state between ranks matters.
+// on and off. Bonds break during the run while a uniform drift carries the atoms across the
+// sub-domain boundaries, so bond states migrate between ranks.
 #include "helpers/gran_pair_helpers.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,9 @@ std::string input(bool newton)
                             "jkr 1e6 1e7 0.3 1.0 damping viscoelastic tangential mindlin NULL 1.0 0.5") +
       "pair_modify bond/form yes\ncompute bonds all gran/bonds\nrun 0\n"
       "fix stretch all deform 1 x erate 20 remap x\n"
+      // a uniform drift of 2 m/s carries every atom 3 mm (1.5 spacings, half a sub-domain)
+      // along x during the run, so bonded pairs migrate between the ranks
+      "velocity all set 2.0 NULL NULL sum yes units box\n"
       "run 1500\n"
       "variable fw atom (fx+2*fy+3*fz)*id\nvariable fa atom abs(fx)+abs(fy)+abs(fz)\n"
       "variable xw atom (x+2*y+3*z)*id\ncompute tq all property/atom tqx tqy tqz\n"
