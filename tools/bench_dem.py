@@ -12,6 +12,8 @@ communication and integration are shared) and of the whole loop (DESIGN.md secti
 
 --scale is the fraction of the cell area (1 = paper size); --repeat runs each style that
 many times, alternating, and keeps each one's fastest run (the machine may be shared).
+Ratios are printed for wall-clock time and for CPU time ('timer full' in the input): on a
+shared core the CPU-time ratio is the one to trust.
 Exit status 1 when the forces disagree or a run fails.
 """
 import argparse
@@ -26,7 +28,7 @@ STYLES = (("ours", "gran/jkr/bond"), ("lammps", "granular"))
 
 def parse_log(path):
     """Loop time, Pair row (avg) and step count of the last run in a LAMMPS log."""
-    loop = pair = steps = atoms = cpu = None
+    loop = pair = steps = atoms = cpu = pair_cpu = None
     with open(path, errors="replace") as f:
         for line in f:
             m = re.match(r"([0-9.]+)% CPU use", line)
@@ -36,8 +38,12 @@ def parse_log(path):
             if m:
                 loop, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3))
             elif line.startswith("Pair ") and "|" in line:
-                pair = float(line.split("|")[2])
-    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms, "cpu": cpu}
+                cols = line.split("|")
+                pair = float(cols[2])
+                # With 'timer full' the row also has the section's %CPU (CPU over wall time).
+                pair_cpu = pair * float(cols[5]) / 100.0 if len(cols) >= 7 else None
+    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms, "cpu": cpu,
+            "pair_cpu": pair_cpu, "loop_cpu": loop * cpu / 100.0 if loop and cpu else None}
 
 
 def read_forces(path):
@@ -94,7 +100,8 @@ def main():
             log = run_style(args.lmp, args.workdir, tag, pair, args.scale, args.steps, attempt)
             timing = parse_log(log)
             timing["fsum_end"] = printed(log, "BENCH_FSUM_END")
-            if tag not in best or timing["pair"] < best[tag]["pair"]:
+            key = lambda t: t["pair_cpu"] or t["pair"]
+            if tag not in best or key(timing) < key(best[tag]):
                 best[tag] = timing
 
     ours = read_forces(os.path.join(args.workdir, "forces.ours.dump"))
@@ -116,7 +123,12 @@ def main():
         print(f"bench_dem: {pair:<16} {t['pair']:>10.4f} {t['loop']:>10.4f} {per:>17.4f}"
               f" {t['cpu']:>7.1f}%")
     print(f"bench_dem: Pair ratio (granular / gran/jkr/bond) {l['pair'] / o['pair']:.2f}x, "
-          f"whole loop {l['loop'] / o['loop']:.2f}x")
+          f"whole loop {l['loop'] / o['loop']:.2f}x (wall-clock time)")
+    if o["pair_cpu"] and l["pair_cpu"]:
+        # CPU time does not count the time a shared core spent on other processes.
+        print(f"bench_dem: Pair ratio {l['pair_cpu'] / o['pair_cpu']:.2f}x, whole loop "
+              f"{l['loop_cpu'] / o['loop_cpu']:.2f}x (CPU time: Pair {o['pair_cpu']:.4f} s vs "
+              f"{l['pair_cpu']:.4f} s)")
     print(f"bench_dem: forces after setup (all bonded): max |df| {dmax:.3e} N of max |f| "
           f"{fmax:.3e} N; sum |f| {total(ours):.12g} vs {total(ref):.12g} N")
     rel_end = abs(o["fsum_end"] - l["fsum_end"]) / max(abs(l["fsum_end"]), 1e-300)
