@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -43,6 +44,8 @@ std::vector<double> checksums(bool newton, int nprocs)
     ADD_FAILURE() << "no CHECK line in output:\n" << p.output;
     return {};
   }
+  const std::string line = p.output.substr(at, p.output.find('\n', at) - at);
+  std::cout << "ranks " << nprocs << " newton " << (newton ? "on " : "off ") << line << "\n";
   std::istringstream s(p.output.substr(at + 6));
   std::vector<double> v(6);
   for (auto &x : v) s >> x;

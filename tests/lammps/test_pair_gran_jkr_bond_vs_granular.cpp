@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <string>
 
 namespace {
@@ -45,6 +46,9 @@ std::pair<Snapshot, Snapshot> trajectory(const std::string &style, const std::st
 
 void expect_same(const Snapshot &a, const Snapshot &b, double tol, const char *when)
 {
+  std::cout << when << ": max relative difference force " << max_rel_diff(a.f, b.f)
+            << " torque " << max_rel_diff(a.t, b.t) << " position " << max_rel_diff(a.x, b.x)
+            << "\n";
   EXPECT_LT(max_rel_diff(a.f, b.f), tol) << when << ": force";
   EXPECT_LT(max_rel_diff(a.t, b.t), tol) << when << ": torque";
   EXPECT_LT(max_rel_diff(a.v, b.v), tol) << when << ": velocity";
