@@ -69,6 +69,16 @@ struct CouplerConfig {
   // the same old state. 1 = fully lagged (a start from rest then sees the zero-slip drag bound
   // for one step: a pressure spike). Linear problems (Newtonian, n = 1 drag) use one pass.
   int picard_passes = 2;
+  // Continuity of the fluid step (coupler/README.md, "Continuity"):
+  //   "implicit" (default): mixture continuity div(alpha u + phi v_s) = 0 with the solid
+  //     velocity v_s the particles will have at the end of the interval under the held drag
+  //     and gradp forces (linear in the new u and p: an implicit coupling) plus the other
+  //     forces measured over the last interval. Stable with mobile particles at any
+  //     beta dt/m; the DEM code must pass the velocities at the start of each interval and
+  //     apply particle_forces() unchanged over it.
+  //   "lagged": d(alpha)/dt + div(alpha u) = 0 with d(alpha)/dt from the last two mappings
+  //     (explicit in the solids; unstable for packed mobile beds once beta dt/m > ~1).
+  std::string continuity = "implicit";
   // Optional Hele-Shaw gap friction alpha 12 mu / gap^2 on the in-plane momentum (quasi-2D
   // cells spanning a gap of width gap, m); mu is the local (lagged) viscosity. For power-law
   // fluids the shear rate includes the gap shear c(n)|u|/gap, chosen so that the friction
@@ -172,6 +182,7 @@ class Coupler {
   long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
   long rheology_clamped_high() const;         // ... at gamma_max (total)
   // 2-norm over cells of the discrete continuity residual d(alpha)/dt + div(alpha u) after
+  // ("lagged"; div(alpha u + phi v_s) with "implicit")
   // the last step (1/s), and the 2-norm of the pressure right-hand side of that step (the
   // continuity defect of the predicted velocity, 1/s). Mass conservation to solver
   // tolerance: continuity_residual() <= tol * pressure_rhs_norm().

@@ -20,7 +20,7 @@ bool is_dirichlet(BC::Type t) { return t == BC::Outlet || t == BC::InletPressure
 
 // Restart layout marker and version.
 constexpr double kStateMagic = 20261213.0;
-constexpr double kStateVersion = 1.0;
+constexpr double kStateVersion = 3.0;
 
 void check_config(const CouplerConfig &c)
 {
@@ -39,6 +39,8 @@ void check_config(const CouplerConfig &c)
                "coupler: momentum_maxiter must be >= 1, got " << c.momentum_maxiter);
   CFDDEM_CHECK(c.picard_passes >= 1 && c.picard_passes <= 20, ConfigError,
                "coupler: picard_passes must be in [1, 20], got " << c.picard_passes);
+  CFDDEM_CHECK(c.continuity == "implicit" || c.continuity == "lagged", ConfigError,
+               "coupler: unknown continuity '" << c.continuity << "' (use implicit or lagged)");
   CFDDEM_CHECK(!c.hele_shaw || (std::isfinite(c.gap) && c.gap > 0), ConfigError,
                "coupler: hele_shaw needs a gap > 0 m, got " << c.gap);
   bool open = false;
@@ -205,6 +207,7 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
   else
     m.pm.clear();
   if (positions_changed) m.need_map = true;
+  m.record_particle_history();
 }
 
 void Coupler::set_inlet_value(Face f, double value)
@@ -241,6 +244,8 @@ void Coupler::particle_forces(double *f) const
     }
     m.counters.gradp_evaluations += m.np;
   }
+  // The parts the implicit continuity predicts: the next set_particles measures the rest.
+  m.hold_particle_forces(f);
   if (m.cfg.force_viscous && mapped && !m.divtau_cell.empty()) {
     std::vector<double> &dt = m.scratch_up;
     dt.resize(3 * n);
@@ -416,6 +421,7 @@ void Coupler::save_state(std::vector<double> &state) const
   put(m.mu);
   put(m.gamma);
   put(m.beta_eff);
+  m.save_solid_history(state);
 }
 
 void Coupler::load_state(const std::vector<double> &state)
@@ -431,8 +437,8 @@ void Coupler::load_state(const std::vector<double> &state)
   const std::size_t nbeta = static_cast<std::size_t>(state[7]);
   std::size_t need = head + 4 * m.g.cells() + nbeta;
   for (int a = 0; a < 3; ++a) need += m.u[a].size();
-  CFDDEM_CHECK(state.size() == need, ConfigError,
-               "load_state: state holds " << state.size() << " values, expected " << need);
+  CFDDEM_CHECK(state.size() >= need, ConfigError,
+               "load_state: state holds " << state.size() << " values, expected at least " << need);
   m.t = state[5];
   m.mapped_once = state[6] != 0;
   std::size_t pos = head;
@@ -447,6 +453,7 @@ void Coupler::load_state(const std::vector<double> &state)
   get(m.gamma);
   m.beta_eff.assign(nbeta, 0.0);
   get(m.beta_eff);
+  m.load_solid_history(state, pos);
   m.alpha_prev = m.alpha;
   m.face_averages();
   m.cell_velocity(m.ucell);

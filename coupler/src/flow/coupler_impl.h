@@ -6,6 +6,7 @@
 #include "cfddem/drag.h"
 #include "cfddem/void_fraction.h"
 #include "flow/flow_kernels.h"
+#include "flow/solid_flux.h"
 
 #include <memory>
 #include <vector>
@@ -81,6 +82,17 @@ struct Coupler::Impl {
   void solve_momentum_component(int a);
   void apply_momentum(int a, const std::vector<double> &x, std::vector<double> &y) const;
   void pressure_correction(double dt);
+  // Continuity (solid_flux.cpp): cfg.continuity "implicit" (mixture flux with the predicted
+  // solid velocity) or "lagged" (d(alpha)/dt of the last mapping).
+  flow::SolidFlux solid;
+  bool implicit_continuity() const;
+  void solid_flux_coefficients(double dt);     // face coefficients g, q, mob of this pass
+  double pressure_conductance(int a, std::size_t f) const;
+  double continuity_defect(int i, int j, int k, double dt) const;    // 1/s, at the current u, p
+  void record_particle_history();               // set_particles: F_other from the last interval
+  void hold_particle_forces(const double *f) const;    // particle_forces: drag + gradp handed out
+  void save_solid_history(std::vector<double> &state) const;
+  std::size_t load_solid_history(const std::vector<double> &state, std::size_t pos);
   void cell_velocity(std::vector<double> &uc) const;
   void force_fields();
   void drag_exchange(double dt);

@@ -4,7 +4,9 @@
 //   3. exchange coefficients K = sum_i w_ic beta_eff,i / V_cell, spread to faces
 //   4. momentum predictor, implicit in drag and viscosity, with the old pressure gradient:
 //        (rho alpha/dt + K) u* - alpha div(mu grad u*) = rho alpha_old u/dt + K v - alpha grad p
-//   5. pressure increment: -div(alpha^2/A grad dp) = -(div(alpha u*) + d(alpha)/dt)
+//   5. pressure increment: -div(alpha^2/A grad dp) = -(div(alpha u*) + d(alpha)/dt) ("lagged"),
+//      or the mixture form div(alpha u + phi v_s) = 0 with the predicted solid velocity
+//      ("implicit", default; solid_flux.h)
 //   6. correction u = u* - (alpha/A) grad dp, p += dp: discrete continuity to solver tolerance.
 // Steps 2-6 run picard_passes times for a nonlinear drag or rheology, each pass from the old
 // state with beta and mu taken at the previous pass's velocity.
@@ -469,6 +471,7 @@ double Coupler::Impl::divergence(int i, int j, int k) const
 void Coupler::Impl::pressure_correction(double dt)
 {
   const std::size_t nc = g.cells();
+  if (implicit_continuity()) solid_flux_coefficients(dt);
   std::vector<double> *cs[3] = {&problem.cx, &problem.cy, &problem.cz};
   for (int a = 0; a < 3; ++a) {
     if (a >= dims) {
@@ -476,7 +479,7 @@ void Coupler::Impl::pressure_correction(double dt)
       continue;
     }
     cs[a]->resize(layout[a].size());
-    for (std::size_t f = 0; f < layout[a].size(); ++f) (*cs[a])[f] = af[a][f] * af[a][f] / A[a][f];
+    for (std::size_t f = 0; f < layout[a].size(); ++f) (*cs[a])[f] = pressure_conductance(a, f);
   }
   solver->set_operator(problem);
   std::vector<double> b(nc), dp(nc, 0.0);
@@ -485,7 +488,7 @@ void Coupler::Impl::pressure_correction(double dt)
     for (int j = 0; j < g.ny(); ++j)
       for (int i = 0; i < g.nx(); ++i) {
         const std::size_t c = g.index(i, j, k);
-        b[c] = -(divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt);
+        b[c] = -continuity_defect(i, j, k, dt);
         bn += b[c] * b[c];
       }
   rhs_norm = std::sqrt(bn);
@@ -507,8 +510,7 @@ void Coupler::Impl::pressure_correction(double dt)
   for (int k = 0; k < g.nz(); ++k)
     for (int j = 0; j < g.ny(); ++j)
       for (int i = 0; i < g.nx(); ++i) {
-        const std::size_t c = g.index(i, j, k);
-        const double r = divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt;
+        const double r = continuity_defect(i, j, k, dt);
         rn += r * r;
       }
   cont_residual = std::sqrt(rn);

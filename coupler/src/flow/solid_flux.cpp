@@ -1,0 +1,173 @@
+// Continuity of the fluid step: the mixture form with the implicitly predicted solid velocity
+// ("implicit", default) or the lagged d(alpha)/dt form ("lagged"). See solid_flux.h for the
+// prediction and coupler/README.md ("Continuity") for why the lagged form is unstable with
+// mobile particles.
+#include "flow/coupler_impl.h"
+
+#include "cfddem/particle_forces.h"
+
+#include <algorithm>
+
+namespace cfddem {
+
+namespace {
+
+// Per-particle components spread to cells: V, V (1 - E), V (E v + dt a_other) (x, y, z), V dt/m.
+constexpr int kComp = 6;
+
+}    // namespace
+
+bool Coupler::Impl::implicit_continuity() const { return cfg.continuity == "implicit"; }
+
+void Coupler::Impl::solid_flux_coefficients(double dt)
+{
+  flow::SolidFlux &s = solid;
+  s.dt_last = dt;
+  s.advanced = true;
+  s.held_valid = false;
+  const std::size_t n = static_cast<std::size_t>(np), nc = g.cells();
+  const bool history = s.accel.size() == 3 * n;
+  s.pq.assign(kComp * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double V = sphere_volume(pr[i]);
+    // Immobile particles (no mass given) keep their velocity: E = 1, no response.
+    double relax = 0, mobility = 0;
+    if (have_mass) {
+      relax = std::min(1.0, beta_eff[i] * dt / pm[i]);    // 1 - E_i exactly (particle_forces.h)
+      if (cfg.force_gradp) mobility = dt * V / pm[i];
+    }
+    double *q = &s.pq[kComp * i];
+    q[0] = V;
+    q[1] = V * relax;
+    for (int k = 0; k < 3; ++k) q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0));
+    q[5] = V * mobility;
+  }
+  s.cq.assign(kComp * nc, 0.0);
+  if (n > 0) spread_to_cells(w, s.pq.data(), kComp, s.cq.data());
+  if (cfg.smooth_length > 0) {
+    // The same smoothing as the solid fraction, so the ratios below are means over the same
+    // particles that make up the smoothed alpha.
+    s.cfield.resize(nc);
+    for (int k = 0; k < kComp; ++k) {
+      for (std::size_t c = 0; c < nc; ++c) s.cfield[c] = s.cq[kComp * c + k];
+      smooth_field(g, cfg.smooth_length, s.cfield);
+      for (std::size_t c = 0; c < nc; ++c) s.cq[kComp * c + k] = s.cfield[c];
+    }
+  }
+  // Solid-volume means of the particles times the solid fraction phi = 1 - alpha of the cell
+  // (the clipped, smoothed one the fluid sees), so alpha + phi = 1 in the mixture flux.
+  for (std::size_t c = 0; c < nc; ++c) {
+    double *q = &s.cq[kComp * c];
+    const double scale = q[0] > 0 ? (1 - alpha[c]) / q[0] : 0.0;
+    for (int k = 1; k < kComp; ++k) q[k] *= scale;
+  }
+  for (int a = 0; a < dims; ++a) {
+    const flow::FaceLayout &L = layout[a];
+    s.g[a].assign(L.size(), 0.0);
+    s.q[a].assign(L.size(), 0.0);
+    s.mob[a].assign(L.size(), 0.0);
+    const std::size_t cs = flow::cell_stride(g, a);
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          const int idx[3] = {i, j, k};
+          if (idx[a] == 0 || idx[a] == g.n[a]) continue;    // box faces: no solid flux
+          const std::size_t f = L.index(i, j, k);
+          const double *r = &s.cq[kComp * face_to_cell(a, f, idx[a])];
+          const double *l = &s.cq[kComp * (face_to_cell(a, f, idx[a]) - cs)];
+          s.g[a][f] = 0.5 * (l[1] + r[1]);
+          s.q[a][f] = 0.5 * (l[2 + a] + r[2 + a]);
+          s.mob[a][f] = 0.5 * (l[5] + r[5]);
+        }
+  }
+}
+
+double Coupler::Impl::pressure_conductance(int a, std::size_t f) const
+{
+  if (!implicit_continuity()) return af[a][f] * af[a][f] / A[a][f];
+  return (af[a][f] + solid.g[a][f]) * af[a][f] / A[a][f] + solid.mob[a][f];
+}
+
+double Coupler::Impl::continuity_defect(int i, int j, int k, double dt) const
+{
+  if (!implicit_continuity()) {
+    const std::size_t c = g.index(i, j, k);
+    return divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt;
+  }
+  // div(alpha u + phi v_s) with phi v_s = g u + q - mob grad p at the current u and p.
+  const int c[3] = {i, j, k};
+  double div = 0;
+  for (int a = 0; a < dims; ++a) {
+    const std::size_t f0 = layout[a].index(c[0], c[1], c[2]);
+    const std::size_t f1 = f0 + layout[a].stride(a);
+    auto flux = [&](std::size_t f, int ia) {
+      double F = (af[a][f] + solid.g[a][f]) * u[a][f] + solid.q[a][f];
+      if (solid.mob[a][f] != 0) F -= solid.mob[a][f] * face_pressure_gradient(a, f, ia, p, true);
+      return F;
+    };
+    div += (flux(f1, c[a] + 1) - flux(f0, c[a])) / h[a];
+  }
+  return div;
+}
+
+void Coupler::Impl::record_particle_history()
+{
+  flow::SolidFlux &s = solid;
+  const std::size_t n = static_cast<std::size_t>(np);
+  if (!implicit_continuity()) return;
+  const bool valid = have_mass && s.held_valid && s.held_v.size() == 3 * n && s.dt_last > 0;
+  s.advanced = false;
+  s.held_valid = false;
+  s.v_given = pv;
+  if (!valid) {
+    s.accel.clear();
+    return;
+  }
+  // F_other/m = (v - v_held)/dt - F_held/m: what the DEM added besides the drag and gradp.
+  s.accel.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t e = 3 * i + k;
+      s.accel[e] = (s.v_given[e] - s.held_v[e]) / s.dt_last - s.held_force[e] / pm[i];
+    }
+}
+
+void Coupler::Impl::hold_particle_forces(const double *f) const
+{
+  if (!implicit_continuity() || !solid.advanced || !have_mass) return;
+  const std::size_t n3 = 3 * static_cast<std::size_t>(np);
+  solid.held_force.assign(f, f + n3);
+  solid.held_v = solid.v_given;
+  solid.held_valid = solid.held_v.size() == n3;
+}
+
+void Coupler::Impl::save_solid_history(std::vector<double> &state) const
+{
+  const flow::SolidFlux &s = solid;
+  state.push_back(s.held_valid ? 1.0 : 0.0);
+  state.push_back(s.advanced ? 1.0 : 0.0);
+  state.push_back(s.dt_last);
+  state.push_back(static_cast<double>(s.held_valid ? s.held_v.size() : 0));
+  if (!s.held_valid) return;
+  state.insert(state.end(), s.held_v.begin(), s.held_v.end());
+  state.insert(state.end(), s.held_force.begin(), s.held_force.end());
+}
+
+std::size_t Coupler::Impl::load_solid_history(const std::vector<double> &state, std::size_t pos)
+{
+  flow::SolidFlux &s = solid;
+  CFDDEM_CHECK(state.size() >= pos + 4, ConfigError, "load_state: state ends before the solid-flux history");
+  s.held_valid = state[pos] != 0;
+  s.advanced = state[pos + 1] != 0;
+  s.dt_last = state[pos + 2];
+  const std::size_t nh = static_cast<std::size_t>(state[pos + 3]);
+  pos += 4;
+  CFDDEM_CHECK(state.size() == pos + 2 * nh, ConfigError,
+               "load_state: state holds " << state.size() << " values, expected " << pos + 2 * nh);
+  s.held_v.assign(state.begin() + pos, state.begin() + pos + nh);
+  s.held_force.assign(state.begin() + pos + nh, state.begin() + pos + 2 * nh);
+  s.accel.clear();
+  return pos + 2 * nh;
+}
+
+}    // namespace cfddem
