@@ -15,7 +15,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -68,7 +67,7 @@ PairGranJKRBond::PairGranJKRBond(LAMMPS *lmp) : Pair(lmp)
   nondefault_history_transfer = 1;    // the bond state must not change sign i <-> j
   dt = update->dt;
   // placeholder so the history fix keeps this position in the fix list (as pair granular)
-  fix_dummy = dynamic_cast<FixDummy *>(modify->add_fix(std::string(kDummyFixId) + " all DUMMY"));
+  modify->add_fix(std::string(kDummyFixId) + " all DUMMY");
 }
 
 PairGranJKRBond::~PairGranJKRBond()
@@ -395,7 +394,6 @@ void PairGranJKRBond::init_style()
         kDummyFixId, std::string(kHistoryFixId) + " all NEIGH_HISTORY " + std::to_string(size_history), 1));
     fix_history->pair = this;
     history_size_created = size_history;
-    fix_dummy = nullptr;
   } else if (history_size_created != size_history) {
     error->all(FLERR, "pair gran/jkr/bond: rolling/twisting models cannot change after the "
                       "first run (the pair history has a fixed layout)");

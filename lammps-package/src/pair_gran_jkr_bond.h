@@ -111,7 +111,6 @@ class PairGranJKRBond : public Pair {
   static std::array<Kernel, sizeof...(I)> kernel_table(std::index_sequence<I...>);
   int history_size_created = 0;
 
-  class FixDummy *fix_dummy = nullptr;
   class FixNeighHistory *fix_history = nullptr;
 };
 
