@@ -47,7 +47,7 @@ namespace {
 const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
                                  "inlet",        "outlet",    "wall",     "voidfraction",
                                  "solver",       "momentum",  "vtk",      "hele-shaw",
-                                 "alpha_min",    "gravity"};
+                                 "alpha_min",    "gravity",   "continuity"};
 
 bool is_keyword(const char *word)
 {
@@ -401,6 +401,12 @@ void FixCfdCoupling::parse(int narg, char **arg)
       if (!(cfg.alpha_min > 0 && cfg.alpha_min < 1))
         config_error(kw, fmt::format("A must be in (0, 1), got {}", cfg.alpha_min));
       iarg += 2;
+    } else if (std::strcmp(kw, "continuity") == 0) {
+      const std::string form = value(kw, 0, "implicit or lagged");
+      if (form != "implicit" && form != "lagged")
+        config_error(kw, fmt::format("unknown form '{}' (use implicit or lagged)", form));
+      cfg.continuity = form;
+      iarg += 2;
     } else if (std::strcmp(kw, "gravity") == 0) {
       for (int a = 0; a < 3; ++a)
         cfg.gravity[a] = number(kw, value(kw, a, "GX GY GZ (m/s^2)"), "g component (m/s^2)");
@@ -513,7 +519,7 @@ void FixCfdCoupling::print_summary()
                  "  grid: {} x {} x {} cells of {:.6g} x {:.6g} x {:.6g} m{}\n"
                  "  fluid: density {} kg/m^3, {}\n"
                  "  drag model: {}; forces on particles: {}{}\n"
-                 "  void fraction: {}, smoothing length {} m, alpha_min {}\n"
+                 "  void fraction: {}, smoothing length {} m, alpha_min {}; continuity {}\n"
                  "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
                  "  hele-shaw gap friction: {}\n"
                  "  boundaries:\n{}"
@@ -524,7 +530,7 @@ void FixCfdCoupling::print_summary()
                  c.force_buoyancy ? fmt::format(" (g = {} {} {} m/s^2)", c.gravity[0], c.gravity[1],
                                                 c.gravity[2])
                                   : std::string(),
-                 c.void_fraction, c.smooth_length, c.alpha_min, c.solver, c.solver_options.tol,
+                 c.void_fraction, c.smooth_length, c.alpha_min, c.continuity, c.solver, c.solver_options.tol,
                  c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
                  c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"), bcs,
                  vtk_every_ > 0 ? fmt::format("every {} steps to {}_<step>.vti, index {}.pvd",
