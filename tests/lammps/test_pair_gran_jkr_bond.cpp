@@ -112,7 +112,8 @@ TEST(JkrKernels, PulloffDistanceIsOverlapAtForceMinimum)
 TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)
 {
   TwoBody sys(2 * kRadius - 0.2 * pulloff());
-  sys.lmp.cmd("pair_modify bond/form yes");
+  // bond/form mixed with a generic pair_modify keyword, which goes on to LAMMPS
+  sys.lmp.cmd("pair_modify shift no bond/form yes");
   sys.normal_force();
   ASSERT_EQ(sys.intact(), 1.0);
   for (double ratio : {5.0, 2.0, 1.0, 0.2, 0.0, -0.3, -0.7, -0.95, -0.999}) {
