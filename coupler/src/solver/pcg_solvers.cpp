@@ -78,10 +78,10 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
   int it = 0;
   // CG runs on the recursively updated residual; when it reports convergence the true
   // residual is checked and, if round-off made them drift apart, CG restarts from it.
-  while (true) {
+  while (rnorm > target && it < options_.maxiter) {
     double rz = precondition_projected();
     for (std::size_t c = 0; c < n; ++c) p[c] = z[c];
-    while (rnorm > target && it < options_.maxiter) {
+    while (true) {
       const double pq = solver_detail::apply_operator_dot(A, p, q);
       CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
                    "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
@@ -95,7 +95,7 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
       }
       rnorm = std::sqrt(rr);
       ++it;
-      if (rnorm <= target) break;
+      if (!(rnorm > target) || it >= options_.maxiter) break;
       const double rz_new = precondition_projected();
       const double beta = rz_new / rz;
       rz = rz_new;
@@ -105,9 +105,8 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
                  "pressure solver " << name() << ": residual became " << rnorm << " after " << it << " iterations");
     const double recursive = rnorm;
     rnorm = true_residual();
-    if (rnorm <= target || it >= options_.maxiter) break;
-    // Restart only if the recursion was at least honest to a factor: otherwise stop.
-    CFDDEM_CHECK(recursive <= target && rnorm < 1e3 * target, SolverError,
+    // Restart only if the recursion was honest to a factor: otherwise stop with the numbers.
+    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
                  "pressure solver " << name() << ": residual drift after " << it << " iterations, residual "
                                     << rnorm / bnorm << " > tol " << tol);
   }
