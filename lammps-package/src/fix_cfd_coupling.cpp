@@ -47,7 +47,7 @@ namespace {
 const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
                                  "inlet",        "outlet",    "wall",     "voidfraction",
                                  "solver",       "momentum",  "vtk",      "hele-shaw",
-                                 "alpha_min",    "gravity",   "continuity"};
+                                 "alpha_min",    "gravity",   "frozen",    "continuity"};
 
 bool is_keyword(const char *word)
 {
@@ -401,6 +401,11 @@ void FixCfdCoupling::parse(int narg, char **arg)
       if (!(cfg.alpha_min > 0 && cfg.alpha_min < 1))
         config_error(kw, fmt::format("A must be in (0, 1), got {}", cfg.alpha_min));
       iarg += 2;
+    } else if (std::strcmp(kw, "frozen") == 0) {
+      const std::string yn = value(kw, 0, "yes or no");
+      if (yn != "yes" && yn != "no") config_error(kw, fmt::format("'{}' (use yes or no)", yn));
+      frozen_ = yn == "yes";
+      iarg += 2;
     } else if (std::strcmp(kw, "continuity") == 0) {
       const std::string form = value(kw, 0, "implicit or lagged");
       if (form != "implicit" && form != "lagged")
@@ -521,7 +526,7 @@ void FixCfdCoupling::print_summary()
                  "  drag model: {}; forces on particles: {}{}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}; continuity {}\n"
                  "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
-                 "  hele-shaw gap friction: {}\n"
+                 "  hele-shaw gap friction: {}; particles {}\n"
                  "  boundaries:\n{}"
                  "  vtk: {}\n",
                  id, group->names[igroup], comm->nprocs, every_, every_ * update->dt, g.nx(),
@@ -532,7 +537,10 @@ void FixCfdCoupling::print_summary()
                                   : std::string(),
                  c.void_fraction, c.smooth_length, c.alpha_min, c.continuity, c.solver, c.solver_options.tol,
                  c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
-                 c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"), bcs,
+                 c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"),
+                 frozen_ ? "frozen (held by the DEM, plain beta)"
+                         : "mobile (exact-exponential beta_eff)",
+                 bcs,
                  vtk_every_ > 0 ? fmt::format("every {} steps to {}_<step>.vti, index {}.pvd",
                                               vtk_every_, vtk_prefix_, vtk_prefix_)
                                 : std::string("off"));
@@ -579,6 +587,12 @@ void FixCfdCoupling::fluid_step()
 
   const int n = static_cast<int>(radius_.size());
   const bool moved = previous_x_ != x_ || previous_radius_ != radius_;
+  if (moved && frozen_ && nfluid_steps_ > 0 && !frozen_warned_ && comm->me == 0) {
+    error->warning(FLERR, "fix cfd/coupling: 'frozen yes' but particles of the group moved "
+                          "(step {}); drag on mobile particles needs 'frozen no'",
+                   update->ntimestep);
+    frozen_warned_ = true;
+  }
   if (moved) {
     ++nremap_requests_;
     previous_x_ = x_;
@@ -586,10 +600,10 @@ void FixCfdCoupling::fluid_step()
   }
   force_.assign(3 * static_cast<size_t>(n), 0.0);
   try {
-    // A bed that did not move over a whole interval is held (frozen): its particles do not
-    // respond to the drag within the interval, so the plain beta applies (mass = nullptr).
+    // Only a bed the DEM holds fixed may use the plain beta (mass = nullptr): a mobile
+    // particle given it overshoots once beta dt/m > 1, even if it did not move last interval.
     coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(),
-                            moved ? mass_.data() : nullptr, moved);
+                            frozen_ ? nullptr : mass_.data(), moved);
     coupler_->advance(every_ * update->dt);
     coupler_->particle_forces(force_.data());
   } catch (const std::exception &e) {

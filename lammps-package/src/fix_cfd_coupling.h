@@ -93,6 +93,8 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::CouplerConfig> config_;
   std::unique_ptr<cfddem::Coupler> coupler_;
   bool gravity_given_ = false;                   // 'gravity' keyword, else fix gravity
+  bool frozen_ = false;                          // 'frozen yes': the DEM holds the group fixed
+  bool frozen_warned_ = false;
   std::array<std::string, 6> inlet_variable_;    // per face: name of an equal-style variable
   std::array<int, 6> inlet_ivar_{{-1, -1, -1, -1, -1, -1}};
 

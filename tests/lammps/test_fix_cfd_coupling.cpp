@@ -221,9 +221,9 @@ TEST(FixCfdCoupling, PermeabilityOfAFrozenBedMatchesTheDragClosedForm)
   lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\n"
                "create_atoms 1 region box\n");
   lmp.commands(kParticleSetup);
-  // No time integration: the bed is frozen.
+  // No time integration: the bed is frozen (and says so, for the plain beta).
   lmp.commands("fix cfd all cfd/coupling every 10 grid 4 2 2 density 1000 rheology newtonian 1e-3 "
-               "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo\n"
+               "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo frozen yes\n"
                "run 300 post no\n");
   FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
   ASSERT_NE(fix, nullptr);
@@ -266,7 +266,7 @@ TEST(FixCfdCoupling, PressureInletDrivesTheDarcyFlowOfTheClosedForm)
   // (about 0.8 s here); the frozen bed allows a long step, dt_CFD = 0.01 s, run for 10 s.
   lmp.commands("timestep 1e-3\n"
                "fix cfd all cfd/coupling every 10 grid 4 2 2 density 1000 rheology newtonian 1e-3 "
-               "drag difelice forces drag inlet xhi pressure 0.05 outlet xlo\n"
+               "drag difelice forces drag inlet xhi pressure 0.05 outlet xlo frozen yes\n"
                "run 10000 post no\n");
   FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
   ASSERT_NE(fix, nullptr);
@@ -298,7 +298,7 @@ TEST(FixCfdCoupling, WorkPerEffect)
     lmp.commands("lattice sc 0.003 origin 0.5 0.5 0.5\ncreate_atoms 1 region box\n");
     lmp.commands(kParticleSetup);
     lmp.commands("fix cfd all cfd/coupling every 5 grid 4 2 2 rheology newtonian 1e-3 "
-                 "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo\n"
+                 "drag difelice forces drag inlet xhi velocity 1e-3 outlet xlo frozen yes\n"
                  "run 50 post no\n");
     FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
     ASSERT_NE(fix, nullptr);

@@ -118,6 +118,7 @@ const BadInput kBadInputs[] = {
     {"HeleShaw", "every 10 grid 4 2 1 outlet xlo hele-shaw maybe", "hele-shaw: 'maybe' (use yes or no)"},
     {"HeleShaw3D", "every 10 grid 4 2 2 outlet xlo hele-shaw yes",
      "hele-shaw: needs one cell across the gap (grid nz = 1)"},
+    {"Frozen", "every 10 grid 4 2 2 outlet xlo frozen maybe", "frozen: 'maybe' (use yes or no)"},
     {"AlphaMin", "every 10 grid 4 2 2 outlet xlo alpha_min 1.5", "alpha_min: A must be in (0, 1)"},
     {"Gravity", "every 10 grid 4 2 2 outlet xlo gravity 0 0 down",
      "gravity: g component (m/s^2) must be a number, got 'down'"},
