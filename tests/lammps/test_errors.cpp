@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 namespace {
@@ -15,6 +16,12 @@ struct ErrorCase {
   const char *input;      // appended to the set-up of the case's group
   const char *expected;   // must appear in the ERROR message
 };
+
+// Names the case in test listings instead of its bytes.
+void PrintTo(const ErrorCase &c, std::ostream *os)
+{
+  *os << c.name;
+}
 
 void expect_error(const std::string &input, const std::string &expected)
 {

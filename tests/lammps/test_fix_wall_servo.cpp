@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -133,6 +134,12 @@ struct PackingCase {
   double sigma3;   // Pa
   double dt;       // s
 };
+
+// Names the case in test listings instead of its bytes.
+void PrintTo(const PackingCase &c, std::ostream *os)
+{
+  *os << c.name;
+}
 
 std::string packing_input(const PackingCase &c)
 {
