@@ -6,7 +6,7 @@
 // the box (--field blocky, the same physical field on every grid) or independent per cell
 // (--field random); face conductances are harmonic means of the two cells.
 // Seconds: one set_operator (new coefficients; FFT plans / patterns made before, untimed) plus
-// one solve, the minimum over --repeat runs. Prints a table with speedups of fft over each
+// one solve, the minimum over --repeat runs, in thread CPU time by default (--clock wall). Prints a table with speedups of fft over each
 // baseline.
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 using namespace cfddem;
 
 namespace {
@@ -38,6 +40,7 @@ struct Options {
   double tol = 1e-10;
   int maxiter = 100000;
   int repeat = 1;
+  bool cpu_clock = true;    // thread CPU time: robust on a shared machine; --clock wall for wall time
 };
 
 void usage()
@@ -46,7 +49,7 @@ void usage()
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
       "                    [--solvers fft,jacobi,eigen-ic,fft-diagonal,fft-transform]\n"
       "                    [--field blocky|twovalue|random|smooth]\n"
-      "                    [--blocks B] [--tol T] [--repeat R]\n"
+      "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
       "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal");
 }
@@ -91,6 +94,10 @@ Options parse(int argc, char **argv)
       o.blocks = std::atoi(value());
     } else if (a == "--tol") {
       o.tol = std::atof(value());
+    } else if (a == "--clock") {
+      const std::string c = value();
+      if (c != "cpu" && c != "wall") throw ConfigError("bench_solver: unknown clock '" + c + "' (use cpu or wall)");
+      o.cpu_clock = c == "cpu";
     } else if (a == "--repeat") {
       o.repeat = std::max(1, std::atoi(value()));
     } else if (a == "-h" || a == "--help") {
@@ -159,6 +166,18 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
   return make_pressure_solver(name, so);
 }
 
+// Seconds of this thread's CPU time (time slices given to other processes on a shared
+// machine do not count) or of wall time.
+double now(bool cpu)
+{
+  if (cpu) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 struct Result {
   int iterations = -1;
   double seconds = 0;
@@ -172,10 +191,10 @@ Result run(const std::string &name, const PressureProblem &p, const std::vector<
   Result best;
   for (int r = 0; r < o.repeat; ++r) {
     std::vector<double> x(b.size(), 0.0);
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = now(o.cpu_clock);
     solver->set_operator(p);
     const SolveStats s = solver->solve(b, x);
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double sec = now(o.cpu_clock) - t0;
     // Residual recomputed independently of the solver.
     std::vector<double> ax(b.size());
     apply_pressure_operator(p, x.data(), ax.data());
@@ -197,7 +216,8 @@ int main(int argc, char **argv)
     const Options o = parse(argc, argv);
     std::printf("# bench_solver: 5-point -div(c grad p), field %s", o.field.c_str());
     if (o.field == "blocky") std::printf(" (%d x %d blocks)", o.blocks, o.blocks);
-    std::printf(", tol %g, x0 = 0; seconds = set_operator + solve\n", o.tol);
+    std::printf(", tol %g, x0 = 0; seconds (%s) = set_operator + solve\n", o.tol,
+                o.cpu_clock ? "thread CPU time" : "wall time");
     std::printf("%6s %9s", "grid", "contrast");
     for (const auto &s : o.solvers) std::printf(" | %12s it %8s s", s.c_str(), "");
     for (std::size_t s = 1; s < o.solvers.size(); ++s)
