@@ -67,7 +67,9 @@ class PressureSolver {
 };
 
 // {"fft", "jacobi", "eigen-ic"}:
-//   fft      PCG, symmetric diagonal scaling + FFTW fast-Poisson preconditioner
+//   fft      PCG with an FFTW fast-Poisson preconditioner: the constant-coefficient Laplacian
+//            with the same boundary conditions, kappa <= c_max/c_min on every grid
+//            (coupler/src/solver/README.md)
 //   jacobi   PCG with the diagonal as preconditioner
 //   eigen-ic Eigen::ConjugateGradient with Eigen::IncompleteCholesky (baseline)
 std::vector<std::string> pressure_solver_names();
