@@ -246,3 +246,61 @@ TEST(MobileBed, GradpNeedsTheImplicitTreatmentToo)
   EXPECT_LT(implicit.amp.back(), 0.1 * implicit.amp[0]);
   EXPECT_LT(max_abs(implicit.p, 16, 20), 0.02 * max_abs(implicit.p, 0, 4));
 }
+
+namespace {
+
+// Fluid injected through xhi (U, m/s) into the bed, outlet xlo. mobile = false: the frozen bed
+// (no masses: immobile particles, plain beta); true: particles held at their sites by stiff
+// damped tethers (stand-ins for the contact network), 10 DEM sub-steps per interval.
+History injected(const std::string &continuity, bool mobile, double U, int steps)
+{
+  CouplerConfig cfg = config(continuity, true);
+  cfg.bc[int(Face::XHi)].type = BoundaryCondition::InletVelocity;
+  cfg.bc[int(Face::XHi)].value = U;
+  Coupler fluid(cfg);
+  Bed b = packed_bed();
+  std::vector<double> f(b.x.size());
+  const double k = 1e3, c = 0.1;    // N/m, kg/s: period 0.7 ms, damping ratio 0.5
+  History run;
+  for (int s = 0; s < steps; ++s) {
+    fluid.set_particles(b.n(), b.x.data(), b.v.data(), b.r.data(), mobile ? b.m.data() : nullptr, mobile || s == 0);
+    fluid.advance(kDt);
+    EXPECT_LE(fluid.continuity_residual(), 1e-8 * fluid.pressure_rhs_norm() + 1e-12) << continuity << " step " << s;
+    fluid.particle_forces(f.data());
+    if (mobile) integrate(b, f, k, c, 10);
+    run.p.push_back(fluid.inlet_pressure());
+  }
+  return run;
+}
+
+}    // namespace
+
+// A frozen bed (immobile particles) has no solid flux: both forms solve div(alpha u) = 0 and
+// give the same pressures bit for bit.
+TEST(MobileBed, FrozenBedIsTheSameInBothForms)
+{
+  const History a = injected("implicit", false, 5e-4, 10), b = injected("lagged", false, 5e-4, 10);
+  for (std::size_t i = 0; i < a.p.size(); ++i) ASSERT_EQ(a.p[i], b.p[i]) << "step " << i;
+  EXPECT_GT(a.p.back(), 0);
+}
+
+// A bed held by tethers under injection: the implicit form settles to a steady positive inlet
+// pressure without sign flips (the measured tether force enters the prediction, so the held
+// particles are predicted at rest); the lagged form oscillates.
+TEST(MobileBed, HeldBedUnderInjectionSettles)
+{
+  const int steps = 60;
+  const History frozen = injected("implicit", false, 5e-4, steps);
+  const History held = injected("implicit", true, 5e-4, steps);
+  const History lagged = injected("lagged", true, 5e-4, steps);
+  std::printf("inlet pressure (Pa), steps 1..%d:\n  frozen  ", steps);
+  for (int s = 0; s < steps; s += 4) std::printf(" %.4g", frozen.p[s]);
+  std::printf("\n  held    ");
+  for (int s = 0; s < steps; s += 4) std::printf(" %.4g", held.p[s]);
+  std::printf("\n  lagged  ");
+  for (int s = 0; s < steps; s += 4) std::printf(" %.4g", lagged.p[s]);
+  std::printf("\n  held / frozen at the end: %.4f\n", held.p.back() / frozen.p.back());
+  EXPECT_EQ(sign_changes_from(held.p, 1), 0);
+  for (int s = 1; s < steps; ++s) EXPECT_GT(held.p[s], 0) << "step " << s;
+  EXPECT_LT(std::abs(held.p[steps - 1] / held.p[steps - 5] - 1), 1e-2);
+}
