@@ -181,9 +181,8 @@ class Coupler {
   long void_fraction_clips() const;           // cells clipped at alpha_min in the last mapping
   long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
   long rheology_clamped_high() const;         // ... at gamma_max (total)
-  // 2-norm over cells of the discrete continuity residual d(alpha)/dt + div(alpha u) after
-  // ("lagged"; div(alpha u + phi v_s) with "implicit")
-  // the last step (1/s), and the 2-norm of the pressure right-hand side of that step (the
+  // 2-norm over cells of the discrete continuity residual after the last step (1/s):
+  // div(alpha u + phi v_s) ("implicit") or d(alpha)/dt + div(alpha u) ("lagged"); and the 2-norm of the pressure right-hand side of that step (the
   // continuity defect of the predicted velocity, 1/s). Mass conservation to solver
   // tolerance: continuity_residual() <= tol * pressure_rhs_norm().
   double continuity_residual() const;
