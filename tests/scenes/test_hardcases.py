@@ -1,0 +1,245 @@
+#!/usr/bin/python3
+"""Hard cases stay stable (DESIGN.md 7): the reduced inputs of inputs/hardcases run to the
+end with finite thermo, bounded inlet pressure (closed-form frozen-bed pressure times a
+safety factor), void fraction within [alpha_min, 1], pressure-solver iterations below
+maxiter, bounded particle speeds and no sign-alternating inlet pressure. A mutation check
+runs case 2 with `continuity lagged` and requires the sign-change counter to flag it.
+
+Usage: test_hardcases.py LMP_CFDDEM [case ...]   (cases: stiff xanthan_rest high_rate
+alpha_bounds crossing mutation; default all). About 380 particles each, a few s per case.
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+INPUTS = os.path.normpath(os.path.join(HERE, "..", "..", "inputs", "hardcases"))
+FAILURES = []
+
+D = 0.002          # m, particle diameter (in.hard_bed)
+MAXITER = 1000     # pressure solver limit (in.hard_fluid)
+TOL = 1e-8         # pressure solver relative residual (in.hard_fluid)
+SAFETY = 3.0       # inlet pressure bound = SAFETY x closed-form frozen-bed pressure
+V_BOUND = 1.0      # m/s; stable runs stay below 0.3, the blow-ups seen reach several m/s
+# Sign changes of p_inlet between consecutive fluid steps allowed, as a fraction of the
+# steps: a steady or slowly varying pressure has none or one, the lagged-continuity
+# oscillation flips almost every step.
+SIGN_FRACTION = 0.1
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        FAILURES.append(what)
+    return cond
+
+
+def run(lmp, case, tmp, extra=()):
+    cmd = [lmp, "-in", os.path.join(INPUTS, "in." + case), "-var", "inputdir", INPUTS,
+           "-log", os.path.join(tmp, "log.lammps")] + list(extra)
+    proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=300)
+    return proc, os.path.join(tmp, "log.lammps")
+
+
+def fluid_rows(path):
+    """Thermo rows of the fluid stage (the block whose header has f_cfd[1]) as a dict of
+    columns; the raw words, so that nan/inf are seen; plus the `hardcase: param` values."""
+    cols, params, header = None, {}, None
+    with open(path) as f:
+        for line in f:
+            words = line.split()
+            if not words:
+                continue
+            if words[0] == "Step":
+                header = words if "f_cfd[1]" in words else None
+                if header:
+                    cols = {w: [] for w in header}
+                continue
+            if line.startswith("hardcase: param"):
+                it = iter(words[2:])
+                params = {k: float(v) for k, v in zip(it, it)}
+            if header and len(words) == len(header) and words[0].isdigit():
+                for w, v in zip(header, words):
+                    cols[w].append(v)
+            elif header and words[0] == "Loop":
+                header = None
+    return cols or {}, params
+
+
+def sign_changes(p):
+    return sum(1 for a, b in zip(p, p[1:]) if a * b < 0)
+
+
+def powerlaw_C(alpha, K, n):
+    """Frozen bed, model A with the paper's power-law drag (doc fix_cfd_coupling):
+    alpha dp/dx = n_p f_d with n_p = (1-alpha)/V_p, f_d = F_CM K u^n (1-alpha) V_p/(d^(n+1) alpha),
+    u = U/alpha, so dp/dx = C U^n with C = F_CM K (1-alpha)^2/(d^(n+1) alpha^(2+n))."""
+    f_cm = 150.0 / 12.0 * (9 + 3 / n) ** n * alpha ** (2 * (1 - n)) * (1 - alpha) ** n
+    return f_cm * K * (1 - alpha) ** 2 / (D ** (n + 1) * alpha ** (2 + n))
+
+
+def p_frozen_1d(U, alpha, K, n, L):
+    return powerlaw_C(alpha, K, n) * U ** n * L
+
+
+def p_frozen_radial(U, alpha, K, n, rw, R):
+    """Half-disk wellbore of radius rw fed with Q = U (2 rw) b: the superficial speed at
+    radius r is U 2 rw/(pi r); integrated from rw to the farthest outlet R (an upper bound:
+    the side outlets are nearer)."""
+    return (powerlaw_C(alpha, K, n) * (U * 2 * rw / math.pi) ** n
+            * (R ** (1 - n) - rw ** (1 - n)) / (1 - n))
+
+
+def common(case, proc, cols, params, p_bound, alpha_min=0.2, expect_stable=True):
+    """The checks every case shares; returns the numeric columns or None."""
+    ok = check(proc.returncode == 0, f"{case}: lmp_cfddem exit status 0 (got {proc.returncode})")
+    if not ok:
+        print("\n".join((proc.stdout + proc.stderr).splitlines()[-10:]))
+        return None
+    if not check(len(cols.get("Step", [])) > 10, f"{case}: fluid-stage thermo rows present"):
+        return None
+    num = {k: [float(v) for v in vs] for k, vs in cols.items()}
+    check(all(math.isfinite(v) for vs in num.values() for v in vs),
+          f"{case}: every thermo value finite ({len(num['Step'])} rows x {len(num)} columns)")
+    p = num["f_cfd[1]"]
+    pmax = max(abs(v) for v in p)
+    check(pmax <= SAFETY * p_bound,
+          f"{case}: max |p_inlet| {pmax:.4g} Pa <= {SAFETY} x frozen-bed closed form {p_bound:.4g} Pa"
+          f" (ratio {pmax / p_bound:.3f})")
+    it = max(num["f_cfd[4]"])
+    check(it < MAXITER, f"{case}: pressure-solver iterations <= {it:.0f} < maxiter {MAXITER}")
+    res = max(num["f_cfd[5]"])
+    check(res <= TOL, f"{case}: pressure residual <= {res:.3g} <= tol {TOL}")
+    amin = min(num["f_cfd[7]"])
+    check(alpha_min - 1e-12 <= amin <= 1.0, f"{case}: min void fraction {amin:.4f} in [{alpha_min}, 1]")
+    vmax = max(num["c_spmax"][1:])
+    check(vmax < V_BOUND, f"{case}: max particle speed {vmax:.4g} m/s < {V_BOUND} m/s")
+    steps = num["f_cfd[19]"]
+    check(steps[-1] - steps[0] == len(steps) - 1, f"{case}: one fluid step per row ({steps[-1]:.0f} done)")
+    sc = sign_changes(p[1:])
+    n = len(p) - 2
+    flagged = sc > SIGN_FRACTION * n
+    if expect_stable:
+        check(not flagged, f"{case}: {sc} sign changes of p_inlet in {n} fluid-step pairs"
+                           f" (<= {SIGN_FRACTION:.0%})")
+    return num, flagged, sc, n
+
+
+def guar_bound(params, alpha):
+    return p_frozen_radial(params["U"], alpha, 11.0, 0.41, params["rw"], params["hlx"])
+
+
+def stiff(lmp):
+    with tempfile.TemporaryDirectory() as tmp:
+        proc, log = run(lmp, "stiff", tmp)
+        cols, par = fluid_rows(log)
+        if not par:
+            return check(False, "stiff: hardcase param line")
+        num = common("stiff", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
+        if num:
+            num = num[0]
+            broken, intact = num["c_bonds[2]"], num["c_bonds[1]"]
+            check(intact[0] > 900 and broken[-1] <= 0.01 * intact[0],
+                  f"stiff: no fracture: {broken[-1]:.0f} of {intact[0]:.0f} bonds broken (<= 1 %)")
+            s3 = num["f_sylo[2]"][-1]
+            check(abs(s3 / 1e6 - 1) < 0.05, f"stiff: side wall holds sigma3 = 1e6 Pa ({s3:.4g} Pa)")
+
+
+def xanthan_rest(lmp, extra=(), mutation=False):
+    name = "mutation (xanthan_rest, continuity lagged)" if mutation else "xanthan_rest"
+    with tempfile.TemporaryDirectory() as tmp:
+        proc, log = run(lmp, "xanthan_rest", tmp, extra)
+        cols, par = fluid_rows(log)
+        if not par:
+            return check(False, f"{name}: hardcase param line")
+        if mutation:
+            # Only the counter is under test: the lagged run may blow past the other bounds.
+            p = [float(v) for v in cols["f_cfd[1]"]]
+            sc, n = sign_changes(p[1:]), len(p) - 2
+            return check(sc > SIGN_FRACTION * n,
+                         f"{name}: the sign-change counter flags the oscillation: {sc} changes in"
+                         f" {n} pairs, max |p| {max(map(abs, p)):.3g} Pa")
+        alpha = min(map(float, cols["f_cfd[7]"]))
+        # Inlet cells' centres lie half a cell inside xhi; the outlet p = 0 is at xlo.
+        L = par["hlx"] - 0.5 * par["hlx"] / math.floor(par["hlx"] / 0.006)
+        bound = p_frozen_1d(par["U"], alpha, 4.78, 0.15, L)
+        num = common("xanthan_rest", proc, cols, par, bound)
+        if num:
+            p = num[0]["f_cfd[1]"]
+            check(0 < p[0] <= SAFETY * bound and 0 < p[1] <= SAFETY * bound,
+                  f"xanthan_rest: first fluid steps finite, positive, bounded: {p[0]:.4g}, {p[1]:.4g} Pa")
+            tail = p[len(p) // 2:]
+            check(all(0.3 * bound < v < SAFETY * bound for v in tail),
+                  f"xanthan_rest: second half p_inlet {min(tail):.4g}..{max(tail):.4g} Pa near the"
+                  f" closed form {bound:.4g} Pa (0.3..{SAFETY}x)")
+
+
+def high_rate(lmp):
+    with tempfile.TemporaryDirectory() as tmp:
+        proc, log = run(lmp, "high_rate", tmp)
+        cols, par = fluid_rows(log)
+        if not par:
+            return check(False, "high_rate: hardcase param line")
+        num = common("high_rate", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
+        if num:
+            num = num[0]
+            broken = num["c_bonds[2]"][-1]
+            check(broken > 0, f"high_rate: bonds break at 10x the paper's rate ({broken:.0f} broken)")
+            total = [a + b for a, b in zip(num["c_bonds[1]"], num["c_bonds[2]"])]
+            check(all(t == total[0] for t in total), f"high_rate: intact + broken constant ({total[0]:.0f})")
+            atoms = num["Atoms"]
+            check(all(a == atoms[0] for a in atoms), f"high_rate: no particle lost ({atoms[-1]:.0f} atoms)")
+
+
+def alpha_bounds(lmp):
+    with tempfile.TemporaryDirectory() as tmp:
+        proc, log = run(lmp, "alpha_bounds", tmp)
+        cols, par = fluid_rows(log)
+        if not par:
+            return check(False, "alpha_bounds: hardcase param line")
+        num = common("alpha_bounds", proc, cols, par, guar_bound(par, 0.36), alpha_min=0.36)
+        if num:
+            num = num[0]
+            clips = num["f_cfd[8]"]
+            check(min(clips) > 0, f"alpha_bounds: clipping reported at every fluid step"
+                                  f" ({min(clips):.0f}..{max(clips):.0f} cells)")
+            check(all(abs(a - 0.36) < 1e-12 for a in num["f_cfd[7]"]),
+                  "alpha_bounds: min void fraction = alpha_min 0.36 while clipped")
+
+
+def crossing(lmp):
+    with tempfile.TemporaryDirectory() as tmp:
+        proc, log = run(lmp, "crossing", tmp)
+        cols, par = fluid_rows(log)
+        if not par:
+            return check(False, "crossing: hardcase param line")
+        num = common("crossing", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
+        if num:
+            num = num[0]
+            atoms = num["Atoms"]
+            check(atoms[-1] == atoms[0] - 2,
+                  f"crossing: both free particles left the box ({atoms[0]:.0f} -> {atoms[-1]:.0f} atoms)")
+            left = next(i for i, a in enumerate(atoms) if a == atoms[-1])
+            check(len(atoms) - left > 5, f"crossing: {len(atoms) - left} fluid steps after they left")
+            q_in, q_out = num["f_cfd[2]"][-1], num["f_cfd[3]"][-1]
+            check(abs(q_out / q_in - 1) < 1e-3, f"crossing: outlet flow balances the inlet ({q_out / q_in:.6f})")
+
+
+CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "high_rate": high_rate,
+         "alpha_bounds": alpha_bounds, "crossing": crossing,
+         "mutation": lambda lmp: xanthan_rest(lmp, ["-var", "cont", "lagged", "-var", "n_fluid", "30"],
+                                              mutation=True)}
+
+
+def main():
+    lmp = sys.argv[1]
+    for name in sys.argv[2:] or list(CASES):
+        CASES[name](lmp)
+    print(f"{len(FAILURES)} failure(s)")
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
