@@ -304,3 +304,40 @@ TEST(MobileBed, HeldBedUnderInjectionSettles)
   for (int s = 1; s < steps; ++s) EXPECT_GT(held.p[s], 0) << "step " << s;
   EXPECT_LT(std::abs(held.p[steps - 1] / held.p[steps - 5] - 1), 1e-2);
 }
+
+TEST(MobileBed, UnknownContinuityIsAConfigError)
+{
+  try {
+    Coupler fluid(config("explicit", false));
+    FAIL() << "no error";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("unknown continuity 'explicit' (use implicit or lagged)"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The measured F_other needs the velocities and forces of the last interval: they are part of
+// the saved state, so a restart continues bit for bit.
+TEST(MobileBed, RestartKeepsTheSolidHistory)
+{
+  Bed b = packed_bed();
+  for (int i = 0; i < b.n(); ++i) b.v[3 * i] = 1e-3 * std::sin(2 * M_PI * b.x0[3 * i] / kLambda);
+  const CouplerConfig cfg = config("implicit", true);
+  Coupler a(cfg);
+  std::vector<double> f(b.x.size()), state;
+  auto step = [&](Coupler &c, Bed &bed) {
+    c.set_particles(bed.n(), bed.x.data(), bed.v.data(), bed.r.data(), bed.m.data());
+    c.advance(kDt);
+    c.particle_forces(f.data());
+    integrate(bed, f, 1e3, 0.1, 10);
+  };
+  for (int s = 0; s < 4; ++s) step(a, b);
+  a.save_state(state);
+  Bed saved = b;
+  for (int s = 0; s < 3; ++s) step(a, b);
+  Coupler c(cfg);
+  c.load_state(state);
+  for (int s = 0; s < 3; ++s) step(c, saved);
+  for (std::size_t i = 0; i < a.pressure().size(); ++i) ASSERT_EQ(a.pressure()[i], c.pressure()[i]) << "cell " << i;
+  for (std::size_t i = 0; i < b.v.size(); ++i) ASSERT_EQ(b.v[i], saved.v[i]) << "velocity " << i;
+}
