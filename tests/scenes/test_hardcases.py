@@ -68,6 +68,15 @@ def fluid_rows(path):
     return cols or {}, params
 
 
+def vti_array(path, name):
+    """The values of the ascii DataArray `name` of a VTK image file."""
+    with open(path) as f:
+        text = f.read()
+    start = text.index(f'Name="{name}"')
+    body = text[text.index(">", start) + 1:text.index("</DataArray>", start)]
+    return [float(v) for v in body.split()]
+
+
 def sign_changes(p):
     return sum(1 for a, b in zip(p, p[1:]) if a * b < 0)
 
@@ -207,6 +216,14 @@ def alpha_bounds(lmp):
                                   f" ({min(clips):.0f}..{max(clips):.0f} cells)")
             check(all(abs(a - 0.36) < 1e-12 for a in num["f_cfd[7]"]),
                   "alpha_bounds: min void fraction = alpha_min 0.36 while clipped")
+            snaps = sorted((f for f in os.listdir(tmp) if f.startswith("fluid_") and f.endswith(".vti")),
+                           key=lambda f: int(f[6:-4]))
+            if check(len(snaps) > 1, f"alpha_bounds: {len(snaps)} fluid snapshots written"):
+                alpha = vti_array(os.path.join(tmp, snaps[-1]), "alpha")
+                empty = sum(1 for a in alpha if a == 1.0)
+                check(empty >= 2 and max(alpha) == 1.0 and min(alpha) >= 0.36 - 1e-12,
+                      f"alpha_bounds: {snaps[-1]}: {empty} of {len(alpha)} cells at alpha = 1 (the empty"
+                      f" wellbore), range {min(alpha):.4f}..{max(alpha):.4f}")
 
 
 def crossing(lmp):
