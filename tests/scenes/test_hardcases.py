@@ -5,8 +5,10 @@ safety factor), void fraction within [alpha_min, 1], pressure-solver iterations 
 maxiter, bounded particle speeds and no sign-alternating inlet pressure. A mutation check
 runs case 2 with `continuity lagged` and requires the sign-change counter to flag it.
 
-Usage: test_hardcases.py LMP_CFDDEM [case ...]   (cases: stiff xanthan_rest high_rate
-alpha_bounds crossing mutation; default all). About 380 particles each, a few s per case.
+Usage: test_hardcases.py LMP_CFDDEM [case ...] [-var NAME VALUE ...]
+(cases: stiff xanthan_rest high_rate alpha_bounds crossing mutation; default all). The -var
+pairs go to every run (for manual mutation checks, inputs/hardcases/README.md). About 380
+particles each, a few s per case.
 """
 import math
 import os
@@ -17,6 +19,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 INPUTS = os.path.normpath(os.path.join(HERE, "..", "..", "inputs", "hardcases"))
 FAILURES = []
+EXTRA = []         # -var pairs from the command line, appended to every run
 
 D = 0.002          # m, particle diameter (in.hard_bed)
 MAXITER = 1000     # pressure solver limit (in.hard_fluid)
@@ -38,7 +41,7 @@ def check(cond, what):
 
 def run(lmp, case, tmp, extra=()):
     cmd = [lmp, "-in", os.path.join(INPUTS, "in." + case), "-var", "inputdir", INPUTS,
-           "-log", os.path.join(tmp, "log.lammps")] + list(extra)
+           "-log", os.path.join(tmp, "log.lammps")] + list(extra) + EXTRA
     proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=300)
     return proc, os.path.join(tmp, "log.lammps")
 
@@ -115,7 +118,7 @@ def common(case, proc, cols, params, p_bound, alpha_min=0.2, expect_stable=True)
     p = num["f_cfd[1]"]
     pmax = max(abs(v) for v in p)
     check(pmax <= SAFETY * p_bound,
-          f"{case}: max |p_inlet| {pmax:.4g} Pa <= {SAFETY} x frozen-bed closed form {p_bound:.4g} Pa"
+          f"{case}: max |p_inlet| {pmax:.4g} Pa <= {SAFETY} x closed-form bound {p_bound:.4g} Pa"
           f" (ratio {pmax / p_bound:.3f})")
     it = max(num["f_cfd[4]"])
     check(it < MAXITER, f"{case}: pressure-solver iterations <= {it:.0f} < maxiter {MAXITER}")
@@ -174,11 +177,15 @@ def xanthan_rest(lmp, extra=(), mutation=False):
         # Inlet cells' centres lie half a cell inside xhi; the outlet p = 0 is at xlo.
         L = par["hlx"] - 0.5 * par["hlx"] / math.floor(par["hlx"] / 0.006)
         bound = p_frozen_1d(par["U"], alpha, 4.78, 0.15, L)
-        num = common("xanthan_rest", proc, cols, par, bound)
+        # The sudden start: the fluid column of length L (density 1000 kg/m^3) takes the
+        # interstitial speed U/alpha within one fluid step dt_c, rho L U/(alpha dt_c) on top.
+        inertia = 1000.0 * L * par["U"] / (alpha * par["every"] * par["dt"])
+        num = common("xanthan_rest", proc, cols, par, bound + inertia)
         if num:
             p = num[0]["f_cfd[1]"]
-            check(0 < p[0] <= SAFETY * bound and 0 < p[1] <= SAFETY * bound,
-                  f"xanthan_rest: first fluid steps finite, positive, bounded: {p[0]:.4g}, {p[1]:.4g} Pa")
+            check(0 < p[0] <= bound + inertia and 0 < p[1] <= bound + inertia,
+                  f"xanthan_rest: first fluid steps positive and <= frozen bed {bound:.4g} + start-up"
+                  f" inertia {inertia:.4g} Pa: {p[0]:.4g}, {p[1]:.4g} Pa")
             tail = p[len(p) // 2:]
             check(all(0.3 * bound < v < SAFETY * bound for v in tail),
                   f"xanthan_rest: second half p_inlet {min(tail):.4g}..{max(tail):.4g} Pa near the"
@@ -251,8 +258,11 @@ CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "high_rate": high_rate,
 
 
 def main():
-    lmp = sys.argv[1]
-    for name in sys.argv[2:] or list(CASES):
+    lmp, args = sys.argv[1], sys.argv[2:]
+    if "-var" in args:
+        EXTRA.extend(args[args.index("-var"):])
+        args = args[:args.index("-var")]
+    for name in args or list(CASES):
         CASES[name](lmp)
     print(f"{len(FAILURES)} failure(s)")
     return 1 if FAILURES else 0
