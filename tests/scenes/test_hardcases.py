@@ -24,6 +24,7 @@ EXTRA = []         # -var pairs from the command line, appended to every run
 D = 0.002          # m, particle diameter (in.hard_bed)
 MAXITER = 1000     # pressure solver limit (in.hard_fluid)
 TOL = 1e-8         # pressure solver relative residual (in.hard_fluid)
+MOM_MAXITER = 2000 # momentum (viscous) solve limit (the fix's default)
 SAFETY = 3.0       # inlet pressure bound = SAFETY x closed-form frozen-bed pressure
 V_BOUND = 1.0      # m/s; stable runs stay below 0.3, the blow-ups seen reach several m/s
 # Sign changes of p_inlet between consecutive fluid steps allowed, as a fraction of the
@@ -122,6 +123,8 @@ def common(case, proc, cols, params, p_bound, alpha_min=0.2, expect_stable=True)
           f" (ratio {pmax / p_bound:.3f})")
     it = max(num["f_cfd[4]"])
     check(it < MAXITER, f"{case}: pressure-solver iterations <= {it:.0f} < maxiter {MAXITER}")
+    mit = max(num["f_cfd[22]"])
+    check(mit < MOM_MAXITER, f"{case}: momentum-solve iterations <= {mit:.0f} < maxiter {MOM_MAXITER}")
     res = max(num["f_cfd[5]"])
     check(res <= TOL, f"{case}: pressure residual <= {res:.3g} <= tol {TOL}")
     amin = min(num["f_cfd[7]"])
