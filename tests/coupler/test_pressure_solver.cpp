@@ -175,8 +175,9 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
 {
   // Unequal spacings and sizes so that a swapped axis or kind shows up.
   const Grid g({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01});
-  const Grid line({1, 5, 1}, {0, 0, 0}, {1, 1, 1});    // one cell across: the 1 x n corner
-  for (const auto &bc : {kSceneBC, kAllNeumann}) expect_fft_exact(line, bc, "1 x 5");
+  // One cell across either axis: a single transform point, or a single tridiagonal row.
+  for (const Grid &line : {Grid({1, 5, 1}, {0, 0, 0}, {1, 1, 1}), Grid({5, 1, 1}, {0, 0, 0}, {1, 1, 1})})
+    for (const auto &bc : {kSceneBC, kAllNeumann}) expect_fft_exact(line, bc, "single row or column");
   for (int px = 0; px < 4; ++px)
     for (int py = 0; py < 4; ++py) {
       const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
