@@ -118,6 +118,8 @@ const BadInput kBadInputs[] = {
     {"HeleShaw", "every 10 grid 4 2 1 outlet xlo hele-shaw maybe", "hele-shaw: 'maybe' (use yes or no)"},
     {"HeleShaw3D", "every 10 grid 4 2 2 outlet xlo hele-shaw yes",
      "hele-shaw: needs one cell across the gap (grid nz = 1)"},
+    {"Continuity", "every 10 grid 4 2 2 outlet xlo continuity eventually",
+     "continuity: unknown form 'eventually' (use implicit or lagged)"},
     {"Frozen", "every 10 grid 4 2 2 outlet xlo frozen maybe", "frozen: 'maybe' (use yes or no)"},
     {"AlphaMin", "every 10 grid 4 2 2 outlet xlo alpha_min 1.5", "alpha_min: A must be in (0, 1)"},
     {"Gravity", "every 10 grid 4 2 2 outlet xlo gravity 0 0 down",
