@@ -67,7 +67,6 @@ class FftPcgSolver : public PcgPressureSolver {
   {
   }
   std::string name() const override { return "fft"; }
-  FftPoisson &poisson() { return *poisson_; }
 
  protected:
   void prepare(bool first_call) override;
