@@ -6,12 +6,14 @@ maxiter, bounded particle speeds and no sign-alternating inlet pressure. A mutat
 runs case 2 with `continuity lagged` and requires the sign-change counter to flag it.
 
 Usage: test_hardcases.py LMP_CFDDEM [case ...] [-var NAME VALUE ...]
-(cases: stiff xanthan_rest high_rate alpha_bounds crossing mutation; default all). The -var
+(cases: stiff xanthan_rest high_rate alpha_bounds crossing crossing_mpi mutation; default
+all; crossing_mpi runs mpiexec -np 2, from MPIEXEC or PATH). The -var
 pairs go to every run (for manual mutation checks, inputs/hardcases/README.md). About 380
 particles each, a few s per case.
 """
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -40,8 +42,8 @@ def check(cond, what):
     return cond
 
 
-def run(lmp, case, tmp, extra=()):
-    cmd = [lmp, "-in", os.path.join(INPUTS, "in." + case), "-var", "inputdir", INPUTS,
+def run(lmp, case, tmp, extra=(), launcher=()):
+    cmd = list(launcher) + [lmp, "-in", os.path.join(INPUTS, "in." + case), "-var", "inputdir", INPUTS,
            "-log", os.path.join(tmp, "log.lammps")] + list(extra) + EXTRA
     proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=300)
     return proc, os.path.join(tmp, "log.lammps")
@@ -254,8 +256,32 @@ def crossing(lmp):
             check(abs(q_out / q_in - 1) < 1e-3, f"crossing: outlet flow balances the inlet ({q_out / q_in:.6f})")
 
 
+def crossing_mpi(lmp):
+    """Particles leave the box on 2 ranks: the same checks, and the same fluid as on 1 rank
+    (the fluid is replicated and the particles ordered by ID, doc Parallel)."""
+    mpiexec = os.environ.get("MPIEXEC") or shutil.which("mpiexec")
+    if not check(bool(mpiexec), "crossing_mpi: mpiexec found (MPIEXEC or PATH)"):
+        return
+    with tempfile.TemporaryDirectory() as tmp1, tempfile.TemporaryDirectory() as tmp2:
+        _, log1 = run(lmp, "crossing", tmp1)
+        proc, log2 = run(lmp, "crossing", tmp2, launcher=[mpiexec, "-np", "2"])
+        cols1, _ = fluid_rows(log1)
+        cols, par = fluid_rows(log2)
+        if not check(bool(par) and bool(cols1), "crossing_mpi: both runs print their param line"):
+            return
+        num = common("crossing_mpi", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
+        if num:
+            num = num[0]
+            check(num["Atoms"][-1] == float(cols1["Atoms"][-1]) == num["Atoms"][0] - 2,
+                  f"crossing_mpi: both free particles left on 2 ranks ({num['Atoms'][-1]:.0f} atoms)")
+            p1 = [float(v) for v in cols1["f_cfd[1]"]]
+            dev = max(abs(a - b) / max(abs(b), 1.0) for a, b in zip(num["f_cfd[1]"], p1))
+            check(len(p1) == len(num["f_cfd[1]"]) and dev < 1e-6,
+                  f"crossing_mpi: p_inlet on 2 ranks = 1 rank at every fluid step (max rel. diff {dev:.2g})")
+
+
 CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "high_rate": high_rate,
-         "alpha_bounds": alpha_bounds, "crossing": crossing,
+         "alpha_bounds": alpha_bounds, "crossing": crossing, "crossing_mpi": crossing_mpi,
          "mutation": lambda lmp: xanthan_rest(lmp, ["-var", "cont", "lagged", "-var", "n_fluid", "30"],
                                               mutation=True)}
 

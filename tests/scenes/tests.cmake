@@ -19,11 +19,12 @@ endif()
 # --- hard cases (DESIGN.md 7), owner: hard-cases helper --------------------------------
 # Five reduced inputs of inputs/hardcases (stiff E = 1000 MPa, xanthan n = 0.15 from rest,
 # 10x injection rate, alpha at its bounds, particles leaving through inlet/outlet faces)
-# plus a mutation check (continuity lagged must be flagged by the sign-change counter).
+# plus a mutation check (continuity lagged must be flagged by the sign-change counter) and
+# the leaving-particles case on 2 ranks against 1 rank.
 if(TARGET lmp_cfddem)
   add_test(NAME scenes_hardcases
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_hardcases.py
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_hardcases PROPERTIES TIMEOUT 300
-                       ENVIRONMENT "${CFDDEM_TEST_ENV}")
+                       ENVIRONMENT "${CFDDEM_TEST_ENV};MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endif()
