@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -327,6 +328,8 @@ void PairGranJKRBond::setup_contacts()
       c.gamma = ij.normal == NORMAL_JKR ? ij.gamma : 0.0;
       c.bondable = (ij.normal == NORMAL_JKR && c.gamma > 0.0) ? 1 : 0;
       c.kr_unit = std::sqrt(kPi * c.gamma / c.e_eff);
+      c.kr4_e = 4.0 * c.kr_unit * c.e_eff;
+      c.shift_unit = 6.0 * kPi * c.gamma;
       c.pulloff_unit = c.bondable ? cfddem::gran::jkr_pulloff_distance(1.0, c.e_eff, c.gamma) : 0.0;
       c.xgammat = ij.xgammat;
       c.mu = ij.mu;
@@ -603,17 +606,21 @@ void PairGranJKRBond::compute(int eflag, int vflag)
 }
 
 template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
-void PairGranJKRBond::compute_kernel(int, int)
+__attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute_kernel(int, int)
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *type = atom->type;
-  const int *mask = atom->mask;
+  if (list->inum == 0) return;    // the per-atom arrays may not exist yet
+  // Per-atom arrays are contiguous (atom->x[0] is the start of the block): flat restrict
+  // pointers save a pointer load per access and let the compiler keep values in registers
+  // across the force stores.
+  const double *__restrict x = atom->x[0];
+  const double *__restrict v = atom->v[0];
+  const double *__restrict omega = atom->omega[0];
+  double *__restrict f = atom->f[0];
+  double *__restrict torque = atom->torque[0];
+  const double *__restrict radius = atom->radius;
+  const double *__restrict rmass = atom->rmass;
+  const int *__restrict type = atom->type;
+  const int *__restrict mask = atom->mask;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
   const int nh = size_history;
@@ -622,29 +629,40 @@ void PairGranJKRBond::compute_kernel(int, int)
   const int ir = roll_index;
   const int it = twist_index;
   const bool history_update = !update->setupflag;
+  const bool tally = evflag != 0;
   const double step = dt;
   const int freeze_bit = freeze_group_bit;
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
   const Contact *ctab = contact.data();
+  const int ntab = ntypes1;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
 
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double vi1 = v[3 * i], vi2 = v[3 * i + 1], vi3 = v[3 * i + 2];
+    const double wi1 = omega[3 * i], wi2 = omega[3 * i + 1], wi3 = omega[3 * i + 2];
     const double radi = radius[i];
-    const Contact *crow = ctab + type[i] * ntypes1;
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
+    const double mi = rmass[i];
+    const bool frozen_i = (mask[i] & freeze_bit) != 0;
+    const Contact *crow = ctab + type[i] * ntab;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
     int *touch = firsttouch[i];
     double *hist_all = firsthistory[i];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xi - x[j][0], dely = yi - x[j][1], delz = zi - x[j][2];
+      const double *xj = x + 3 * static_cast<std::ptrdiff_t>(j);
+      const double delx = xi - xj[0], dely = yi - xj[1], delz = zi - xj[2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radj = radius[j];
       const double radsum = radi + radj;
-      double *hist = hist_all + nh * jj;
+      double *__restrict hist = hist_all + nh * jj;
 
       if (rsq >= radsum * radsum) {
         if (!touch[jj]) continue;
@@ -662,7 +680,6 @@ void PairGranJKRBond::compute_kernel(int, int)
         }
       }
 
-      {
       const Contact &c = crow[type[j]];
       touch[jj] = 1;
       const double r = std::sqrt(rsq);
@@ -677,15 +694,16 @@ void PairGranJKRBond::compute_kernel(int, int)
       if (bonded) {
         const double kr = c.kr_unit * reff;
         // warm start from the previous step's root; closed form when there is none
-        double xs = hist[ig] > 0.0
-            ? cfddem::gran::jkr_sqrt_contact_radius_newton(delta * reff, kr, hist[ig])
+        const double guess = hist[ig];
+        double xs = guess > 0.0
+            ? cfddem::gran::jkr_sqrt_contact_radius_newton(delta * reff, kr, guess)
             : 0.0;
         if (xs == 0.0) xs = cfddem::gran::jkr_sqrt_contact_radius(delta * reff, kr);
         hist[ig] = xs;
         a = xs * xs;
         const double xs3 = a * xs;
-        fne = c.e43 * a * a * a / reff - 4.0 * c.kr_unit * c.e_eff * xs3;
-        fcrit_shift = 6.0 * kPi * c.gamma * reff;    // 2 x pull-off force
+        fne = c.e43 * a * a * a / reff - c.kr4_e * xs3;
+        fcrit_shift = c.shift_unit * reff;    // 2 x pull-off force
       } else {
         a = std::sqrt(delta * reff);
         fne = c.e43 * a * delta;
@@ -693,16 +711,20 @@ void PairGranJKRBond::compute_kernel(int, int)
       }
 
       // relative velocity
-      const double vr1 = v[i][0] - v[j][0], vr2 = v[i][1] - v[j][1], vr3 = v[i][2] - v[j][2];
+      const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(j);
+      const double vr1 = vi1 - v[j3], vr2 = vi2 - v[j3 + 1], vr3 = vi3 - v[j3 + 2];
       const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
 
       double damp_normal;
       if (DAMPING == DAMP_VELOCITY) {
         damp_normal = 1.0;
       } else {
-        double meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-        if (mask[i] & freeze_bit) meff = rmass[j];
-        if (mask[j] & freeze_bit) meff = rmass[i];
+        const double mj = rmass[j];
+        double meff = mi * mj / (mi + mj);
+        if (freeze_bit) {
+          if (frozen_i) meff = mj;
+          if (mask[j] & freeze_bit) meff = mi;
+        }
         if (DAMPING == DAMP_MASS_VELOCITY) damp_normal = meff;
         else if (DAMPING == DAMP_VISCOELASTIC) damp_normal = a * meff;
         else damp_normal = std::sqrt(meff * c.e43 * a);
@@ -713,9 +735,10 @@ void PairGranJKRBond::compute_kernel(int, int)
       const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);
 
       // tangential (Mindlin with history, Coulomb limit)
-      const double wr1 = radi * omega[i][0] + radj * omega[j][0];
-      const double wr2 = radi * omega[i][1] + radj * omega[j][1];
-      const double wr3 = radi * omega[i][2] + radj * omega[j][2];
+      const double wj1 = omega[j3], wj2 = omega[j3 + 1], wj3 = omega[j3 + 2];
+      const double wr1 = radi * wi1 + radj * wj1;
+      const double wr2 = radi * wi2 + radj * wj2;
+      const double wr3 = radi * wi3 + radj * wj3;
       const double vtr1 = vr1 - nx * vnnr - (nz * wr2 - ny * wr3);
       const double vtr2 = vr2 - ny * vnnr - (nx * wr3 - nz * wr1);
       const double vtr3 = vr3 - nz * vnnr - (ny * wr1 - nx * wr2);
@@ -723,47 +746,51 @@ void PairGranJKRBond::compute_kernel(int, int)
       const double fscrit = c.mu * fncrit;
       const double kt = c.kt * a;
       const double damp_t = c.xgammat * damp_prefactor;
+      double h1 = hist[0], h2 = hist[1], h3 = hist[2];
       if (history_update) {
-        const double rsht = hist[0] * nx + hist[1] * ny + hist[2] * nz;
+        const double rsht = h1 * nx + h2 * ny + h3 * nz;
         if (std::fabs(rsht) * kt > kFrameEpsilon * fscrit) {
           // rotate the stored displacement into the current tangent plane, same length
-          const double mag2 = hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2];
-          hist[0] -= rsht * nx;
-          hist[1] -= rsht * ny;
-          hist[2] -= rsht * nz;
-          const double prj2 = hist[0] * hist[0] + hist[1] * hist[1] + hist[2] * hist[2];
+          const double mag2 = h1 * h1 + h2 * h2 + h3 * h3;
+          h1 -= rsht * nx;
+          h2 -= rsht * ny;
+          h3 -= rsht * nz;
+          const double prj2 = h1 * h1 + h2 * h2 + h3 * h3;
           const double scale = prj2 > 0.0 ? std::sqrt(mag2 / prj2) : 0.0;
-          hist[0] *= scale;
-          hist[1] *= scale;
-          hist[2] *= scale;
+          h1 *= scale;
+          h2 *= scale;
+          h3 *= scale;
         }
-        hist[0] += vtr1 * step;
-        hist[1] += vtr2 * step;
-        hist[2] += vtr3 * step;
+        h1 += vtr1 * step;
+        h2 += vtr2 * step;
+        h3 += vtr3 * step;
       }
-      double fs1 = -kt * hist[0] - damp_t * vtr1;
-      double fs2 = -kt * hist[1] - damp_t * vtr2;
-      double fs3 = -kt * hist[2] - damp_t * vtr3;
+      double fs1 = -kt * h1 - damp_t * vtr1;
+      double fs2 = -kt * h2 - damp_t * vtr2;
+      double fs3 = -kt * h3 - damp_t * vtr3;
       // the square root only for sliding contacts
       const double fs_sq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
       if (fs_sq > fscrit * fscrit) {
-        if (hist[0] != 0.0 || hist[1] != 0.0 || hist[2] != 0.0) {
+        if (h1 != 0.0 || h2 != 0.0 || h3 != 0.0) {
           const double ratio = fscrit / std::sqrt(fs_sq);
-          hist[0] = -(ratio * fs1 + damp_t * vtr1) / kt;
-          hist[1] = -(ratio * fs2 + damp_t * vtr2) / kt;
-          hist[2] = -(ratio * fs3 + damp_t * vtr3) / kt;
+          h1 = -(ratio * fs1 + damp_t * vtr1) / kt;
+          h2 = -(ratio * fs2 + damp_t * vtr2) / kt;
+          h3 = -(ratio * fs3 + damp_t * vtr3) / kt;
           fs1 *= ratio;
           fs2 *= ratio;
           fs3 *= ratio;
         } else
           fs1 = fs2 = fs3 = 0.0;
       }
+      hist[0] = h1;
+      hist[1] = h2;
+      hist[2] = h3;
 
       double relrot1 = 0.0, relrot2 = 0.0, relrot3 = 0.0;
       if (ROLLING || TWISTING) {
-        relrot1 = omega[i][0] - omega[j][0];
-        relrot2 = omega[i][1] - omega[j][1];
-        relrot3 = omega[i][2] - omega[j][2];
+        relrot1 = wi1 - wj1;
+        relrot2 = wi2 - wj2;
+        relrot3 = wi3 - wj3;
       }
 
       // rolling resistance (SDS, rolling velocity of Wang et al. 2015)
@@ -834,29 +861,28 @@ void PairGranJKRBond::compute_kernel(int, int)
       const double fx = nx * fntot + fs1;
       const double fy = ny * fntot + fs2;
       const double fz = nz * fntot + fs3;
-      f[i][0] += fx;
-      f[i][1] += fy;
-      f[i][2] += fz;
+      f[3 * i] += fx;
+      f[3 * i + 1] += fy;
+      f[3 * i + 2] += fz;
 
       const double tor1 = ny * fs3 - nz * fs2;
       const double tor2 = nz * fs1 - nx * fs3;
       const double tor3 = nx * fs2 - ny * fs1;
       const double arm_i = radi - 0.5 * delta;
-      torque[i][0] += -arm_i * tor1 + tt1 + tr1;
-      torque[i][1] += -arm_i * tor2 + tt2 + tr2;
-      torque[i][2] += -arm_i * tor3 + tt3 + tr3;
+      torque[3 * i] += -arm_i * tor1 + tt1 + tr1;
+      torque[3 * i + 1] += -arm_i * tor2 + tt2 + tr2;
+      torque[3 * i + 2] += -arm_i * tor3 + tt3 + tr3;
 
       if (NEWTON || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
+        f[j3] -= fx;
+        f[j3 + 1] -= fy;
+        f[j3 + 2] -= fz;
         const double arm_j = radj - 0.5 * delta;
-        torque[j][0] += -arm_j * tor1 - tt1 - tr1;
-        torque[j][1] += -arm_j * tor2 - tt2 - tr2;
-        torque[j][2] += -arm_j * tor3 - tt3 - tr3;
+        torque[j3] += -arm_j * tor1 - tt1 - tr1;
+        torque[j3 + 1] += -arm_j * tor2 - tt2 - tr2;
+        torque[j3 + 2] += -arm_j * tor3 - tt3 - tr3;
       }
-      if (evflag) ev_tally_xyz(i, j, nlocal, NEWTON, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
-      }
+      if (tally) ev_tally_xyz(i, j, nlocal, NEWTON, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
     }
   }
 }

@@ -56,6 +56,8 @@ class PairGranJKRBond : public Pair {
     double eta;            // damping coefficient (after tsuji conversion)
     double gamma;          // surface energy (J/m^2); 0 for hertz/material
     double kr_unit;        // sqrt(pi gamma / E*): kR / R of the JKR closed form
+    double kr4_e;          // 4 kr_unit E*: cohesive force per (contact radius)^(3/2)
+    double shift_unit;     // 6 pi gamma: twice the pull-off force per unit R*
     double pulloff_unit;   // delta_po / R*^(1/3)
     double kt;             // Mindlin stiffness per unit contact radius, 8 G* or given (Pa)
     double xgammat;        // tangential damping relative to normal
