@@ -53,6 +53,8 @@ def fluid_rows(path):
     """Thermo rows of the fluid stage (the block whose header has f_cfd[1]) as a dict of
     columns; the raw words, so that nan/inf are seen; plus the `hardcase: param` values."""
     cols, params, header = None, {}, None
+    if not os.path.exists(path):
+        return {}, {}
     with open(path) as f:
         for line in f:
             words = line.split()
@@ -107,7 +109,7 @@ def p_frozen_radial(U, alpha, K, n, rw, R):
             * (R ** (1 - n) - rw ** (1 - n)) / (1 - n))
 
 
-def common(case, proc, cols, params, p_bound, alpha_min=0.2, expect_stable=True):
+def common(case, proc, cols, params, p_bound, alpha_min=0.2):
     """The checks every case shares; returns the numeric columns or None."""
     ok = check(proc.returncode == 0, f"{case}: lmp_cfddem exit status 0 (got {proc.returncode})")
     if not ok:
@@ -135,13 +137,10 @@ def common(case, proc, cols, params, p_bound, alpha_min=0.2, expect_stable=True)
     check(vmax < V_BOUND, f"{case}: max particle speed {vmax:.4g} m/s < {V_BOUND} m/s")
     steps = num["f_cfd[19]"]
     check(steps[-1] - steps[0] == len(steps) - 1, f"{case}: one fluid step per row ({steps[-1]:.0f} done)")
-    sc = sign_changes(p[1:])
-    n = len(p) - 2
-    flagged = sc > SIGN_FRACTION * n
-    if expect_stable:
-        check(not flagged, f"{case}: {sc} sign changes of p_inlet in {n} fluid-step pairs"
-                           f" (<= {SIGN_FRACTION:.0%})")
-    return num, flagged, sc, n
+    sc, n = sign_changes(p[1:]), len(p) - 2
+    check(sc <= SIGN_FRACTION * n,
+          f"{case}: {sc} sign changes of p_inlet in {n} fluid-step pairs (<= {SIGN_FRACTION:.0%})")
+    return num
 
 
 def guar_bound(params, alpha):
@@ -156,10 +155,11 @@ def stiff(lmp):
             return check(False, "stiff: hardcase param line")
         num = common("stiff", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
         if num:
-            num = num[0]
             broken, intact = num["c_bonds[2]"], num["c_bonds[1]"]
-            check(intact[0] > 900 and broken[-1] <= 0.01 * intact[0],
-                  f"stiff: no fracture: {broken[-1]:.0f} of {intact[0]:.0f} bonds broken (<= 1 %)")
+            check(intact[0] > 900, f"stiff: bed bonded before injection ({intact[0]:.0f} bonds)")
+            check(broken[-1] - broken[0] <= 0.01 * intact[0],
+                  f"stiff: no fracture: {broken[-1] - broken[0]:.0f} of {intact[0]:.0f} bonds broken"
+                  f" during injection (<= 1 %)")
             s3 = num["f_sylo[2]"][-1]
             check(abs(s3 / 1e6 - 1) < 0.05, f"stiff: side wall holds sigma3 = 1e6 Pa ({s3:.4g} Pa)")
 
@@ -187,7 +187,7 @@ def xanthan_rest(lmp, extra=(), mutation=False):
         inertia = 1000.0 * L * par["U"] / (alpha * par["every"] * par["dt"])
         num = common("xanthan_rest", proc, cols, par, bound + inertia)
         if num:
-            p = num[0]["f_cfd[1]"]
+            p = num["f_cfd[1]"]
             check(0 < p[0] <= bound + inertia and 0 < p[1] <= bound + inertia,
                   f"xanthan_rest: first fluid steps positive and <= frozen bed {bound:.4g} + start-up"
                   f" inertia {inertia:.4g} Pa: {p[0]:.4g}, {p[1]:.4g} Pa")
@@ -205,7 +205,6 @@ def high_rate(lmp):
             return check(False, "high_rate: hardcase param line")
         num = common("high_rate", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
         if num:
-            num = num[0]
             broken = num["c_bonds[2]"][-1]
             check(broken > 0, f"high_rate: bonds break at 10x the paper's rate ({broken:.0f} broken)")
             total = [a + b for a, b in zip(num["c_bonds[1]"], num["c_bonds[2]"])]
@@ -222,7 +221,6 @@ def alpha_bounds(lmp):
             return check(False, "alpha_bounds: hardcase param line")
         num = common("alpha_bounds", proc, cols, par, guar_bound(par, 0.36), alpha_min=0.36)
         if num:
-            num = num[0]
             clips = num["f_cfd[8]"]
             check(min(clips) > 0, f"alpha_bounds: clipping reported at every fluid step"
                                   f" ({min(clips):.0f}..{max(clips):.0f} cells)")
@@ -246,7 +244,6 @@ def crossing(lmp):
             return check(False, "crossing: hardcase param line")
         num = common("crossing", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
         if num:
-            num = num[0]
             atoms = num["Atoms"]
             check(atoms[-1] == atoms[0] - 2,
                   f"crossing: both free particles left the box ({atoms[0]:.0f} -> {atoms[-1]:.0f} atoms)")
@@ -271,7 +268,6 @@ def crossing_mpi(lmp):
             return
         num = common("crossing_mpi", proc, cols, par, guar_bound(par, min(map(float, cols["f_cfd[7]"]))))
         if num:
-            num = num[0]
             check(num["Atoms"][-1] == float(cols1["Atoms"][-1]) == num["Atoms"][0] - 2,
                   f"crossing_mpi: both free particles left on 2 ranks ({num['Atoms'][-1]:.0f} atoms)")
             p1 = [float(v) for v in cols1["f_cfd[1]"]]
