@@ -111,7 +111,7 @@ struct CouplerCounters {
 };
 
 // Drag impulse exchanged over the last advance() (N s), summed over particles.
-// to_particles = dt * sum_i beta_eff_i (u(x_i) - v_i), the drag of particle_forces();
+// to_particles = dt * sum_i D_i, the drag of particle_forces();
 // from_fluid = dt * the drag momentum sink of the fluid momentum equations in that step
 // (on a quasi-2D grid the z part, which has no fluid unknowns, is taken by the plates).
 // Newton's third law: to_particles == from_fluid to round-off. gradp, viscous and buoyancy
@@ -143,9 +143,19 @@ class Coupler {
   // grow (test_flow_conservation: PlainBetaOnMobileParticlesOvershoots), even if the particle
   // barely moved in the last interval. positions_changed = false lets advance() reuse the
   // previous void-fraction mapping (counted in remaps_skipped).
-  // Throws ConfigError if a particle diameter exceeds a cell size.
+  // other_force: 3n (N), the mean over the last coupling interval of the NON-fluid force on
+  // each particle (contacts, walls, springs, gravity: everything the DEM applied except
+  // particle_forces()); nullptr means zero. The drag of the next interval is the exact
+  // interval mean under a constant other force F (coupler/README.md, "Drag over the interval"),
+  //   D = beta_eff (u - v) - (1 - beta_eff/beta) F_nd,
+  // with F_nd = other_force + the non-drag fluid forces (gradp, viscous, buoyancy) of the last
+  // interval: a free particle (F = 0) gets beta_eff (u - v), a particle held by contacts
+  // (F_nd = -D) the full beta (u - v). The fluid takes exactly -D. Immobile particles
+  // (mass == nullptr: beta_eff = beta) ignore it.
+  // Throws ConfigError if a particle diameter exceeds a cell size or other_force is not finite.
   void set_particles(int n, const double *x, const double *v, const double *radius,
-                     const double *mass, bool positions_changed = true);
+                     const double *mass, bool positions_changed = true,
+                     const double *other_force = nullptr);
 
   // One fluid step of dt (s): void fraction (if positions changed), drag exchange
   // coefficients, viscosity (non-Newtonian only), implicit momentum predictor, pressure
@@ -159,7 +169,8 @@ class Coupler {
   void set_inlet_value(Face f, double value);
 
   // Fluid force on each particle from the current fluid state (3n values, N): drag
-  // beta_eff (u(x_i) - v_i) with u the velocity after the last advance(), plus gradp,
+  // D = beta_eff (u(x_i) - v_i) - (1 - beta_eff/beta) F_nd,i (set_particles) with u the
+  // velocity after the last advance(), plus gradp,
   // viscous and buoyancy as configured. Before any advance() the drag is zero.
   void particle_forces(double *f) const;
 

@@ -13,6 +13,13 @@
 // makes the held force move a particle (alone in a steady fluid) exactly as the exact
 // solution v(t) = u + (v0 - u) exp(-beta t/m) does over the interval: v1 - u = (v0 - u) exp(-beta dt/m),
 // never past u. beta_eff -> beta for beta dt/m -> 0 and beta_eff < m/dt always.
+//
+// With a non-drag force F on the particle as well (contacts, walls, gradp; constant over the
+// interval), m dv/dt = beta (u - v) + F gives v(t) = u + F/beta + (v0 - u - F/beta) E(t) and the
+// interval-mean drag
+//   D = beta_eff (u - v0) - (1 - beta_eff/beta) F,     v(dt) = u (1 - E) + v0 E + (F/beta)(1 - E):
+// beta_eff (u - v0) for a free particle (F = 0), the full beta (u - v0) for one held at rest by
+// F = -beta (u - v0). held_drag_offset gives the second term, (1 - beta_eff/beta) F.
 #ifndef CFDDEM_PARTICLE_FORCES_H
 #define CFDDEM_PARTICLE_FORCES_H
 
@@ -33,6 +40,20 @@ inline double effective_drag_coefficient(double beta, double mass, double dt)
 inline void drag_force(double beta, const double u[3], const double v[3], double f[3])
 {
   for (int k = 0; k < 3; ++k) f[k] = beta * (u[k] - v[k]);
+}
+
+// (1 - beta_eff/beta) F (N); 0 for beta <= 0 (no drag) and for beta_eff = beta (immobile).
+inline void held_drag_offset(double beta, double beta_eff, const double F[3], double out[3])
+{
+  const double hold = beta > 0 ? 1 - beta_eff / beta : 0.0;
+  for (int k = 0; k < 3; ++k) out[k] = hold * F[k];
+}
+
+// Interval-mean drag D = beta_eff (u - v0) - offset, offset from held_drag_offset.
+inline void interval_mean_drag(double beta_eff, const double u[3], const double v[3], const double offset[3],
+                               double f[3])
+{
+  for (int k = 0; k < 3; ++k) f[k] = beta_eff * (u[k] - v[k]) - offset[k];
 }
 
 inline void pressure_gradient_force(double volume, const double grad_p[3], double f[3])

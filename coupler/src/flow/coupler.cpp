@@ -20,7 +20,7 @@ bool is_dirichlet(BC::Type t) { return t == BC::Outlet || t == BC::InletPressure
 
 // Restart layout marker and version.
 constexpr double kStateMagic = 20261213.0;
-constexpr double kStateVersion = 3.0;
+constexpr double kStateVersion = 4.0;
 
 void check_config(const CouplerConfig &c)
 {
@@ -173,7 +173,7 @@ const CouplerConfig &Coupler::config() const { return impl_->cfg; }
 const Grid &Coupler::grid() const { return impl_->g; }
 
 void Coupler::set_particles(int n, const double *x, const double *v, const double *radius, const double *mass,
-                            bool positions_changed)
+                            bool positions_changed, const double *other_force)
 {
   Impl &m = *impl_;
   CFDDEM_CHECK(n >= 0, ConfigError, "coupler: particle count must be >= 0, got " << n);
@@ -192,11 +192,19 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
     for (int a = 0; a < 3; ++a)
       CFDDEM_CHECK(std::isfinite(x[3 * i + a]) && std::isfinite(v[3 * i + a]), ConfigError,
                    "coupler: particle " << i << ": non-finite position or velocity");
+    for (int a = 0; a < 3 && other_force; ++a)
+      CFDDEM_CHECK(std::isfinite(other_force[3 * i + a]), ConfigError,
+                   "coupler: particle " << i << ": non-finite other force");
   }
   if (n != m.np) {
     positions_changed = true;
     m.beta_eff.clear();
+    m.drag_offset.clear();
   }
+  if (other_force)
+    m.pother.assign(other_force, other_force + 3 * static_cast<std::size_t>(n));
+  else
+    m.pother.clear();
   m.np = n;
   m.px.assign(x, x + 3 * static_cast<std::size_t>(n));
   m.pv.assign(v, v + 3 * static_cast<std::size_t>(n));
@@ -421,6 +429,10 @@ void Coupler::save_state(std::vector<double> &state) const
   put(m.mu);
   put(m.gamma);
   put(m.beta_eff);
+  // The held-drag offsets of the same particles (3 per beta_eff, zeros if never computed).
+  std::vector<double> offset = m.drag_offset;
+  offset.resize(3 * m.beta_eff.size(), 0.0);
+  put(offset);
   m.save_solid_history(state);
 }
 
@@ -435,7 +447,7 @@ void Coupler::load_state(const std::vector<double> &state)
                  "load_state: saved grid has " << state[2 + a] << " cells along axis " << a << ", this one "
                                                << m.g.n[a]);
   const std::size_t nbeta = static_cast<std::size_t>(state[7]);
-  std::size_t need = head + 4 * m.g.cells() + nbeta;
+  std::size_t need = head + 4 * m.g.cells() + 4 * nbeta;
   for (int a = 0; a < 3; ++a) need += m.u[a].size();
   CFDDEM_CHECK(state.size() >= need, ConfigError,
                "load_state: state holds " << state.size() << " values, expected at least " << need);
@@ -453,10 +465,14 @@ void Coupler::load_state(const std::vector<double> &state)
   get(m.gamma);
   m.beta_eff.assign(nbeta, 0.0);
   get(m.beta_eff);
+  m.drag_offset.assign(3 * nbeta, 0.0);
+  get(m.drag_offset);
   m.load_solid_history(state, pos);
   m.alpha_prev = m.alpha;
   m.face_averages();
   m.cell_velocity(m.ucell);
+  // gradp and div(tau) of the saved state: the next step's held-drag offsets include them.
+  m.force_fields();
   // The particle-to-cell weights are not saved: rebuilt from the particles at the next step.
   m.need_map = true;
 }

@@ -52,6 +52,10 @@ struct Coupler::Impl {
   bool mapped_once = false;     // alpha holds a mapped field (false: the first map has no history)
   ParticleCellWeights w;
   std::vector<double> beta_eff;    // per particle, of the last step (kg/s)
+  std::vector<double> pother;      // 3n: non-fluid force given to set_particles (N), empty = 0
+  // 3n: (1 - beta_eff/beta) F_nd of the last step (N), F_nd = pother + the non-drag fluid
+  // forces; the drag is D = beta_eff (u - v) - drag_offset on both sides.
+  std::vector<double> drag_offset;
   std::vector<double> ucell, gradp_cell, divtau_cell;    // 3 * cells, for particle forces
   std::vector<double> kcell;    // 4 * cells: K and K v (x, y, z) per cell volume
   // Per-particle scratch, kept to avoid large allocations (page faults) every step.

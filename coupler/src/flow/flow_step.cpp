@@ -1,9 +1,11 @@
 // One fluid step of cfddem::Coupler on the MAC grid (coupler/README.md, "Numerics"):
 //   1. void fraction from the particles (skipped when positions did not change)
 //   2. viscosity from the lagged shear rate (non-Newtonian only)
-//   3. exchange coefficients K = sum_i w_ic beta_eff,i / V_cell, spread to faces
+//   3. exchange coefficients K = sum_i w_ic beta_eff,i / V_cell, spread to faces, and the
+//      explicit held-drag source sum_i w_ic (1 - beta_eff,i/beta_i) F_nd,i / V_cell (in Kv), so
+//      the fluid takes exactly minus the interval-mean drag D_i (particle_forces.h)
 //   4. momentum predictor, implicit in drag and viscosity, with the old pressure gradient:
-//        (rho alpha/dt + K) u* - alpha div(mu grad u*) = rho alpha_old u/dt + K v - alpha grad p
+//        (rho alpha/dt + K) u* - alpha div(mu grad u*) = rho alpha_old u/dt + Kv - alpha grad p
 //   5. pressure increment: -div(alpha^2/A grad dp) = -(div(alpha u*) + d(alpha)/dt) ("lagged"),
 //      or the mixture form div(alpha u + phi v_s) = 0 with the predicted solid velocity
 //      ("implicit", default; solid_flux.h)
@@ -160,11 +162,33 @@ void Coupler::Impl::drag_coefficients(double dt)
     std::fill(Kv[a].begin(), Kv[a].end(), 0.0);
   }
   beta_eff.assign(np, 0.0);
+  drag_offset.assign(3 * static_cast<std::size_t>(np), 0.0);
   if (!cfg.force_drag || np == 0) return;
   std::vector<double> &up = scratch_up, &ap = scratch_ap, &q = scratch_q;
   up.resize(3 * static_cast<std::size_t>(np));
   ap.resize(np);
   q.resize(4 * static_cast<std::size_t>(np));
+  // Non-drag force on each particle over the last interval, F_nd = the DEM's other force +
+  // the gradp, viscous and buoyancy forces of the last state (only mobile particles use it).
+  std::vector<double> fnd;
+  if (have_mass) {
+    fnd.assign(3 * static_cast<std::size_t>(np), 0.0);
+    if (pother.size() == fnd.size()) fnd = pother;
+    const bool gp = cfg.force_gradp && !gradp_cell.empty(), vs = cfg.force_viscous && !divtau_cell.empty();
+    if (gp || vs || cfg.force_buoyancy) {
+      std::vector<double> gpp(3 * static_cast<std::size_t>(np), 0.0), dtp(gpp.size(), 0.0);
+      if (gp) interpolate_to_particles(w, gradp_cell.data(), 3, gpp.data());
+      if (vs) interpolate_to_particles(w, divtau_cell.data(), 3, dtp.data());
+      for (int i = 0; i < np; ++i) {
+        const double V = sphere_volume(pr[i]);
+        double fg[3] = {0, 0, 0}, fv[3] = {0, 0, 0}, fb[3] = {0, 0, 0};
+        if (gp) pressure_gradient_force(V, &gpp[3 * i], fg);
+        if (vs) viscous_force(V, &dtp[3 * i], fv);
+        if (cfg.force_buoyancy) buoyancy_force(cfg.density, V, cfg.gravity.data(), fb);
+        for (int k = 0; k < 3; ++k) fnd[3 * i + k] += fg[k] + fv[k] + fb[k];
+      }
+    }
+  }
   interpolate_to_particles(w, ucell.data(), 3, up.data());
   interpolate_to_particles(w, alpha.data(), 1, ap.data());
   for (int i = 0; i < np; ++i) {
@@ -181,8 +205,11 @@ void Coupler::Impl::drag_coefficients(double dt)
     const double beta = drag->beta(in, *rheology);
     const double be = have_mass ? effective_drag_coefficient(beta, pm[i], dt) : beta;
     beta_eff[i] = be;
+    if (have_mass) held_drag_offset(beta, be, &fnd[3 * i], &drag_offset[3 * i]);
+    // The fluid takes -D = -beta_eff (u - v) + offset = -(K u - Kv): K implicit, the offset
+    // an explicit part of Kv.
     q[4 * i] = be;
-    for (int k = 0; k < 3; ++k) q[4 * i + 1 + k] = be * pv[3 * i + k];
+    for (int k = 0; k < 3; ++k) q[4 * i + 1 + k] = be * pv[3 * i + k] + drag_offset[3 * i + k];
   }
   counters.drag_evaluations += np;
   spread_to_cells(w, q.data(), 4, kcell.data());
@@ -537,7 +564,10 @@ void Coupler::Impl::particle_drag(std::vector<double> &fd) const
   up.resize(3 * n);
   interpolate_to_particles(w, ucell.data(), 3, up.data());
   fd.resize(3 * n);
-  for (std::size_t i = 0; i < n; ++i) drag_force(beta_eff[i], &up[3 * i], &pv[3 * i], &fd[3 * i]);
+  const bool offsets = drag_offset.size() == 3 * n;
+  const double zero[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i)
+    interval_mean_drag(beta_eff[i], &up[3 * i], &pv[3 * i], offsets ? &drag_offset[3 * i] : zero, &fd[3 * i]);
 }
 
 void Coupler::Impl::drag_exchange(double dt)

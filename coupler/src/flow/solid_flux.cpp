@@ -39,9 +39,10 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
     double *q = &s.pq[kComp * i];
     q[0] = V;
     q[1] = V * relax;
-    // Every explicit part of the force handed out for this interval belongs here as dt F/m
-    // (an explicit drag offset too, else a held bed is predicted to move).
-    for (int k = 0; k < 3; ++k) q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0));
+    // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets.
+    for (int k = 0; k < 3; ++k)
+      q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
+                      (have_mass ? dt * drag_offset[3 * i + k] / pm[i] : 0.0));
     q[5] = V * mobility;
   }
   s.cq.assign(kComp * nc, 0.0);

@@ -4,8 +4,10 @@
 //
 // Over one coupling interval dt the DEM code holds the fluid force of particle i constant, so
 // its velocity at the end of the interval is exactly
-//   v_i' = v_i + (dt/m_i) (beta_eff,i (u_i' - v_i) - V_i grad p' + F_other,i)
-//        = (1 - E_i) u_i' + E_i v_i + dt F_other,i/m_i - (dt/rho_s,i) grad p',
+//   v_i' = v_i + (dt/m_i) (beta_eff,i (u_i' - v_i) - o_i - V_i grad p' + F_other,i)
+//        = (1 - E_i) u_i' + E_i v_i + dt (F_other,i - o_i)/m_i - (dt/rho_s,i) grad p',
+//   o_i = (1 - beta_eff,i/beta_i) F_nd,i the held-drag offset (particle_forces.h; for a constant
+//   non-drag force this is the exact v(dt) = u (1 - E) + v0 E + (F/beta)(1 - E)),
 //   E_i = exp(-beta_i dt/m_i) = 1 - beta_eff,i dt/m_i,
 // linear in the new fluid velocity u' and pressure p' (the gradp term only with force_gradp).
 // F_other (contacts, walls, gravity, the viscous and buoyancy forces: everything but the drag
@@ -15,7 +17,7 @@
 // contacts (which then stays at rest in the prediction, as it does in the DEM).
 // The fluid step then solves div(alpha u' + phi v_s') = 0 instead of the lagged
 // d(alpha)/dt + div(alpha u') = 0; per face, with the solid-volume means of the particles,
-//   phi v_s' = g u' + q - m grad p',  g = phi (1 - E), q = phi (E v + dt F_other/m), m = phi dt/rho_s.
+//   phi v_s' = g u' + q - m grad p',  g = phi (1 - E), q = phi (E v + dt (F_other - o)/m), m = phi dt/rho_s.
 #ifndef CFDDEM_SOLID_FLUX_H
 #define CFDDEM_SOLID_FLUX_H
 
@@ -28,7 +30,7 @@ struct SolidFlux {
   // Face coefficients of the solid flux of the current step (layouts as Impl::u[a]);
   // zero on box faces (particles do not cross them).
   std::vector<double> g[3];     // phi (1 - E)                     (dimensionless)
-  std::vector<double> q[3];     // phi (E v + dt F_other/m), axis a (m/s)
+  std::vector<double> q[3];     // phi (E v + dt (F_other - o)/m), axis a (m/s)
   std::vector<double> mob[3];   // phi dt / rho_s                  (m^3 s/kg)
   // Per particle: F_other/m measured at the last set_particles (3n, m/s^2), and the velocities
   // given there (3n, m/s).
