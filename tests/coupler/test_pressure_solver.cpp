@@ -5,11 +5,13 @@
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 
+#include "solver/deflation.h"
 #include "solver/fft_poisson.h"
 #include "solver/pcg_solvers.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -515,4 +517,143 @@ TEST(PressureSolver, ConstantLaplacianBeatsDiagonalScalingOnJumpingCoefficients)
   EXPECT_LT(its[1][0], its[1][1]);
   EXPECT_LT(static_cast<double>(its[1][0]) / its[0][0], 1.3);
   EXPECT_GT(static_cast<double>(its[1][1]) / its[0][1], 1.5);
+}
+
+namespace {
+SolverOptions deflated(double tol, int maxiter, int block)
+{
+  SolverOptions o{tol, maxiter};
+  o.deflation_block = block;
+  return o;
+}
+}    // namespace
+
+// E = Z^T A Z assembled from the faces equals the product formed with the operator itself
+// (A applied to each block's indicator vector), with partial blocks and mixed conditions.
+TEST(Deflation, CoarseOperatorIsTheGalerkinProduct)
+{
+  const Grid g({10, 7, 5}, {0, 0, 0}, {1.0, 0.7, 0.4});
+  for (const auto &bc : {std::array<PressureBC, 6>{D, N, N, D, D, N}, kAllNeumann}) {
+    const PressureProblem p = make_problem(g, bc, blocky(g, 50.0));
+    const int B = 3;
+    BlockDeflation defl(p, B);
+    defl.set_coefficients(p);
+    const int bx = 4, by = 3, bz = 2;
+    ASSERT_EQ(defl.blocks(), bx * by * bz);
+    ASSERT_EQ(defl.unknowns(), defl.blocks() - (bc == kAllNeumann ? 1 : 0));
+    auto block_of = [&](int i, int j, int k) { return i / B + bx * (j / B + by * (k / B)); };
+    const Eigen::MatrixXd E = Eigen::MatrixXd(defl.coarse_operator());
+    double emax = E.cwiseAbs().maxCoeff(), worst = 0;
+    std::vector<double> z(g.cells()), az(g.cells());
+    for (int J = 0; J < defl.unknowns(); ++J) {
+      for (int k = 0; k < g.nz(); ++k)
+        for (int j = 0; j < g.ny(); ++j)
+          for (int i = 0; i < g.nx(); ++i) z[g.index(i, j, k)] = block_of(i, j, k) == J ? 1.0 : 0.0;
+      apply_pressure_operator(p, z.data(), az.data());
+      std::vector<double> col(defl.blocks(), 0.0);
+      for (int k = 0; k < g.nz(); ++k)
+        for (int j = 0; j < g.ny(); ++j)
+          for (int i = 0; i < g.nx(); ++i) col[block_of(i, j, k)] += az[g.index(i, j, k)];
+      for (int I = 0; I < defl.unknowns(); ++I) worst = std::max(worst, std::abs(E(I, J) - col[I]));
+    }
+    EXPECT_LT(worst, 1e-12 * emax);
+  }
+}
+
+TEST(Deflation, DeflatedFftReachesToleranceWithEveryBoundaryKind)
+{
+  const double tol = 1e-10;
+  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
+  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
+  const std::array<PressureBC, 6> all_dirichlet{D, D, D, D, D, D}, mixed3d{N, D, D, N, D, N};
+  struct Case {
+    Grid grid;
+    std::array<PressureBC, 6> bc;
+    int block;
+    std::string label;
+  };
+  for (const Case &cs : {Case{g2, kSceneBC, 8, "2D scene"}, Case{g2, kAllNeumann, 8, "2D all-Neumann"},
+                         Case{g2, all_dirichlet, 5, "2D all-Dirichlet"}, Case{g2, kAllNeumann, 64, "2D one block"},
+                         Case{g3, kSceneBC, 4, "3D scene"}, Case{g3, kAllNeumann, 4, "3D all-Neumann"},
+                         Case{g3, mixed3d, 3, "3D mixed"}}) {
+    const Coefficient block = blocky(cs.grid, 1e3);
+    const PressureProblem p = make_problem(cs.grid, cs.bc, [&](double x, double y, double z) {
+      return block(x, y, z) * (1.0 + 0.3 * std::sin(5 * x) * std::cos(3 * y + z));
+    });
+    const std::vector<double> b = random_vector(cs.grid.cells(), 3);
+    auto plain = make_pressure_solver("fft", {tol, 5000});
+    auto defl = make_pressure_solver("fft", deflated(tol, 5000, cs.block));
+    plain->set_operator(p);
+    defl->set_operator(p);
+    std::vector<double> x0(cs.grid.cells(), 0.0), x1(cs.grid.cells(), 0.0);
+    const int plain_iterations = plain->solve(b, x0).iterations;
+    const SolveStats s = defl->solve(b, x1);
+    EXPECT_TRUE(s.converged) << cs.label;
+    const double res = relative_residual(p, b, x1);
+    EXPECT_LT(res, tol) << cs.label;
+    EXPECT_NEAR(s.residual, res, 1e-3 * tol) << cs.label;
+    if (cs.bc == kAllNeumann) {
+      EXPECT_NEAR(mean(x1), 0.0, 1e-12 * norm(x1)) << cs.label;
+    }
+    double diff = 0;
+    for (std::size_t c = 0; c < x0.size(); ++c) diff = std::max(diff, std::abs(x1[c] - x0[c]));
+    EXPECT_LT(diff, 1e-6 * norm(x0) / std::sqrt(x0.size())) << cs.label;
+    std::printf("%s: fft %d, deflated %d iterations\n", cs.label.c_str(), plain_iterations, s.iterations);
+  }
+}
+
+// New coefficients at every step: E is rebuilt by set_operator (a stale E would still converge,
+// so check the coarse operator itself: it scales with the coefficients).
+TEST(Deflation, SetOperatorRebuildsTheCoarseOperator)
+{
+  const Grid g({24, 20, 1}, {0, 0, 0}, {1, 1, 1});
+  PressureProblem p = make_problem(g, kSceneBC, blocky(g, 100.0));
+  auto solver = make_pressure_solver("fft", deflated(1e-10, 2000, 4));
+  solver->set_operator(p);
+  const std::vector<double> b = random_vector(g.cells(), 8);
+  std::vector<double> x(g.cells(), 0.0);
+  solver->solve(b, x);
+  BlockDeflation d(p, 4);
+  d.set_coefficients(p);
+  const double e1 = Eigen::MatrixXd(d.coarse_operator()).trace();
+  for (auto *c : {&p.cx, &p.cy})
+    for (double &v : *c) v *= 7.0;
+  d.set_coefficients(p);
+  EXPECT_NEAR(Eigen::MatrixXd(d.coarse_operator()).trace(), 7.0 * e1, 1e-12 * 7.0 * e1);
+  solver->set_operator(p);
+  x.assign(g.cells(), 0.0);
+  const SolveStats s = solver->solve(b, x);
+  EXPECT_LT(relative_residual(p, b, x), 1e-10);
+  EXPECT_LT(s.iterations, 2000);
+}
+
+// Contrast 1e3 on a blocky field whose jumps do not line up with the deflation blocks
+// (8 coefficient blocks over 100 cells, deflation blocks of 4): deflation must not cost iterations.
+TEST(Deflation, NoMoreIterationsThanPlainFftAtContrast1e3)
+{
+  const Grid g({100, 100, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, blocky(g, 1e3));
+  const std::vector<double> b = random_vector(g.cells(), 4);
+  int its[2];
+  for (int d = 0; d < 2; ++d) {
+    auto solver = make_pressure_solver("fft", deflated(1e-10, 20000, d ? 4 : 0));
+    solver->set_operator(p);
+    std::vector<double> x(g.cells(), 0.0);
+    its[d] = solver->solve(b, x).iterations;
+    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+  }
+  RecordProperty("fft_iterations_100_contrast_1e3", its[0]);
+  RecordProperty("deflated_iterations_100_contrast_1e3", its[1]);
+  std::printf("100^2, contrast 1e3: fft %d, deflated (B = 4) %d iterations\n", its[0], its[1]);
+  EXPECT_LE(its[1], its[0]);
+}
+
+TEST(Deflation, NegativeBlockIsAConfigError)
+{
+  try {
+    make_pressure_solver("fft", deflated(1e-8, 10, -2));
+    FAIL() << "no error";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("deflation_block"), std::string::npos) << e.what();
+  }
 }

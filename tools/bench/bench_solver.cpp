@@ -1,5 +1,6 @@
 // Pressure solver benchmark: FFT-PCG vs Jacobi-PCG vs Eigen IC-PCG on the same problems.
 //
+// Also times deflated fft (fft-deflB) and Eigen's Jacobi-PCG (eigen-jacobi).
 // Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
 // scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
 // x0 = 0. The cell coefficient is log-uniform in [1, contrast], constant on B x B blocks of
@@ -34,7 +35,7 @@ namespace {
 struct Options {
   std::vector<int> grids{64, 128, 256, 512};
   std::vector<double> contrasts{10, 100, 1e3, 1e4};
-  std::vector<std::string> solvers{"fft", "jacobi", "eigen-ic"};
+  std::vector<std::string> solvers{"fft", "fft-defl4", "fft-defl8", "jacobi", "eigen-jacobi", "eigen-ic"};
   std::string field = "blocky";
   int blocks = 16;
   double tol = 1e-10;
@@ -47,9 +48,12 @@ void usage()
 {
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
-      "                    [--solvers fft,jacobi,eigen-ic,fft-diagonal,fft-transform]\n"
+      "                    [--solvers fft,fft-defl8,jacobi,eigen-jacobi,eigen-ic,fft-diagonal,fft-transform]\n"
       "                    [--field blocky|twovalue|random|smooth]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
+      "  fft-deflB: fft with deflation_block = B (diagonal scaling + B x B block deflation)\n"
+      "  fft-constant-deflB: constant scaling + B x B block deflation (comparison)\n"
+      "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
       "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal");
 }
@@ -158,8 +162,24 @@ PressureProblem make_problem(int n, double contrast, const Options &o)
   return p;
 }
 
+// fft-deflB: fft with deflation_block = B.
+bool is_fft(const std::string &name) { return name.rfind("fft", 0) == 0; }
+bool is_baseline(const std::string &name) { return name == "jacobi" || name == "eigen-jacobi" || name == "eigen-ic"; }
+
 std::unique_ptr<PressureSolver> make_solver(const std::string &name, const SolverOptions &so)
 {
+  if (name.rfind("fft-defl", 0) == 0) {
+    SolverOptions d = so;
+    d.deflation_block = std::atoi(name.c_str() + 8);
+    return make_pressure_solver("fft", d);
+  }
+  // Constant scaling with deflation (not what "fft" picks; kept for the comparison).
+  if (name.rfind("fft-constant-defl", 0) == 0) {
+    SolverOptions d = so;
+    d.deflation_block = std::atoi(name.c_str() + 17);
+    return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
+  }
+  if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
@@ -220,8 +240,9 @@ int main(int argc, char **argv)
                 o.cpu_clock ? "thread CPU time" : "wall time");
     std::printf("%6s %9s", "grid", "contrast");
     for (const auto &s : o.solvers) std::printf(" | %12s it %8s s", s.c_str(), "");
-    for (std::size_t s = 1; s < o.solvers.size(); ++s)
-      if (o.solvers[0] == "fft") std::printf(" | fft vs %s", o.solvers[s].c_str());
+    for (const auto &f : o.solvers)
+      for (const auto &base : o.solvers)
+        if (is_fft(f) && is_baseline(base)) std::printf(" | %s vs %s", f.c_str(), base.c_str());
     std::printf("\n");
     for (int n : o.grids)
       for (double contrast : o.contrasts) {
@@ -245,13 +266,14 @@ int main(int argc, char **argv)
           }
           std::fflush(stdout);
         }
-        for (std::size_t s = 1; s < res.size(); ++s)
-          if (o.solvers[0] == "fft") {
-            if (res[0].iterations >= 0 && res[s].iterations >= 0)
-              std::printf(" | %9.1fx", res[s].seconds / res[0].seconds);
-            else
-              std::printf(" | %10s", "-");
-          }
+        for (std::size_t f = 0; f < res.size(); ++f)
+          for (std::size_t s = 0; s < res.size(); ++s)
+            if (is_fft(o.solvers[f]) && is_baseline(o.solvers[s])) {
+              if (res[f].iterations >= 0 && res[s].iterations >= 0)
+                std::printf(" | %9.1fx", res[s].seconds / res[f].seconds);
+              else
+                std::printf(" | %10s", "-");
+            }
         std::printf("\n");
       }
   } catch (const std::exception &e) {

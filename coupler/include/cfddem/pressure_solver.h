@@ -43,6 +43,11 @@ void apply_pressure_operator(const PressureProblem &problem, const double *x, do
 struct SolverOptions {
   double tol = 1e-8;      // relative residual ||b - A x||_2 / ||b||_2 to reach
   int maxiter = 2000;     // iterations before SolverError
+  // "fft" only: 0 off (default); B >= 1 deflates with piecewise-constant vectors on blocks of
+  // B cells per axis (two-level balancing PCG, with the diagonal scaling of the FFT
+  // preconditioner; coupler/src/solver/README.md: helps on high-contrast piecewise-constant
+  // fields, costs on per-cell random ones). Ignored by the other solvers.
+  int deflation_block = 0;
 };
 
 struct SolveStats {

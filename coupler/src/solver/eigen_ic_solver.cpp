@@ -11,6 +11,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace cfddem {
 
@@ -18,16 +20,18 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-class EigenIcSolver : public PressureSolver {
+// Preconditioner: Eigen::IncompleteCholesky<double> ("eigen-ic") or
+// Eigen::DiagonalPreconditioner<double> ("eigen-jacobi", benchmark baseline).
+template <class Preconditioner> class EigenPcgSolver : public PressureSolver {
  public:
-  explicit EigenIcSolver(const SolverOptions &options) : options_(options) {}
-  std::string name() const override { return "eigen-ic"; }
+  EigenPcgSolver(const SolverOptions &options, std::string name) : options_(options), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
 
   void set_operator(const PressureProblem &problem) override
   {
     if (problem_.has_value())
       CFDDEM_CHECK(solver_detail::same_layout(*problem_, problem), ConfigError,
-                   "pressure solver eigen-ic: grid and boundary conditions are fixed by the first set_operator call");
+                   "pressure solver " << name_ << ": grid and boundary conditions are fixed by the first set_operator call");
     solver_detail::check_problem(problem);
     problem_ = problem;
     singular_ = solver_detail::all_neumann(problem);
@@ -36,19 +40,19 @@ class EigenIcSolver : public PressureSolver {
     cg_.setMaxIterations(options_.maxiter);
     cg_.compute(matrix_);
     CFDDEM_CHECK(cg_.info() == Eigen::Success, SolverError,
-                 "pressure solver eigen-ic: incomplete Cholesky factorisation failed");
+                 "pressure solver " << name_ << ": preconditioner set-up (incomplete Cholesky or diagonal) failed");
   }
 
   SolveStats solve(const std::vector<double> &b, std::vector<double> &x) override
   {
     const auto start = std::chrono::steady_clock::now();
-    CFDDEM_CHECK(problem_.has_value(), ConfigError, "pressure solver eigen-ic: solve before set_operator");
+    CFDDEM_CHECK(problem_.has_value(), ConfigError, "pressure solver " << name_ << ": solve before set_operator");
     const std::size_t n = problem_->grid.cells();
-    CFDDEM_CHECK(b.size() == n, ConfigError, "pressure solver eigen-ic: b has " << b.size() << " values, grid has " << n << " cells");
+    CFDDEM_CHECK(b.size() == n, ConfigError, "pressure solver " << name_ << ": b has " << b.size() << " values, grid has " << n << " cells");
     if (x.empty()) x.assign(n, 0.0);
-    CFDDEM_CHECK(x.size() == n, ConfigError, "pressure solver eigen-ic: x has " << x.size() << " values, grid has " << n << " cells");
-    solver_detail::check_finite("eigen-ic", "b", b.data(), n);
-    solver_detail::check_finite("eigen-ic", "initial x", x.data(), n);
+    CFDDEM_CHECK(x.size() == n, ConfigError, "pressure solver " << name_ << ": x has " << x.size() << " values, grid has " << n << " cells");
+    solver_detail::check_finite(name_.c_str(), "b", b.data(), n);
+    solver_detail::check_finite(name_.c_str(), "initial x", x.data(), n);
     std::vector<double> rhs = b;
     if (singular_) {
       solver_detail::project_zero_mean(rhs);
@@ -74,7 +78,7 @@ class EigenIcSolver : public PressureSolver {
       iterations += static_cast<int>(cg_.iterations());
       residual = (bv - matrix_ * xv).norm() / bnorm;
       CFDDEM_CHECK(std::isfinite(residual), SolverError,
-                   "pressure solver eigen-ic: residual became " << residual << " after " << iterations << " iterations");
+                   "pressure solver " << name_ << ": residual became " << residual << " after " << iterations << " iterations");
       if (residual <= options_.tol || iterations >= options_.maxiter) break;
     }
     if (singular_) solver_detail::project_zero_mean(x);
@@ -83,7 +87,7 @@ class EigenIcSolver : public PressureSolver {
     stats.converged = residual <= options_.tol;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     CFDDEM_CHECK(stats.converged, SolverError,
-                 "pressure solver eigen-ic: no convergence after " << iterations << " iterations, residual "
+                 "pressure solver " << name_ << ": no convergence after " << iterations << " iterations, residual "
                                                                   << residual << " > tol " << options_.tol);
     return stats;
   }
@@ -121,18 +125,24 @@ class EigenIcSolver : public PressureSolver {
   }
 
   SolverOptions options_;
+  std::string name_;
   std::optional<PressureProblem> problem_;
   bool singular_ = false;
   std::vector<Eigen::Triplet<double>> triplets_;
   SparseMatrix matrix_;
-  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg_;
+  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
 };
 
 }    // namespace
 
 std::unique_ptr<PressureSolver> make_eigen_ic_solver(const SolverOptions &options)
 {
-  return std::make_unique<EigenIcSolver>(options);
+  return std::make_unique<EigenPcgSolver<Eigen::IncompleteCholesky<double>>>(options, "eigen-ic");
+}
+
+std::unique_ptr<PressureSolver> make_eigen_jacobi_solver(const SolverOptions &options)
+{
+  return std::make_unique<EigenPcgSolver<Eigen::DiagonalPreconditioner<double>>>(options, "eigen-jacobi");
 }
 
 }    // namespace cfddem

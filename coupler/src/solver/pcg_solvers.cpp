@@ -4,6 +4,7 @@
 
 #include "cfddem/errors.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -79,6 +80,10 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
   // CG runs on the recursively updated residual; when it reports convergence the true
   // residual is checked and, if round-off made them drift apart, CG restarts from it.
   while (rnorm > target && it < options_.maxiter) {
+    if (correct_start(r, xp)) {
+      rnorm = true_residual();
+      if (!(rnorm > target)) break;
+    }
     double rz = precondition_projected();
     for (std::size_t c = 0; c < n; ++c) p[c] = z[c];
     while (true) {
@@ -146,7 +151,14 @@ void FftPcgSolver::prepare(bool first_call)
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);
+    if (options_.deflation_block > 0) {
+      deflation_ = std::make_unique<BlockDeflation>(*problem_, options_.deflation_block);
+      az_.resize(n);
+      qr_.resize(n);
+      pr_.resize(n);
+    }
   }
+  if (deflation_) deflation_->set_coefficients(*problem_);
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
   } else {
@@ -158,8 +170,35 @@ void FftPcgSolver::prepare(bool first_call)
 
 double FftPcgSolver::precondition(const double *r, double *z)
 {
-  if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), r, z);
-  return poisson_->apply(r, z, inverse_cbar_);
+  auto smooth = [&](const double *in, double *out) {
+    return scaling_ == Scaling::Diagonal ? poisson_->apply_scaled(scale_.data(), in, out)
+                                         : poisson_->apply(in, out, inverse_cbar_);
+  };
+  if (!deflation_) return smooth(r, z);
+  // Balancing form z = Q r + P^T M^-1 P r (P = I - A Q): symmetric positive definite for any
+  // SPD M, so CG stays safe under round-off (the cheaper A-DEF2 form broke down on two-valued
+  // fields at contrast 1e4, README).
+  const std::size_t n = az_.size();
+  double *q = qr_.data(), *t = az_.data(), *s = pr_.data();
+  std::fill(qr_.begin(), qr_.end(), 0.0);
+  deflation_->add_coarse_correction(r, q);
+  apply_pressure_operator(*problem_, q, t);
+  for (std::size_t c = 0; c < n; ++c) t[c] = r[c] - t[c];
+  smooth(t, s);
+  apply_pressure_operator(*problem_, s, t);
+  for (std::size_t c = 0; c < n; ++c) {
+    z[c] = q[c] + s[c];
+    t[c] = -t[c];
+  }
+  deflation_->add_coarse_correction(t, z);
+  return dot(r, z, n);
+}
+
+bool FftPcgSolver::correct_start(const double *r, double *x)
+{
+  if (!deflation_) return false;
+  deflation_->add_coarse_correction(r, x);
+  return true;
 }
 
 }    // namespace cfddem

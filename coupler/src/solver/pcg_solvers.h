@@ -4,6 +4,7 @@
 
 #include "cfddem/pressure_solver.h"
 
+#include "solver/deflation.h"
 #include "solver/fft_poisson.h"
 
 #include <memory>
@@ -25,6 +26,8 @@ class PcgPressureSolver : public PressureSolver {
   virtual void prepare(bool first_call) = 0;
   // z = M^-1 r; returns r.z (computed in the same pass).
   virtual double precondition(const double *r, double *z) = 0;
+  // Given r = b - A x at the start of a CG cycle, may improve x (returns true if it did).
+  virtual bool correct_start(const double *, double *) { return false; }
 
   SolverOptions options_;
   std::optional<PressureProblem> problem_;
@@ -58,6 +61,9 @@ class JacobiPcgSolver : public PcgPressureSolver {
 //     iterations for smooth coefficients, but across a jump of c the scaled smooth modes jump
 //     too and kappa grows like 1/h (measured: README): kept for that comparison only.
 // Both are exact (one iteration) for constant coefficients.
+// options.deflation_block = B > 0 adds the block coarse space of solver/deflation.h as the
+// balancing two-level preconditioner z = Q r + P^T M^-1 P r, P = I - A Q (two more operator
+// products and two coarse solves per iteration), with the start x += Q (b - A x).
 class FftPcgSolver : public PcgPressureSolver {
  public:
   enum class Scaling { Constant, Diagonal };
@@ -71,6 +77,7 @@ class FftPcgSolver : public PcgPressureSolver {
  protected:
   void prepare(bool first_call) override;
   double precondition(const double *r, double *z) override;
+  bool correct_start(const double *r, double *x) override;
 
  private:
   Scaling scaling_;
@@ -79,9 +86,14 @@ class FftPcgSolver : public PcgPressureSolver {
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
+  std::unique_ptr<BlockDeflation> deflation_;
+  std::vector<double> az_, qr_, pr_;
 };
 
 std::unique_ptr<PressureSolver> make_eigen_ic_solver(const SolverOptions &options);
+// Eigen::ConjugateGradient with its DiagonalPreconditioner on the assembled matrix: the
+// design's Jacobi baseline (benchmark only, not a selectable name).
+std::unique_ptr<PressureSolver> make_eigen_jacobi_solver(const SolverOptions &options);
 
 }    // namespace cfddem
 
