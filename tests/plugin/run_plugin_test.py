@@ -155,8 +155,7 @@ def main():
     if lmp_cfddem:
         env.pop("LD_DEBUG")
         with tempfile.TemporaryDirectory() as work:
-            rc2, out2, _ = run([lmp_cfddem, "-in", inp, "-var", "plugin", "none",
-                                "-log", "none"], env, work)
+            rc2, out2, _ = run([lmp_cfddem, "-in", inp, "-log", "none"], env, work)
         check(rc2 == 0, "lmp_cfddem on the same input exits 0")
         rows2 = thermo_rows(out2)
         same = len(rows2) == len(rows) and all(

@@ -26,7 +26,6 @@ ExternalProject_Add(lammps_plugin
   SOURCE_SUBDIR cmake
   BINARY_DIR ${_plugin_lammps_dir}
   CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release
-             -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER}
              -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
              -DBUILD_SHARED_LIBS=ON -DBUILD_MPI=ON -DBUILD_OMP=OFF
              -DLAMMPS_SIZES=smallbig -DLAMMPS_EXCEPTIONS=OFF -DLAMMPS_MACHINE=
