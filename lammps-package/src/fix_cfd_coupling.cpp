@@ -75,7 +75,7 @@ int axis_from_name(const char *name)
 const char *const kAxisNames[] = {"x", "y", "z"};
 
 constexpr double kRestartMagic = 4.0416e7;    // marks a cfd/coupling restart record
-constexpr int kRestartVersion = 1;
+constexpr int kRestartVersion = 2;    // 2: per-atom non-fluid force sums
 
 }    // namespace
 
@@ -122,6 +122,7 @@ FixCfdCoupling::~FixCfdCoupling()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(fluid_force_);
+  memory->destroy(other_force_);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -433,7 +434,7 @@ void FixCfdCoupling::parse(int narg, char **arg)
 
 int FixCfdCoupling::setmask()
 {
-  return POST_FORCE | POST_RUN;
+  return POST_FORCE | END_OF_STEP | POST_RUN;
 }
 
 void FixCfdCoupling::init()
@@ -567,6 +568,23 @@ void FixCfdCoupling::post_force(int)
   time_apply_ += MPI_Wtime() - t0;
 }
 
+// The non-fluid force of the step: f after every fix's post_force (and after
+// final_integrate, which reads f but does not change it) minus our own fluid force. This is
+// the force the integrator actually applied besides ours, whatever the fix order: a fix
+// setforce 0 after this one gives -fluid force (held: the full drag next interval), one
+// before it gives 0 (the particle moves freely under the drag, as it does in the DEM).
+void FixCfdCoupling::end_of_step()
+{
+  const double *const *f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i)
+    if (mask[i] & groupbit) {
+      for (int a = 0; a < 3; ++a) other_force_[i][a] += f[i][a] - fluid_force_[i][a];
+      other_force_[i][3] += 1;
+    }
+}
+
 void FixCfdCoupling::fluid_step()
 {
   double t0 = MPI_Wtime();
@@ -582,6 +600,8 @@ void FixCfdCoupling::fluid_step()
     coupler_->set_inlet_value(static_cast<cfddem::Face>(f), u);
   }
   gather_particles();
+  // A new interval: the sums start again (other_ holds the means of the last one).
+  for (int i = 0; i < atom->nlocal; ++i) other_force_[i][0] = other_force_[i][1] = other_force_[i][2] = other_force_[i][3] = 0;
   double t1 = MPI_Wtime();
   time_gather_ += t1 - t0;
 
@@ -602,8 +622,10 @@ void FixCfdCoupling::fluid_step()
   try {
     // Only a bed the DEM holds fixed may use the plain beta (mass = nullptr): a mobile
     // particle given it overshoots once beta dt/m > 1, even if it did not move last interval.
+    // The mean non-fluid force of the last interval makes the drag the exact interval mean
+    // for a bed held by contacts (full beta), as for a free particle (coupler.h).
     coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(),
-                            frozen_ ? nullptr : mass_.data(), moved);
+                            frozen_ ? nullptr : mass_.data(), moved, frozen_ ? nullptr : other_.data());
     coupler_->advance(every_ * update->dt);
     coupler_->particle_forces(force_.data());
   } catch (const std::exception &e) {
@@ -654,7 +676,7 @@ void FixCfdCoupling::fluid_step()
 // All particles of the group on every rank, in atom-tag order: x, v, radius, mass.
 void FixCfdCoupling::gather_particles()
 {
-  constexpr int kRecord = 9;    // tag, x[3], v[3], radius, mass
+  constexpr int kRecord = 12;    // tag, x[3], v[3], radius, mass, mean non-fluid force[3]
   const double *const *x = atom->x;
   const double *const *v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -678,6 +700,8 @@ void FixCfdCoupling::gather_particles()
     rec[6] = v[i][2];
     rec[7] = radius[i];
     rec[8] = rmass[i];
+    const double *o = other_force_[i];
+    for (int a = 0; a < 3; ++a) rec[9 + a] = o[3] > 0 ? o[a] / o[3] : 0.0;
   }
   const int nprocs = comm->nprocs;
   counts_.assign(nprocs, 0);
@@ -714,6 +738,7 @@ void FixCfdCoupling::gather_particles()
   v_.resize(3 * static_cast<size_t>(n));
   radius_.resize(n);
   mass_.resize(n);
+  other_.resize(3 * static_cast<size_t>(n));
   std::vector<tagint> tags(n);
   for (int r = 0; r < n; ++r) {
     const double *rec = &recv_[kRecord * static_cast<size_t>(r)];
@@ -722,6 +747,7 @@ void FixCfdCoupling::gather_particles()
     for (int a = 0; a < 3; ++a) {
       x_[3 * s + a] = rec[1 + a];
       v_[3 * s + a] = rec[4 + a];
+      other_[3 * s + a] = rec[9 + a];
     }
     radius_[s] = rec[7];
     mass_[s] = rec[8];
@@ -856,9 +882,9 @@ void FixCfdCoupling::restart(char *raw)
 
 double FixCfdCoupling::memory_usage()
 {
-  double bytes = 3.0 * atom->nmax * sizeof(double);
+  double bytes = 7.0 * atom->nmax * sizeof(double);
   bytes += (x_.capacity() + v_.capacity() + radius_.capacity() + mass_.capacity() +
-            force_.capacity() + previous_x_.capacity() + previous_radius_.capacity() +
+            force_.capacity() + other_.capacity() + previous_x_.capacity() + previous_radius_.capacity() +
             send_.capacity() + recv_.capacity()) *
       sizeof(double);
   return bytes;
@@ -867,6 +893,7 @@ double FixCfdCoupling::memory_usage()
 void FixCfdCoupling::grow_arrays(int nmax)
 {
   memory->grow(fluid_force_, nmax, 3, "cfd/coupling:fluid_force");
+  memory->grow(other_force_, nmax, 4, "cfd/coupling:other_force");
   array_atom = fluid_force_;
 }
 
@@ -875,11 +902,13 @@ void FixCfdCoupling::copy_arrays(int i, int j, int)
   fluid_force_[j][0] = fluid_force_[i][0];
   fluid_force_[j][1] = fluid_force_[i][1];
   fluid_force_[j][2] = fluid_force_[i][2];
+  for (int a = 0; a < 4; ++a) other_force_[j][a] = other_force_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
 {
   fluid_force_[i][0] = fluid_force_[i][1] = fluid_force_[i][2] = 0;
+  for (int a = 0; a < 4; ++a) other_force_[i][a] = 0;
 }
 
 int FixCfdCoupling::pack_exchange(int i, double *buf)
@@ -887,7 +916,8 @@ int FixCfdCoupling::pack_exchange(int i, double *buf)
   buf[0] = fluid_force_[i][0];
   buf[1] = fluid_force_[i][1];
   buf[2] = fluid_force_[i][2];
-  return 3;
+  for (int a = 0; a < 4; ++a) buf[3 + a] = other_force_[i][a];
+  return 7;
 }
 
 int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
@@ -895,16 +925,18 @@ int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
   fluid_force_[nlocal][0] = buf[0];
   fluid_force_[nlocal][1] = buf[1];
   fluid_force_[nlocal][2] = buf[2];
-  return 3;
+  for (int a = 0; a < 4; ++a) other_force_[nlocal][a] = buf[3 + a];
+  return 7;
 }
 
 int FixCfdCoupling::pack_restart(int i, double *buf)
 {
-  buf[0] = 4;    // count first: other fixes skip this record by it
+  buf[0] = 8;    // count first: other fixes skip this record by it
   buf[1] = fluid_force_[i][0];
   buf[2] = fluid_force_[i][1];
   buf[3] = fluid_force_[i][2];
-  return 4;
+  for (int a = 0; a < 4; ++a) buf[4 + a] = other_force_[i][a];
+  return 8;
 }
 
 void FixCfdCoupling::unpack_restart(int nlocal, int nth)
@@ -915,15 +947,16 @@ void FixCfdCoupling::unpack_restart(int nlocal, int nth)
   ++m;
   fluid_force_[nlocal][0] = extra[nlocal][m++];
   fluid_force_[nlocal][1] = extra[nlocal][m++];
-  fluid_force_[nlocal][2] = extra[nlocal][m];
+  fluid_force_[nlocal][2] = extra[nlocal][m++];
+  for (int a = 0; a < 4; ++a) other_force_[nlocal][a] = extra[nlocal][m++];
 }
 
 int FixCfdCoupling::size_restart(int)
 {
-  return 4;
+  return 8;
 }
 
 int FixCfdCoupling::maxsize_restart()
 {
-  return 4;
+  return 8;
 }

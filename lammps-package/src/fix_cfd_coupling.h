@@ -57,6 +57,7 @@ class FixCfdCoupling : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void end_of_step() override;
   void post_run() override;
   double compute_vector(int) override;
 
@@ -103,13 +104,16 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
   double **fluid_force_ = nullptr;               // per-atom force of the last fluid step (N)
+  // Per atom: sum over the DEM steps since the last fluid step of the non-fluid force
+  // (f at end_of_step minus fluid_force_, N) and the number of steps summed.
+  double **other_force_ = nullptr;
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
   long momentum_iterations_before_ = 0;          // coupler counter before the last fluid step
 
   // Gathered particles of the group in atom-tag order (identical on every rank).
-  std::vector<double> x_, v_, radius_, mass_, force_;
+  std::vector<double> x_, v_, radius_, mass_, force_, other_;
   std::vector<double> previous_x_, previous_radius_;
   std::vector<tagint> previous_tags_;
   // This rank's group atoms at the last gather: local index and position in tag order.
