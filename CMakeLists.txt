@@ -19,7 +19,7 @@ endif()
 option(CFDDEM_BUILD_TESTS "Build the GoogleTest suites and register them with ctest" ON)
 option(CFDDEM_BUILD_LAMMPS_PACKAGE "Build the LAMMPS package and lmp_cfddem" ON)
 option(CFDDEM_NATIVE "Compile with -march=native" OFF)
-option(CFDDEM_PLUGIN_TEST "Add the optional ctest that builds LAMMPS with PLUGIN and loads our plugin (~4 min)" OFF)
+option(CFDDEM_PLUGIN_TEST "Add the optional ctest that builds LAMMPS with PLUGIN and GRANULAR and loads our plugin (a LAMMPS build: minutes)" OFF)
 set(CFDDEM_LAMMPS_SOURCE_DIR "" CACHE PATH
     "LAMMPS src/ folder of the same version as the installed liblammps (internal headers)")
 
