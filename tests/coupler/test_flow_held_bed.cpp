@@ -24,10 +24,11 @@ const double kD = 0.457 * kH;             // 8 particles per cell: solid fractio
 const double kDt = 1e-4;                  // coupling interval (s); beta dt/m ~ 4 here
 const double kU = 1e-3;                   // superficial inflow (m/s)
 
-CouplerConfig held_config(const std::string &rheology)
+CouplerConfig held_config(const std::string &rheology, bool gradp = false)
 {
   const Grid g({8, 3, 3}, {0, 0, 0}, {8 * kH, 3 * kH, 3 * kH});
   CouplerConfig cfg = flowtest::channel(g, kU);
+  cfg.force_gradp = gradp;
   if (rheology == "newtonian")
     cfg.rheology = RheologyParams{"newtonian", 3.0};    // Pa s
   else
@@ -40,9 +41,9 @@ enum class Hold { Frozen, Reaction, HeldBetaEff };
 // Inlet pressure after each step (Pa). Frozen: mass = nullptr (plain beta). Reaction: mobile
 // particles given F = -D of the last interval, kept at rest. HeldBetaEff: the same particles
 // at rest but no other force passed (the old scheme).
-std::vector<double> run(const std::string &rheology, Hold hold, int steps)
+std::vector<double> run(const std::string &rheology, Hold hold, int steps, bool gradp = false)
 {
-  const CouplerConfig cfg = held_config(rheology);
+  const CouplerConfig cfg = held_config(rheology, gradp);
   flowtest::Lattice L = flowtest::lattice(cfg.grid, 2, kD);
   Coupler fluid(cfg);
   std::vector<double> f(L.x.size(), 0.0), other(L.x.size(), 0.0), p;
@@ -102,6 +103,19 @@ TEST(HeldBed, ReactionHeldBedReachesTheFrozenPressurePowerLaw)
               old.back() / frozen.back());
   EXPECT_NEAR(held.back() / frozen.back(), 1.0, 1e-2);
   EXPECT_LT(old.back() / frozen.back(), 0.9);
+}
+
+// With gradp the toy holds the particles against drag + gradp (F = -f, f the whole fluid
+// force): the gradp part held by F counts in F_nd, so D still reaches the full beta.
+TEST(HeldBed, ReactionHeldBedReachesTheFrozenPressureWithGradp)
+{
+  const int steps = 80;
+  const auto frozen = run("powerlaw", Hold::Frozen, steps, true), held = run("powerlaw", Hold::Reaction, steps, true);
+  std::printf("inlet pressure (Pa), guar, drag + gradp:\n");
+  print("frozen", frozen);
+  print("F = -f", held);
+  std::printf("  held / frozen %.6f\n", held.back() / frozen.back());
+  EXPECT_NEAR(held.back() / frozen.back(), 1.0, 1e-2);
 }
 
 // A free particle (no other force): passing zeros is bit-identical to passing nothing, and the

@@ -49,6 +49,16 @@ inline void held_drag_offset(double beta, double beta_eff, const double F[3], do
   for (int k = 0; k < 3; ++k) out[k] = hold * F[k];
 }
 
+// The part of a state-dependent fluid force component f_fl (gradp, viscous) that the other
+// force component f_o (contacts, N) holds: f_fl where f_o opposes it by at least as much, 0 where
+// f_o does not oppose it, else -f_o (the held part). A held bed (f_o = -D - f_fl) thus counts
+// f_fl fully, a free particle (f_o = 0) not at all.
+inline double held_fluid_force(double f_o, double f_fl)
+{
+  if (f_o * f_fl >= 0) return 0.0;
+  return std::abs(f_o) >= std::abs(f_fl) ? f_fl : -f_o;
+}
+
 // Interval-mean drag D = beta_eff (u - v0) - offset, offset from held_drag_offset.
 inline void interval_mean_drag(double beta_eff, const double u[3], const double v[3], const double offset[3],
                                double f[3])

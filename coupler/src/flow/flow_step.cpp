@@ -168,8 +168,12 @@ void Coupler::Impl::drag_coefficients(double dt)
   up.resize(3 * static_cast<std::size_t>(np));
   ap.resize(np);
   q.resize(4 * static_cast<std::size_t>(np));
-  // Non-drag force on each particle over the last interval, F_nd = the DEM's other force +
-  // the gradp, viscous and buoyancy forces of the last state (only mobile particles use it).
+  // Non-drag force on each particle over the last interval (only mobile particles use it):
+  // F_nd = F_o + the part of F_fl that F_o holds, F_o = the DEM's other force + buoyancy,
+  // F_fl = gradp + viscous of the last state (held_fluid_force, particle_forces.h). Taking F_fl
+  // whole would put the lagged pressure gradient explicitly into the drag and destabilise
+  // mobile beds (a rattling bed grows 2.4-fold in 20 steps, coupler_test_flow_mobile_bed); a
+  // bed held by contacts (F_o = -D - F_fl) still gets F_nd = -D exactly.
   std::vector<double> fnd;
   if (have_mass) {
     fnd.assign(3 * static_cast<std::size_t>(np), 0.0);
@@ -185,7 +189,11 @@ void Coupler::Impl::drag_coefficients(double dt)
         if (gp) pressure_gradient_force(V, &gpp[3 * i], fg);
         if (vs) viscous_force(V, &dtp[3 * i], fv);
         if (cfg.force_buoyancy) buoyancy_force(cfg.density, V, cfg.gravity.data(), fb);
-        for (int k = 0; k < 3; ++k) fnd[3 * i + k] += fg[k] + fv[k] + fb[k];
+        for (int k = 0; k < 3; ++k) {
+          double &F = fnd[3 * i + k];
+          F += fb[k];
+          F += held_fluid_force(F, fg[k] + fv[k]);
+        }
       }
     }
   }

@@ -1,0 +1,78 @@
+// fix cfd/coupling: a mobile bed held by the DEM gets the full drag (coupler/README.md, "Drag
+// over the interval"). Dense guar bed (lattice 2 mm, void fraction 0.476, beta dt_CFD/m ~ 4):
+// the inlet pressure of a bed held by fix setforce 0 0 0 AFTER the coupling fix, or by stiff
+// springs (fix spring/self), must approach the frozen bed's (plain beta), which the old held
+// beta_eff (u - v) missed by half (965 vs 1787 Pa). A setforce BEFORE the coupling fix zeroes
+// the other forces only: the particles then move freely under the drag.
+#include "fix_cfd_coupling.h"
+#include "helpers/lammps_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+using cfddem_test::LammpsInstance;
+
+namespace {
+
+const char *kBed = "units si\n"
+                   "atom_style sphere\n"
+                   "atom_modify map array\n"
+                   "boundary f f f\n"
+                   "region box block 0 0.024 0 0.012 0 0.012 units box\n"
+                   "create_box 1 box\n"
+                   "lattice sc 0.002 origin 0.5 0.5 0.5\n"
+                   "create_atoms 1 region box\n"
+                   "set type 1 diameter 0.002 density 2650\n"
+                   "timestep 1e-5\n";
+
+std::string coupling(bool frozen)
+{
+  return std::string("fix cfd all cfd/coupling every 10 grid 4 2 2 density 1000 rheology powerlaw 11 0.41 "
+                     "drag powerlaw forces drag inlet xhi velocity 1e-3 outlet xlo frozen ") +
+         (frozen ? "yes\n" : "no\n");
+}
+
+// Inlet pressure (Pa) after `steps` DEM steps with the given fixes before/after the coupling fix.
+double inlet_pressure(const std::string &before, bool frozen, const std::string &after, int steps)
+{
+  LammpsInstance lmp;
+  lmp.commands(kBed);
+  lmp.commands(before + coupling(frozen) + after);
+  lmp.command("run " + std::to_string(steps) + " post no");
+  return lmp.equal("f_cfd[1]");
+}
+
+}    // namespace
+
+TEST(FixCfdCouplingHeld, BedHeldBySetforceGetsTheFrozenPressure)
+{
+  const double frozen = inlet_pressure("", true, "", 400);
+  const double held = inlet_pressure("fix nve all nve/sphere\n", false, "fix hold all setforce 0 0 0\n", 400);
+  std::printf("inlet pressure: frozen yes %.6g Pa, held by setforce after the fix %.6g Pa (ratio %.5f)\n", frozen,
+              held, held / frozen);
+  EXPECT_GT(frozen, 1000);
+  EXPECT_NEAR(held / frozen, 1.0, 1e-2);
+}
+
+TEST(FixCfdCouplingHeld, BedHeldBySpringsGetsTheFrozenPressure)
+{
+  const double frozen = inlet_pressure("", true, "", 600);
+  const double held = inlet_pressure("fix nve all nve/sphere\n", false,
+                                     "fix hold all spring/self 2000\nfix damp all viscous 0.05\n", 600);
+  std::printf("inlet pressure: frozen yes %.6g Pa, held by spring/self 2000 N/m %.6g Pa (ratio %.5f)\n", frozen,
+              held, held / frozen);
+  EXPECT_NEAR(held / frozen, 1.0, 2e-2);
+}
+
+// setforce before the coupling fix: the fluid force is the only force, so the bed is carried
+// along (free particles, beta_eff) and the inlet pressure falls far below the held value.
+TEST(FixCfdCouplingHeld, SetforceBeforeTheFixLeavesTheBedFree)
+{
+  const double frozen = inlet_pressure("", true, "", 400);
+  const double free_bed = inlet_pressure("fix hold all setforce 0 0 0\nfix nve all nve/sphere\n", false, "", 400);
+  std::printf("inlet pressure: frozen yes %.6g Pa, setforce before the fix (free bed) %.6g Pa\n", frozen, free_bed);
+  EXPECT_LT(free_bed, 0.5 * frozen);
+}
