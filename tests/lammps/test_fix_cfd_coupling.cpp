@@ -191,10 +191,15 @@ TEST(FixCfdCoupling, TerminalVelocityOfTheDragLaw)
   const auto drag = cfddem::make_drag("difelice");
   const double dt_c = fix->coupling_interval() * lmp.lmp()->update->dt;
   const double weight = (mass - rho_f * volume) * g;
+  // The held drag is the interval mean under the other force (gravity, passed by the fix):
+  // at terminal velocity D = beta_eff w + (1 - beta_eff/beta) weight = weight, i.e. the drag
+  // law's own beta(w) w = weight (beta_eff alone settled at beta_eff(w) w = weight, too fast).
   auto excess = [&](double w) {
     const double beta = drag->beta({w, alpha, d, rho_f}, *rheology);
-    return cfddem::effective_drag_coefficient(beta, mass, dt_c) * w - weight;
+    return beta * w - weight;
   };
+  const double beta_dt_m = drag->beta({3.6e-3, alpha, d, rho_f}, *rheology) * dt_c / mass;
+  std::printf("beta dt_CFD/m = %.4f at the settling slip\n", beta_dt_m);
   double lo = 0, hi = 1;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
