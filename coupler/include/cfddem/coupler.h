@@ -148,9 +148,10 @@ class Coupler {
   // particle_forces()); nullptr means zero. The drag of the next interval is the exact
   // interval mean under a constant other force F (coupler/README.md, "Drag over the interval"),
   //   D = beta_eff (u - v) - (1 - beta_eff/beta) F_nd,
-  // with F_nd = other_force + the non-drag fluid forces (gradp, viscous, buoyancy) of the last
-  // interval: a free particle (F = 0) gets beta_eff (u - v), a particle held by contacts
-  // (F_nd = -D) the full beta (u - v). The fluid takes exactly -D. Immobile particles
+  // with F_nd = other_force + buoyancy + the part of the gradp and viscous forces of the last
+  // state that other_force holds (held_fluid_force in particle_forces.h): a free particle
+  // (F = 0) gets beta_eff (u - v), a particle held by contacts (F_nd = -D) the full
+  // beta (u - v). The fluid takes exactly -D. Immobile particles
   // (mass == nullptr: beta_eff = beta) ignore it.
   // Throws ConfigError if a particle diameter exceeds a cell size or other_force is not finite.
   void set_particles(int n, const double *x, const double *v, const double *radius,
