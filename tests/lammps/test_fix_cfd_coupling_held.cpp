@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 using cfddem_test::LammpsInstance;
 
@@ -75,4 +76,45 @@ TEST(FixCfdCouplingHeld, SetforceBeforeTheFixLeavesTheBedFree)
   const double free_bed = inlet_pressure("fix hold all setforce 0 0 0\nfix nve all nve/sphere\n", false, "", 400);
   std::printf("inlet pressure: frozen yes %.6g Pa, setforce before the fix (free bed) %.6g Pa\n", frozen, free_bed);
   EXPECT_LT(free_bed, 0.5 * frozen);
+}
+
+// A restart in the middle of a coupling interval (step 25, every 10) of a spring-held bed: the
+// per-atom sums of the non-fluid force (which vary every step here) go into the restart file,
+// so the continuation is bit-identical. Without them the inlet pressure at step 30 differs
+// (measured 1359.80 vs 1345.53 Pa with the sums zeroed on read).
+TEST(FixCfdCouplingHeld, MidIntervalRestartKeepsTheForceSums)
+{
+  const std::string dir = cfddem_test::make_temp_dir("cfd_held_restart_");
+  const std::string restart = dir + "/held.restart";
+  const std::string fixes = "fix nve all nve/sphere\n" + coupling(false) + "fix hold all spring/self 2000\n";
+  auto record = [](LammpsInstance &lmp, std::vector<double> &p) {
+    for (int k = 0; k < 4; ++k) {
+      lmp.command("run 10 post no");
+      p.push_back(lmp.equal("f_cfd[1]"));
+    }
+  };
+  std::vector<double> straight, restarted;
+  {
+    LammpsInstance lmp;
+    lmp.commands(kBed);
+    lmp.commands(fixes);
+    lmp.command("run 25 post no");
+    record(lmp, straight);
+  }
+  {
+    LammpsInstance lmp;
+    lmp.commands(kBed);
+    lmp.commands(fixes);
+    lmp.command("run 25 post no");
+    lmp.command("write_restart " + restart);
+  }
+  {
+    LammpsInstance lmp;
+    lmp.command("read_restart " + restart);
+    lmp.commands(fixes);
+    record(lmp, restarted);
+  }
+  ASSERT_EQ(straight.size(), restarted.size());
+  for (size_t k = 0; k < straight.size(); ++k) EXPECT_EQ(straight[k], restarted[k]) << "after step " << 35 + 10 * k;
+  EXPECT_GT(straight.back(), 1000);
 }
