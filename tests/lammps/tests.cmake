@@ -1,5 +1,5 @@
 # ctest entries of the LAMMPS side that are not GoogleTest executables: the library-call
-# examples, lmp_cfddem's command line (-h, -restart2data) and the reduced demo scene.
+# examples, lmp_cfddem's command line (-h, -restart2data), the demo and the bonded-shear scene.
 # Included from tests/CMakeLists.txt; add mpirun entries in their own section below.
 if(NOT CFDDEM_BUILD_LAMMPS_PACKAGE)
   return()
@@ -33,13 +33,24 @@ grep -q '^Velocities' bonded.data && rm -rf $d" ${_lmp} ${_inputs}/packing)
 set_tests_properties(lammps_lmp_help_lists_styles lammps_lmp_restart2data PROPERTIES
                      ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 120)
 
-# ---- demo scene, reduced (scale 0.5: about 220 particles) ----------------------------------
+# ---- DEM-only bonded shear scene, reduced (scale 0.5: about 220 particles) ----------------
 # Runs to the end with the servo walls, bonding and loading, and breaks bonds.
-add_test(NAME lammps_demo_reduced
+add_test(NAME lammps_bonded_shear_reduced
          COMMAND sh -c "d=$(mktemp -d) && cd $d && \
-\"$0\" -in \"$1/in.demo\" -var inputdir \"$1\" -var scale 0.5 -screen none && \
+\"$0\" -in \"$1/in.bonded_shear\" -var inputdir \"$1\" -var scale 0.5 -screen none && \
 /usr/bin/python3 \"$2\" log.lammps && rm -rf $d"
                  ${_lmp} ${_inputs}/demo ${CMAKE_SOURCE_DIR}/tools/summarize_log.py)
-set_tests_properties(lammps_demo_reduced PROPERTIES
+set_tests_properties(lammps_bonded_shear_reduced PROPERTIES
                      ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "summary: bonds broken [1-9]")
+
+# ---- the demo of tools/cfddem run (fluid injection), shortened ------------------------------
+# The summary must report a positive peak injection pressure and the run must end normally.
+add_test(NAME lammps_demo_injection_short
+         COMMAND sh -c "d=$(mktemp -d) && cd $d && \
+\"$0\" -in \"$1/in.demo\" -var inputdir \"$1\" -var t_inject 0.1 -screen none && \
+/usr/bin/python3 \"$2\" log.lammps && rm -rf $d"
+                 ${_lmp} ${_inputs}/demo ${CMAKE_SOURCE_DIR}/tools/summarize_log.py)
+set_tests_properties(lammps_demo_injection_short PROPERTIES
+                     ENVIRONMENT "${CFDDEM_TEST_ENV}" TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "summary: peak injection pressure [1-9][0-9]*[.][0-9]* Pa")
