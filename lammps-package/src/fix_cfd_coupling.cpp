@@ -718,7 +718,8 @@ void FixCfdCoupling::gather_particles()
   // Position of each gathered record in tag order. Atom IDs are unique, so when they span
   // exactly n consecutive values (the usual case) the position is tag - min, without a sort.
   const int n = ntotal / kRecord;
-  std::vector<int> rank_of(n);
+  std::vector<int> &rank_of = rank_of_;
+  rank_of.resize(n);
   tagint tmin = 0, tmax = -1;
   for (int r = 0; r < n; ++r) {
     const auto t = static_cast<tagint>(recv_[kRecord * static_cast<size_t>(r)]);
@@ -740,7 +741,8 @@ void FixCfdCoupling::gather_particles()
   radius_.resize(n);
   mass_.resize(n);
   other_.resize(3 * static_cast<size_t>(n));
-  std::vector<tagint> tags(n);
+  std::vector<tagint> &tags = tags_;
+  tags.resize(n);
   for (int r = 0; r < n; ++r) {
     const double *rec = &recv_[kRecord * static_cast<size_t>(r)];
     const int s = rank_of[r];

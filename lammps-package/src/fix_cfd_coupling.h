@@ -115,9 +115,9 @@ class FixCfdCoupling : public Fix {
   // Gathered particles of the group in atom-tag order (identical on every rank).
   std::vector<double> x_, v_, radius_, mass_, force_, other_;
   std::vector<double> previous_x_, previous_radius_;
-  std::vector<tagint> previous_tags_;
+  std::vector<tagint> previous_tags_, tags_;
   // This rank's group atoms at the last gather: local index and position in tag order.
-  std::vector<int> local_index_, sorted_index_;
+  std::vector<int> local_index_, sorted_index_, rank_of_;    // kept: no page faults per step
   std::vector<double> send_, recv_;
   std::vector<int> counts_, displs_;
 

@@ -60,7 +60,7 @@ struct Coupler::Impl {
   std::vector<double> kcell;    // 4 * cells: K and K v (x, y, z) per cell volume
   // Per-particle scratch, kept to avoid large allocations (page faults) every step.
   mutable std::vector<double> scratch_up, scratch_f, scratch_q;
-  std::vector<double> scratch_ap;
+  std::vector<double> scratch_ap, scratch_fnd, scratch_gpp, scratch_dtp;
 
   // Diagnostics.
   double t = 0;

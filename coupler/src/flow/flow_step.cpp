@@ -174,13 +174,15 @@ void Coupler::Impl::drag_coefficients(double dt)
   // whole would put the lagged pressure gradient explicitly into the drag and destabilise
   // mobile beds (a rattling bed grows 2.4-fold in 20 steps, coupler_test_flow_mobile_bed); a
   // bed held by contacts (F_o = -D - F_fl) still gets F_nd = -D exactly.
-  std::vector<double> fnd;
+  std::vector<double> &fnd = scratch_fnd;
   if (have_mass) {
     fnd.assign(3 * static_cast<std::size_t>(np), 0.0);
     if (pother.size() == fnd.size()) fnd = pother;
     const bool gp = cfg.force_gradp && !gradp_cell.empty(), vs = cfg.force_viscous && !divtau_cell.empty();
     if (gp || vs || cfg.force_buoyancy) {
-      std::vector<double> gpp(3 * static_cast<std::size_t>(np), 0.0), dtp(gpp.size(), 0.0);
+      std::vector<double> &gpp = scratch_gpp, &dtp = scratch_dtp;
+      gpp.assign(3 * static_cast<std::size_t>(np), 0.0);
+      dtp.assign(gpp.size(), 0.0);
       if (gp) interpolate_to_particles(w, gradp_cell.data(), 3, gpp.data());
       if (vs) interpolate_to_particles(w, divtau_cell.data(), 3, dtp.data());
       for (int i = 0; i < np; ++i) {
