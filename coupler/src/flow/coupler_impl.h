@@ -79,7 +79,9 @@ struct Coupler::Impl {
   void map_particles();
   void apply_inlet_values();
   void face_averages();
-  void drag_coefficients(double dt);
+  // with_non_drag: recompute the non-drag force F_nd (it depends on the last step's fields only,
+  // so later Picard passes of the same step reuse it).
+  void drag_coefficients(double dt, bool with_non_drag);
   void shear_rate_and_viscosity();
   void momentum_predictor(double dt);
   void build_momentum_system(int a, double dt, bool with_inertia);

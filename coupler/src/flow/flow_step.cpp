@@ -68,7 +68,7 @@ void Coupler::advance(double dt)
     }
     m.face_averages();
     m.apply_inlet_values();
-    m.drag_coefficients(dt);
+    m.drag_coefficients(dt, pass == 0);
     m.momentum_predictor(dt);
     m.timers.momentum += seconds_since(t0);
 
@@ -153,7 +153,7 @@ void Coupler::Impl::apply_inlet_values()
   }
 }
 
-void Coupler::Impl::drag_coefficients(double dt)
+void Coupler::Impl::drag_coefficients(double dt, bool with_non_drag)
 {
   const std::size_t nc = g.cells();
   kcell.assign(4 * nc, 0.0);
@@ -175,7 +175,7 @@ void Coupler::Impl::drag_coefficients(double dt)
   // mobile beds (a rattling bed grows 2.4-fold in 20 steps, coupler_test_flow_mobile_bed); a
   // bed held by contacts (F_o = -D - F_fl) still gets F_nd = -D exactly.
   std::vector<double> &fnd = scratch_fnd;
-  if (have_mass) {
+  if (have_mass && (with_non_drag || fnd.size() != 3 * static_cast<std::size_t>(np))) {
     fnd.assign(3 * static_cast<std::size_t>(np), 0.0);
     if (pother.size() == fnd.size()) fnd = pother;
     const bool gp = cfg.force_gradp && !gradp_cell.empty(), vs = cfg.force_viscous && !divtau_cell.empty();

@@ -40,7 +40,11 @@ class ChristopherMiddleman : public DragModel {
     double mu_eff = K;
     if (n != 1.0) {
       const double s = bk_ ? solid / alpha : solid / (alpha * alpha);
-      double gamma = christopher_middleman_shear_factor(n) * s * in.slip / d;
+      if (n != factor_n_) {    // exp and two logs: once per index, not per particle
+        factor_ = christopher_middleman_shear_factor(n);
+        factor_n_ = n;
+      }
+      double gamma = factor_ * s * in.slip / d;
       if (gamma < rh.gamma_min()) {
         gamma = rh.gamma_min();
         ++floor_hits;
@@ -56,6 +60,7 @@ class ChristopherMiddleman : public DragModel {
 
  private:
   bool bk_;
+  mutable double factor_n_ = 1.0, factor_ = 0.0;    // shear factor cached for index factor_n_ (!= 1)
 };
 
 class DiFelice : public DragModel {
