@@ -379,9 +379,11 @@ void PairGranJKRBond::init_style()
   bond_index = twist_index + twisting;
   guess_index = bond_index + 1;
   size_history = bond_index + 2;
-  transfer_factor.assign(size_history, -1.0);
-  transfer_factor[bond_index] = 1.0;
-  transfer_factor[guess_index] = 1.0;
+  // History seen from the partner: the tangential displacement is odd under i <-> j, the
+  // rolling displacement R* (w_i - w_j) x n and the twist angle (w_i - w_j).n are even
+  // (both factors change sign), as are the bond state and the contact-radius guess.
+  transfer_factor.assign(size_history, 1.0);
+  for (int k = 0; k < 3; ++k) transfer_factor[k] = -1.0;
 
   static const auto table = kernel_table(std::make_index_sequence<32>{});
   kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + (force->newton_pair ? 1 : 0)];
