@@ -110,6 +110,7 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 3;
   peratom_freq = 1;
   dynamic_group_allow = 0;
+  create_attribute = 1;    // atoms added later start with zero fluid and non-fluid forces
   maxexchange = 7;    // per-atom values in pack_exchange (fluid force, non-fluid force sums)
 
   FixCfdCoupling::grow_arrays(atom->nmax);
