@@ -38,11 +38,13 @@ if(CFDDEM_BUILD_LAMMPS_PACKAGE)
                         "has no fix_neigh_history.h (expected a LAMMPS src/ folder)")
   endif()
   # The installed headers must be the same version as the source ones.
-  file(READ ${CFDDEM_LAMMPS_SOURCE_DIR}/pair.h _src_pair)
-  file(READ /usr/include/lammps/pair.h _inst_pair)
-  if(EXISTS /usr/include/lammps/pair.h AND NOT _src_pair STREQUAL _inst_pair)
-    message(FATAL_ERROR "cfddem: ${CFDDEM_LAMMPS_SOURCE_DIR} does not match the installed "
-                        "LAMMPS headers (different version)")
+  if(EXISTS /usr/include/lammps/pair.h)
+    file(READ ${CFDDEM_LAMMPS_SOURCE_DIR}/pair.h _src_pair)
+    file(READ /usr/include/lammps/pair.h _inst_pair)
+    if(NOT _src_pair STREQUAL _inst_pair)
+      message(FATAL_ERROR "cfddem: ${CFDDEM_LAMMPS_SOURCE_DIR} does not match the installed "
+                          "LAMMPS headers (different version)")
+    endif()
   endif()
   add_library(cfddem_lammps_internal INTERFACE)
   add_library(cfddem::lammps_internal ALIAS cfddem_lammps_internal)

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Summarise a LAMMPS log written by a cfddem scene.
 
-Reads every thermo block of log.lammps and prints the run's headline numbers:
-peak injection pressure (column v_p_inlet or f_<id>[1] of fix cfd/coupling),
-bonds intact and broken (columns v_bonds_intact / v_bonds_broken or c_<id>[1], c_<id>[2]
-of compute gran/bonds). Scenes name their columns with these variables.
+Reads every thermo block of log.lammps and prints the run's headline numbers from the
+thermo columns the scenes define: v_p_inlet (peak injection pressure, = f_<id>[1] of
+fix cfd/coupling), v_bonds_intact and v_bonds_broken (= c_<id>[1], c_<id>[2] of compute
+gran/bonds).
 """
 import sys
 

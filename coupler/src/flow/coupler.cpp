@@ -31,6 +31,11 @@ void check_config(const CouplerConfig &c)
                "coupler: alpha_min must be in (0, 1), got " << c.alpha_min);
   CFDDEM_CHECK(std::isfinite(c.smooth_length) && c.smooth_length >= 0, ConfigError,
                "coupler: smooth length must be >= 0 m, got " << c.smooth_length);
+  // Beyond the box the diffusion is uniform anyway, and its sweep count grows like (L/h)^2.
+  const double extent = std::max({g.hi[0] - g.lo[0], g.hi[1] - g.lo[1], g.hi[2] - g.lo[2]});
+  CFDDEM_CHECK(c.smooth_length <= extent, ConfigError,
+               "coupler: smooth length must be at most the largest box extent " << extent
+                                                                                << " m, got " << c.smooth_length);
   for (int a = 0; a < 3; ++a)
     CFDDEM_CHECK(std::isfinite(c.gravity[a]), ConfigError, "coupler: gravity must be finite");
   CFDDEM_CHECK(c.momentum_tol > 0 && c.momentum_tol < 1, ConfigError,
