@@ -104,6 +104,8 @@ const BadInput kBadInputs[] = {
      "voidfraction: unknown model 'gaussian' (use centre or divided)"},
     {"SmoothNegative", "every 10 grid 4 2 2 outlet xlo voidfraction divided smooth -1",
      "voidfraction: smooth L must be >= 0"},
+    {"SmoothBeyondTheBox", "every 10 grid 4 2 2 outlet xlo voidfraction divided smooth 1e4",
+     "smooth length must be at most the largest box extent"},
     {"Solver", "every 10 grid 4 2 2 outlet xlo solver multigrid",
      "solver: unknown solver 'multigrid' (use fft, jacobi or eigen-ic)"},
     {"SolverTol", "every 10 grid 4 2 2 outlet xlo solver fft tol 2",
