@@ -712,9 +712,13 @@ void FixCfdCoupling::gather_particles()
   MPI_Allgather(&nsend, 1, MPI_INT, counts_.data(), 1, MPI_INT, world);
   for (int p = 1; p < nprocs; ++p) displs_[p] = displs_[p - 1] + counts_[p - 1];
   const int ntotal = displs_[nprocs - 1] + counts_[nprocs - 1];
-  recv_.resize(ntotal);
-  MPI_Allgatherv(send_.data(), nsend, MPI_DOUBLE, recv_.data(), counts_.data(), displs_.data(),
-                 MPI_DOUBLE, world);
+  if (nprocs == 1) {
+    recv_.swap(send_);    // one rank: the records are already all there (saves a 4 MB copy at 45000 atoms)
+  } else {
+    recv_.resize(ntotal);
+    MPI_Allgatherv(send_.data(), nsend, MPI_DOUBLE, recv_.data(), counts_.data(), displs_.data(),
+                   MPI_DOUBLE, world);
+  }
 
   // Position of each gathered record in tag order. Atom IDs are unique, so when they span
   // exactly n consecutive values (the usual case) the position is tag - min, without a sort.

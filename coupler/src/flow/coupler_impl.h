@@ -61,6 +61,9 @@ struct Coupler::Impl {
   // Per-particle scratch, kept to avoid large allocations (page faults) every step.
   mutable std::vector<double> scratch_up, scratch_f, scratch_q;
   std::vector<double> scratch_ap, scratch_fnd, scratch_gpp, scratch_dtp;
+  // Initial guess of the momentum CG per axis when not empty (a later Picard pass starts from
+  // the previous pass's velocity, closer than the old one); otherwise u itself.
+  std::vector<double> momentum_guess[3];
 
   // Diagnostics.
   double t = 0;

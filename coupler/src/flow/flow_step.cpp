@@ -63,7 +63,10 @@ void Coupler::advance(double dt)
     t0 = Clock::now();
     m.shear_rate_and_viscosity();
     if (pass > 0) {
-      for (int a = 0; a < m.dims; ++a) m.u[a] = u_old[a];
+      for (int a = 0; a < m.dims; ++a) {
+        m.momentum_guess[a] = m.u[a];
+        m.u[a] = u_old[a];
+      }
       m.p = p_old;
     }
     m.face_averages();
@@ -77,6 +80,8 @@ void Coupler::advance(double dt)
     m.cell_velocity(m.ucell);
     m.timers.pressure += seconds_since(t0);
   }
+
+  for (auto &guess : m.momentum_guess) guess.clear();
 
   t0 = Clock::now();
   m.drag_exchange(dt);
@@ -439,9 +444,10 @@ void Coupler::Impl::solve_momentum_component(int a)
   }
   bnorm = std::sqrt(bnorm);
   std::vector<double> xu(nf, 0.0);
+  const std::vector<double> &x0 = momentum_guess[a].size() == nf ? momentum_guess[a] : x;
   if (bnorm > 0)
     for (std::size_t f = 0; f < nf; ++f)
-      if (!fixed[a][f]) xu[f] = x[f];
+      if (!fixed[a][f]) xu[f] = x0[f];
   apply_momentum(a, xu, cg_q);
   cg_r.resize(nf);
   cg_z.resize(nf);
