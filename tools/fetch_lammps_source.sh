@@ -6,16 +6,21 @@ set -euo pipefail
 dest=${1:-build/_deps/lammps-src}
 if [[ -f $dest/src/fix_neigh_history.h ]]; then exit 0; fi
 mkdir -p "$dest"
+SUDO=
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "fetch_lammps_source: needs root or sudo (deb-src entry, apt-get update)" >&2; exit 1; }
+  SUDO=sudo
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 if ! ls /etc/apt/sources.list.d/*.sources 2>/dev/null | xargs -r grep -q '^Types: deb-src' ; then
   if [[ -f /etc/apt/sources.list.d/debian.sources ]]; then
     sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources \
-      > /etc/apt/sources.list.d/cfddem-deb-src.sources
+      | $SUDO tee /etc/apt/sources.list.d/cfddem-deb-src.sources >/dev/null
   else
-    sed -n 's/^deb /deb-src /p' /etc/apt/sources.list > /etc/apt/sources.list.d/cfddem-deb-src.list
+    sed -n 's/^deb /deb-src /p' /etc/apt/sources.list | $SUDO tee /etc/apt/sources.list.d/cfddem-deb-src.list >/dev/null
   fi
-  apt-get update -qq
+  $SUDO apt-get update -qq
 fi
 version=$(dpkg-query -W -f='${source:Version}' liblammps-dev 2>/dev/null || true)
 cd "$work"
