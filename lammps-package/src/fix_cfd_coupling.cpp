@@ -47,7 +47,8 @@ namespace {
 const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
                                  "inlet",        "outlet",    "wall",     "voidfraction",
                                  "solver",       "momentum",  "vtk",      "hele-shaw",
-                                 "alpha_min",    "gravity",   "frozen",    "continuity"};
+                                 "alpha_min",    "gravity",   "frozen",    "continuity",
+                                 "smooth"};
 
 bool is_keyword(const char *word)
 {
@@ -332,6 +333,12 @@ void FixCfdCoupling::parse(int narg, char **arg)
         used += 2;
       }
       iarg += 1 + used;
+    } else if (std::strcmp(kw, "smooth") == 0) {
+      // Also accepted on its own (DESIGN.md 8 names it apart from the model).
+      cfg.smooth_length = number(kw, value(kw, 0, "L (m)"), "L (m)");
+      if (cfg.smooth_length < 0)
+        config_error(kw, fmt::format("L must be >= 0 (m), got {}", cfg.smooth_length));
+      iarg += 2;
     } else if (std::strcmp(kw, "solver") == 0) {
       const std::string name = value(kw, 0, "a solver");
       const auto names = cfddem::pressure_solver_names();
