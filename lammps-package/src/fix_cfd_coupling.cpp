@@ -658,6 +658,8 @@ void FixCfdCoupling::fluid_step()
   vector_[ClippedCells] = static_cast<double>(c.void_fraction_clips());
   vector_[ShearRateBoundHits] =
       static_cast<double>(c.rheology_clamped_low() + c.rheology_clamped_high());
+  vector_[DragSlipFloorHits] = static_cast<double>(c.drag_slip_floor_hits());
+  vector_[DragCapHits] = static_cast<double>(c.drag_cap_hits());
   double total[3] = {0, 0, 0};
   for (int i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) total[a] += force_[3 * i + a];

@@ -48,6 +48,8 @@ class FixCfdCoupling : public Fix {
     FluidTime,
     ContinuityResidual,
     MomentumIterations,
+    DragSlipFloorHits,
+    DragCapHits,
     NumEntries
   };
 

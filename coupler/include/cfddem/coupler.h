@@ -193,6 +193,8 @@ class Coupler {
   long void_fraction_clips() const;           // cells clipped at alpha_min in the last mapping
   long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
   long rheology_clamped_high() const;         // ... at gamma_max (total)
+  long drag_slip_floor_hits() const;         // drag evaluations at the slip floor (total; DragModel)
+  long drag_cap_hits() const;                // ... at the shear-rate cap (total)
   // 2-norm over cells of the discrete continuity residual after the last step (1/s):
   // div(alpha u + phi v_s) ("implicit") or d(alpha)/dt + div(alpha u) ("lagged"); and the 2-norm of the pressure right-hand side of that step (the
   // continuity defect of the predicted velocity, 1/s). Mass conservation to solver

@@ -395,6 +395,8 @@ double Coupler::min_void_fraction() const
 long Coupler::void_fraction_clips() const { return impl_->clips; }
 long Coupler::rheology_clamped_low() const { return impl_->rheology->clamped_low; }
 long Coupler::rheology_clamped_high() const { return impl_->rheology->clamped_high; }
+long Coupler::drag_slip_floor_hits() const { return impl_->drag->floor_hits; }
+long Coupler::drag_cap_hits() const { return impl_->drag->cap_hits; }
 double Coupler::continuity_residual() const { return impl_->cont_residual; }
 double Coupler::pressure_rhs_norm() const { return impl_->rhs_norm; }
 const CouplerTimers &Coupler::timers() const { return impl_->timers; }
