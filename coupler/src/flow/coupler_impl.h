@@ -81,7 +81,9 @@ struct Coupler::Impl {
   // Steps of advance() (flow_step.cpp).
   void map_particles();
   void apply_inlet_values();
-  void face_averages();
+  void face_averages();    // both of:
+  void face_void_fractions();
+  void face_viscosity();
   // with_non_drag: recompute the non-drag force F_nd (it depends on the last step's fields only,
   // so later Picard passes of the same step reuse it).
   void drag_coefficients(double dt, bool with_non_drag);

@@ -37,6 +37,25 @@ template <class Fn> void for_each_face(const flow::FaceLayout &L, Fn fn)
       for (int i = 0; i < L.n[0]; ++i, ++f) fn(i, j, k, f);
 }
 
+// Face values along axis a of a cell field (component comp of ncomp per cell): the mean of
+// the two adjacent cells, the adjacent cell's value on boundary faces.
+void cells_to_faces(const Grid &g, const flow::FaceLayout &L, int a, const double *cells, int ncomp,
+                    int comp, std::vector<double> &faces)
+{
+  const std::size_t cs = flow::cell_stride(g, a);
+  for_each_face(L, [&](int i, int j, int k, std::size_t f) {
+    const int idx[3] = {i, j, k};
+    const int ia = idx[a];
+    int c[3] = {i, j, k};
+    c[a] = ia == g.n[a] ? ia - 1 : ia;
+    const std::size_t cr = g.index(c[0], c[1], c[2]);
+    if (ia == 0 || ia == g.n[a])
+      faces[f] = cells[ncomp * cr + comp];
+    else
+      faces[f] = 0.5 * (cells[ncomp * (cr - cs) + comp] + cells[ncomp * cr + comp]);
+  });
+}
+
 Face lo_face(int axis) { return static_cast<Face>(2 * axis); }
 Face hi_face(int axis) { return static_cast<Face>(2 * axis + 1); }
 
@@ -57,6 +76,7 @@ void Coupler::advance(double dt)
     for (int a = 0; a < m.dims; ++a) u_old[a] = m.u[a];
     p_old = m.p;
   }
+  m.face_void_fractions();    // alpha is fixed over the step; mu changes per pass
   for (int pass = 0; pass < passes; ++pass) {
     // mu from the velocity of the previous pass (the old one in pass 0); drag_coefficients
     // takes the slip from ucell, likewise. Later passes then restart from the old state.
@@ -69,7 +89,7 @@ void Coupler::advance(double dt)
       }
       m.p = p_old;
     }
-    m.face_averages();
+    m.face_viscosity();
     m.apply_inlet_values();
     m.drag_coefficients(dt, pass == 0);
     m.momentum_predictor(dt);
@@ -118,26 +138,21 @@ void Coupler::Impl::map_particles()
 
 void Coupler::Impl::face_averages()
 {
+  face_void_fractions();
+  face_viscosity();
+}
+
+void Coupler::Impl::face_void_fractions()
+{
   for (int a = 0; a < dims; ++a) {
-    const std::size_t cs = flow::cell_stride(g, a);
-    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
-      const int idx[3] = {i, j, k};
-      const int ia = idx[a];
-      int c[3] = {i, j, k};
-      c[a] = ia == g.n[a] ? ia - 1 : ia;
-      const std::size_t cr = g.index(c[0], c[1], c[2]);
-      if (ia == 0 || ia == g.n[a]) {
-        af[a][f] = alpha[cr];
-        afold[a][f] = alpha_prev[cr];
-        muf[a][f] = mu[cr];
-      } else {
-        const std::size_t cl = cr - cs;
-        af[a][f] = 0.5 * (alpha[cl] + alpha[cr]);
-        afold[a][f] = 0.5 * (alpha_prev[cl] + alpha_prev[cr]);
-        muf[a][f] = 0.5 * (mu[cl] + mu[cr]);
-      }
-    });
+    cells_to_faces(g, layout[a], a, alpha.data(), 1, 0, af[a]);
+    cells_to_faces(g, layout[a], a, alpha_prev.data(), 1, 0, afold[a]);
   }
+}
+
+void Coupler::Impl::face_viscosity()
+{
+  for (int a = 0; a < dims; ++a) cells_to_faces(g, layout[a], a, mu.data(), 1, 0, muf[a]);
 }
 
 void Coupler::Impl::apply_inlet_values()
@@ -233,22 +248,8 @@ void Coupler::Impl::drag_coefficients(double dt, bool with_non_drag)
   // the same weights as the cell-centre interpolation of u, so fluid and particles exchange
   // exactly opposite momentum.
   for (int a = 0; a < dims; ++a) {
-    const std::size_t cs = flow::cell_stride(g, a);
-    for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
-      const int idx[3] = {i, j, k};
-      const int ia = idx[a];
-      int c[3] = {i, j, k};
-      c[a] = ia == g.n[a] ? ia - 1 : ia;
-      const std::size_t cr = g.index(c[0], c[1], c[2]);
-      if (ia == 0 || ia == g.n[a]) {
-        K[a][f] = kcell[4 * cr];
-        Kv[a][f] = kcell[4 * cr + 1 + a];
-      } else {
-        const std::size_t cl = cr - cs;
-        K[a][f] = 0.5 * (kcell[4 * cl] + kcell[4 * cr]);
-        Kv[a][f] = 0.5 * (kcell[4 * cl + 1 + a] + kcell[4 * cr + 1 + a]);
-      }
-    });
+    cells_to_faces(g, layout[a], a, kcell.data(), 4, 0, K[a]);
+    cells_to_faces(g, layout[a], a, kcell.data(), 4, 1 + a, Kv[a]);
   }
 }
 
