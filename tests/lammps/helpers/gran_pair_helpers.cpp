@@ -1,95 +1,20 @@
 #include "gran_pair_helpers.h"
 
-#include "cfddem_lammps.h"
-
 #include "atom.h"
-#include "input.h"
 #include "lammps.h"
-#include "variable.h"
-
-#include <mpi.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
-#include <sys/wait.h>
-#include <vector>
 
 namespace gran_test {
 
-namespace {
-
-void ensure_mpi()
-{
-  struct Session {
-    Session()
-    {
-      int up = 0;
-      MPI_Initialized(&up);
-      if (!up) {
-        MPI_Init(nullptr, nullptr);
-        owner = true;
-      }
-    }
-    ~Session()
-    {
-      int down = 0;
-      MPI_Finalized(&down);
-      if (owner && !down) MPI_Finalize();
-    }
-    bool owner = false;
-  };
-  static Session session;
-}
-
-std::string slurp(const std::filesystem::path &p)
-{
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}    // namespace
-
-Lmp::Lmp()
-{
-  ensure_mpi();
-  // CFDDEM_TEST_SCREEN=1 shows the LAMMPS output (error messages) when debugging a test
-  const bool screen = std::getenv("CFDDEM_TEST_SCREEN") != nullptr;
-  std::vector<std::string> words = {"gran_test", "-log", "none", "-nocite"};
-  if (!screen) words.insert(words.end(), {"-screen", "none"});
-  std::vector<char *> argv;
-  for (auto &w : words) argv.push_back(w.data());
-  lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
-  if (cfddem_register(lmp_) <= 0) throw std::runtime_error("cfddem_register registered nothing");
-}
-
-Lmp::~Lmp() { delete lmp_; }
-
-void Lmp::cmd(const std::string &line) { lmp_->input->one(line); }
-
-void Lmp::cmds(const std::string &text)
-{
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t") != std::string::npos) cmd(line);
-}
-
-double Lmp::equal(const std::string &expression)
-{
-  return lmp_->input->variable->compute_equal(expression);
-}
-
 PerAtom Lmp::per_atom(const std::string &name)
 {
-  LAMMPS_NS::Atom *atom = lmp_->atom;
+  LAMMPS_NS::Atom *atom = lmp()->atom;
   double **data = name == "x" ? atom->x
       : name == "v"           ? atom->v
       : name == "f"           ? atom->f
@@ -163,23 +88,9 @@ std::string pair_lines(const std::string &style, const std::string &coeff_words)
 
 Proc run_lmp(const std::string &input_text, int nprocs)
 {
-  namespace fs = std::filesystem;
-  std::string pattern = (fs::temp_directory_path() / "gran_test_XXXXXX").string();
-  std::vector<char> buf(pattern.begin(), pattern.end());
-  buf.push_back('\0');
-  if (!mkdtemp(buf.data())) throw std::runtime_error("mkdtemp failed");
-  const fs::path dir = buf.data();
-  std::ofstream(dir / "in.test") << input_text;
-  std::string line = "cd '" + dir.string() + "' && timeout 120 ";
-  if (nprocs > 1)
-    line += "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np " + std::to_string(nprocs) + " ";
-  line += std::string("'") + CFDDEM_LMP + "' -in in.test -log none > out.txt 2>&1 < /dev/null";
-  Proc p;
-  const int status = std::system(line.c_str());
-  if (status != -1 && WIFEXITED(status)) p.exit_code = WEXITSTATUS(status);
-  p.output = slurp(dir / "out.txt");
-  fs::remove_all(dir);
-  return p;
+  const cfddem_test::RunResult r = cfddem_test::run_lmp(input_text, {}, nprocs, 120);
+  std::filesystem::remove_all(r.workdir);
+  return {r.exit_code, r.output()};
 }
 
 void write_reference(const std::string &path, const std::map<std::string, PerAtom> &blocks)

@@ -1,36 +1,27 @@
-// Helpers of the pair gran/jkr/bond and compute gran/bonds tests: an in-process LAMMPS with
-// the cfddem styles, per-atom vectors keyed by atom ID, a small packing, subprocess runs of
-// lmp_cfddem, and a plain-text reference-file format ("name id x y z" lines).
+// Helpers of the pair gran/jkr/bond and compute gran/bonds tests, on top of lammps_runner.h:
+// per-atom vectors keyed by atom ID, a small packing, and a plain-text reference-file format
+// ("name id x y z" lines).
 #ifndef CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
 #define CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
+
+#include "lammps_runner.h"
 
 #include <array>
 #include <map>
 #include <string>
 
-namespace LAMMPS_NS {
-class LAMMPS;
-}
-
 namespace gran_test {
 
 using PerAtom = std::map<int, std::array<double, 3>>;    // atom ID -> 3-vector
 
-class Lmp {
+// The shared in-process instance, with the short names these tests use.
+class Lmp : public cfddem_test::LammpsInstance {
  public:
-  Lmp();
-  ~Lmp();
-  Lmp(const Lmp &) = delete;
-  Lmp &operator=(const Lmp &) = delete;
-  LAMMPS_NS::LAMMPS *get() { return lmp_; }
-  void cmd(const std::string &line);
-  void cmds(const std::string &text);    // one command per line
-  double equal(const std::string &expression);
+  LAMMPS_NS::LAMMPS *get() { return lmp(); }
+  void cmd(const std::string &line) { command(line); }
+  void cmds(const std::string &text) { commands(text); }
   // "x", "v", "f", "omega" or "torque" of the owned atoms (single-rank runs).
   PerAtom per_atom(const std::string &name);
-
- private:
-  LAMMPS_NS::LAMMPS *lmp_ = nullptr;
 };
 
 // max |a - b| over atoms and components divided by max |b| (0 if both vanish).
@@ -50,7 +41,7 @@ struct Proc {
   int exit_code = -1;
   std::string output;    // stdout and stderr
 };
-// Runs CFDDEM_LMP on input_text in a new temporary folder ([mpirun -np n] if nprocs > 1).
+// cfddem_test::run_lmp with a 120 s limit, output as one string.
 Proc run_lmp(const std::string &input_text, int nprocs = 1);
 
 // Reference files: lines "<block> <id> <x> <y> <z>", '#' comments.

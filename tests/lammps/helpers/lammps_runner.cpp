@@ -129,8 +129,9 @@ RunResult run_lmp_file(const std::string &input_path, const std::vector<std::str
 LammpsInstance::LammpsInstance(const std::vector<std::string> &extra_args)
 {
   ensure_mpi();
-  std::vector<std::string> words = {"cfddem_test", "-log", "none", "-screen", "none",
-                                    "-nocite"};
+  // CFDDEM_TEST_SCREEN=1 shows the LAMMPS output (error messages) when debugging a test.
+  std::vector<std::string> words = {"cfddem_test", "-log", "none", "-nocite"};
+  if (!std::getenv("CFDDEM_TEST_SCREEN")) words.insert(words.end(), {"-screen", "none"});
   words.insert(words.end(), extra_args.begin(), extra_args.end());
   std::vector<char *> argv;
   for (auto &w : words) argv.push_back(w.data());
