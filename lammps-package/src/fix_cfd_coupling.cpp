@@ -443,7 +443,10 @@ void FixCfdCoupling::parse(int narg, char **arg)
 
 int FixCfdCoupling::setmask()
 {
-  return POST_FORCE | END_OF_STEP | POST_RUN;
+  // The non-fluid force is measured (end_of_step) only where the interval-mean drag uses it:
+  // drag on mobile particles. A frozen bed or a scene without drag pays nothing for it.
+  const bool measure_other_force = !frozen_ && config_->force_drag;
+  return POST_FORCE | POST_RUN | (measure_other_force ? END_OF_STEP : 0);
 }
 
 void FixCfdCoupling::init()
