@@ -163,7 +163,7 @@ PressureProblem make_problem(int n, double contrast, const Options &o)
 }
 
 // fft-deflB: fft with deflation_block = B.
-bool is_fft(const std::string &name) { return name.rfind("fft", 0) == 0; }
+bool is_fft(const std::string &name) { return name.rfind("fft", 0) == 0 || name.rfind("mg", 0) == 0; }
 bool is_baseline(const std::string &name) { return name == "jacobi" || name == "eigen-jacobi" || name == "eigen-ic"; }
 
 std::unique_ptr<PressureSolver> make_solver(const std::string &name, const SolverOptions &so)
@@ -180,6 +180,8 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
   }
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
+  if (name.rfind("mg", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, name.size() > 2 ? std::atoi(name.c_str() + 2) : 1);
+  if (name.rfind("fftmg", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, name.size() > 5 ? std::atoi(name.c_str() + 5) : 1, true);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);

@@ -102,7 +102,7 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
       ++it;
       if (!(rnorm > target) || it >= options_.maxiter) break;
       const double rz_new = precondition_projected();
-      const double beta = rz_new / rz;
+      const double beta = flexible() ? -dot(z, q, n) / pq : rz_new / rz;
       rz = rz_new;
       for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + beta * p[c];
     }
@@ -199,6 +199,47 @@ bool FftPcgSolver::correct_start(const double *r, double *x)
   if (!deflation_) return false;
   deflation_->add_coarse_correction(r, x);
   return true;
+}
+
+void MultigridPcgSolver::prepare(bool first_call)
+{
+  const std::size_t n = diag_.size();
+  if (first_call) {
+    mg_ = std::make_unique<AggregationMultigrid>(*problem_, smoothing_);
+    if (hybrid_fft_) {
+      poisson_ = std::make_unique<FftPoisson>(*problem_, FFTW_MEASURE, FftPoisson::Mode::Tridiagonal);
+      unit_diag_.resize(n);
+      solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
+      t_.resize(n);
+      u_.resize(n);
+    }
+  }
+  mg_->set_coefficients(*problem_);
+  if (hybrid_fft_) {
+    double log_mean = 0;
+    for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
+    inverse_cbar_ = std::exp(-log_mean / static_cast<double>(n));
+  }
+}
+
+double MultigridPcgSolver::precondition(const double *r, double *z)
+{
+  const std::size_t n = diag_.size();
+  mg_->apply(r, z);
+  if (hybrid_fft_) {
+    double *t = t_.data(), *u = u_.data();
+    auto residual = [&]() {
+      apply_pressure_operator(*problem_, z, t);
+      for (std::size_t c = 0; c < n; ++c) t[c] = r[c] - t[c];
+    };
+    residual();
+    poisson_->apply(t, u, inverse_cbar_);
+    for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
+    residual();
+    mg_->apply(t, u);
+    for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
+  }
+  return dot(r, z, n);
 }
 
 }    // namespace cfddem

@@ -6,6 +6,7 @@
 
 #include "solver/deflation.h"
 #include "solver/fft_poisson.h"
+#include "solver/multigrid.h"
 
 #include <memory>
 #include <optional>
@@ -28,6 +29,9 @@ class PcgPressureSolver : public PressureSolver {
   virtual double precondition(const double *r, double *z) = 0;
   // Given r = b - A x at the start of a CG cycle, may improve x (returns true if it did).
   virtual bool correct_start(const double *, double *) { return false; }
+  // True if M^-1 is not a fixed linear operator (e.g. a K-cycle): the search directions are
+  // then A-orthogonalised explicitly (flexible CG, beta = -z.Ap / p.Ap).
+  virtual bool flexible() const { return false; }
 
   SolverOptions options_;
   std::optional<PressureProblem> problem_;
@@ -88,6 +92,33 @@ class FftPcgSolver : public PcgPressureSolver {
   double inverse_cbar_ = 1;
   std::unique_ptr<BlockDeflation> deflation_;
   std::vector<double> az_, qr_, pr_;
+};
+
+// PCG preconditioned by one K-cycle of the aggregation multigrid of solver/multigrid.h
+// (Galerkin coarse levels built from the coefficients at every set_operator); flexible CG
+// because the K-cycle is nonlinear. With hybrid_fft, each preconditioner application also
+// runs the FFT fast-Poisson solve (constant scaling) multiplicatively between two cycles:
+// z = B r, z += M^-1 (r - A z), z += B (r - A z).
+class MultigridPcgSolver : public PcgPressureSolver {
+ public:
+  explicit MultigridPcgSolver(const SolverOptions &options, int smoothing = 1, bool hybrid_fft = false)
+      : PcgPressureSolver(options), smoothing_(smoothing), hybrid_fft_(hybrid_fft)
+  {
+  }
+  std::string name() const override { return "mg"; }
+
+ protected:
+  void prepare(bool first_call) override;
+  double precondition(const double *r, double *z) override;
+  bool flexible() const override { return true; }
+
+ private:
+  int smoothing_;
+  bool hybrid_fft_;
+  std::unique_ptr<AggregationMultigrid> mg_;
+  std::unique_ptr<FftPoisson> poisson_;
+  double inverse_cbar_ = 1;
+  std::vector<double> unit_diag_, t_, u_;
 };
 
 std::unique_ptr<PressureSolver> make_eigen_ic_solver(const SolverOptions &options);
