@@ -31,7 +31,7 @@ AggregationMultigrid::AggregationMultigrid(const PressureProblem &problem, int s
     L.n = static_cast<std::size_t>(L.nx) * L.ny * L.nz;
     // Stencil reach: one plane in 3D, one row in 2D (pad >= 1 for a single row).
     L.pad = three_d_ ? static_cast<std::size_t>(L.nx) * L.ny : static_cast<std::size_t>(L.nx);
-    for (auto *v : {&L.d, &L.inv_d, &L.wx, &L.wy, &L.wz, &L.b, &L.x, &L.t, &L.v, &L.w, &L.r2, &L.v2, &L.w2})
+    for (auto *v : {&L.d, &L.inv_d, &L.wx, &L.wy, &L.wz, &L.b, &L.x, &L.v, &L.w, &L.r2, &L.v2, &L.w2})
       resize_padded(*v, L.n, L.pad);
     levels_.push_back(L);
     if (L.n <= kCoarsest || (L.nx == 1 && L.ny == 1 && L.nz == 1)) break;
@@ -137,29 +137,77 @@ void AggregationMultigrid::op(Level &L, const double *x, double *y)
   else apply_impl<false>(L, x, y);
 }
 
-template <bool ThreeD> void AggregationMultigrid::smooth(Level &L, const double *b, double *x, int colour)
+// One red-black Gauss-Seidel sweep, colour `first` then the other. The two colour passes are
+// pipelined over slabs (rows in 2D, planes in 3D): a cell's stencil reaches one slab each
+// way, so the second colour on slab s-1 can follow the first colour on slab s, and the sweep
+// reads the arrays once. from_zero: x starts at 0 (its values are not read; the pad is 0), so
+// the first colour is just x = b / d.
+template <bool ThreeD>
+void AggregationMultigrid::sweep(Level &L, const double *b, double *x, int first, bool from_zero)
 {
   const double *id = L.at(L.inv_d), *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
   const std::ptrdiff_t sy = L.nx, sz = static_cast<std::ptrdiff_t>(L.nx) * L.ny;
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      const std::ptrdiff_t row = sy * j + sz * k;
-      for (std::ptrdiff_t c = row + ((j + k + colour) & 1); c < row + sy; c += 2) {
-        double s = b[c] + wx[c] * x[c + 1] + wx[c - 1] * x[c - 1] + wy[c] * x[c + sy] + wy[c - sy] * x[c - sy];
-        if (ThreeD) s += wz[c] * x[c + sz] + wz[c - sz] * x[c - sz];
-        x[c] = s * id[c];
-      }
+  auto row = [&](int j, int k, int colour, bool zero) {
+    const std::ptrdiff_t r = sy * j + sz * k;
+    const std::ptrdiff_t c0 = r + ((j + k + colour) & 1);
+    if (zero) {
+      for (std::ptrdiff_t c = c0; c < r + sy; c += 2) x[c] = b[c] * id[c];
+      return;
     }
+    for (std::ptrdiff_t c = c0; c < r + sy; c += 2) {
+      double s = b[c] + wx[c] * x[c + 1] + wx[c - 1] * x[c - 1] + wy[c] * x[c + sy] + wy[c - sy] * x[c - sy];
+      if (ThreeD) s += wz[c] * x[c + sz] + wz[c - sz] * x[c - sz];
+      x[c] = s * id[c];
+    }
+  };
+  const int second = 1 - first;
+  if (ThreeD) {
+    auto plane = [&](int k, int colour, bool zero) {
+      for (int j = 0; j < L.ny; ++j) row(j, k, colour, zero);
+    };
+    for (int k = 0; k <= L.nz; ++k) {
+      if (k < L.nz) plane(k, first, from_zero);
+      if (k > 0) plane(k - 1, second, false);
+    }
+  } else {
+    for (int j = 0; j <= L.ny; ++j) {
+      if (j < L.ny) row(j, 0, first, from_zero);
+      if (j > 0) row(j - 1, 0, second, false);
+    }
+  }
 }
 
-// Red-black Gauss-Seidel; the backward pass is the adjoint of the forward one, which keeps
-// the cycle symmetric.
-void AggregationMultigrid::smooth_pass(Level &L, const double *b, double *x, bool forward)
+// Forward sweeps red then black, backward black then red: the backward pass is the adjoint of
+// the forward one, which keeps the cycle symmetric.
+void AggregationMultigrid::smooth_pass(Level &L, const double *b, double *x, bool forward, bool from_zero)
 {
-  for (int s = 0; s < smoothing_; ++s)
-    for (int colour : forward ? std::array<int, 2>{0, 1} : std::array<int, 2>{1, 0}) {
-      if (three_d_) smooth<true>(L, b, x, colour);
-      else smooth<false>(L, b, x, colour);
+  for (int s = 0; s < smoothing_; ++s) {
+    const bool zero = from_zero && s == 0;
+    if (three_d_) sweep<true>(L, b, x, forward ? 0 : 1, zero);
+    else sweep<false>(L, b, x, forward ? 0 : 1, zero);
+  }
+}
+
+// cb = P^T (b - A x) after a forward sweep: the black cells were updated last, from red
+// neighbours that did not change after, so their residual is exactly 0 and only the red
+// cells are visited.
+template <bool ThreeD>
+void AggregationMultigrid::restrict_residual(Level &L, const double *b, const double *x, Level &C, double *cb)
+{
+  const double *d = L.at(L.d), *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
+  const std::ptrdiff_t sy = L.nx, sz = static_cast<std::ptrdiff_t>(L.nx) * L.ny;
+  std::fill(cb, cb + C.n, 0.0);
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j) {
+      const std::ptrdiff_t r = sy * j + sz * k;
+      double *cr = cb + static_cast<std::ptrdiff_t>(C.nx) * ((j >> 1) + static_cast<std::ptrdiff_t>(C.ny) * (k >> 1));
+      for (std::ptrdiff_t i = (j + k) & 1; i < sy; i += 2) {
+        const std::ptrdiff_t c = r + i;
+        double v = b[c] - d[c] * x[c] + wx[c] * x[c + 1] + wx[c - 1] * x[c - 1] + wy[c] * x[c + sy] +
+                   wy[c - sy] * x[c - sy];
+        if (ThreeD) v += wz[c] * x[c + sz] + wz[c - sz] * x[c - sz];
+        cr[i >> 1] += v;
+      }
     }
 }
 
@@ -173,9 +221,9 @@ void AggregationMultigrid::apply_level(int l, const double *x, double *y)
 
 void AggregationMultigrid::apply(const double *r, double *z)
 {
+  // b is read only at its own cell, so the unpadded r serves as level 0's right-hand side.
   Level &F = levels_[0];
-  std::copy(r, r + F.n, F.at(F.b));
-  cycle(0, F.at(F.b), F.at(F.x));
+  cycle(0, r, F.at(F.x));
   std::copy(F.at(F.x), F.at(F.x) + F.n, z);
 }
 
@@ -192,25 +240,12 @@ void AggregationMultigrid::cycle(int l, const double *b, double *x)
     for (int c = 0; c < m; ++c) x[c] = coarse_rhs_[c];
     return;
   }
-  std::fill(x, x + n, 0.0);
-  smooth_pass(L, b, x, true);
-  double *t = L.at(L.t);
-  op(L, x, t);
-  for (std::size_t c = 0; c < n; ++c) t[c] = b[c] - t[c];
-
+  smooth_pass(L, b, x, true, true);
   Level &C = levels_[l + 1];
   double *cb = C.at(C.b);
-  std::fill(cb, cb + C.n, 0.0);
+  if (three_d_) restrict_residual<true>(L, b, x, C, cb);
+  else restrict_residual<false>(L, b, x, C, cb);
   const std::size_t fsy = L.nx, fsz = static_cast<std::size_t>(L.nx) * L.ny;
-  auto box_row = [&](int j, int k) {
-    return static_cast<std::size_t>(C.nx) * ((j >> 1) + static_cast<std::size_t>(C.ny) * (k >> 1));
-  };
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      const double *tr = t + fsy * j + fsz * k;
-      double *cr = cb + box_row(j, k);
-      for (int i = 0; i < L.nx; ++i) cr[i >> 1] += tr[i];
-    }
 
   // Coarse problem A_C e = cb: exact on the coarsest level, else two flexible CG steps
   // preconditioned by the level's own cycle (the K-cycle).
@@ -253,10 +288,10 @@ void AggregationMultigrid::cycle(int l, const double *b, double *x)
   for (int k = 0; k < L.nz; ++k)
     for (int j = 0; j < L.ny; ++j) {
       double *xr = x + fsy * j + fsz * k;
-      const double *er = e + box_row(j, k);
+      const double *er = e + static_cast<std::size_t>(C.nx) * ((j >> 1) + static_cast<std::size_t>(C.ny) * (k >> 1));
       for (int i = 0; i < L.nx; ++i) xr[i] += er[i >> 1];
     }
-  smooth_pass(L, b, x, false);
+  smooth_pass(L, b, x, false, false);
 }
 
 }    // namespace cfddem

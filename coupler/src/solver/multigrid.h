@@ -59,16 +59,17 @@ class AggregationMultigrid {
     std::size_t n = 0, pad = 0;
     std::vector<double> d, inv_d, wx, wy, wz;
     // work vectors (padded like the weights)
-    std::vector<double> b, x, t, v, w, r2, v2, w2;
+    std::vector<double> b, x, v, w, r2, v2, w2;
     double *at(std::vector<double> &v) { return v.data() + pad; }
   };
 
   void build_coarse(const Level &f, Level &c) const;
   void cycle(int l, const double *b, double *x);
   template <bool ThreeD> void apply_impl(Level &L, const double *x, double *y);
-  template <bool ThreeD> void smooth(Level &L, const double *b, double *x, int first_colour);
+  template <bool ThreeD> void sweep(Level &L, const double *b, double *x, int first, bool from_zero);
+  template <bool ThreeD> void restrict_residual(Level &L, const double *b, const double *x, Level &C, double *cb);
   void op(Level &L, const double *x, double *y);
-  void smooth_pass(Level &L, const double *b, double *x, bool forward);
+  void smooth_pass(Level &L, const double *b, double *x, bool forward, bool from_zero);
 
   bool three_d_ = false;
   bool singular_ = false;
