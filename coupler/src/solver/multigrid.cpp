@@ -13,7 +13,11 @@ using solver_detail::dot;
 
 namespace {
 
-void resize_padded(std::vector<double> &v, std::size_t n, std::size_t pad) { v.assign(n + 2 * pad, 0.0); }
+// A neighbour qualifies as a partner if its coupling is at least this fraction of the
+// unknown's strongest one (Notay 2010 uses the same threshold).
+constexpr double kStrong = 0.25;
+// Stop coarsening when a double-pairwise pass keeps more than this fraction of the unknowns.
+constexpr double kMinShrink = 0.75;
 
 }    // namespace
 
@@ -23,130 +27,191 @@ AggregationMultigrid::AggregationMultigrid(const PressureProblem &problem, int s
   const Grid &g = problem.grid;
   three_d_ = !g.is2d();
   singular_ = solver_detail::all_neumann(problem);
-  Level L;
-  L.nx = g.nx();
-  L.ny = g.ny();
-  L.nz = g.nz();
-  while (true) {
-    L.n = static_cast<std::size_t>(L.nx) * L.ny * L.nz;
-    // Stencil reach: one plane in 3D, one row in 2D (pad >= 1 for a single row).
-    L.pad = three_d_ ? static_cast<std::size_t>(L.nx) * L.ny : static_cast<std::size_t>(L.nx);
-    for (auto *v : {&L.d, &L.inv_d, &L.wx, &L.wy, &L.wz, &L.b, &L.x, &L.v, &L.w, &L.r2, &L.v2, &L.w2})
-      resize_padded(*v, L.n, L.pad);
-    levels_.push_back(L);
-    if (L.n <= kCoarsest || (L.nx == 1 && L.ny == 1 && L.nz == 1)) break;
-    L.nx = (L.nx + 1) / 2;
-    L.ny = (L.ny + 1) / 2;
-    L.nz = (L.nz + 1) / 2;
+  fine_.nx = g.nx();
+  fine_.ny = g.ny();
+  fine_.nz = g.nz();
+  // Stencil reach: one plane in 3D, one row in 2D.
+  fine_.pad = three_d_ ? static_cast<std::size_t>(g.nx()) * g.ny() : static_cast<std::size_t>(g.nx());
+  const std::size_t n = g.cells();
+  for (auto *v : {&fine_.d, &fine_.inv_d, &fine_.wx, &fine_.wy, &fine_.wz, &fine_.x}) v->assign(n + 2 * fine_.pad, 0.0);
+}
+
+void AggregationMultigrid::pair_up(const Level &L, std::vector<int> &agg, int &groups) const
+{
+  agg.assign(L.n, -1);
+  groups = 0;
+  for (int i = 0; i < L.n; ++i) {
+    if (agg[i] >= 0) continue;
+    // Strength w_ij / sqrt(d_i d_j): a low-conductance cell next to a high-conductance one
+    // has a larger w to it than to its own kind, but a far smaller scaled one.
+    double strongest = 0;
+    for (int k = L.row[i]; k < L.row[i + 1]; ++k)
+      strongest = std::max(strongest, L.w[k] / std::sqrt(L.d[i] * L.d[L.col[k]]));
+    int best = -1;
+    double best_s = 0;
+    for (int k = L.row[i]; k < L.row[i + 1]; ++k) {
+      const int j = L.col[k];
+      const double s = L.w[k] / std::sqrt(L.d[i] * L.d[j]);
+      if (agg[j] < 0 && s > best_s && s >= kStrong * strongest) {
+        best = j;
+        best_s = s;
+      }
+    }
+    agg[i] = groups;
+    if (best >= 0) agg[best] = groups;
+    ++groups;
+  }
+}
+
+void AggregationMultigrid::galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C)
+{
+  // Unknowns of each aggregate (counting sort), then one CSR row per aggregate.
+  std::vector<int> start(groups + 1, 0), members(F.n), marker(groups, -1);
+  for (int i = 0; i < F.n; ++i) ++start[agg[i] + 1];
+  for (int I = 0; I < groups; ++I) start[I + 1] += start[I];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < F.n; ++i) members[fill[agg[i]]++] = i;
+  }
+  C.n = groups;
+  C.d.assign(groups, 0.0);
+  C.row.assign(groups + 1, 0);
+  C.col.clear();
+  C.w.clear();
+  for (int I = 0; I < groups; ++I) {
+    const int row_start = static_cast<int>(C.col.size());
+    for (int m = start[I]; m < start[I + 1]; ++m) {
+      const int i = members[m];
+      C.d[I] += F.d[i];
+      for (int k = F.row[i]; k < F.row[i + 1]; ++k) {
+        const int J = agg[F.col[k]];
+        if (J == I) {
+          C.d[I] -= F.w[k];    // internal coupling: visited once from each side
+        } else if (marker[J] < row_start) {
+          marker[J] = static_cast<int>(C.col.size());
+          C.col.push_back(J);
+          C.w.push_back(F.w[k]);
+        } else {
+          C.w[marker[J]] += F.w[k];
+        }
+      }
+    }
+    C.row[I + 1] = static_cast<int>(C.col.size());
   }
 }
 
 void AggregationMultigrid::set_coefficients(const PressureProblem &p)
 {
   const Grid &g = p.grid;
-  Level &F = levels_[0];
-  const int nx = F.nx, ny = F.ny, nz = F.nz;
-  double *d = F.at(F.d), *wx = F.at(F.wx), *wy = F.at(F.wy), *wz = F.at(F.wz);
+  Stencil &S = fine_;
+  const int nx = S.nx, ny = S.ny, nz = S.nz;
+  const int n = static_cast<int>(g.cells());
+  double *d = S.at(S.d), *wx = S.at(S.wx), *wy = S.at(S.wy), *wz = S.at(S.wz), *id = S.at(S.inv_d);
   solver_detail::operator_diagonal(p, d);
   const double ihx = 1.0 / (g.h(0) * g.h(0)), ihy = 1.0 / (g.h(1) * g.h(1));
   const double ihz = three_d_ ? 1.0 / (g.h(2) * g.h(2)) : 0.0;
+  const std::size_t sy = nx, sz = static_cast<std::size_t>(nx) * ny;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = g.index(i, j, k);
-        wx[c] = i + 1 < nx ? p.cx[(i + 1) + static_cast<std::size_t>(nx + 1) * (j + static_cast<std::size_t>(ny) * k)] * ihx : 0.0;
-        wy[c] = j + 1 < ny ? p.cy[i + static_cast<std::size_t>(nx) * ((j + 1) + static_cast<std::size_t>(ny + 1) * k)] * ihy : 0.0;
-        wz[c] = k + 1 < nz ? p.cz[c + static_cast<std::size_t>(nx) * ny] * ihz : 0.0;
+        wx[c] = i + 1 < nx ? p.cx[(i + 1) + (nx + 1) * (j + static_cast<std::size_t>(ny) * k)] * ihx : 0.0;
+        wy[c] = j + 1 < ny ? p.cy[i + sy * ((j + 1) + static_cast<std::size_t>(ny + 1) * k)] * ihy : 0.0;
+        wz[c] = k + 1 < nz ? p.cz[c + sz] * ihz : 0.0;
+        id[c] = 1.0 / d[c];
       }
-  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) build_coarse(levels_[l], levels_[l + 1]);
-  for (Level &L : levels_)
-    for (std::size_t c = 0; c < L.n; ++c) L.at(L.inv_d)[c] = 1.0 / L.at(L.d)[c];
 
-  // Coarsest level: dense Cholesky; with the null space its last unknown is pinned to 0.
-  Level &C = levels_.back();
-  const int m = static_cast<int>(C.n) - (singular_ ? 1 : 0);
-  coarse_rhs_.resize(std::max(m, 0));
+  // Level 0 in CSR form (for the aggregation and the Galerkin products).
+  if (levels_.empty()) levels_.emplace_back();
+  Level &F = levels_[0];
+  F.n = n;
+  F.d.assign(d, d + n);
+  F.row.assign(n + 1, 0);
+  F.col.clear();
+  F.w.clear();
+  for (int c = 0; c < n; ++c) {
+    const int i = c % nx, j = (c / nx) % ny, k = c / static_cast<int>(sz);
+    auto add = [&](int nb, double w) {
+      F.col.push_back(nb);
+      F.w.push_back(w);
+    };
+    if (three_d_ && k > 0) add(c - static_cast<int>(sz), wz[c - sz]);
+    if (j > 0) add(c - nx, wy[c - sy]);
+    if (i > 0) add(c - 1, wx[c - 1]);
+    if (i + 1 < nx) add(c + 1, wx[c]);
+    if (j + 1 < ny) add(c + nx, wy[c]);
+    if (three_d_ && k + 1 < nz) add(c + static_cast<int>(sz), wz[c]);
+    F.row[c + 1] = static_cast<int>(F.col.size());
+  }
+
+  // Coarse levels: double pairwise aggregation, Galerkin operator.
+  std::size_t count = 1;
+  std::vector<int> first, second;
+  while (levels_[count - 1].n > kCoarsest) {
+    Level &L = levels_[count - 1];
+    int n1 = 0, n2 = 0;
+    pair_up(L, first, n1);
+    galerkin(L, first, n1, scratch_);
+    pair_up(scratch_, second, n2);
+    if (n2 > kMinShrink * L.n) break;
+    L.agg.resize(L.n);
+    for (int i = 0; i < L.n; ++i) L.agg[i] = second[first[i]];
+    if (levels_.size() <= count) levels_.emplace_back();
+    galerkin(levels_[count - 1], levels_[count - 1].agg, n2, levels_[count]);
+    ++count;
+  }
+  levels_.resize(count);
+  levels_.back().agg.clear();
+  for (std::size_t l = 0; l < count; ++l) {
+    Level &L = levels_[l];
+    L.inv_d.resize(L.n);
+    for (int i = 0; i < L.n; ++i) L.inv_d[i] = 1.0 / L.d[i];
+    for (auto *v : {&L.b, &L.x, &L.v, &L.q, &L.r2, &L.v2, &L.q2}) v->assign(L.n, 0.0);
+  }
+
+  // Coarsest level: sparse LDL^T; with the null space its last unknown is pinned to 0.
+  const Level &C = levels_.back();
+  const int m = C.n - (singular_ ? 1 : 0);
+  coarse_unknowns_ = std::max(m, 0);
+  coarse_rhs_.resize(coarse_unknowns_);
+  coarse_sol_.resize(coarse_unknowns_);
   if (m <= 0) return;
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m);
-  const double *cd = C.at(C.d), *cwx = C.at(C.wx), *cwy = C.at(C.wy), *cwz = C.at(C.wz);
-  const std::size_t sy = C.nx, sz = static_cast<std::size_t>(C.nx) * C.ny;
-  auto couple = [&](std::size_t a, std::size_t b, double w) {
-    if (w != 0.0 && static_cast<int>(a) < m && static_cast<int>(b) < m) M(a, b) = M(b, a) = -w;
-  };
-  for (std::size_t c = 0; c < C.n; ++c) {
-    if (static_cast<int>(c) < m) M(c, c) = cd[c];
-    if (c + 1 < C.n) couple(c, c + 1, cwx[c]);
-    if (c + sy < C.n) couple(c, c + sy, cwy[c]);
-    if (three_d_ && c + sz < C.n) couple(c, c + sz, cwz[c]);
+  triplets_.clear();
+  for (int i = 0; i < m; ++i) {
+    triplets_.emplace_back(i, i, C.d[i]);
+    for (int k = C.row[i]; k < C.row[i + 1]; ++k)
+      if (C.col[k] < m) triplets_.emplace_back(i, C.col[k], -C.w[k]);
   }
-  coarse_llt_.compute(M);
-  CFDDEM_CHECK(coarse_llt_.info() == Eigen::Success, SolverError,
-               "pressure solver: Cholesky factorisation of the " << m << "-unknown coarsest multigrid level failed");
+  coarse_matrix_.resize(m, m);
+  coarse_matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
+  coarse_ldlt_.compute(coarse_matrix_);    // the pattern follows the aggregates: analysed anew
+  CFDDEM_CHECK(coarse_ldlt_.info() == Eigen::Success, SolverError,
+               "pressure solver: factorisation of the " << m << "-unknown coarsest multigrid level failed");
 }
 
-void AggregationMultigrid::build_coarse(const Level &F, Level &C) const
+void AggregationMultigrid::op(int l, const double *x, double *y)
 {
-  const double *fd = F.d.data() + F.pad, *fx = F.wx.data() + F.pad, *fy = F.wy.data() + F.pad,
-               *fz = F.wz.data() + F.pad;
-  double *cd = C.d.data() + C.pad, *cx = C.wx.data() + C.pad, *cy = C.wy.data() + C.pad, *cz = C.wz.data() + C.pad;
-  std::fill(cd, cd + C.n, 0.0);
-  std::fill(cx, cx + C.n, 0.0);
-  std::fill(cy, cy + C.n, 0.0);
-  std::fill(cz, cz + C.n, 0.0);
-  const std::size_t fsy = F.nx, fsz = static_cast<std::size_t>(F.nx) * F.ny;
-  for (int k = 0; k < F.nz; ++k)
-    for (int j = 0; j < F.ny; ++j) {
-      const std::size_t frow = fsy * j + fsz * k;
-      const std::size_t crow = static_cast<std::size_t>(C.nx) * ((j >> 1) + static_cast<std::size_t>(C.ny) * (k >> 1));
-      for (int i = 0; i < F.nx; ++i) {
-        const std::size_t c = frow + i, I = crow + (i >> 1);
-        cd[I] += fd[c];
-        // A face inside a box cancels twice from the box's diagonal (P^T A P of 0/1 vectors);
-        // a face between boxes becomes their coupling.
-        if (i + 1 < F.nx) {
-          if ((i & 1) == 0) cd[I] -= 2 * fx[c];
-          else cx[I] += fx[c];
-        }
-        if (j + 1 < F.ny) {
-          if ((j & 1) == 0) cd[I] -= 2 * fy[c];
-          else cy[I] += fy[c];
-        }
-        if (three_d_ && k + 1 < F.nz) {
-          if ((k & 1) == 0) cd[I] -= 2 * fz[c];
-          else cz[I] += fz[c];
-        }
-      }
-    }
-}
-
-template <bool ThreeD> void AggregationMultigrid::apply_impl(Level &L, const double *x, double *y)
-{
-  const double *d = L.at(L.d), *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
-  const std::ptrdiff_t sy = L.nx, sz = static_cast<std::ptrdiff_t>(L.nx) * L.ny;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(L.n);
-  for (std::ptrdiff_t c = 0; c < n; ++c) {
-    double v = d[c] * x[c] - wx[c] * x[c + 1] - wx[c - 1] * x[c - 1] - wy[c] * x[c + sy] - wy[c - sy] * x[c - sy];
-    if (ThreeD) v -= wz[c] * x[c + sz] + wz[c - sz] * x[c - sz];
-    y[c] = v;
+  const Level &L = levels_[l];
+  for (int i = 0; i < L.n; ++i) {
+    double v = L.d[i] * x[i];
+    for (int k = L.row[i]; k < L.row[i + 1]; ++k) v -= L.w[k] * x[L.col[k]];
+    y[i] = v;
   }
 }
 
-void AggregationMultigrid::op(Level &L, const double *x, double *y)
-{
-  if (three_d_) apply_impl<true>(L, x, y);
-  else apply_impl<false>(L, x, y);
-}
+void AggregationMultigrid::apply_level(int l, const double *x, double *y) { op(l, x, y); }
 
-// One red-black Gauss-Seidel sweep, colour `first` then the other. The two colour passes are
-// pipelined over slabs (rows in 2D, planes in 3D): a cell's stencil reaches one slab each
-// way, so the second colour on slab s-1 can follow the first colour on slab s, and the sweep
-// reads the arrays once. from_zero: x starts at 0 (its values are not read; the pad is 0), so
-// the first colour is just x = b / d.
+// One red-black Gauss-Seidel sweep on the level-0 stencil, colour `first` then the other.
+// The two colour passes are pipelined over slabs (rows in 2D, planes in 3D): a cell's
+// stencil reaches one slab each way, so the second colour on slab s-1 can follow the first
+// colour on slab s, and the sweep reads the arrays once. from_zero: x starts at 0 (its values
+// are not read; the pad is 0), so the first colour is just x = b / d.
 template <bool ThreeD>
-void AggregationMultigrid::sweep(Level &L, const double *b, double *x, int first, bool from_zero)
+void AggregationMultigrid::stencil_sweep(const double *b, double *x, int first, bool from_zero)
 {
-  const double *id = L.at(L.inv_d), *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
-  const std::ptrdiff_t sy = L.nx, sz = static_cast<std::ptrdiff_t>(L.nx) * L.ny;
+  Stencil &S = fine_;
+  const double *id = S.at(S.inv_d), *wx = S.at(S.wx), *wy = S.at(S.wy), *wz = S.at(S.wz);
+  const std::ptrdiff_t sy = S.nx, sz = static_cast<std::ptrdiff_t>(S.nx) * S.ny;
   auto row = [&](int j, int k, int colour, bool zero) {
     const std::ptrdiff_t r = sy * j + sz * k;
     const std::ptrdiff_t c0 = r + ((j + k + colour) & 1);
@@ -163,135 +228,153 @@ void AggregationMultigrid::sweep(Level &L, const double *b, double *x, int first
   const int second = 1 - first;
   if (ThreeD) {
     auto plane = [&](int k, int colour, bool zero) {
-      for (int j = 0; j < L.ny; ++j) row(j, k, colour, zero);
+      for (int j = 0; j < S.ny; ++j) row(j, k, colour, zero);
     };
-    for (int k = 0; k <= L.nz; ++k) {
-      if (k < L.nz) plane(k, first, from_zero);
+    for (int k = 0; k <= S.nz; ++k) {
+      if (k < S.nz) plane(k, first, from_zero);
       if (k > 0) plane(k - 1, second, false);
     }
   } else {
-    for (int j = 0; j <= L.ny; ++j) {
-      if (j < L.ny) row(j, 0, first, from_zero);
+    for (int j = 0; j <= S.ny; ++j) {
+      if (j < S.ny) row(j, 0, first, from_zero);
       if (j > 0) row(j - 1, 0, second, false);
     }
   }
 }
 
-// Forward sweeps red then black, backward black then red: the backward pass is the adjoint of
-// the forward one, which keeps the cycle symmetric.
-void AggregationMultigrid::smooth_pass(Level &L, const double *b, double *x, bool forward, bool from_zero)
-{
-  for (int s = 0; s < smoothing_; ++s) {
-    const bool zero = from_zero && s == 0;
-    if (three_d_) sweep<true>(L, b, x, forward ? 0 : 1, zero);
-    else sweep<false>(L, b, x, forward ? 0 : 1, zero);
-  }
-}
-
-// cb = P^T (b - A x) after a forward sweep: the black cells were updated last, from red
-// neighbours that did not change after, so their residual is exactly 0 and only the red
+// cb = P^T (b - A x) after a forward level-0 sweep: the black cells were updated last, from
+// red neighbours that did not change after, so their residual is exactly 0 and only the red
 // cells are visited.
-template <bool ThreeD>
-void AggregationMultigrid::restrict_residual(Level &L, const double *b, const double *x, Level &C, double *cb)
+template <bool ThreeD> void AggregationMultigrid::stencil_restrict(const double *b, const double *x, double *cb)
 {
-  const double *d = L.at(L.d), *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
-  const std::ptrdiff_t sy = L.nx, sz = static_cast<std::ptrdiff_t>(L.nx) * L.ny;
-  std::fill(cb, cb + C.n, 0.0);
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
+  Stencil &S = fine_;
+  const double *d = S.at(S.d), *wx = S.at(S.wx), *wy = S.at(S.wy), *wz = S.at(S.wz);
+  const int *agg = levels_[0].agg.data();
+  const std::ptrdiff_t sy = S.nx, sz = static_cast<std::ptrdiff_t>(S.nx) * S.ny;
+  for (int k = 0; k < S.nz; ++k)
+    for (int j = 0; j < S.ny; ++j) {
       const std::ptrdiff_t r = sy * j + sz * k;
-      double *cr = cb + static_cast<std::ptrdiff_t>(C.nx) * ((j >> 1) + static_cast<std::ptrdiff_t>(C.ny) * (k >> 1));
-      for (std::ptrdiff_t i = (j + k) & 1; i < sy; i += 2) {
-        const std::ptrdiff_t c = r + i;
+      for (std::ptrdiff_t c = r + ((j + k) & 1); c < r + sy; c += 2) {
         double v = b[c] - d[c] * x[c] + wx[c] * x[c + 1] + wx[c - 1] * x[c - 1] + wy[c] * x[c + sy] +
                    wy[c - sy] * x[c - sy];
         if (ThreeD) v += wz[c] * x[c + sz] + wz[c - sz] * x[c - sz];
-        cr[i >> 1] += v;
+        cb[agg[c]] += v;
       }
     }
 }
 
-void AggregationMultigrid::apply_level(int l, const double *x, double *y)
+// Forward: red then black (level 0) or increasing index; backward: the reverse order, the
+// adjoint of the forward sweep, which keeps the cycle symmetric.
+void AggregationMultigrid::smooth(int l, const double *b, double *x, bool forward, bool from_zero)
 {
   Level &L = levels_[l];
-  std::copy(x, x + L.n, L.at(L.v));
-  op(L, L.at(L.v), L.at(L.w));
-  std::copy(L.at(L.w), L.at(L.w) + L.n, y);
+  for (int s = 0; s < smoothing_; ++s) {
+    const bool zero = from_zero && s == 0;
+    if (l == 0) {
+      if (three_d_) stencil_sweep<true>(b, x, forward ? 0 : 1, zero);
+      else stencil_sweep<false>(b, x, forward ? 0 : 1, zero);
+      continue;
+    }
+    if (zero) std::fill(x, x + L.n, 0.0);
+    auto update = [&](int i) {
+      double v = b[i];
+      for (int k = L.row[i]; k < L.row[i + 1]; ++k) v += L.w[k] * x[L.col[k]];
+      x[i] = v * L.inv_d[i];
+    };
+    if (forward)
+      for (int i = 0; i < L.n; ++i) update(i);
+    else
+      for (int i = L.n - 1; i >= 0; --i) update(i);
+  }
+}
+
+void AggregationMultigrid::restrict_residual(int l, const double *b, const double *x, double *cb)
+{
+  Level &L = levels_[l];
+  std::fill(cb, cb + levels_[l + 1].n, 0.0);
+  if (l == 0) {
+    if (three_d_) stencil_restrict<true>(b, x, cb);
+    else stencil_restrict<false>(b, x, cb);
+    return;
+  }
+  for (int i = 0; i < L.n; ++i) {
+    double v = b[i] - L.d[i] * x[i];
+    for (int k = L.row[i]; k < L.row[i + 1]; ++k) v += L.w[k] * x[L.col[k]];
+    cb[L.agg[i]] += v;
+  }
 }
 
 void AggregationMultigrid::apply(const double *r, double *z)
 {
   // b is read only at its own cell, so the unpadded r serves as level 0's right-hand side.
-  Level &F = levels_[0];
-  cycle(0, r, F.at(F.x));
-  std::copy(F.at(F.x), F.at(F.x) + F.n, z);
+  double *x = fine_.at(fine_.x);
+  cycle(0, r, x);
+  std::copy(x, x + levels_[0].n, z);
+}
+
+void AggregationMultigrid::coarse_solve(const double *b, double *x)
+{
+  const int n = levels_.back().n, m = coarse_unknowns_;
+  std::fill(x, x + n, 0.0);
+  if (m == 0) return;
+  for (int i = 0; i < m; ++i) coarse_rhs_[i] = b[i];
+  coarse_sol_ = coarse_ldlt_.solve(coarse_rhs_);
+  for (int i = 0; i < m; ++i) x[i] = coarse_sol_[i];
 }
 
 void AggregationMultigrid::cycle(int l, const double *b, double *x)
 {
-  Level &L = levels_[l];
-  const std::size_t n = L.n;
   if (l + 1 == levels()) {
-    const int m = static_cast<int>(coarse_rhs_.size());
-    std::fill(x, x + n, 0.0);
-    if (m == 0) return;
-    for (int c = 0; c < m; ++c) coarse_rhs_[c] = b[c];
-    coarse_rhs_ = coarse_llt_.solve(coarse_rhs_);
-    for (int c = 0; c < m; ++c) x[c] = coarse_rhs_[c];
+    coarse_solve(b, x);
     return;
   }
-  smooth_pass(L, b, x, true, true);
+  Level &L = levels_[l];
+  smooth(l, b, x, true, true);
   Level &C = levels_[l + 1];
-  double *cb = C.at(C.b);
-  if (three_d_) restrict_residual<true>(L, b, x, C, cb);
-  else restrict_residual<false>(L, b, x, C, cb);
-  const std::size_t fsy = L.nx, fsz = static_cast<std::size_t>(L.nx) * L.ny;
+  double *cb = C.b.data();
+  restrict_residual(l, b, x, cb);
 
   // Coarse problem A_C e = cb: exact on the coarsest level, else two flexible CG steps
   // preconditioned by the level's own cycle (the K-cycle).
-  double *e = C.at(C.x);
+  double *e = C.x.data();
+  const int m = C.n;
   if (l + 2 == levels()) {
-    cycle(l + 1, cb, e);
+    coarse_solve(cb, e);
   } else {
-    const std::size_t m = C.n;
-    double *v = C.at(C.v), *w = C.at(C.w), *r2 = C.at(C.r2), *v2 = C.at(C.v2), *w2 = C.at(C.w2);
+    double *v = C.v.data(), *q = C.q.data(), *r2 = C.r2.data(), *v2 = C.v2.data(), *q2 = C.q2.data();
     cycle(l + 1, cb, v);
-    op(C, v, w);
-    const double rho1 = dot(v, cb, m), alpha1 = dot(v, w, m);
+    op(l + 1, v, q);
+    const double rho1 = dot(v, cb, m), alpha1 = dot(v, q, m);
     if (!(alpha1 > 0)) {
       std::fill(e, e + m, 0.0);
     } else {
       const double a1 = rho1 / alpha1;
       double rr = 0, bb = 0;
-      for (std::size_t c = 0; c < m; ++c) {
-        r2[c] = cb[c] - a1 * w[c];
-        rr += r2[c] * r2[c];
-        bb += cb[c] * cb[c];
+      for (int i = 0; i < m; ++i) {
+        r2[i] = cb[i] - a1 * q[i];
+        rr += r2[i] * r2[i];
+        bb += cb[i] * cb[i];
       }
       // One step is enough when it already reduced the coarse residual well (Notay's test).
       if (rr <= 0.0625 * bb) {
-        for (std::size_t c = 0; c < m; ++c) e[c] = a1 * v[c];
+        for (int i = 0; i < m; ++i) e[i] = a1 * v[i];
       } else {
         cycle(l + 1, r2, v2);
-        op(C, v2, w2);
-        const double gamma = dot(v2, w, m), beta = dot(v2, w2, m), alpha2 = dot(v2, r2, m);
+        op(l + 1, v2, q2);
+        const double gamma = dot(v2, q, m), beta = dot(v2, q2, m), alpha2 = dot(v2, r2, m);
         const double rho2 = beta - gamma * gamma / alpha1;
         if (!(rho2 > 0)) {
-          for (std::size_t c = 0; c < m; ++c) e[c] = a1 * v[c];
+          for (int i = 0; i < m; ++i) e[i] = a1 * v[i];
         } else {
           const double s1 = a1 - gamma * alpha2 / (alpha1 * rho2), s2 = alpha2 / rho2;
-          for (std::size_t c = 0; c < m; ++c) e[c] = s1 * v[c] + s2 * v2[c];
+          for (int i = 0; i < m; ++i) e[i] = s1 * v[i] + s2 * v2[i];
         }
       }
     }
   }
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      double *xr = x + fsy * j + fsz * k;
-      const double *er = e + static_cast<std::size_t>(C.nx) * ((j >> 1) + static_cast<std::size_t>(C.ny) * (k >> 1));
-      for (int i = 0; i < L.nx; ++i) xr[i] += er[i >> 1];
-    }
-  smooth_pass(L, b, x, false, false);
+  const int *agg = L.agg.data();
+  for (int i = 0; i < L.n; ++i) x[i] += e[agg[i]];
+  smooth(l, b, x, false, false);
 }
 
 }    // namespace cfddem

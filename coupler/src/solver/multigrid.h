@@ -1,82 +1,102 @@
 // Coefficient-following coarse levels for the pressure PCG: aggregation multigrid.
 //
-// Level 0 is the pressure operator A. Level l+1 aggregates the cells of level l in boxes of
-// 2 x 2 (x 2 in 3D; 1 along an axis of one cell, a partial box at an odd end) and takes the
-// Galerkin operator A_{l+1} = P^T A_l P with P the piecewise-constant (0/1) prolongation.
-// For a 5/7-point operator that is again a 5/7-point operator on the box grid: the faces
-// between two boxes couple them with the sum of their weights, and a box's diagonal is the sum
-// of its cells' diagonals minus twice its internal weights (Dirichlet terms carry over). The
-// coarse operators therefore follow the coefficients exactly (a box over a jump sees the
-// harmonic-like series/parallel sum of its faces), with no interpolation across jumps.
-// Coarsening stops at kCoarsest unknowns; that level is solved exactly (dense Cholesky,
-// factorised at every set_coefficients). With no Dirichlet face every level has the constant
-// null space; the coarsest solve then pins its last unknown (a consistent right-hand side,
-// which P^T of a zero-sum residual is, keeps that exact).
+// Level 0 is the pressure operator A (5/7-point stencil). Level l+1 groups the unknowns of
+// level l into aggregates and takes the Galerkin operator A_{l+1} = P^T A_l P with P the
+// piecewise-constant (0/1) prolongation: a coarse entry is the sum of the fine entries
+// between two aggregates, a coarse diagonal the sum of its unknowns' diagonals minus twice
+// the internal couplings (Dirichlet terms carry over), so the coarse operators follow the
+// coefficients exactly and nothing is interpolated across a jump.
+// Aggregates come from the coefficients (double pairwise matching, after Notay 2010): each
+// unknown is paired with its unaggregated neighbour of strongest coupling (at least a
+// quarter of its strongest one), and the pairs are paired again on their Galerkin operator,
+// giving aggregates of up to 4 unknowns. A high-conductance island is thus never glued to
+// its neighbour through a low-conductance channel, which fixed aggregates (2 x 2 boxes) do
+// whenever the coefficient jumps do not fall on box edges (measured: README).
+// Coarsening stops at kCoarsest unknowns (or when a level no longer shrinks by 1/4); that
+// level is solved exactly (sparse LDL^T, factorised at every set_coefficients). With no
+// Dirichlet face every level has the constant null space; the coarsest solve then pins its
+// last unknown (a consistent right-hand side, which P^T of a zero-sum residual is, keeps
+// that exact).
 //
 // One preconditioner application is a K-cycle (Notay & Vassilevski 2008): on level l,
-// red-black Gauss-Seidel pre-smoothing, restriction of the residual, on level l+1 two steps
-// of flexible CG preconditioned by the cycle of level l+1 (exact solve on the coarsest),
-// prolongation, and post-smoothing in the reverse colour order. Piecewise-constant
-// aggregation alone gives a V-cycle whose rate degrades with the number of levels; the inner
-// Krylov steps restore a level-independent rate at the price of a nonlinear preconditioner,
-// so the outer iteration must be flexible CG.
+// Gauss-Seidel pre-smoothing (red-black on the level-0 stencil, lexicographic on the
+// coarse levels), restriction of the residual, on level l+1 two steps of flexible CG
+// preconditioned by the cycle of level l+1 (exact solve on the coarsest), prolongation, and
+// post-smoothing in the reverse order. Piecewise-constant aggregation alone gives a V-cycle
+// whose rate degrades with the number of levels; the inner Krylov steps restore a
+// level-independent rate at the price of a nonlinear preconditioner, so the outer iteration
+// must be flexible CG.
 #ifndef CFDDEM_SOLVER_MULTIGRID_H
 #define CFDDEM_SOLVER_MULTIGRID_H
 
 #include "cfddem/pressure_solver.h"
 
-#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
-#include <array>
 #include <vector>
 
 namespace cfddem {
 
 class AggregationMultigrid {
  public:
-  static constexpr std::size_t kCoarsest = 64;
+  static constexpr int kCoarsest = 200;
 
-  // Builds the level grids (sizes only). smoothing: red-black sweeps before and after the
-  // coarse correction on every level (>= 1).
+  // smoothing: Gauss-Seidel sweeps before and after the coarse correction on every level (>= 1).
   AggregationMultigrid(const PressureProblem &problem, int smoothing = 1);
-  // Galerkin operators of all levels from the problem's (new) coefficients.
+  // Aggregates and Galerkin operators of all levels from the problem's (new) coefficients.
   void set_coefficients(const PressureProblem &problem);
   // z = B r, one cycle from z = 0 (r, z: grid.cells() values, must not alias).
   void apply(const double *r, double *z);
 
   int levels() const { return static_cast<int>(levels_.size()); }
-  std::size_t level_cells(int l) const { return levels_[l].n; }
-  // y = A_l x on level l (unpadded arrays of level_cells(l) values); for tests.
+  int level_unknowns(int l) const { return levels_[l].n; }
+  // y = A_l x on level l (level_unknowns(l) values; level 0 is A itself); for tests.
   void apply_level(int l, const double *x, double *y);
+  // Aggregate (unknown of level l+1) of each unknown of level l.
+  const std::vector<int> &aggregates(int l) const { return levels_[l].agg; }
 
  private:
-  // Level operator: (A x)_c = d_c x_c - sum over neighbours nb of w(c, nb) x_nb, with
-  // wx[c] the weight between c and c+1 (0 on the last column), wy[c] between c and c+nx,
-  // wz[c] between c and c+nx*ny. Every array carries pad zeros before and after the cells,
-  // so the stencils read neighbours without branches.
+  // Operator of a level: (A x)_i = d_i x_i - sum_j w_ij x_j with w_ij > 0 stored in CSR
+  // (off-diagonal only). Level 0 also keeps the stencil form (wx[c]: weight between c and
+  // c+1, 0 on the last column; wy to c+nx, wz to c+nx*ny) with pad zeros before and after
+  // its arrays, so the stencils read neighbours without branches.
   struct Level {
+    int n = 0;
+    std::vector<int> row, col;
+    std::vector<double> w, d, inv_d;
+    std::vector<int> agg;    // aggregate on the next level, or empty on the coarsest
+    std::vector<double> b, x, v, q, r2, v2, q2;
+  };
+  struct Stencil {
     int nx = 1, ny = 1, nz = 1;
-    std::size_t n = 0, pad = 0;
-    std::vector<double> d, inv_d, wx, wy, wz;
-    // work vectors (padded like the weights)
-    std::vector<double> b, x, v, w, r2, v2, w2;
-    double *at(std::vector<double> &v) { return v.data() + pad; }
+    std::size_t pad = 0;
+    std::vector<double> d, inv_d, wx, wy, wz, x;
+    template <class T> T *at(std::vector<T> &v) { return v.data() + pad; }
   };
 
-  void build_coarse(const Level &f, Level &c) const;
+  void pair_up(const Level &L, std::vector<int> &agg, int &groups) const;
+  static void galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C);
   void cycle(int l, const double *b, double *x);
-  template <bool ThreeD> void apply_impl(Level &L, const double *x, double *y);
-  template <bool ThreeD> void sweep(Level &L, const double *b, double *x, int first, bool from_zero);
-  template <bool ThreeD> void restrict_residual(Level &L, const double *b, const double *x, Level &C, double *cb);
-  void op(Level &L, const double *x, double *y);
-  void smooth_pass(Level &L, const double *b, double *x, bool forward, bool from_zero);
+  void coarse_solve(const double *b, double *x);
+  void op(int l, const double *x, double *y);
+  template <bool ThreeD> void stencil_sweep(const double *b, double *x, int first, bool from_zero);
+  template <bool ThreeD> void stencil_restrict(const double *b, const double *x, double *cb);
+  void smooth(int l, const double *b, double *x, bool forward, bool from_zero);
+  void restrict_residual(int l, const double *b, const double *x, double *cb);
 
   bool three_d_ = false;
   bool singular_ = false;
   int smoothing_ = 1;
+  Stencil fine_;
   std::vector<Level> levels_;
-  Eigen::LLT<Eigen::MatrixXd> coarse_llt_;
-  Eigen::VectorXd coarse_rhs_;
+  Level scratch_;
+  int coarse_unknowns_ = 0;
+  bool analysed_ = false;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Eigen::SparseMatrix<double> coarse_matrix_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse_ldlt_;
+  Eigen::VectorXd coarse_rhs_, coarse_sol_;
 };
 
 }    // namespace cfddem
