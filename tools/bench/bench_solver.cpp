@@ -1,14 +1,16 @@
-// Pressure solver benchmark: FFT-PCG vs Jacobi-PCG vs Eigen IC-PCG on the same problems.
+// Pressure solver benchmark: FFT-PCG and multigrid-PCG (mg) vs Jacobi-PCG, Eigen's Jacobi-PCG
+// and Eigen IC-PCG on the same problems.
 //
-// Also times deflated fft (fft-deflB) and Eigen's Jacobi-PCG (eigen-jacobi).
+// Also times deflated fft (fft-deflB), mg with at most B box levels (mgbB) and the
+// multiplicative FFT + multigrid preconditioner (fftmg), for comparisons.
 // Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
 // scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
 // x0 = 0. The cell coefficient is log-uniform in [1, contrast], constant on B x B blocks of
 // the box (--field blocky, the same physical field on every grid) or independent per cell
 // (--field random); face conductances are harmonic means of the two cells.
 // Seconds: one set_operator (new coefficients; FFT plans / patterns made before, untimed) plus
-// one solve, the minimum over --repeat runs, in thread CPU time by default (--clock wall). Prints a table with speedups of fft over each
-// baseline.
+// one solve, the minimum over --repeat runs, in thread CPU time by default (--clock wall).
+// Prints a table with the speedups of every fft* and mg* variant over each baseline.
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 
@@ -35,7 +37,7 @@ namespace {
 struct Options {
   std::vector<int> grids{64, 128, 256, 512};
   std::vector<double> contrasts{10, 100, 1e3, 1e4};
-  std::vector<std::string> solvers{"fft", "fft-defl4", "fft-defl8", "jacobi", "eigen-jacobi", "eigen-ic"};
+  std::vector<std::string> solvers{"fft", "mg", "jacobi", "eigen-jacobi", "eigen-ic"};
   std::string field = "blocky";
   int blocks = 16;
   double tol = 1e-10;
@@ -48,9 +50,12 @@ void usage()
 {
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
-      "                    [--solvers fft,fft-defl8,jacobi,eigen-jacobi,eigen-ic,fft-diagonal,fft-transform]\n"
+      "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg]\n"
       "                    [--field blocky|twovalue|random|smooth]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
+      "  mg: flexible PCG with the aggregation multigrid K-cycle (default solver list: fft,mg,jacobi,eigen-jacobi,eigen-ic)\n"
+      "  mgbB: mg with at most B levels of 2x2 boxes before the pairwise aggregation (mgb0: pairwise only)\n"
+      "  fftmg: mg cycle, FFT preconditioner, mg cycle (multiplicative; comparison)\n"
       "  fft-deflB: fft with deflation_block = B (diagonal scaling + B x B block deflation)\n"
       "  fft-constant-deflB: constant scaling + B x B block deflation (comparison)\n"
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
@@ -162,7 +167,7 @@ PressureProblem make_problem(int n, double contrast, const Options &o)
   return p;
 }
 
-// fft-deflB: fft with deflation_block = B.
+// The variants whose speedups are printed (fft*, mg*).
 bool is_fft(const std::string &name) { return name.rfind("fft", 0) == 0 || name.rfind("mg", 0) == 0; }
 bool is_baseline(const std::string &name) { return name == "jacobi" || name == "eigen-jacobi" || name == "eigen-ic"; }
 
@@ -180,8 +185,9 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
   }
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
-  if (name.rfind("mg", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, name.size() > 2 ? std::atoi(name.c_str() + 2) : 1);
-  if (name.rfind("fftmg", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, name.size() > 5 ? std::atoi(name.c_str() + 5) : 1, true);
+  if (name.rfind("mgb", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, std::atoi(name.c_str() + 3));
+  if (name == "mg") return std::make_unique<MultigridPcgSolver>(so);
+  if (name == "fftmg") return std::make_unique<MultigridPcgSolver>(so, AggregationMultigrid::kAllBoxLevels, 1, true);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);

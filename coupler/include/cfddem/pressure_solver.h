@@ -71,15 +71,19 @@ class PressureSolver {
   virtual SolveStats solve(const std::vector<double> &b, std::vector<double> &x) = 0;
 };
 
-// {"fft", "jacobi", "eigen-ic"}:
+// {"fft", "jacobi", "eigen-ic", "mg"}:
 //   fft      PCG with an FFTW fast-Poisson preconditioner: the constant-coefficient Laplacian
 //            with the same boundary conditions, kappa <= c_max/c_min on every grid
 //            (coupler/src/solver/README.md)
 //   jacobi   PCG with the diagonal as preconditioner
 //   eigen-ic Eigen::ConjugateGradient with Eigen::IncompleteCholesky (baseline)
+//   mg       flexible PCG preconditioned by an aggregation multigrid K-cycle whose coarse
+//            levels are Galerkin operators built from the coefficients (2D and 3D, every
+//            boundary condition): iterations nearly independent of grid and contrast; the
+//            fastest solver here from 64^2 up (README)
 std::vector<std::string> pressure_solver_names();
 
-// unknown name -> ConfigError("unknown pressure solver 'x' (use fft, jacobi or eigen-ic)")
+// unknown name -> ConfigError("unknown pressure solver 'x' (use fft, jacobi, eigen-ic or mg)")
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &options);
 
 }    // namespace cfddem

@@ -41,9 +41,12 @@ namespace cfddem {
 class AggregationMultigrid {
  public:
   static constexpr int kCoarsest = 200;
+  static constexpr int kAllBoxLevels = 1 << 20;
 
-  // smoothing: Gauss-Seidel sweeps before and after the coarse correction on every level (>= 1).
-  AggregationMultigrid(const PressureProblem &problem, int smoothing = 1);
+  // box_levels: coarsenings by fixed 2 x 2 (x 2) boxes before the coefficient-following
+  // pairwise ones (README: boxes are cheaper, pairs follow jumps that miss box edges);
+  // smoothing: Gauss-Seidel sweeps before and after the coarse correction on every level.
+  AggregationMultigrid(const PressureProblem &problem, int box_levels = kAllBoxLevels, int smoothing = 1);
   // Aggregates and Galerkin operators of all levels from the problem's (new) coefficients.
   void set_coefficients(const PressureProblem &problem);
   // z = B r, one cycle from z = 0 (r, z: grid.cells() values, must not alias).
@@ -57,42 +60,44 @@ class AggregationMultigrid {
   const std::vector<int> &aggregates(int l) const { return levels_[l].agg; }
 
  private:
-  // Operator of a level: (A x)_i = d_i x_i - sum_j w_ij x_j with w_ij > 0 stored in CSR
-  // (off-diagonal only). Level 0 also keeps the stencil form (wx[c]: weight between c and
-  // c+1, 0 on the last column; wy to c+nx, wz to c+nx*ny) with pad zeros before and after
-  // its arrays, so the stencils read neighbours without branches.
+  // Operator of a level: (A x)_i = d_i x_i - sum_j w_ij x_j, w_ij > 0. Box levels keep the
+  // stencil form (wx[c]: weight between c and c+1, 0 on the last column; wy to c+nx, wz to
+  // c+nx*ny) and carry pad zeros before and after their arrays, so the stencils read
+  // neighbours without branches; the other levels are CSR (off-diagonal part), pad 0.
   struct Level {
-    int n = 0;
+    bool stencil = false;
+    int n = 0, nx = 1, ny = 1, nz = 1;
+    std::size_t pad = 0;
+    std::vector<double> d, inv_d, wx, wy, wz;
     std::vector<int> row, col;
-    std::vector<double> w, d, inv_d;
+    std::vector<double> w;
     std::vector<int> agg;    // aggregate on the next level, or empty on the coarsest
     std::vector<double> b, x, v, q, r2, v2, q2;
-  };
-  struct Stencil {
-    int nx = 1, ny = 1, nz = 1;
-    std::size_t pad = 0;
-    std::vector<double> d, inv_d, wx, wy, wz, x;
-    template <class T> T *at(std::vector<T> &v) { return v.data() + pad; }
+    double *at(std::vector<double> &a) { return a.data() + pad; }
+    const double *at(const std::vector<double> &a) const { return a.data() + pad; }
   };
 
+  bool boxes_follow_coefficients(const Level &L) const;
+  void boxes(Level &F, Level &C) const;
+  void stencil_to_csr(Level &L) const;
   void pair_up(const Level &L, std::vector<int> &agg, int &groups) const;
   static void galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C);
   void cycle(int l, const double *b, double *x);
   void coarse_solve(const double *b, double *x);
   void op(int l, const double *x, double *y);
-  template <bool ThreeD> void stencil_sweep(const double *b, double *x, int first, bool from_zero);
-  template <bool ThreeD> void stencil_restrict(const double *b, const double *x, double *cb);
+  template <bool ThreeD> void stencil_op(const Level &L, const double *x, double *y) const;
+  template <bool ThreeD> void stencil_sweep(const Level &L, const double *b, double *x, int first, bool from_zero) const;
+  template <bool ThreeD> void stencil_restrict(const Level &L, const double *b, const double *x, double *cb) const;
   void smooth(int l, const double *b, double *x, bool forward, bool from_zero);
   void restrict_residual(int l, const double *b, const double *x, double *cb);
 
   bool three_d_ = false;
   bool singular_ = false;
+  int box_levels_ = 2;
   int smoothing_ = 1;
-  Stencil fine_;
   std::vector<Level> levels_;
-  Level scratch_;
+  Level scratch_[2];
   int coarse_unknowns_ = 0;
-  bool analysed_ = false;
   std::vector<Eigen::Triplet<double>> triplets_;
   Eigen::SparseMatrix<double> coarse_matrix_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse_ldlt_;

@@ -205,7 +205,7 @@ void MultigridPcgSolver::prepare(bool first_call)
 {
   const std::size_t n = diag_.size();
   if (first_call) {
-    mg_ = std::make_unique<AggregationMultigrid>(*problem_, smoothing_);
+    mg_ = std::make_unique<AggregationMultigrid>(*problem_, box_levels_, smoothing_);
     if (hybrid_fft_) {
       poisson_ = std::make_unique<FftPoisson>(*problem_, FFTW_MEASURE, FftPoisson::Mode::Tridiagonal);
       unit_diag_.resize(n);

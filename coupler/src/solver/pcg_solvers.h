@@ -101,8 +101,9 @@ class FftPcgSolver : public PcgPressureSolver {
 // z = B r, z += M^-1 (r - A z), z += B (r - A z).
 class MultigridPcgSolver : public PcgPressureSolver {
  public:
-  explicit MultigridPcgSolver(const SolverOptions &options, int smoothing = 1, bool hybrid_fft = false)
-      : PcgPressureSolver(options), smoothing_(smoothing), hybrid_fft_(hybrid_fft)
+  explicit MultigridPcgSolver(const SolverOptions &options, int box_levels = AggregationMultigrid::kAllBoxLevels,
+                              int smoothing = 1, bool hybrid_fft = false)
+      : PcgPressureSolver(options), box_levels_(box_levels), smoothing_(smoothing), hybrid_fft_(hybrid_fft)
   {
   }
   std::string name() const override { return "mg"; }
@@ -113,7 +114,7 @@ class MultigridPcgSolver : public PcgPressureSolver {
   bool flexible() const override { return true; }
 
  private:
-  int smoothing_;
+  int box_levels_, smoothing_;
   bool hybrid_fft_;
   std::unique_ptr<AggregationMultigrid> mg_;
   std::unique_ptr<FftPoisson> poisson_;

@@ -9,7 +9,7 @@
 
 namespace cfddem {
 
-std::vector<std::string> pressure_solver_names() { return {"fft", "jacobi", "eigen-ic"}; }
+std::vector<std::string> pressure_solver_names() { return {"fft", "jacobi", "eigen-ic", "mg"}; }
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &options)
 {
@@ -24,6 +24,7 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, co
     return std::make_unique<FftPcgSolver>(options, options.deflation_block > 0 ? FftPcgSolver::Scaling::Diagonal
                                                                                : FftPcgSolver::Scaling::Constant);
   if (name == "jacobi") return std::make_unique<JacobiPcgSolver>(options);
+  if (name == "mg") return std::make_unique<MultigridPcgSolver>(options);
   if (name == "eigen-ic") return make_eigen_ic_solver(options);
   throw ConfigError("unknown pressure solver '" + name + "' (use " + join_names(pressure_solver_names()) + ")");
 }
