@@ -1,6 +1,6 @@
 // Pressure solver: the FFT preconditioner is the exact inverse for constant coefficients with
 // every boundary-condition pair, PCG reaches the tolerance (residual recomputed here with
-// apply_pressure_operator) for all three solvers, a manufactured solution converges at second
+// apply_pressure_operator) for every solver, a manufactured solution converges at second
 // order, fft-PCG iterations do not grow with the grid, and errors carry their numbers.
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
@@ -414,7 +414,7 @@ TEST(PressureSolver, UnknownNameListsTheValidOnes)
     make_pressure_solver("multigrid", {});
     FAIL() << "no ConfigError";
   } catch (const ConfigError &e) {
-    EXPECT_STREQ(e.what(), "unknown pressure solver 'multigrid' (use fft, jacobi or eigen-ic)");
+    EXPECT_STREQ(e.what(), "unknown pressure solver 'multigrid' (use fft, jacobi, eigen-ic or mg)");
   }
   EXPECT_THROW(make_pressure_solver("fft", {0.0, 10}), ConfigError);
   EXPECT_THROW(make_pressure_solver("fft", {1e-8, 0}), ConfigError);

@@ -1,0 +1,374 @@
+// Aggregation multigrid of the "mg" pressure solver: every coarse operator is the Galerkin
+// product P^T A P of its aggregates, aggregates do not mix a high- and a low-conductance
+// region, the preconditioner is positive, mg-PCG reaches the tolerance and agrees with fft-PCG
+// for every boundary-condition combination (2D, 3D, the all-Neumann null space), and its
+// iteration count is bounded and nearly flat under refinement up to contrast 1e4.
+#include "cfddem/errors.h"
+#include "cfddem/pressure_solver.h"
+
+#include "solver/multigrid.h"
+#include "solver/pcg_solvers.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace cfddem;
+
+namespace {
+
+const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
+const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
+const std::array<PressureBC, 6> kSceneBC{D, N, D, D, N, N};
+const std::array<PressureBC, 6> kAllNeumann{N, N, N, N, N, N};
+
+enum class Field { Blocky, TwoValue, Random };
+
+// Cell coefficients on the grid, face conductances their harmonic means (as the coupler and
+// bench_solver build them). Blocky: log-uniform in [1, contrast] on blocks x blocks (x blocks)
+// pieces of the box; TwoValue: the same blocks, each 1 or contrast; Random: log-uniform per cell.
+std::vector<double> make_cells(const Grid &g, Field field, double contrast, int blocks, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const int bz = g.is2d() ? 1 : blocks;
+  std::vector<double> block(static_cast<std::size_t>(blocks) * blocks * bz);
+  for (double &v : block) v = field == Field::TwoValue ? (u(rng) < 0.5 ? 1.0 : contrast) : std::pow(contrast, u(rng));
+  std::vector<double> cell(g.cells());
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        double &c = cell[g.index(i, j, k)];
+        if (field == Field::Random) {
+          c = std::pow(contrast, u(rng));
+          continue;
+        }
+        const int bi = (2 * i + 1) * blocks / (2 * nx), bj = (2 * j + 1) * blocks / (2 * ny);
+        const int bk = g.is2d() ? 0 : (2 * k + 1) * blocks / (2 * nz);
+        c = block[bi + blocks * (bj + static_cast<std::size_t>(blocks) * bk)];
+      }
+  return cell;
+}
+
+PressureProblem make_problem(const Grid &g, const std::array<PressureBC, 6> &bc, const std::vector<double> &cell)
+{
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  auto harmonic = [](double a, double b) { return 2 * a * b / (a + b); };
+  PressureProblem p;
+  p.grid = g;
+  p.bc = bc;
+  p.cx.resize(static_cast<std::size_t>(nx + 1) * ny * nz);
+  p.cy.resize(static_cast<std::size_t>(nx) * (ny + 1) * nz);
+  if (!g.is2d()) p.cz.resize(static_cast<std::size_t>(nx) * ny * (nz + 1));
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i <= nx; ++i)
+        p.cx[i + (nx + 1) * (j + static_cast<std::size_t>(ny) * k)] =
+            harmonic(cell[g.index(std::max(i - 1, 0), j, k)], cell[g.index(std::min(i, nx - 1), j, k)]);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        p.cy[i + nx * (j + static_cast<std::size_t>(ny + 1) * k)] =
+            harmonic(cell[g.index(i, std::max(j - 1, 0), k)], cell[g.index(i, std::min(j, ny - 1), k)]);
+  if (!g.is2d())
+    for (int k = 0; k <= nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+          p.cz[i + nx * (j + static_cast<std::size_t>(ny) * k)] =
+              harmonic(cell[g.index(i, j, std::max(k - 1, 0))], cell[g.index(i, j, std::min(k, nz - 1))]);
+  return p;
+}
+
+PressureProblem make_problem(const Grid &g, const std::array<PressureBC, 6> &bc, Field field, double contrast,
+                             int blocks = 8, unsigned seed = 5)
+{
+  return make_problem(g, bc, make_cells(g, field, contrast, blocks, seed));
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(n);
+  for (double &x : v) x = u(rng);
+  return v;
+}
+
+double norm(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+double mean(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+bool has_dirichlet(const PressureProblem &p)
+{
+  for (int f = 0; f < (p.grid.is2d() ? 4 : 6); ++f)
+    if (p.bc[f] == D) return true;
+  return false;
+}
+
+double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
+{
+  if (!has_dirichlet(p)) {
+    const double m = mean(b);
+    for (double &v : b) v -= m;
+  }
+  std::vector<double> ax(b.size());
+  apply_pressure_operator(p, x.data(), ax.data());
+  for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
+  return norm(ax) / norm(b);
+}
+
+// Every coarse operator equals P^T A_l P with P the 0/1 matrix of the level's aggregates,
+// applied to random coarse vectors; level 0 is the pressure operator itself.
+void expect_galerkin(const PressureProblem &p, const std::string &label)
+{
+  AggregationMultigrid mg(p);
+  mg.set_coefficients(p);
+  ASSERT_GE(mg.levels(), 3) << label;
+  EXPECT_LE(mg.level_unknowns(mg.levels() - 1), AggregationMultigrid::kCoarsest) << label;
+  const std::size_t n = p.grid.cells();
+  std::vector<double> x = random_vector(n, 2), y0(n), y1(n);
+  apply_pressure_operator(p, x.data(), y0.data());
+  mg.apply_level(0, x.data(), y1.data());
+  for (std::size_t c = 0; c < n; ++c) ASSERT_NEAR(y1[c], y0[c], 1e-12 * norm(y0)) << label;
+  for (int l = 0; l + 1 < mg.levels(); ++l) {
+    const std::vector<int> &agg = mg.aggregates(l);
+    const int nf = mg.level_unknowns(l), nc = mg.level_unknowns(l + 1);
+    ASSERT_EQ(static_cast<int>(agg.size()), nf);
+    std::vector<int> size(nc, 0);
+    for (int a : agg) {
+      ASSERT_GE(a, 0);
+      ASSERT_LT(a, nc);
+      ++size[a];
+    }
+    for (int s : size) {
+      EXPECT_GE(s, 1) << label << " level " << l;
+      EXPECT_LE(s, p.grid.is2d() ? 4 : 8) << label << " level " << l;
+    }
+    const std::vector<double> e = random_vector(nc, 3 + l);
+    std::vector<double> pe(nf), ape(nf), ptape(nc, 0.0), ae(nc);
+    for (int i = 0; i < nf; ++i) pe[i] = e[agg[i]];
+    mg.apply_level(l, pe.data(), ape.data());
+    for (int i = 0; i < nf; ++i) ptape[agg[i]] += ape[i];
+    mg.apply_level(l + 1, e.data(), ae.data());
+    const double scale = norm(ptape);
+    for (int I = 0; I < nc; ++I) ASSERT_NEAR(ae[I], ptape[I], 1e-12 * scale) << label << " level " << l + 1 << " unknown " << I;
+  }
+}
+
+}    // namespace
+
+TEST(Multigrid, CoarseOperatorsAreGalerkinProducts)
+{
+  // Constant blocks aligned with the boxes (box levels), per-cell random (pairwise from the
+  // start), odd sizes, 2D and 3D, with and without the null space.
+  expect_galerkin(make_problem(Grid({64, 64, 1}, {0, 0, 0}, {1, 1, 1}), kSceneBC, Field::Blocky, 100.0), "2D blocky");
+  expect_galerkin(make_problem(Grid({37, 29, 1}, {0, 0, 0}, {2, 1, 1}), kSceneBC, Field::Random, 1e4), "2D random");
+  expect_galerkin(make_problem(Grid({37, 29, 1}, {0, 0, 0}, {2, 1, 1}), kAllNeumann, Field::TwoValue, 1e4, 7),
+                  "2D two-valued all-Neumann");
+  expect_galerkin(make_problem(Grid({16, 16, 16}, {0, 0, 0}, {1, 1, 1}), kSceneBC, Field::Blocky, 100.0, 4), "3D blocky");
+  expect_galerkin(make_problem(Grid({13, 11, 9}, {0, 0, 0}, {1, 1, 1}), kAllNeumann, Field::Random, 1e3),
+                  "3D random all-Neumann");
+}
+
+TEST(Multigrid, AggregatesDoNotMixTheTwoValuesOfATwoValuedField)
+{
+  // 7 x 7 blocks on 64^2: jumps inside 2 x 2 boxes, so the first level must be coefficient
+  // following; a pair across the jump would tie a 1e-4 region to a 1 region.
+  const Grid g({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
+  const std::vector<double> cell = make_cells(g, Field::TwoValue, 1e4, 7, 5);
+  const PressureProblem p = make_problem(g, kSceneBC, cell);
+  AggregationMultigrid mg(p);
+  mg.set_coefficients(p);
+  const std::vector<int> &agg = mg.aggregates(0);
+  std::vector<double> lo(mg.level_unknowns(1), 1e300), hi(mg.level_unknowns(1), 0.0);
+  for (std::size_t c = 0; c < cell.size(); ++c) {
+    lo[agg[c]] = std::min(lo[agg[c]], cell[c]);
+    hi[agg[c]] = std::max(hi[agg[c]], cell[c]);
+  }
+  int mixed = 0;
+  for (std::size_t I = 0; I < lo.size(); ++I) mixed += hi[I] > lo[I] ? 1 : 0;
+  EXPECT_EQ(mixed, 0);
+  // Fixed 2 x 2 boxes would mix: some box holds both values.
+  int boxes_mixed = 0;
+  for (int j = 0; j + 1 < g.ny(); j += 2)
+    for (int i = 0; i + 1 < g.nx(); i += 2) {
+      double bl = 1e300, bh = 0;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          bl = std::min(bl, cell[g.index(i + di, j + dj, 0)]);
+          bh = std::max(bh, cell[g.index(i + di, j + dj, 0)]);
+        }
+      boxes_mixed += bh > bl ? 1 : 0;
+    }
+  EXPECT_GT(boxes_mixed, 0);
+}
+
+TEST(Multigrid, PreconditionerIsPositive)
+{
+  for (const auto &bc : {kSceneBC, kAllNeumann}) {
+    const Grid g({48, 40, 1}, {0, 0, 0}, {1, 1, 1});
+    const PressureProblem p = make_problem(g, bc, Field::Random, 1e4);
+    AggregationMultigrid mg(p);
+    mg.set_coefficients(p);
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      std::vector<double> r = random_vector(g.cells(), seed), z(g.cells());
+      if (bc == kAllNeumann) {
+        const double m = mean(r);
+        for (double &v : r) v -= m;
+      }
+      mg.apply(r.data(), z.data());
+      double rz = 0;
+      for (std::size_t c = 0; c < r.size(); ++c) rz += r[c] * z[c];
+      EXPECT_GT(rz, 0.0);
+      for (double v : z) ASSERT_TRUE(std::isfinite(v));
+    }
+  }
+}
+
+namespace {
+
+// mg and fft solve the same problem to 1e-10; returns mg's iterations.
+int expect_agrees_with_fft(const PressureProblem &p, const std::string &label)
+{
+  const double tol = 1e-10;
+  const std::vector<double> b = random_vector(p.grid.cells(), 9);
+  auto mg = make_pressure_solver("mg", {tol, 500});
+  auto fft = make_pressure_solver("fft", {tol, 20000});
+  EXPECT_EQ(mg->name(), "mg");
+  mg->set_operator(p);
+  fft->set_operator(p);
+  std::vector<double> x(p.grid.cells(), 0.0), y(p.grid.cells(), 0.0);
+  const SolveStats s = mg->solve(b, x);
+  fft->solve(b, y);
+  EXPECT_TRUE(s.converged) << label;
+  EXPECT_LT(relative_residual(p, b, x), tol) << label;
+  EXPECT_NEAR(s.residual, relative_residual(p, b, x), 1e-3 * tol) << label;
+  if (!has_dirichlet(p)) EXPECT_NEAR(mean(x), 0.0, 1e-12 * norm(x)) << label;
+  double diff = 0;
+  for (std::size_t c = 0; c < x.size(); ++c) diff = std::max(diff, std::abs(x[c] - y[c]));
+  EXPECT_LT(diff, 1e-6 * norm(y) / std::sqrt(static_cast<double>(y.size()))) << label;
+  return s.iterations;
+}
+
+}    // namespace
+
+TEST(MgSolver, AgreesWithFftForEveryBoundaryCombination2D)
+{
+  const Grid g({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
+  for (int px = 0; px < 4; ++px)
+    for (int py = 0; py < 4; ++py) {
+      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, N, N};
+      const std::string label = "2D " + std::to_string(px) + std::to_string(py);
+      const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Blocky, 100.0, 5), label);
+      EXPECT_LE(it, 40) << label;
+    }
+}
+
+TEST(MgSolver, AgreesWithFftForBoundaryCombinations3D)
+{
+  const Grid g({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1});
+  // Every pair on every axis at least once, the all-Neumann and all-Dirichlet cases included.
+  const int combos[][3] = {{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}, {0, 1, 2}, {1, 0, 3}, {2, 2, 2}, {3, 3, 3}};
+  for (const auto &cb : combos) {
+    const std::array<PressureBC, 6> bc{kPairs[cb[0]].first, kPairs[cb[0]].second, kPairs[cb[1]].first,
+                                       kPairs[cb[1]].second, kPairs[cb[2]].first, kPairs[cb[2]].second};
+    const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
+    const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Random, 100.0), label);
+    EXPECT_LE(it, 40) << label;
+  }
+}
+
+TEST(MgSolver, SetOperatorRebuildsTheLevels)
+{
+  const Grid g({40, 40, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem a = make_problem(g, kSceneBC, Field::Blocky, 100.0, 8, 1);
+  const PressureProblem b = make_problem(g, kSceneBC, Field::Random, 1e4, 8, 2);
+  auto reused = make_pressure_solver("mg", {1e-10, 500});
+  reused->set_operator(a);
+  reused->set_operator(b);
+  auto fresh = make_pressure_solver("mg", {1e-10, 500});
+  fresh->set_operator(b);
+  const std::vector<double> rhs = random_vector(g.cells(), 4);
+  std::vector<double> x(g.cells(), 0.0), y(g.cells(), 0.0);
+  const SolveStats sx = reused->solve(rhs, x), sy = fresh->solve(rhs, y);
+  EXPECT_EQ(sx.iterations, sy.iterations);
+  for (std::size_t c = 0; c < x.size(); ++c) EXPECT_DOUBLE_EQ(x[c], y[c]);
+  EXPECT_LT(relative_residual(b, rhs, x), 1e-10);
+}
+
+TEST(MgSolver, IterationsBoundedAndNearlyFlatUnderRefinementUpToContrast1e4)
+{
+  // fft-PCG needs ~sqrt(contrast) more iterations (about 1100 at 1e4 on the blocky field);
+  // Jacobi-PCG doubles per refinement. mg: bounded counts, at most a few more on 128^2 than on
+  // 32^2, for block-aligned, unaligned two-valued and per-cell random fields.
+  struct Case {
+    Field field;
+    int blocks;
+    const char *name;
+  };
+  for (const Case &cs : {Case{Field::Blocky, 8, "blocky"}, Case{Field::TwoValue, 7, "two-valued 7x7"},
+                         Case{Field::Random, 8, "random"}})
+    for (double contrast : {1e2, 1e4}) {
+      int it[3];
+      const int sizes[3] = {32, 64, 128};
+      for (int s = 0; s < 3; ++s) {
+        const Grid g({sizes[s], sizes[s], 1}, {0, 0, 0}, {1, 1, 1});
+        const PressureProblem p = make_problem(g, kSceneBC, cs.field, contrast, cs.blocks);
+        auto mg = make_pressure_solver("mg", {1e-10, 500});
+        mg->set_operator(p);
+        const std::vector<double> b = random_vector(g.cells(), 6);
+        std::vector<double> x(g.cells(), 0.0);
+        it[s] = mg->solve(b, x).iterations;
+        EXPECT_LT(relative_residual(p, b, x), 1e-10);
+      }
+      std::printf("mg iterations %s contrast %g, 32^2 64^2 128^2: %d %d %d\n", cs.name, contrast, it[0], it[1], it[2]);
+      for (int s = 0; s < 3; ++s) EXPECT_LE(it[s], 60) << cs.name << " " << contrast << " " << sizes[s];
+      EXPECT_LE(it[2], it[0] + 15) << cs.name << " " << contrast;
+    }
+}
+
+TEST(MgSolver, FftBetweenTwoCyclesIsNoBetterAtHighContrast)
+{
+  // The multiplicative FFT + multigrid variant (bench_solver fftmg): the constant-coefficient
+  // solve over-corrects by up to c_max / cbar in the high-conductance regions, so at contrast
+  // 1e4 it needs more iterations than the cycle alone (README: why FFTW is not the smoother).
+  const Grid g({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, Field::Blocky, 1e4);
+  const std::vector<double> b = random_vector(g.cells(), 8);
+  MultigridPcgSolver plain({1e-10, 2000}), hybrid({1e-10, 2000}, AggregationMultigrid::kAllBoxLevels, 1, true);
+  plain.set_operator(p);
+  hybrid.set_operator(p);
+  std::vector<double> x(g.cells(), 0.0), y(g.cells(), 0.0);
+  const int ip = plain.solve(b, x).iterations, ih = hybrid.solve(b, y).iterations;
+  std::printf("mg %d, fft between two mg cycles %d iterations\n", ip, ih);
+  EXPECT_GT(ih, ip);
+}
+
+TEST(MgSolver, SmallGridIsOneExactLevel)
+{
+  // At most kCoarsest cells: the coarsest level is the grid, one exact solve, one iteration.
+  const Grid g({12, 10, 1}, {0, 0, 0}, {1, 1, 1});
+  for (const auto &bc : {kSceneBC, kAllNeumann}) {
+    const PressureProblem p = make_problem(g, bc, Field::Random, 1e4);
+    AggregationMultigrid mg(p);
+    mg.set_coefficients(p);
+    EXPECT_EQ(mg.levels(), 1);
+    EXPECT_LE(expect_agrees_with_fft(p, "12x10"), 2);
+  }
+}
