@@ -151,3 +151,52 @@ TEST(FlowBed, NoPressureSpikeAtStartFromRest)
   EXPECT_LT(first[1], 1.0 * steady);
   EXPECT_GT(first[1], 0.9 * steady);
 }
+
+// The Picard stop test: a start from rest needs the second pass (the velocity changes by
+// all of itself), a bed at steady state does not; tol 0 always runs picard_passes passes.
+// Either way the steady pressure is the closed form.
+TEST(FlowBed, PicardPassesStopOnceTheVelocitySettles)
+{
+  const Grid g({kCells, 2, 2}, {0, 0, 0}, {kCells * kH, 2 * kH, 2 * kH});
+  const flowtest::Lattice bed = flowtest::lattice(g, 2, kD);
+  double steady[2] = {0, 0};
+  for (int variant = 0; variant < 2; ++variant) {
+    CouplerConfig cfg = flowtest::channel(g, 5e-4);
+    cfg.rheology = RheologyParams{"powerlaw", 0, 11, 0.41};
+    cfg.picard_tol = variant == 0 ? 1e-3 : 0.0;
+    Coupler fluid(cfg);
+    ASSERT_TRUE(fluid.nonlinear());
+    std::vector<int> passes;
+    for (int s = 0; s < 200; ++s) {
+      fluid.set_particles(bed.n(), bed.x.data(), bed.v.data(), bed.r.data(), nullptr, s == 0);
+      fluid.advance(0.05);
+      passes.push_back(fluid.counters().last_picard_passes);
+    }
+    steady[variant] = fluid.inlet_pressure();
+    long total = 0;
+    for (int p : passes) total += p;
+    EXPECT_EQ(fluid.counters().picard_passes, total);
+    EXPECT_EQ(passes.front(), 2);
+    if (variant == 0) {
+      EXPECT_EQ(passes.back(), 1);
+      EXPECT_LT(total, 2 * 200);
+    } else {
+      EXPECT_EQ(total, 2 * 200);
+    }
+    std::printf("picard tol %g: %ld passes in 200 steps, steady p_inlet %.10e Pa\n", cfg.picard_tol, total,
+                steady[variant]);
+  }
+  const BedRun closed = run_bed("powerlaw", 11.0, 0.41, 5e-4);
+  EXPECT_NEAR(steady[0] / closed.expected, 1.0, 1e-6);
+  EXPECT_NEAR(steady[1] / closed.expected, 1.0, 1e-6);
+}
+
+TEST(FlowBed, PicardToleranceOutsideItsRangeIsAConfigError)
+{
+  const Grid g({kCells, 2, 2}, {0, 0, 0}, {kCells * kH, 2 * kH, 2 * kH});
+  for (double tol : {-1e-3, 1.0, std::nan("")}) {
+    CouplerConfig cfg = flowtest::channel(g, 5e-4);
+    cfg.picard_tol = tol;
+    EXPECT_THROW(Coupler c(cfg), ConfigError) << tol;
+  }
+}

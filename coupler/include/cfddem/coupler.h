@@ -68,7 +68,13 @@ struct CouplerConfig {
   // evaluates beta(slip) and mu(gammadot) at the velocity of pass k-1 and redoes the step from
   // the same old state. 1 = fully lagged (a start from rest then sees the zero-slip drag bound
   // for one step: a pressure spike). Linear problems (Newtonian, n = 1 drag) use one pass.
+  // A pass is the last when it changed the velocity the coefficients were evaluated at by at
+  // most picard_tol relative to the largest speed, max_f |u_f - u_f,eval| <= picard_tol
+  // max_f |u_f| (beta and mu then differ from their values at the new velocity by about
+  // |n - 1| picard_tol), or when picard_passes passes are done. picard_tol = 0: always
+  // picard_passes passes.
   int picard_passes = 2;
+  double picard_tol = 1e-2;
   // Continuity of the fluid step (coupler/README.md, "Continuity"):
   //   "implicit" (default): mixture continuity div(alpha u + phi v_s) = 0 with the solid
   //     velocity v_s the particles will have at the end of the interval under the held drag
@@ -108,6 +114,8 @@ struct CouplerCounters {
   long buoyancy_evaluations = 0;    // per-particle buoyancy kernel calls
   long momentum_iterations = 0;     // CG iterations of the viscous predictor
   long pressure_iterations = 0;     // pressure solver iterations
+  long picard_passes = 0;           // Picard passes done (steps * 1 for linear problems)
+  int last_picard_passes = 0;       // passes of the last step
 };
 
 // Drag impulse exchanged over the last advance() (N s), summed over particles.
@@ -203,6 +211,9 @@ class Coupler {
   double pressure_rhs_norm() const;
   const CouplerTimers &timers() const;
   const CouplerCounters &counters() const;
+  // True when the drag or the rheology is nonlinear in the velocity (power law, Di Felice):
+  // then each step runs up to picard_passes Picard passes; otherwise one.
+  bool nonlinear() const;
   const MomentumExchange &momentum_exchange() const;
   double time() const;    // fluid time (s), sum of dt
 

@@ -44,6 +44,8 @@ void check_config(const CouplerConfig &c)
                "coupler: momentum_maxiter must be >= 1, got " << c.momentum_maxiter);
   CFDDEM_CHECK(c.picard_passes >= 1 && c.picard_passes <= 20, ConfigError,
                "coupler: picard_passes must be in [1, 20], got " << c.picard_passes);
+  CFDDEM_CHECK(c.picard_tol >= 0 && c.picard_tol < 1, ConfigError,
+               "coupler: picard_tol must be in [0, 1), got " << c.picard_tol);
   CFDDEM_CHECK(c.continuity == "implicit" || c.continuity == "lagged", ConfigError,
                "coupler: unknown continuity '" << c.continuity << "' (use implicit or lagged)");
   CFDDEM_CHECK(!c.hele_shaw || (std::isfinite(c.gap) && c.gap > 0), ConfigError,
@@ -117,6 +119,17 @@ Coupler::Impl::Impl(const CouplerConfig &c) : cfg(c), g(c.grid)
     fixed[a].assign(nf, 0);
     for (auto *v : {&af[a], &afold[a], &A[a], &K[a], &muf[a]}) v->assign(nf, 0.0);
     Kv[a].assign(nf, 0.0);
+    // Cell index of each face with its coordinate along a set to 0 (face_to_cell).
+    face_column[a].resize(nf);
+    const flow::FaceLayout &L = layout[a];
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          if (L.index(i, j, k) >= nf) continue;
+          int c[3] = {i, j, k};
+          c[a] = 0;
+          face_column[a][L.index(i, j, k)] = g.index(c[0], c[1], c[2]);
+        }
   }
 
   // Prescribed faces and per-face-cell patch data.
@@ -220,6 +233,7 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
   else
     m.pm.clear();
   if (positions_changed) m.need_map = true;
+  m.drag_current = false;
   m.record_particle_history();
 }
 
@@ -239,45 +253,67 @@ void Coupler::particle_forces(double *f) const
   const Impl &m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(m.np);
-  for (std::size_t i = 0; i < 3 * n; ++i) f[i] = 0;
   const bool mapped = m.w.particles() == m.np && !m.need_map;
-  if (m.cfg.force_drag && mapped && m.beta_eff.size() == n) {
-    std::vector<double> &fd = m.scratch_f;
-    m.particle_drag(fd);
-    for (std::size_t i = 0; i < 3 * n; ++i) f[i] += fd[i];
-  }
-  if (m.cfg.force_gradp && mapped && !m.gradp_cell.empty()) {
-    std::vector<double> &gp = m.scratch_up;
-    gp.resize(3 * n);
-    interpolate_to_particles(m.w, m.gradp_cell.data(), 3, gp.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      double fi[3];
-      pressure_gradient_force(sphere_volume(m.pr[i]), &gp[3 * i], fi);
-      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+  const bool drag = m.cfg.force_drag && mapped && m.beta_eff.size() == n;
+  const bool gradp = m.cfg.force_gradp && mapped && !m.gradp_cell.empty();
+  const bool viscous = m.cfg.force_viscous && mapped && !m.divtau_cell.empty();
+  const bool buoyancy = m.cfg.force_buoyancy;
+  // The drag of the last advance() (drag_exchange computed it for the momentum balance).
+  const bool drag_cached = drag && m.drag_current && m.scratch_f.size() == 3 * n;
+  // The parts the implicit continuity predicts (drag + gradp) are kept for the next
+  // set_particles, which measures the rest.
+  double *held = m.hold_forces_begin();
+  const bool offsets = m.drag_offset.size() == 3 * n;
+  const std::size_t *woff = m.w.offset.data(), *wcell = m.w.cell.data();
+  const double *wt = m.w.weight.data();
+  const double *uc = m.ucell.data(), *gpc = m.gradp_cell.data(), *dtc = m.divtau_cell.data();
+  const double zero[3] = {0, 0, 0};
+  // One pass over the particles and their cell weights for every force (same sums in the
+  // same order as separate passes).
+  for (std::size_t i = 0; i < n; ++i) {
+    double up[3] = {0, 0, 0}, gp[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
+    if ((drag && !drag_cached) || gradp || viscous)
+      for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
+        const double we = wt[e];
+        const std::size_t c = 3 * wcell[e];
+        for (int k = 0; k < 3; ++k) {
+          if (drag && !drag_cached) up[k] += we * uc[c + k];
+          if (gradp) gp[k] += we * gpc[c + k];
+          if (viscous) dv[k] += we * dtc[c + k];
+        }
+      }
+    double fi[3] = {0, 0, 0};
+    if (drag) {
+      double fd[3];
+      if (drag_cached)
+        for (int k = 0; k < 3; ++k) fd[k] = m.scratch_f[3 * i + k];
+      else
+        interval_mean_drag(m.beta_eff[i], up, &m.pv[3 * i], offsets ? &m.drag_offset[3 * i] : zero, fd);
+      for (int k = 0; k < 3; ++k) fi[k] += fd[k];
     }
-    m.counters.gradp_evaluations += m.np;
-  }
-  // The parts the implicit continuity predicts: the next set_particles measures the rest.
-  m.hold_particle_forces(f);
-  if (m.cfg.force_viscous && mapped && !m.divtau_cell.empty()) {
-    std::vector<double> &dt = m.scratch_up;
-    dt.resize(3 * n);
-    interpolate_to_particles(m.w, m.divtau_cell.data(), 3, dt.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      double fi[3];
-      viscous_force(sphere_volume(m.pr[i]), &dt[3 * i], fi);
-      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+    const double V = (gradp || viscous || buoyancy) ? sphere_volume(m.pr[i]) : 0.0;
+    if (gradp) {
+      double fg[3];
+      pressure_gradient_force(V, gp, fg);
+      for (int k = 0; k < 3; ++k) fi[k] += fg[k];
     }
-    m.counters.viscous_evaluations += m.np;
-  }
-  if (m.cfg.force_buoyancy) {
-    for (std::size_t i = 0; i < n; ++i) {
-      double fi[3];
-      buoyancy_force(m.cfg.density, sphere_volume(m.pr[i]), m.cfg.gravity.data(), fi);
-      for (int k = 0; k < 3; ++k) f[3 * i + k] += fi[k];
+    if (held)
+      for (int k = 0; k < 3; ++k) held[3 * i + k] = fi[k];
+    if (viscous) {
+      double fv[3];
+      viscous_force(V, dv, fv);
+      for (int k = 0; k < 3; ++k) fi[k] += fv[k];
     }
-    m.counters.buoyancy_evaluations += m.np;
+    if (buoyancy) {
+      double fb[3];
+      buoyancy_force(m.cfg.density, V, m.cfg.gravity.data(), fb);
+      for (int k = 0; k < 3; ++k) fi[k] += fb[k];
+    }
+    for (int k = 0; k < 3; ++k) f[3 * i + k] = fi[k];
   }
+  if (gradp) m.counters.gradp_evaluations += m.np;
+  if (viscous) m.counters.viscous_evaluations += m.np;
+  if (buoyancy) m.counters.buoyancy_evaluations += m.np;
   m.timers.forces += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -401,6 +437,12 @@ double Coupler::continuity_residual() const { return impl_->cont_residual; }
 double Coupler::pressure_rhs_norm() const { return impl_->rhs_norm; }
 const CouplerTimers &Coupler::timers() const { return impl_->timers; }
 const CouplerCounters &Coupler::counters() const { return impl_->counters; }
+
+bool Coupler::nonlinear() const
+{
+  const Impl &m = *impl_;
+  return !m.rheology->newtonian() || m.cfg.drag == "difelice" || m.rheology->index() != 1;
+}
 const MomentumExchange &Coupler::momentum_exchange() const { return impl_->exchange; }
 double Coupler::time() const { return impl_->t; }
 const std::vector<double> &Coupler::void_fraction() const { return impl_->alpha; }
@@ -482,6 +524,7 @@ void Coupler::load_state(const std::vector<double> &state)
   m.force_fields();
   // The particle-to-cell weights are not saved: rebuilt from the particles at the next step.
   m.need_map = true;
+  m.drag_current = false;
 }
 
 }    // namespace cfddem

@@ -22,6 +22,7 @@ struct Coupler::Impl {
   std::array<double, 3> h{};    // cell size per axis (m)
   double vol = 0;               // cell volume (m^3)
   flow::FaceLayout layout[3];
+  std::vector<std::size_t> face_column[3];    // per face of layout[a]: its cell with coordinate a = 0
 
   std::unique_ptr<Rheology> rheology;
   std::unique_ptr<DragModel> drag;
@@ -59,8 +60,9 @@ struct Coupler::Impl {
   std::vector<double> ucell, gradp_cell, divtau_cell;    // 3 * cells, for particle forces
   std::vector<double> kcell;    // 4 * cells: K and K v (x, y, z) per cell volume
   // Per-particle scratch, kept to avoid large allocations (page faults) every step.
-  mutable std::vector<double> scratch_up, scratch_f, scratch_q;
-  std::vector<double> scratch_ap, scratch_fnd, scratch_gpp, scratch_dtp;
+  mutable std::vector<double> scratch_up, scratch_f;
+  bool drag_current = false;    // scratch_f holds the drag of the last advance() (drag_exchange)
+  std::vector<double> scratch_vp, scratch_fnd, scratch_gpp, scratch_dtp, scratch_cells;
   // Initial guess of the momentum CG per axis when not empty (a later Picard pass starts from
   // the previous pass's velocity, closer than the old one); otherwise u itself.
   std::vector<double> momentum_guess[3];
@@ -80,13 +82,19 @@ struct Coupler::Impl {
 
   // Steps of advance() (flow_step.cpp).
   void map_particles();
+  // Picard stop test after a pass: the velocity moved by at most picard_tol of the largest
+  // speed from u_eval, the velocity the pass's beta and mu were evaluated at.
+  bool picard_converged(const std::vector<double> (&u_eval)[3]) const;
   void apply_inlet_values();
   void face_averages();    // both of:
   void face_void_fractions();
   void face_viscosity();
-  // with_non_drag: recompute the non-drag force F_nd (it depends on the last step's fields only,
-  // so later Picard passes of the same step reuse it).
-  void drag_coefficients(double dt, bool with_non_drag);
+  // Exchange coefficients K, Kv and (implicit continuity) the solid-flux cell sums of this
+  // pass, in one loop over the particles. new_step: recompute what is fixed over a step
+  // (volumes, alpha at the particles, the non-drag force F_nd of the last interval), which
+  // later Picard passes of the same step reuse.
+  void drag_coefficients(double dt, bool new_step);
+  void non_drag_force();    // scratch_fnd = F_nd (mobile particles only)
   void shear_rate_and_viscosity();
   void momentum_predictor(double dt);
   void build_momentum_system(int a, double dt, bool with_inertia);
@@ -97,11 +105,16 @@ struct Coupler::Impl {
   // solid velocity) or "lagged" (d(alpha)/dt of the last mapping).
   flow::SolidFlux solid;
   bool implicit_continuity() const;
-  void solid_flux_coefficients(double dt);     // face coefficients g, q, mob of this pass
+  // The flow::kSolidComponents per-particle terms of particle i (volume V) spread to cells;
+  // uses beta_eff[i] and drag_offset of this pass.
+  void solid_particle_terms(std::size_t i, double V, double dt, double *q) const;
+  // Face coefficients g, q, mob of this pass from solid.cq (filled by drag_coefficients).
+  void solid_flux_coefficients(double dt);
   double pressure_conductance(int a, std::size_t f) const;
   double continuity_defect(int i, int j, int k, double dt) const;    // 1/s, at the current u, p
   void record_particle_history();               // set_particles: F_other from the last interval
-  void hold_particle_forces(const double *f) const;    // particle_forces: drag + gradp handed out
+  // particle_forces: where to store the drag + gradp handed out (3n), nullptr if not needed.
+  double *hold_forces_begin() const;
   void save_solid_history(std::vector<double> &state) const;
   std::size_t load_solid_history(const std::vector<double> &state, std::size_t pos);
   void cell_velocity(std::vector<double> &uc) const;
@@ -114,7 +127,11 @@ struct Coupler::Impl {
   // fc: face coordinates of the u_a face.
   double tangential_sign(Face bface, int a, const int fc[3]) const;
   double edge_derivative(int a, int b, const int fc[3]) const;    // du_a/dx_b at an edge
-  std::size_t face_to_cell(int a, std::size_t f, int ia_cell) const;
+  // The cell of face f of layout[a] with the coordinate along a replaced by ia_cell.
+  std::size_t face_to_cell(int a, std::size_t f, int ia_cell) const
+  {
+    return face_column[a][f] + static_cast<std::size_t>(ia_cell) * flow::cell_stride(g, a);
+  }
   double divergence(int i, int j, int k) const;    // div(alpha u) of a cell (1/s)
 };
 

@@ -16,6 +16,7 @@
 
 #include "cfddem/particle_forces.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -69,15 +70,15 @@ void Coupler::advance(double dt)
   m.map_particles();
   m.timers.mapping += seconds_since(t0);
 
-  const bool nonlinear = !m.rheology->newtonian() || m.cfg.drag == "difelice" || m.rheology->index() != 1;
-  const int passes = nonlinear ? m.cfg.picard_passes : 1;
+  const int passes = nonlinear() ? m.cfg.picard_passes : 1;
   std::vector<double> u_old[3], p_old;
   if (passes > 1) {
     for (int a = 0; a < m.dims; ++a) u_old[a] = m.u[a];
     p_old = m.p;
   }
   m.face_void_fractions();    // alpha is fixed over the step; mu changes per pass
-  for (int pass = 0; pass < passes; ++pass) {
+  int pass = 0;
+  for (; pass < passes; ++pass) {
     // mu from the velocity of the previous pass (the old one in pass 0); drag_coefficients
     // takes the slip from ucell, likewise. Later passes then restart from the old state.
     t0 = Clock::now();
@@ -99,7 +100,15 @@ void Coupler::advance(double dt)
     m.pressure_correction(dt);
     m.cell_velocity(m.ucell);
     m.timers.pressure += seconds_since(t0);
+    // Converged when this pass moved the velocity little from the one beta and mu were
+    // evaluated at (the old velocity in pass 0, the previous pass's later).
+    if (pass + 1 < passes && m.picard_converged(pass == 0 ? u_old : m.momentum_guess)) {
+      ++pass;
+      break;
+    }
   }
+  m.counters.last_picard_passes = pass;
+  m.counters.picard_passes += m.counters.last_picard_passes;
 
   for (auto &guess : m.momentum_guess) guess.clear();
 
@@ -115,6 +124,20 @@ void Coupler::advance(double dt)
       CFDDEM_CHECK(std::isfinite(v), SolverError, "coupler: non-finite velocity after step at t = " << m.t << " s");
   m.t += dt;
   ++m.counters.steps;
+}
+
+bool Coupler::Impl::picard_converged(const std::vector<double> (&u_eval)[3]) const
+{
+  if (cfg.picard_tol <= 0) return false;
+  double change = 0, speed = 0;
+  for (int a = 0; a < dims; ++a) {
+    const std::vector<double> &un = u[a], &ue = u_eval[a];
+    for (std::size_t f = 0; f < un.size(); ++f) {
+      change = std::max(change, std::abs(un[f] - ue[f]));
+      speed = std::max(speed, std::abs(un[f]));
+    }
+  }
+  return change <= cfg.picard_tol * speed;
 }
 
 void Coupler::Impl::map_particles()
@@ -173,83 +196,143 @@ void Coupler::Impl::apply_inlet_values()
   }
 }
 
-void Coupler::Impl::drag_coefficients(double dt, bool with_non_drag)
+void Coupler::Impl::drag_coefficients(double dt, bool new_step)
 {
-  const std::size_t nc = g.cells();
-  kcell.assign(4 * nc, 0.0);
-  for (int a = 0; a < dims; ++a) {
-    std::fill(K[a].begin(), K[a].end(), 0.0);
-    std::fill(Kv[a].begin(), Kv[a].end(), 0.0);
+  const std::size_t nc = g.cells(), n = static_cast<std::size_t>(np);
+  const bool drag_on = cfg.force_drag && np > 0;
+  const bool solid_terms = implicit_continuity() && np > 0;
+  beta_eff.resize(n);
+  drag_offset.resize(3 * n);
+  if (!drag_on) {
+    std::fill(beta_eff.begin(), beta_eff.end(), 0.0);
+    std::fill(drag_offset.begin(), drag_offset.end(), 0.0);
+    kcell.assign(4 * nc, 0.0);
+    for (int a = 0; a < dims; ++a) {
+      std::fill(K[a].begin(), K[a].end(), 0.0);
+      std::fill(Kv[a].begin(), Kv[a].end(), 0.0);
+    }
   }
-  beta_eff.assign(np, 0.0);
-  drag_offset.assign(3 * static_cast<std::size_t>(np), 0.0);
-  if (!cfg.force_drag || np == 0) return;
-  std::vector<double> &up = scratch_up, &ap = scratch_ap, &q = scratch_q;
-  up.resize(3 * static_cast<std::size_t>(np));
-  ap.resize(np);
-  q.resize(4 * static_cast<std::size_t>(np));
+  if (!drag_on && !solid_terms) return;
+  if (new_step || scratch_vp.size() != n) {
+    // Fixed over the step: particle volumes and the non-drag force of the last interval.
+    scratch_vp.resize(n);
+    for (std::size_t i = 0; i < n; ++i) scratch_vp[i] = sphere_volume(pr[i]);
+    if (drag_on) non_drag_force();
+  }
+  // One pass over the particles (and their cell weights) for everything spread to cells: the
+  // exchange terms (beta_eff, beta_eff v + offset) and, for the implicit continuity, the
+  // solid-flux terms that depend on them (solid_flux.cpp). u and alpha are interpolated and
+  // the terms spread in the same loop, so no per-particle field is stored but beta_eff and
+  // the offsets.
+  const int ncomp = (drag_on ? 4 : 0) + (solid_terms ? flow::kSolidComponents : 0);
+  constexpr int kMaxComp = 4 + flow::kSolidComponents;
+  scratch_cells.assign(ncomp * nc, 0.0);
+  double *xc = scratch_cells.data();
+  const double *vp = scratch_vp.data(), *fnd = scratch_fnd.data(), *uc = ucell.data(), *al = alpha.data();
+  const std::size_t *woff = w.offset.data(), *wcell = w.cell.data();
+  const double *wt = w.weight.data();
+  DragInput in;
+  in.rho_f = cfg.density;
+  for (std::size_t i = 0; i < n; ++i) {
+    double qi[kMaxComp];
+    double *qs = qi;
+    if (drag_on) {
+      double up[3] = {0, 0, 0}, ap = 0;
+      for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
+        const double we = wt[e];
+        const double *u3 = uc + 3 * wcell[e];
+        for (int k = 0; k < 3; ++k) up[k] += we * u3[k];
+        ap += we * al[wcell[e]];
+      }
+      double s2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = up[k] - pv[3 * i + k];
+        s2 += d * d;
+      }
+      in.slip = std::sqrt(s2);
+      in.alpha = ap;
+      in.diameter = 2 * pr[i];
+      const double beta = drag->beta(in, *rheology);
+      const double be = have_mass ? effective_drag_coefficient(beta, pm[i], dt) : beta;
+      beta_eff[i] = be;
+      double *off = &drag_offset[3 * i];
+      if (have_mass)
+        held_drag_offset(beta, be, &fnd[3 * i], off);
+      else
+        off[0] = off[1] = off[2] = 0;
+      // The fluid takes -D = -beta_eff (u - v) + offset = -(K u - Kv): K implicit, the offset
+      // an explicit part of Kv.
+      qi[0] = be;
+      for (int k = 0; k < 3; ++k) qi[1 + k] = be * pv[3 * i + k] + off[k];
+      qs += 4;
+    }
+    if (solid_terms) solid_particle_terms(i, vp[i], dt, qs);
+    for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
+      const double we = wt[e];
+      double *dst = xc + ncomp * wcell[e];
+      for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
+    }
+  }
+  if (drag_on) counters.drag_evaluations += np;
+  if (drag_on) {
+    kcell.resize(4 * nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int k = 0; k < 4; ++k) kcell[4 * c + k] = xc[ncomp * c + k] / vol;
+    // Faces: half of each adjacent cell (a boundary face owns half a cell, see
+    // face_volume_fraction), the same weights as the cell-centre interpolation of u, so fluid
+    // and particles exchange exactly opposite momentum.
+    for (int a = 0; a < dims; ++a) {
+      cells_to_faces(g, layout[a], a, kcell.data(), 4, 0, K[a]);
+      cells_to_faces(g, layout[a], a, kcell.data(), 4, 1 + a, Kv[a]);
+    }
+  }
+  if (solid_terms) {
+    const int first = drag_on ? 4 : 0;
+    std::vector<double> &cq = solid.cq;
+    cq.resize(flow::kSolidComponents * nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int k = 0; k < flow::kSolidComponents; ++k)
+        cq[flow::kSolidComponents * c + k] = xc[ncomp * c + first + k];
+  }
+}
+
+void Coupler::Impl::non_drag_force()
+{
   // Non-drag force on each particle over the last interval (only mobile particles use it):
   // F_nd = F_o + the part of F_fl that F_o holds, F_o = the DEM's other force + buoyancy,
   // F_fl = gradp + viscous of the last state (held_fluid_force, particle_forces.h). Taking F_fl
   // whole would put the lagged pressure gradient explicitly into the drag and destabilise
   // mobile beds (a rattling bed grows 2.4-fold in 20 steps, coupler_test_flow_mobile_bed); a
   // bed held by contacts (F_o = -D - F_fl) still gets F_nd = -D exactly.
+  if (!have_mass) return;
+  const std::size_t n = static_cast<std::size_t>(np);
   std::vector<double> &fnd = scratch_fnd;
-  if (have_mass && (with_non_drag || fnd.size() != 3 * static_cast<std::size_t>(np))) {
-    fnd.assign(3 * static_cast<std::size_t>(np), 0.0);
-    if (pother.size() == fnd.size()) fnd = pother;
-    const bool gp = cfg.force_gradp && !gradp_cell.empty(), vs = cfg.force_viscous && !divtau_cell.empty();
-    if (gp || vs || cfg.force_buoyancy) {
-      std::vector<double> &gpp = scratch_gpp, &dtp = scratch_dtp;
-      gpp.assign(3 * static_cast<std::size_t>(np), 0.0);
-      dtp.assign(gpp.size(), 0.0);
-      if (gp) interpolate_to_particles(w, gradp_cell.data(), 3, gpp.data());
-      if (vs) interpolate_to_particles(w, divtau_cell.data(), 3, dtp.data());
-      for (int i = 0; i < np; ++i) {
-        const double V = sphere_volume(pr[i]);
-        double fg[3] = {0, 0, 0}, fv[3] = {0, 0, 0}, fb[3] = {0, 0, 0};
-        if (gp) pressure_gradient_force(V, &gpp[3 * i], fg);
-        if (vs) viscous_force(V, &dtp[3 * i], fv);
-        if (cfg.force_buoyancy) buoyancy_force(cfg.density, V, cfg.gravity.data(), fb);
-        for (int k = 0; k < 3; ++k) {
-          double &F = fnd[3 * i + k];
-          F += fb[k];
-          F += held_fluid_force(F, fg[k] + fv[k]);
-        }
-      }
-    }
+  if (pother.size() == 3 * n)
+    fnd = pother;
+  else
+    fnd.assign(3 * n, 0.0);
+  const bool gp = cfg.force_gradp && !gradp_cell.empty(), vs = cfg.force_viscous && !divtau_cell.empty();
+  if (!gp && !vs && !cfg.force_buoyancy) return;
+  std::vector<double> &gpp = scratch_gpp, &dtp = scratch_dtp;
+  if (gp) {
+    gpp.resize(3 * n);
+    interpolate_to_particles(w, gradp_cell.data(), 3, gpp.data());
   }
-  interpolate_to_particles(w, ucell.data(), 3, up.data());
-  interpolate_to_particles(w, alpha.data(), 1, ap.data());
-  for (int i = 0; i < np; ++i) {
-    double s2 = 0;
+  if (vs) {
+    dtp.resize(3 * n);
+    interpolate_to_particles(w, divtau_cell.data(), 3, dtp.data());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double V = scratch_vp[i];
+    double fg[3] = {0, 0, 0}, fv[3] = {0, 0, 0}, fb[3] = {0, 0, 0};
+    if (gp) pressure_gradient_force(V, &gpp[3 * i], fg);
+    if (vs) viscous_force(V, &dtp[3 * i], fv);
+    if (cfg.force_buoyancy) buoyancy_force(cfg.density, V, cfg.gravity.data(), fb);
     for (int k = 0; k < 3; ++k) {
-      const double d = up[3 * i + k] - pv[3 * i + k];
-      s2 += d * d;
+      double &F = fnd[3 * i + k];
+      F += fb[k];
+      F += held_fluid_force(F, fg[k] + fv[k]);
     }
-    DragInput in;
-    in.slip = std::sqrt(s2);
-    in.alpha = ap[i];
-    in.diameter = 2 * pr[i];
-    in.rho_f = cfg.density;
-    const double beta = drag->beta(in, *rheology);
-    const double be = have_mass ? effective_drag_coefficient(beta, pm[i], dt) : beta;
-    beta_eff[i] = be;
-    if (have_mass) held_drag_offset(beta, be, &fnd[3 * i], &drag_offset[3 * i]);
-    // The fluid takes -D = -beta_eff (u - v) + offset = -(K u - Kv): K implicit, the offset
-    // an explicit part of Kv.
-    q[4 * i] = be;
-    for (int k = 0; k < 3; ++k) q[4 * i + 1 + k] = be * pv[3 * i + k] + drag_offset[3 * i + k];
-  }
-  counters.drag_evaluations += np;
-  spread_to_cells(w, q.data(), 4, kcell.data());
-  for (double &v : kcell) v /= vol;
-  // Faces: half of each adjacent cell (a boundary face owns half a cell, see face_volume_fraction),
-  // the same weights as the cell-centre interpolation of u, so fluid and particles exchange
-  // exactly opposite momentum.
-  for (int a = 0; a < dims; ++a) {
-    cells_to_faces(g, layout[a], a, kcell.data(), 4, 0, K[a]);
-    cells_to_faces(g, layout[a], a, kcell.data(), 4, 1 + a, Kv[a]);
   }
 }
 
@@ -332,18 +415,6 @@ double Coupler::Impl::face_pressure_gradient(int a, std::size_t f, int ia, const
   const double pb = (with_bc_values && bc.type == BC::InletPressure) ? bc.value : 0.0;
   const std::size_t c = face_to_cell(a, f, ia == 0 ? 0 : na - 1);
   return ia == 0 ? (pp[c] - pb) / (0.5 * h[a]) : (pb - pp[c]) / (0.5 * h[a]);
-}
-
-std::size_t Coupler::Impl::face_to_cell(int a, std::size_t f, int ia_cell) const
-{
-  // Decompose the face index into (i, j, k), replace the coordinate along a.
-  const flow::FaceLayout &L = layout[a];
-  int c[3];
-  c[0] = static_cast<int>(f % L.n[0]);
-  c[1] = static_cast<int>((f / L.n[0]) % L.n[1]);
-  c[2] = static_cast<int>(f / (static_cast<std::size_t>(L.n[0]) * L.n[1]));
-  c[a] = ia_cell;
-  return g.index(c[0], c[1], c[2]);
 }
 
 void Coupler::Impl::build_momentum_system(int a, double dt, bool with_inertia)
@@ -590,9 +661,11 @@ void Coupler::Impl::particle_drag(std::vector<double> &fd) const
 void Coupler::Impl::drag_exchange(double dt)
 {
   exchange = MomentumExchange();
+  drag_current = false;
   if (!cfg.force_drag || np == 0) return;
   std::vector<double> &fd = scratch_f;
   particle_drag(fd);
+  drag_current = true;
   for (int i = 0; i < np; ++i)
     for (int k = 0; k < 3; ++k) exchange.to_particles[k] += dt * fd[3 * i + k];
   for (int a = 0; a < dims; ++a) {

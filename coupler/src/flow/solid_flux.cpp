@@ -10,14 +10,26 @@
 
 namespace cfddem {
 
-namespace {
-
-// Per-particle components spread to cells: V, V (1 - E), V (E v + dt a_other) (x, y, z), V dt/m.
-constexpr int kComp = 6;
-
-}    // namespace
-
 bool Coupler::Impl::implicit_continuity() const { return cfg.continuity == "implicit"; }
+
+void Coupler::Impl::solid_particle_terms(std::size_t i, double V, double dt, double *q) const
+{
+  const flow::SolidFlux &s = solid;
+  const bool history = s.accel.size() == 3 * static_cast<std::size_t>(np);
+  // Immobile particles (no mass given) keep their velocity: E = 1, no response.
+  double relax = 0, mobility = 0;
+  if (have_mass) {
+    relax = std::min(1.0, beta_eff[i] * dt / pm[i]);    // 1 - E_i exactly (particle_forces.h)
+    if (cfg.force_gradp) mobility = dt * V / pm[i];
+  }
+  q[0] = V;
+  q[1] = V * relax;
+  // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets.
+  for (int k = 0; k < 3; ++k)
+    q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
+                    (have_mass ? dt * drag_offset[3 * i + k] / pm[i] : 0.0));
+  q[5] = V * mobility;
+}
 
 void Coupler::Impl::solid_flux_coefficients(double dt)
 {
@@ -25,28 +37,9 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
   s.dt_last = dt;
   s.advanced = true;
   s.held_valid = false;
-  const std::size_t n = static_cast<std::size_t>(np), nc = g.cells();
-  const bool history = s.accel.size() == 3 * n;
-  s.pq.assign(kComp * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double V = sphere_volume(pr[i]);
-    // Immobile particles (no mass given) keep their velocity: E = 1, no response.
-    double relax = 0, mobility = 0;
-    if (have_mass) {
-      relax = std::min(1.0, beta_eff[i] * dt / pm[i]);    // 1 - E_i exactly (particle_forces.h)
-      if (cfg.force_gradp) mobility = dt * V / pm[i];
-    }
-    double *q = &s.pq[kComp * i];
-    q[0] = V;
-    q[1] = V * relax;
-    // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets.
-    for (int k = 0; k < 3; ++k)
-      q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
-                      (have_mass ? dt * drag_offset[3 * i + k] / pm[i] : 0.0));
-    q[5] = V * mobility;
-  }
-  s.cq.assign(kComp * nc, 0.0);
-  if (n > 0) spread_to_cells(w, s.pq.data(), kComp, s.cq.data());
+  constexpr int kComp = flow::kSolidComponents;
+  const std::size_t nc = g.cells();
+  if (np == 0) s.cq.assign(kComp * nc, 0.0);
   if (cfg.smooth_length > 0) {
     // The same smoothing as the solid fraction, so the ratios below are means over the same
     // particles that make up the smoothed alpha.
@@ -135,13 +128,14 @@ void Coupler::Impl::record_particle_history()
     }
 }
 
-void Coupler::Impl::hold_particle_forces(const double *f) const
+double *Coupler::Impl::hold_forces_begin() const
 {
-  if (!implicit_continuity() || !solid.advanced || !have_mass) return;
+  if (!implicit_continuity() || !solid.advanced || !have_mass) return nullptr;
   const std::size_t n3 = 3 * static_cast<std::size_t>(np);
-  solid.held_force.assign(f, f + n3);
+  solid.held_force.resize(n3);
   solid.held_v = solid.v_given;
   solid.held_valid = solid.held_v.size() == n3;
+  return solid.held_force.data();
 }
 
 void Coupler::Impl::save_solid_history(std::vector<double> &state) const

@@ -26,6 +26,10 @@
 namespace cfddem {
 namespace flow {
 
+// Per-particle terms spread to cells: V, V (1 - E), V (E v + dt a_other - dt o/m) (x, y, z),
+// V dt/m.
+constexpr int kSolidComponents = 6;
+
 struct SolidFlux {
   // Face coefficients of the solid flux of the current step (layouts as Impl::u[a]);
   // zero on box faces (particles do not cross them).
@@ -42,7 +46,7 @@ struct SolidFlux {
   bool advanced = false;              // advance() ran since the last set_particles()
   double dt_last = 0;                 // s
   // Scratch (per particle and per cell).
-  std::vector<double> pq, cq, cfield;
+  std::vector<double> cq, cfield;
 };
 
 }    // namespace flow
