@@ -48,7 +48,7 @@ const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag"
                                  "inlet",        "outlet",    "wall",     "voidfraction",
                                  "solver",       "momentum",  "vtk",      "hele-shaw",
                                  "alpha_min",    "gravity",   "frozen",    "continuity",
-                                 "smooth"};
+                                 "smooth",       "picard"};
 
 bool is_keyword(const char *word)
 {
@@ -76,7 +76,7 @@ int axis_from_name(const char *name)
 const char *const kAxisNames[] = {"x", "y", "z"};
 
 constexpr double kRestartMagic = 4.0416e7;    // marks a cfd/coupling restart record
-constexpr int kRestartVersion = 2;    // 2: per-atom non-fluid force sums
+constexpr int kRestartVersion = 3;    // 3: per-atom sums of the whole force (2: non-fluid force sums)
 
 }    // namespace
 
@@ -383,6 +383,27 @@ void FixCfdCoupling::parse(int narg, char **arg)
       }
       if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
       iarg += 1 + used;
+    } else if (std::strcmp(kw, "picard") == 0) {
+      int used = 0;
+      while (iarg + 1 + used < narg) {
+        const std::string opt = arg[iarg + 1 + used];
+        if (opt == "tol") {
+          const char *t = value(kw, used + 1, "tol T");
+          const double tol = utils::is_double(t) ? std::atof(t) : -1;
+          if (!(tol >= 0 && tol < 1)) config_error(kw, fmt::format("tol T must be in [0, 1), got '{}'", t));
+          cfg.picard_tol = tol;
+        } else if (opt == "maxiter") {
+          const char *t = value(kw, used + 1, "maxiter M");
+          if (!utils::is_integer(t) || std::atoi(t) < 1 || std::atoi(t) > 20)
+            config_error(kw, fmt::format("maxiter M (passes per fluid step) must be an integer in [1, 20], got '{}'", t));
+          cfg.picard_passes = std::atoi(t);
+        } else {
+          break;
+        }
+        used += 2;
+      }
+      if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
+      iarg += 1 + used;
     } else if (std::strcmp(kw, "vtk") == 0) {
       const char *t = value(kw, 0, "EVERY (DEM steps) and PREFIX");
       if (!utils::is_integer(t) || std::atoi(t) < 1)
@@ -441,18 +462,32 @@ void FixCfdCoupling::parse(int narg, char **arg)
 
 /* ---------------------------------------------------------------------- */
 
+bool FixCfdCoupling::measure_other_force() const { return !frozen_ && config_->force_drag; }
+
 int FixCfdCoupling::setmask()
 {
-  // The non-fluid force is measured (end_of_step) only where the interval-mean drag uses it:
-  // drag on mobile particles. A frozen bed or a scene without drag pays nothing for it.
-  const bool measure_other_force = !frozen_ && config_->force_drag;
-  return POST_FORCE | POST_RUN | (measure_other_force ? END_OF_STEP : 0);
+  // The non-fluid force is measured only where the interval-mean drag uses it: drag on
+  // mobile particles. A frozen bed or a scene without drag pays nothing for it.
+  return POST_FORCE | POST_RUN | (measure_other_force() ? END_OF_STEP : 0);
 }
 
 void FixCfdCoupling::init()
 {
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix cfd/coupling does not support run_style respa");
+
+  // The non-fluid force is f at the end of the step minus ours. When no fix after this one
+  // changes f in post_force, f is final once ours is added: post_force sums it in the same
+  // loop, and end_of_step has nothing to do.
+  sum_in_post_force_ = true;
+  bool after_this = false;
+  for (int i = 0; i < modify->nfix; ++i) {
+    if (modify->fix[i] == this) {
+      after_this = true;
+    } else if (after_this && (modify->fmask[i] & POST_FORCE)) {
+      sum_in_post_force_ = false;
+    }
+  }
 
   for (int f = 0; f < 6; ++f) {
     if (inlet_variable_[f].empty()) continue;
@@ -498,7 +533,10 @@ void FixCfdCoupling::setup(int vflag)
   time_gather_ = time_fluid_ = time_scatter_ = time_apply_ = 0;
   const cfddem::CouplerTimers &t = coupler_->timers();
   coupler_time_at_setup_ = {t.mapping, t.momentum, t.pressure, t.forces};
+  // The setup force call is not a step: end_of_step does not follow it, so it is not summed.
+  in_setup_ = true;
   post_force(vflag);
+  in_setup_ = false;
 }
 
 void FixCfdCoupling::print_summary()
@@ -539,6 +577,7 @@ void FixCfdCoupling::print_summary()
                  "  drag model: {}; forces on particles: {}{}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}; continuity {}\n"
                  "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
+                 "  Picard passes per fluid step: {}\n"
                  "  hele-shaw gap friction: {}; particles {}\n"
                  "  boundaries:\n{}"
                  "  vtk: {}\n",
@@ -550,6 +589,9 @@ void FixCfdCoupling::print_summary()
                                   : std::string(),
                  c.void_fraction, c.smooth_length, c.alpha_min, c.continuity, c.solver, c.solver_options.tol,
                  c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
+                 coupler_->nonlinear() ? fmt::format("up to {}, until a pass changes u by <= {} of max |u|",
+                                                  c.picard_passes, c.picard_tol)
+                                    : std::string("1 (linear drag and rheology)"),
                  c.hele_shaw ? fmt::format("on, gap {} m", c.gap) : std::string("off"),
                  frozen_ ? "frozen (held by the DEM, plain beta)"
                          : "mobile (exact-exponential beta_eff)",
@@ -571,12 +613,26 @@ void FixCfdCoupling::post_force(int)
   double **f = atom->f;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; ++i)
-    if (mask[i] & groupbit) {
-      f[i][0] += fluid_force_[i][0];
-      f[i][1] += fluid_force_[i][1];
-      f[i][2] += fluid_force_[i][2];
-    }
+  // Group "all" (index 0) holds every atom: no mask test.
+  const bool all = igroup == 0;
+  if (measure_other_force() && sum_in_post_force_ && !in_setup_) {
+    for (int i = 0; i < nlocal; ++i)
+      if (all || (mask[i] & groupbit)) {
+        double *o = other_force_[i];
+        for (int a = 0; a < 3; ++a) {
+          f[i][a] += fluid_force_[i][a];
+          o[a] += f[i][a];
+        }
+        o[3] += 1;
+      }
+  } else {
+    for (int i = 0; i < nlocal; ++i)
+      if (all || (mask[i] & groupbit)) {
+        f[i][0] += fluid_force_[i][0];
+        f[i][1] += fluid_force_[i][1];
+        f[i][2] += fluid_force_[i][2];
+      }
+  }
   time_apply_ += MPI_Wtime() - t0;
 }
 
@@ -587,13 +643,20 @@ void FixCfdCoupling::post_force(int)
 // before it gives 0 (the particle moves freely under the drag, as it does in the DEM).
 void FixCfdCoupling::end_of_step()
 {
+  // Sums of the whole force and the number of steps; the fluid force is the same at every
+  // step of an interval, so gather_particles subtracts it once from the mean.
+  if (sum_in_post_force_) return;
   const double *const *f = atom->f;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  const bool all = igroup == 0;
   for (int i = 0; i < nlocal; ++i)
-    if (mask[i] & groupbit) {
-      for (int a = 0; a < 3; ++a) other_force_[i][a] += f[i][a] - fluid_force_[i][a];
-      other_force_[i][3] += 1;
+    if (all || (mask[i] & groupbit)) {
+      double *o = other_force_[i];
+      o[0] += f[i][0];
+      o[1] += f[i][1];
+      o[2] += f[i][2];
+      o[3] += 1;
     }
 }
 
@@ -663,6 +726,7 @@ void FixCfdCoupling::fluid_step()
       static_cast<double>(c.rheology_clamped_low() + c.rheology_clamped_high());
   vector_[DragSlipFloorHits] = static_cast<double>(c.drag_slip_floor_hits());
   vector_[DragCapHits] = static_cast<double>(c.drag_cap_hits());
+  vector_[PicardPasses] = c.counters().last_picard_passes;
   double total[3] = {0, 0, 0};
   for (int i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) total[a] += force_[3 * i + a];
@@ -701,6 +765,7 @@ void FixCfdCoupling::gather_particles()
   local_index_.clear();
   for (int i = 0; i < nlocal; ++i)
     if (mask[i] & groupbit) local_index_.push_back(i);
+  if (comm->nprocs == 1 && gather_local_directly()) return;
   send_.resize(kRecord * local_index_.size());
   for (size_t j = 0; j < local_index_.size(); ++j) {
     const int i = local_index_[j];
@@ -715,7 +780,7 @@ void FixCfdCoupling::gather_particles()
     rec[7] = radius[i];
     rec[8] = rmass[i];
     const double *o = other_force_[i];
-    for (int a = 0; a < 3; ++a) rec[9 + a] = o[3] > 0 ? o[a] / o[3] : 0.0;
+    for (int a = 0; a < 3; ++a) rec[9 + a] = o[3] > 0 ? o[a] / o[3] - fluid_force_[i][a] : 0.0;
   }
   const int nprocs = comm->nprocs;
   counts_.assign(nprocs, 0);
@@ -782,6 +847,51 @@ void FixCfdCoupling::gather_particles()
   }
 }
 
+// One rank whose atom IDs are n consecutive values (the usual case): the tag-ordered arrays
+// are filled straight from the atom arrays, without packing records. The same values as the
+// general path of gather_particles. Returns false (nothing done) otherwise.
+bool FixCfdCoupling::gather_local_directly()
+{
+  const tagint *tag = atom->tag;
+  const int n = static_cast<int>(local_index_.size());
+  if (n == 0) return false;
+  tagint tmin = tag[local_index_[0]], tmax = tmin;
+  for (int j = 1; j < n; ++j) {
+    tmin = std::min(tmin, tag[local_index_[j]]);
+    tmax = std::max(tmax, tag[local_index_[j]]);
+  }
+  if (tmax - tmin + 1 != n) return false;
+  const double *const *x = atom->x;
+  const double *const *v = atom->v;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  x_.resize(3 * static_cast<size_t>(n));
+  v_.resize(3 * static_cast<size_t>(n));
+  radius_.resize(n);
+  mass_.resize(n);
+  other_.resize(3 * static_cast<size_t>(n));
+  tags_.resize(n);
+  sorted_index_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const int i = local_index_[j];
+    const int s = static_cast<int>(tag[i] - tmin);
+    sorted_index_[j] = s;
+    tags_[s] = tag[i];
+    const double *o = other_force_[i];
+    for (int a = 0; a < 3; ++a) {
+      x_[3 * s + a] = x[i][a];
+      v_[3 * s + a] = v[i][a];
+      other_[3 * s + a] = o[3] > 0 ? o[a] / o[3] - fluid_force_[i][a] : 0.0;
+    }
+    radius_[s] = radius[i];
+    mass_[s] = rmass[i];
+  }
+  if (tags_ != previous_tags_) {
+    previous_tags_ = tags_;
+    previous_x_.clear();
+  }
+  return true;
+}
+
 void FixCfdCoupling::scatter_forces()
 {
   const int nlocal = atom->nlocal;
@@ -827,9 +937,13 @@ void FixCfdCoupling::post_run()
                  "pressure {:.4g}, forces {:.4g}, gather {:.4g}, scatter+output {:.4g}, "
                  "apply {:.4g}\n"
                  "  fix total {:.4g} s = {:.1f}% of the run ({:.4g} s; LAMMPS counts it under "
-                 "Modify); {} fluid steps so far, last solve {} iterations\n",
+                 "Modify); {} fluid steps so far, {:.3g} Picard passes per step, last solve {} "
+                 "iterations\n",
                  id, mapping, momentum, pressure, forces, time_gather_, time_scatter_, time_apply_,
                  most[0], most[1] > 0 ? 100.0 * most[0] / most[1] : 0.0, most[1], nfluid_steps_,
+                 coupler_->counters().steps > 0
+                     ? static_cast<double>(coupler_->counters().picard_passes) / coupler_->counters().steps
+                     : 0.0,
                  coupler_->last_solve().iterations);
 }
 

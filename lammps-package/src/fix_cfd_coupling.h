@@ -50,6 +50,7 @@ class FixCfdCoupling : public Fix {
     MomentumIterations,
     DragSlipFloorHits,
     DragCapHits,
+    PicardPasses,
     NumEntries
   };
 
@@ -88,6 +89,7 @@ class FixCfdCoupling : public Fix {
   void print_summary();
   void fluid_step();
   void gather_particles();
+  bool gather_local_directly();
   void scatter_forces();
   void write_vtk_snapshot();
   [[noreturn]] void config_error(const std::string &keyword, const std::string &message);
@@ -97,6 +99,10 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::Coupler> coupler_;
   bool gravity_given_ = false;                   // 'gravity' keyword, else fix gravity
   bool frozen_ = false;                          // 'frozen yes': the DEM holds the group fixed
+  // The interval-mean drag on mobile particles needs the non-fluid force of each interval.
+  bool measure_other_force() const;
+  bool sum_in_post_force_ = false;               // no later fix has post_force: sum f there
+  bool in_setup_ = false;
   bool frozen_warned_ = false;
   std::array<std::string, 6> inlet_variable_;    // per face: name of an equal-style variable
   std::array<int, 6> inlet_ivar_{{-1, -1, -1, -1, -1, -1}};
@@ -106,8 +112,9 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
   double **fluid_force_ = nullptr;               // per-atom force of the last fluid step (N)
-  // Per atom: sum over the DEM steps since the last fluid step of the non-fluid force
-  // (f at end_of_step minus fluid_force_, N) and the number of steps summed.
+  // Per atom: sum over the DEM steps since the last fluid step of the whole force f at
+  // end_of_step (N) and the number of steps summed; the mean minus fluid_force_ is the
+  // non-fluid force of the interval.
   double **other_force_ = nullptr;
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;

@@ -118,3 +118,29 @@ TEST(FixCfdCouplingHeld, MidIntervalRestartKeepsTheForceSums)
   for (size_t k = 0; k < straight.size(); ++k) EXPECT_EQ(straight[k], restarted[k]) << "after step " << 35 + 10 * k;
   EXPECT_GT(straight.back(), 1000);
 }
+
+// The non-fluid force is summed in post_force when no later fix changes f there (spring/self
+// before the coupling fix), else at end_of_step (spring/self after it). Both must give the same
+// interval means: the inlet pressure histories agree to round-off (the only difference is the
+// order in which the two forces are added to f).
+TEST(FixCfdCouplingHeld, NonFluidForceIsTheSameWhereverItIsSummed)
+{
+  auto history = [](const std::string &before, const std::string &after) {
+    LammpsInstance lmp;
+    lmp.commands(kBed);
+    lmp.commands("fix nve all nve/sphere\n" + before + coupling(false) + after);
+    std::vector<double> p;
+    for (int k = 0; k < 6; ++k) {
+      lmp.command("run 15 post no");
+      p.push_back(lmp.equal("f_cfd[1]"));
+    }
+    return p;
+  };
+  const std::string spring = "fix hold all spring/self 2000\n";
+  const std::vector<double> in_post_force = history(spring, "");
+  const std::vector<double> at_end_of_step = history("", spring);
+  ASSERT_EQ(in_post_force.size(), at_end_of_step.size());
+  for (size_t k = 0; k < in_post_force.size(); ++k)
+    EXPECT_NEAR(in_post_force[k], at_end_of_step[k], 1e-9 * std::fabs(at_end_of_step[k])) << "row " << k;
+  EXPECT_GT(at_end_of_step.back(), 500);
+}
