@@ -7,7 +7,10 @@
 // scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
 // x0 = 0. The cell coefficient is log-uniform in [1, contrast], constant on B x B blocks of
 // the box (--field blocky, the same physical field on every grid) or independent per cell
-// (--field random); face conductances are harmonic means of the two cells.
+// (--field random); 1 or contrast per block (twovalue); contrast^phi with a smooth phi
+// (smooth); 12 discs of 1/contrast in 1 (discs, packed regions). Face conductances are
+// harmonic means of the two cells. --aspect A: n x round(A n) cells on [0,1] x [0,A]
+// (the scenes: 100 x 50).
 // Seconds: one set_operator (new coefficients; FFT plans / patterns made before, untimed) plus
 // one solve, the minimum over --repeat runs, in thread CPU time by default (--clock wall).
 // Prints a table with the speedups of every fft* and mg* variant over each baseline.
@@ -39,6 +42,7 @@ struct Options {
   std::vector<double> contrasts{10, 100, 1e3, 1e4};
   std::vector<std::string> solvers{"fft", "mg", "jacobi", "eigen-jacobi", "eigen-ic"};
   std::string field = "blocky";
+  double aspect = 1;    // ny / nx (box height / width)
   int blocks = 16;
   double tol = 1e-10;
   int maxiter = 100000;
@@ -51,7 +55,7 @@ void usage()
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
       "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg]\n"
-      "                    [--field blocky|twovalue|random|smooth]\n"
+      "                    [--field blocky|twovalue|random|smooth|discs] [--aspect ny/nx]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
       "  mg: flexible PCG with the aggregation multigrid K-cycle (default solver list: fft,mg,jacobi,eigen-jacobi,eigen-ic)\n"
       "  mgbB: mg with at most B levels of 2x2 boxes before the pairwise aggregation (mgb0: pairwise only)\n"
@@ -97,8 +101,12 @@ Options parse(int argc, char **argv)
       o.solvers = parse_list<std::string>(value());
     } else if (a == "--field") {
       o.field = value();
-      if (o.field != "blocky" && o.field != "random" && o.field != "twovalue" && o.field != "smooth")
-        throw ConfigError("bench_solver: unknown field '" + o.field + "' (use blocky, twovalue or random)");
+      if (o.field != "blocky" && o.field != "random" && o.field != "twovalue" && o.field != "smooth" &&
+          o.field != "discs")
+        throw ConfigError("bench_solver: unknown field '" + o.field + "' (use blocky, twovalue, random, smooth or discs)");
+    } else if (a == "--aspect") {
+      o.aspect = std::atof(value());
+      if (!(o.aspect > 0 && o.aspect <= 16)) throw ConfigError("bench_solver: --aspect must be in (0, 16]");
     } else if (a == "--blocks") {
       o.blocks = std::atoi(value());
     } else if (a == "--tol") {
@@ -120,50 +128,63 @@ Options parse(int argc, char **argv)
   return o;
 }
 
+int rows(int n, const Options &o) { return std::max(1, static_cast<int>(std::lround(n * o.aspect))); }
+
 PressureProblem make_problem(int n, double contrast, const Options &o)
 {
   const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
+  const int nx = n, ny = rows(n, o);
   PressureProblem p;
-  p.grid = Grid({n, n, 1}, {0, 0, 0}, {1, 1, 1});
+  p.grid = Grid({nx, ny, 1}, {0, 0, 0}, {1, o.aspect, 1});
   p.bc = {D, N, D, D, N, N};
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> cell(static_cast<std::size_t>(n) * n);
+  std::vector<double> cell(static_cast<std::size_t>(nx) * ny);
+  auto at = [&](int i, int j) -> double & { return cell[i + static_cast<std::size_t>(nx) * j]; };
   if (o.field == "random") {
     for (double &c : cell) c = std::pow(contrast, u(rng));
   } else if (o.field == "smooth") {
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double x = (i + 0.5) / n, y = (j + 0.5) / n;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double x = (i + 0.5) / nx, y = (j + 0.5) / ny;
         const double phi = 0.5 + 0.5 * std::sin(2 * M_PI * 2 * x + 1) * std::sin(2 * M_PI * 3 * y + 2);
-        cell[i + static_cast<std::size_t>(n) * j] = std::pow(contrast, phi);
+        at(i, j) = std::pow(contrast, phi);
+      }
+  } else if (o.field == "discs") {
+    // Packed regions: 12 discs (radius 0.05-0.15 of the width) of c = 1/contrast in c = 1.
+    double cx[12], cy[12], r[12];
+    for (int d = 0; d < 12; ++d) {
+      cx[d] = u(rng);
+      cy[d] = o.aspect * u(rng);
+      r[d] = 0.05 + 0.1 * u(rng);
+    }
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double x = (i + 0.5) / nx, y = o.aspect * (j + 0.5) / ny;
+        at(i, j) = 1.0;
+        for (int d = 0; d < 12; ++d)
+          if ((x - cx[d]) * (x - cx[d]) + (y - cy[d]) * (y - cy[d]) < r[d] * r[d]) at(i, j) = 1.0 / contrast;
       }
   } else {
     std::vector<double> block(static_cast<std::size_t>(o.blocks) * o.blocks);
     for (double &c : block) c = o.field == "twovalue" ? (u(rng) < 0.5 ? 1.0 : contrast) : std::pow(contrast, u(rng));
     block[0] = 1.0;
     block[1] = contrast;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const int bi = static_cast<int>((i + 0.5) * o.blocks / n), bj = static_cast<int>((j + 0.5) * o.blocks / n);
-        cell[i + static_cast<std::size_t>(n) * j] = block[bi + static_cast<std::size_t>(o.blocks) * bj];
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int bi = static_cast<int>((i + 0.5) * o.blocks / nx), bj = static_cast<int>((j + 0.5) * o.blocks / ny);
+        at(i, j) = block[bi + static_cast<std::size_t>(o.blocks) * bj];
       }
   }
   auto harmonic = [](double a, double b) { return 2 * a * b / (a + b); };
-  p.cx.resize(static_cast<std::size_t>(n + 1) * n);
-  p.cy.resize(static_cast<std::size_t>(n) * (n + 1));
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const double w = cell[std::max(i - 1, 0) + static_cast<std::size_t>(n) * j];
-      const double e = cell[std::min(i, n - 1) + static_cast<std::size_t>(n) * j];
-      p.cx[i + static_cast<std::size_t>(n + 1) * j] = harmonic(w, e);
-    }
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double s = cell[i + static_cast<std::size_t>(n) * std::max(j - 1, 0)];
-      const double t = cell[i + static_cast<std::size_t>(n) * std::min(j, n - 1)];
-      p.cy[i + static_cast<std::size_t>(n) * j] = harmonic(s, t);
-    }
+  p.cx.resize(static_cast<std::size_t>(nx + 1) * ny);
+  p.cy.resize(static_cast<std::size_t>(nx) * (ny + 1));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      p.cx[i + static_cast<std::size_t>(nx + 1) * j] = harmonic(at(std::max(i - 1, 0), j), at(std::min(i, nx - 1), j));
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      p.cy[i + static_cast<std::size_t>(nx) * j] = harmonic(at(i, std::max(j - 1, 0)), at(i, std::min(j, ny - 1)));
   return p;
 }
 
@@ -259,7 +280,10 @@ int main(int argc, char **argv)
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         std::vector<double> b(p.grid.cells());
         for (double &v : b) v = u(rng);
-        std::printf("%4d^2 %9g", n, contrast);
+        if (o.aspect == 1)
+          std::printf("%4d^2 %9g", n, contrast);
+        else
+          std::printf("%4dx%d %9g", n, rows(n, o), contrast);
         std::fflush(stdout);
         std::vector<Result> res;
         for (const auto &s : o.solvers) {

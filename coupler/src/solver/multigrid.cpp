@@ -36,22 +36,28 @@ AggregationMultigrid::AggregationMultigrid(const PressureProblem &problem, int b
   singular_ = solver_detail::all_neumann(problem);
 }
 
-void AggregationMultigrid::pair_up(const Level &L, std::vector<int> &agg, int &groups) const
+void AggregationMultigrid::pair_up(const Level &L, std::vector<int> &agg, int &groups)
 {
   agg.assign(L.n, -1);
   groups = 0;
+  // For a fixed i, scaled_strength(w_ij, d_i, d_j) is proportional to w_ij / sqrt(d_j).
   const double *ld = L.at(L.d);
+  inv_sqrt_d_.resize(L.n);
+  for (int i = 0; i < L.n; ++i) inv_sqrt_d_[i] = 1.0 / std::sqrt(ld[i]);
+  const double *isd = inv_sqrt_d_.data();
+  const int *row = L.row.data(), *col = L.col.data();
+  const double *w = L.w.data();
   for (int i = 0; i < L.n; ++i) {
     if (agg[i] >= 0) continue;
     double strongest = 0;
-    for (int k = L.row[i]; k < L.row[i + 1]; ++k)
-      strongest = std::max(strongest, scaled_strength(L.w[k], ld[i], ld[L.col[k]]));
+    for (int k = row[i]; k < row[i + 1]; ++k) strongest = std::max(strongest, w[k] * isd[col[k]]);
+    // The first strongest qualifying neighbour (ties: the lowest position in the row).
     int best = -1;
-    double best_s = 0;
-    for (int k = L.row[i]; k < L.row[i + 1]; ++k) {
-      const int j = L.col[k];
-      const double s = scaled_strength(L.w[k], ld[i], ld[j]);
-      if (agg[j] < 0 && s > best_s && s >= kStrong * strongest) {
+    double best_s = kStrong * strongest;
+    for (int k = row[i]; k < row[i + 1]; ++k) {
+      const int j = col[k];
+      const double s = w[k] * isd[j];
+      if (agg[j] < 0 && (best < 0 ? s >= best_s : s > best_s)) {
         best = j;
         best_s = s;
       }
@@ -65,13 +71,15 @@ void AggregationMultigrid::pair_up(const Level &L, std::vector<int> &agg, int &g
 void AggregationMultigrid::galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C)
 {
   // Unknowns of each aggregate (counting sort), then one CSR row per aggregate.
-  std::vector<int> start(groups + 1, 0), members(F.n), marker(groups, -1);
+  std::vector<int> &start = start_, &members = members_, &marker = marker_;
+  start.assign(groups + 1, 0);
+  members.resize(F.n);
+  marker.assign(groups, -1);
   for (int i = 0; i < F.n; ++i) ++start[agg[i] + 1];
   for (int I = 0; I < groups; ++I) start[I + 1] += start[I];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < F.n; ++i) members[fill[agg[i]]++] = i;
-  }
+  for (int i = 0; i < F.n; ++i) members[start[agg[i]]++] = i;
+  for (int I = groups; I > 0; --I) start[I] = start[I - 1];
+  start[0] = 0;
   const double *fd = F.at(F.d);
   C.stencil = false;
   C.pad = 0;
@@ -80,6 +88,8 @@ void AggregationMultigrid::galerkin(const Level &F, const std::vector<int> &agg,
   C.row.assign(groups + 1, 0);
   C.col.clear();
   C.w.clear();
+  C.col.reserve(F.col.size());
+  C.w.reserve(F.col.size());
   for (int I = 0; I < groups; ++I) {
     const int row_start = static_cast<int>(C.col.size());
     for (int m = start[I]; m < start[I + 1]; ++m) {
@@ -180,23 +190,31 @@ void AggregationMultigrid::stencil_to_csr(Level &L) const
 {
   const double *wx = L.at(L.wx), *wy = L.at(L.wy), *wz = L.at(L.wz);
   const int nx = L.nx, ny = L.ny, nz = L.nz, sz = nx * ny;
-  L.row.assign(L.n + 1, 0);
-  L.col.clear();
-  L.w.clear();
-  for (int c = 0; c < L.n; ++c) {
-    const int i = c % nx, j = (c / nx) % ny, k = c / sz;
-    auto add = [&](int nb, double w) {
-      L.col.push_back(nb);
-      L.w.push_back(w);
-    };
-    if (three_d_ && k > 0) add(c - sz, wz[c - sz]);
-    if (j > 0) add(c - nx, wy[c - nx]);
-    if (i > 0) add(c - 1, wx[c - 1]);
-    if (i + 1 < nx) add(c + 1, wx[c]);
-    if (j + 1 < ny) add(c + nx, wy[c]);
-    if (three_d_ && k + 1 < nz) add(c + sz, wz[c]);
-    L.row[c + 1] = static_cast<int>(L.col.size());
-  }
+  L.row.resize(L.n + 1);
+  L.col.resize(static_cast<std::size_t>(L.n) * (three_d_ ? 6 : 4));
+  L.w.resize(L.col.size());
+  int *col = L.col.data();
+  double *w = L.w.data();
+  int nnz = 0;
+  L.row[0] = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int c = i + nx * j + sz * k;
+        auto add = [&](int nb, double v) {
+          col[nnz] = nb;
+          w[nnz++] = v;
+        };
+        if (three_d_ && k > 0) add(c - sz, wz[c - sz]);
+        if (j > 0) add(c - nx, wy[c - nx]);
+        if (i > 0) add(c - 1, wx[c - 1]);
+        if (i + 1 < nx) add(c + 1, wx[c]);
+        if (j + 1 < ny) add(c + nx, wy[c]);
+        if (three_d_ && k + 1 < nz) add(c + sz, wz[c]);
+        L.row[c + 1] = nnz;
+      }
+  L.col.resize(nnz);
+  L.w.resize(nnz);
 }
 
 void AggregationMultigrid::set_coefficients(const PressureProblem &p)
@@ -270,7 +288,9 @@ void AggregationMultigrid::set_coefficients(const PressureProblem &p)
     Level &L = levels_[l];
     L.inv_d.assign(L.n + 2 * L.pad, 0.0);
     for (int i = 0; i < L.n; ++i) L.at(L.inv_d)[i] = 1.0 / L.at(L.d)[i];
-    for (auto *v : {&L.b, &L.x, &L.v, &L.q, &L.r2, &L.v2, &L.q2}) v->assign(L.n + 2 * L.pad, 0.0);
+    // Only the pads must be 0 (the cycle writes every unknown before reading it).
+    for (auto *v : {&L.b, &L.x, &L.v, &L.q, &L.r2, &L.v2, &L.q2})
+      if (v->size() != L.n + 2 * L.pad) v->assign(L.n + 2 * L.pad, 0.0);
   }
 
   // Coarsest level: sparse LDL^T; with the null space its last unknown is pinned to 0.

@@ -80,8 +80,8 @@ class AggregationMultigrid {
   bool boxes_follow_coefficients(const Level &L) const;
   void boxes(Level &F, Level &C) const;
   void stencil_to_csr(Level &L) const;
-  void pair_up(const Level &L, std::vector<int> &agg, int &groups) const;
-  static void galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C);
+  void pair_up(const Level &L, std::vector<int> &agg, int &groups);
+  void galerkin(const Level &F, const std::vector<int> &agg, int groups, Level &C);
   void cycle(int l, const double *b, double *x);
   void coarse_solve(const double *b, double *x);
   void op(int l, const double *x, double *y);
@@ -97,6 +97,8 @@ class AggregationMultigrid {
   int smoothing_ = 1;
   std::vector<Level> levels_;
   Level scratch_[2];
+  std::vector<double> inv_sqrt_d_;
+  std::vector<int> start_, members_, marker_;    // galerkin's scratch
   int coarse_unknowns_ = 0;
   std::vector<Eigen::Triplet<double>> triplets_;
   Eigen::SparseMatrix<double> coarse_matrix_;
