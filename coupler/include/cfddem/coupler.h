@@ -74,7 +74,7 @@ struct CouplerConfig {
   // |n - 1| picard_tol), or when picard_passes passes are done. picard_tol = 0: always
   // picard_passes passes.
   int picard_passes = 2;
-  double picard_tol = 1e-2;
+  double picard_tol = 5e-2;
   // Continuity of the fluid step (coupler/README.md, "Continuity"):
   //   "implicit" (default): mixture continuity div(alpha u + phi v_s) = 0 with the solid
   //     velocity v_s the particles will have at the end of the interval under the held drag
