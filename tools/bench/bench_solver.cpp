@@ -205,6 +205,18 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     d.deflation_block = std::atoi(name.c_str() + 17);
     return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
   }
+  // fftc-FORM-SCALING-L: FFT + coarse correction on level L of the aggregation hierarchy.
+  if (name.rfind("fftc-", 0) == 0) {
+    const std::string rest = name.substr(5);
+    const std::string form = rest.substr(0, rest.find('-'));
+    const std::string tail = rest.substr(rest.find('-') + 1);
+    const std::string scaling = tail.substr(0, tail.find('-'));
+    const int level = std::atoi(tail.substr(tail.find('-') + 1).c_str());
+    using F = FftPcgSolver::CoarseForm;
+    const F f = form == "add" ? F::Additive : form == "cf" ? F::CoarseFine : form == "fc" ? F::FineCoarse : form == "sfs" ? F::SmoothFftSmooth : form == "sfcs" ? F::SmoothFftCoarseSmooth : F::Balancing;
+    return std::make_unique<FftPcgSolver>(so, scaling == "d" ? FftPcgSolver::Scaling::Diagonal : scaling == "m" ? FftPcgSolver::Scaling::Maximum : FftPcgSolver::Scaling::Constant,
+                                          FFTW_MEASURE, FftPoisson::Mode::Tridiagonal, level, f);
+  }
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
   if (name.rfind("mgb", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, std::atoi(name.c_str() + 3));
   if (name == "mg") return std::make_unique<MultigridPcgSolver>(so);

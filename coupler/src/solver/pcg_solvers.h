@@ -70,10 +70,13 @@ class JacobiPcgSolver : public PcgPressureSolver {
 // products and two coarse solves per iteration), with the start x += Q (b - A x).
 class FftPcgSolver : public PcgPressureSolver {
  public:
-  enum class Scaling { Constant, Diagonal };
+  enum class Scaling { Constant, Diagonal, Maximum };
+  enum class CoarseForm { Additive, CoarseFine, FineCoarse, Balancing, SmoothFftSmooth, SmoothFftCoarseSmooth };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
-                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal)
-      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode)
+                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal,
+                        int coarse_level = -1, CoarseForm form = CoarseForm::Balancing)
+      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode),
+        coarse_level_(coarse_level), form_(form)
   {
   }
   std::string name() const override { return "fft"; }
@@ -82,11 +85,22 @@ class FftPcgSolver : public PcgPressureSolver {
   void prepare(bool first_call) override;
   double precondition(const double *r, double *z) override;
   bool correct_start(const double *r, double *x) override;
+  bool flexible() const override { return coarse_level_ >= 0; }
 
  private:
+  double smooth(const double *in, double *out);
+  // x += P B P^T r with B the multigrid cycle from the coarse level.
+  void add_coarse(const double *r, double *x);
+
   Scaling scaling_;
   unsigned planner_flags_;
   FftPoisson::Mode mode_;
+  int coarse_level_;
+  CoarseForm form_;
+  int level_ = 0;
+  std::unique_ptr<AggregationMultigrid> mg_;
+  std::vector<int> coarse_of_cell_;
+  std::vector<double> cr_, ce_, t1_, t2_;
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
