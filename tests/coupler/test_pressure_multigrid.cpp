@@ -2,7 +2,9 @@
 // product P^T A P of its aggregates, aggregates do not mix a high- and a low-conductance
 // region, the preconditioner is positive, mg-PCG reaches the tolerance and agrees with fft-PCG
 // for every boundary-condition combination (2D, 3D, the all-Neumann null space), and its
-// iteration count is bounded and nearly flat under refinement up to contrast 1e4.
+// iteration count is bounded and nearly flat under refinement up to contrast 1e4. The FFT step
+// between two cycles (bench_solver fftmg-bounded): same solution, flat iterations, and no more
+// (and at most a quarter fewer) iterations than the two cycles alone.
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 
@@ -14,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -243,12 +246,14 @@ TEST(Multigrid, PreconditionerIsPositive)
 
 namespace {
 
-// mg and fft solve the same problem to 1e-10; returns mg's iterations.
-int expect_agrees_with_fft(const PressureProblem &p, const std::string &label)
+// mg (or the given multigrid variant) and fft solve the same problem to 1e-10; returns the
+// multigrid solver's iterations.
+int expect_agrees_with_fft(const PressureProblem &p, const std::string &label,
+                           std::unique_ptr<PressureSolver> mg = nullptr)
 {
   const double tol = 1e-10;
   const std::vector<double> b = random_vector(p.grid.cells(), 9);
-  auto mg = make_pressure_solver("mg", {tol, 500});
+  if (!mg) mg = make_pressure_solver("mg", {tol, 500});
   auto fft = make_pressure_solver("fft", {tol, 20000});
   EXPECT_EQ(mg->name(), "mg");
   mg->set_operator(p);
@@ -351,13 +356,103 @@ TEST(MgSolver, FftBetweenTwoCyclesIsNoBetterAtHighContrast)
   const Grid g({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
   const PressureProblem p = make_problem(g, kSceneBC, Field::Blocky, 1e4);
   const std::vector<double> b = random_vector(g.cells(), 8);
-  MultigridPcgSolver plain({1e-10, 2000}), hybrid({1e-10, 2000}, AggregationMultigrid::kAllBoxLevels, 1, true);
+  MultigridPcgSolver plain({1e-10, 2000}),
+      hybrid({1e-10, 2000}, AggregationMultigrid::kAllBoxLevels, 1, MultigridPcgSolver::Hybrid::FftConstant);
   plain.set_operator(p);
   hybrid.set_operator(p);
   std::vector<double> x(g.cells(), 0.0), y(g.cells(), 0.0);
   const int ip = plain.solve(b, x).iterations, ih = hybrid.solve(b, y).iterations;
   std::printf("mg %d, fft between two mg cycles %d iterations\n", ip, ih);
   EXPECT_GT(ih, ip);
+}
+
+namespace {
+
+using Hybrid = MultigridPcgSolver::Hybrid;
+
+std::unique_ptr<PressureSolver> hybrid_solver(Hybrid h, double tol = 1e-10)
+{
+  return std::make_unique<MultigridPcgSolver>(SolverOptions{tol, 500}, AggregationMultigrid::kAllBoxLevels, 1, h);
+}
+
+int hybrid_iterations(Hybrid h, const PressureProblem &p, const std::string &label)
+{
+  auto solver = hybrid_solver(h);
+  solver->set_operator(p);
+  const std::vector<double> b = random_vector(p.grid.cells(), 6);
+  std::vector<double> x(p.grid.cells(), 0.0);
+  const SolveStats s = solver->solve(b, x);
+  EXPECT_LT(relative_residual(p, b, x), 1e-10) << label;
+  return s.iterations;
+}
+
+}    // namespace
+
+TEST(MgSolver, BoundedFftHybridAgreesWithFftForBoundaryCombinations)
+{
+  // FFT step scaled by 1/c_max between two cycles: same solution as fft-PCG on variable
+  // coefficients for every 2D pair combination and 3D ones with all-Neumann and all-Dirichlet.
+  const Grid g2({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
+  for (int px = 0; px < 4; ++px)
+    for (int py = 0; py < 4; ++py) {
+      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, N, N};
+      const std::string label = "2D " + std::to_string(px) + std::to_string(py);
+      const int it = expect_agrees_with_fft(make_problem(g2, bc, Field::Blocky, 100.0, 5), label,
+                                            hybrid_solver(Hybrid::FftBounded));
+      EXPECT_LE(it, 30) << label;
+    }
+  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1});
+  for (const auto &cb : {std::array<int, 3>{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}}) {
+    const std::array<PressureBC, 6> bc{kPairs[cb[0]].first, kPairs[cb[0]].second, kPairs[cb[1]].first,
+                                       kPairs[cb[1]].second, kPairs[cb[2]].first, kPairs[cb[2]].second};
+    const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
+    const int it = expect_agrees_with_fft(make_problem(g3, bc, Field::Random, 1e4), label,
+                                          hybrid_solver(Hybrid::FftBounded));
+    EXPECT_LE(it, 40) << label;
+  }
+}
+
+TEST(MgSolver, BoundedFftHybridIterationsFlatFrom64To256)
+{
+  // fft-PCG alone: ~116 iterations at contrast 100 and ~1160 at 1e4 on the blocky field; with
+  // the coefficient-following cycles around it the count is bounded and nearly grid-independent.
+  for (Field field : {Field::Blocky, Field::TwoValue, Field::Random})
+    for (double contrast : {1e2, 1e4}) {
+      const int sizes[3] = {64, 128, 256};
+      int it[3];
+      for (int s = 0; s < 3; ++s) {
+        const Grid g({sizes[s], sizes[s], 1}, {0, 0, 0}, {1, 1, 1});
+        const std::string label = "field " + std::to_string(static_cast<int>(field)) + " contrast " +
+                                  std::to_string(contrast) + " " + std::to_string(sizes[s]) + "^2";
+        it[s] = hybrid_iterations(Hybrid::FftBounded, make_problem(g, kSceneBC, field, contrast, 7), label);
+        EXPECT_LE(it[s], 40) << label;
+      }
+      std::printf("fft between two mg cycles (1/c_max), field %d contrast %g, 64^2 128^2 256^2: %d %d %d\n",
+                  static_cast<int>(field), contrast, it[0], it[1], it[2]);
+      EXPECT_LE(it[2], it[0] + it[0] / 2) << static_cast<int>(field) << " " << contrast;
+    }
+}
+
+TEST(MgSolver, BoundedFftStepNeverAddsIterationsAndSavesFew)
+{
+  // A <= c_max L, so z += (c_max L)^-1 (r - A z) never increases the A-norm of the error: with
+  // it between the two cycles, CG needs no more iterations than with the two cycles alone. It
+  // also saves at most a quarter of them (measured 0-3 of 16-22): the coefficient-following
+  // cycles do the work (README: why fft is not made a two-level method around FFTW).
+  const Grid g({96, 96, 1}, {0, 0, 0}, {1, 1, 1});
+  for (Field field : {Field::Blocky, Field::Random})
+    for (const auto &bc : {kSceneBC, kAllNeumann})
+      for (double contrast : {1e2, 1e4}) {
+        const PressureProblem p = make_problem(g, bc, field, contrast, 7);
+        const std::string label = "field " + std::to_string(static_cast<int>(field)) + " contrast " + std::to_string(contrast) +
+                                  (bc == kAllNeumann ? " all-Neumann" : " scene");
+        const int with_fft = hybrid_iterations(Hybrid::FftBounded, p, label);
+        const int two_cycles = hybrid_iterations(Hybrid::SecondCycle, p, label);
+        std::printf("%s: two cycles %d, with the FFT step between them %d iterations\n", label.c_str(), two_cycles,
+                    with_fft);
+        EXPECT_LE(with_fft, two_cycles) << label;
+        EXPECT_GE(with_fft, two_cycles - two_cycles / 4) << label;
+      }
 }
 
 TEST(MgSolver, SmallGridIsOneExactLevel)

@@ -1,8 +1,9 @@
 // Pressure solver benchmark: FFT-PCG and multigrid-PCG (mg) vs Jacobi-PCG, Eigen's Jacobi-PCG
 // and Eigen IC-PCG on the same problems.
 //
-// Also times deflated fft (fft-deflB), mg with at most B box levels (mgbB) and the
-// multiplicative FFT + multigrid preconditioner (fftmg), for comparisons.
+// Also times deflated fft (fft-deflB), mg with at most B box levels (mgbB), the
+// multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
+// application (mg2), for comparisons.
 // Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
 // scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
 // x0 = 0. The cell coefficient is log-uniform in [1, contrast], constant on B x B blocks of
@@ -54,12 +55,15 @@ void usage()
 {
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
-      "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg]\n"
+      "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg,\n"
+      "                               fftmg-bounded,mg2]\n"
       "                    [--field blocky|twovalue|random|smooth|discs] [--aspect ny/nx]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
       "  mg: flexible PCG with the aggregation multigrid K-cycle (default solver list: fft,mg,jacobi,eigen-jacobi,eigen-ic)\n"
       "  mgbB: mg with at most B levels of 2x2 boxes before the pairwise aggregation (mgb0: pairwise only)\n"
-      "  fftmg: mg cycle, FFT preconditioner, mg cycle (multiplicative; comparison)\n"
+      "  fftmg: mg cycle, FFT preconditioner (fft's scaling), mg cycle (multiplicative; comparison)\n"
+      "  fftmg-bounded: the same with the FFT step scaled by 1/c_max (never raises the error energy)\n"
+      "  mg2: two mg cycles per application, no FFT (what fftmg-bounded is measured against)\n"
       "  fft-deflB: fft with deflation_block = B (diagonal scaling + B x B block deflation)\n"
       "  fft-constant-deflB: constant scaling + B x B block deflation (comparison)\n"
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
@@ -205,22 +209,14 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     d.deflation_block = std::atoi(name.c_str() + 17);
     return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
   }
-  // fftc-FORM-SCALING-L: FFT + coarse correction on level L of the aggregation hierarchy.
-  if (name.rfind("fftc-", 0) == 0) {
-    const std::string rest = name.substr(5);
-    const std::string form = rest.substr(0, rest.find('-'));
-    const std::string tail = rest.substr(rest.find('-') + 1);
-    const std::string scaling = tail.substr(0, tail.find('-'));
-    const int level = std::atoi(tail.substr(tail.find('-') + 1).c_str());
-    using F = FftPcgSolver::CoarseForm;
-    const F f = form == "add" ? F::Additive : form == "cf" ? F::CoarseFine : form == "fc" ? F::FineCoarse : form == "sfs" ? F::SmoothFftSmooth : form == "sfcs" ? F::SmoothFftCoarseSmooth : F::Balancing;
-    return std::make_unique<FftPcgSolver>(so, scaling == "d" ? FftPcgSolver::Scaling::Diagonal : scaling == "m" ? FftPcgSolver::Scaling::Maximum : FftPcgSolver::Scaling::Constant,
-                                          FFTW_MEASURE, FftPoisson::Mode::Tridiagonal, level, f);
-  }
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
   if (name.rfind("mgb", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, std::atoi(name.c_str() + 3));
   if (name == "mg") return std::make_unique<MultigridPcgSolver>(so);
-  if (name == "fftmg") return std::make_unique<MultigridPcgSolver>(so, AggregationMultigrid::kAllBoxLevels, 1, true);
+  using Hybrid = MultigridPcgSolver::Hybrid;
+  const int all = AggregationMultigrid::kAllBoxLevels;
+  if (name == "fftmg") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::FftConstant);
+  if (name == "fftmg-bounded") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::FftBounded);
+  if (name == "mg2") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::SecondCycle);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);

@@ -455,24 +455,6 @@ void AggregationMultigrid::apply(const double *r, double *z)
   std::copy(x, x + levels_[0].n, z);
 }
 
-void AggregationMultigrid::apply_on_level(int l, const double *r, double *z)
-{
-  // Level l's own x is free: the cycle of level l uses it only when called from level l-1.
-  Level &L = levels_[l];
-  double *x = L.at(L.x);
-  cycle(l, r, x);
-  std::copy(x, x + L.n, z);
-}
-
-void AggregationMultigrid::smooth_fine(const double *b, double *x, bool forward, bool from_zero)
-{
-  Level &L = levels_[0];
-  double *px = L.at(L.v);
-  if (!from_zero) std::copy(x, x + L.n, px);
-  smooth(0, b, px, forward, from_zero);
-  std::copy(px, px + L.n, x);
-}
-
 void AggregationMultigrid::coarse_solve(const double *b, double *x)
 {
   const int n = levels_.back().n, m = coarse_unknowns_;

@@ -51,12 +51,7 @@ class AggregationMultigrid {
   void set_coefficients(const PressureProblem &problem);
   // z = B r, one cycle from z = 0 (r, z: grid.cells() values, must not alias).
   void apply(const double *r, double *z);
-  // z = B_l r: the cycle started on level l (the exact solve on the coarsest), from z = 0;
-  // r, z: level_unknowns(l) values, must not alias.
-  void apply_on_level(int l, const double *r, double *z);
 
-  // x = the level-0 smoothing sweep(s) of the cycle on A x = b (b, x: grid.cells() values).
-  void smooth_fine(const double *b, double *x, bool forward, bool from_zero);
   int levels() const { return static_cast<int>(levels_.size()); }
   int level_unknowns(int l) const { return levels_[l].n; }
   // y = A_l x on level l (level_unknowns(l) values; level 0 is A itself); for tests.

@@ -157,31 +157,10 @@ void FftPcgSolver::prepare(bool first_call)
       qr_.resize(n);
       pr_.resize(n);
     }
-    if (coarse_level_ >= 0) {
-      mg_ = std::make_unique<AggregationMultigrid>(*problem_);
-      t1_.resize(n);
-      t2_.resize(n);
-      coarse_of_cell_.resize(n);
-    }
   }
   if (deflation_) deflation_->set_coefficients(*problem_);
-  if (mg_) {
-    mg_->set_coefficients(*problem_);
-    level_ = std::min(coarse_level_, mg_->levels() - 1);
-    for (std::size_t c = 0; c < n; ++c) coarse_of_cell_[c] = static_cast<int>(c);
-    for (int l = 0; l < level_; ++l) {
-      const std::vector<int> &agg = mg_->aggregates(l);
-      for (std::size_t c = 0; c < n; ++c) coarse_of_cell_[c] = agg[coarse_of_cell_[c]];
-    }
-    cr_.resize(mg_->level_unknowns(level_));
-    ce_.resize(mg_->level_unknowns(level_));
-  }
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
-  } else if (scaling_ == Scaling::Maximum) {
-    double m = 0;
-    for (std::size_t c = 0; c < n; ++c) m = std::max(m, diag_[c] / unit_diag_[c]);
-    inverse_cbar_ = 1.0 / m;
   } else {
     double log_mean = 0;
     for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
@@ -189,80 +168,17 @@ void FftPcgSolver::prepare(bool first_call)
   }
 }
 
-double FftPcgSolver::smooth(const double *in, double *out)
-{
-  return scaling_ == Scaling::Diagonal ? poisson_->apply_scaled(scale_.data(), in, out)
-                                       : poisson_->apply(in, out, inverse_cbar_);
-}
-
-void FftPcgSolver::add_coarse(const double *r, double *x)
-{
-  const std::size_t n = diag_.size();
-  const int *map = coarse_of_cell_.data();
-  std::fill(cr_.begin(), cr_.end(), 0.0);
-  for (std::size_t c = 0; c < n; ++c) cr_[map[c]] += r[c];
-  if (level_ == 0) {
-    mg_->apply(cr_.data(), ce_.data());
-  } else {
-    mg_->apply_on_level(level_, cr_.data(), ce_.data());
-  }
-  for (std::size_t c = 0; c < n; ++c) x[c] += ce_[map[c]];
-}
-
 double FftPcgSolver::precondition(const double *r, double *z)
 {
-  const std::size_t n = diag_.size();
-  if (mg_) {
-    double *t = t1_.data(), *u = t2_.data();
-    auto residual = [&](const double *v, double *out) {
-      apply_pressure_operator(*problem_, v, out);
-      for (std::size_t c = 0; c < n; ++c) out[c] = r[c] - out[c];
-    };
-    switch (form_) {
-      case CoarseForm::Additive:
-        smooth(r, z);
-        add_coarse(r, z);
-        break;
-      case CoarseForm::FineCoarse:
-        smooth(r, z);
-        residual(z, t);
-        add_coarse(t, z);
-        break;
-      case CoarseForm::CoarseFine:
-        std::fill(u, u + n, 0.0);
-        add_coarse(r, u);
-        residual(u, t);
-        smooth(t, z);
-        for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
-        break;
-      case CoarseForm::SmoothFftSmooth:
-      case CoarseForm::SmoothFftCoarseSmooth:
-        mg_->smooth_fine(r, z, true, true);
-        residual(z, t);
-        smooth(t, u);
-        for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
-        if (form_ == CoarseForm::SmoothFftCoarseSmooth) {
-          residual(z, t);
-          add_coarse(t, z);
-        }
-        mg_->smooth_fine(r, z, false, false);
-        break;
-      case CoarseForm::Balancing:
-        std::fill(u, u + n, 0.0);
-        add_coarse(r, u);
-        residual(u, t);
-        smooth(t, z);
-        for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
-        residual(z, t);
-        add_coarse(t, z);
-        break;
-    }
-    return dot(r, z, n);
-  }
+  auto smooth = [&](const double *in, double *out) {
+    return scaling_ == Scaling::Diagonal ? poisson_->apply_scaled(scale_.data(), in, out)
+                                         : poisson_->apply(in, out, inverse_cbar_);
+  };
   if (!deflation_) return smooth(r, z);
   // Balancing form z = Q r + P^T M^-1 P r (P = I - A Q): symmetric positive definite for any
   // SPD M, so CG stays safe under round-off (the cheaper A-DEF2 form broke down on two-valued
   // fields at contrast 1e4, README).
+  const std::size_t n = az_.size();
   double *q = qr_.data(), *t = az_.data(), *s = pr_.data();
   std::fill(qr_.begin(), qr_.end(), 0.0);
   deflation_->add_coarse_correction(r, q);
@@ -280,34 +196,59 @@ double FftPcgSolver::precondition(const double *r, double *z)
 
 bool FftPcgSolver::correct_start(const double *r, double *x)
 {
-  if (mg_) {
-    if (form_ == CoarseForm::Additive || form_ == CoarseForm::FineCoarse) return false;
-    add_coarse(r, x);
-    return true;
-  }
   if (!deflation_) return false;
   deflation_->add_coarse_correction(r, x);
   return true;
 }
+
+namespace {
+
+// Largest conductance of a face the operator uses (interior faces, Dirichlet boundary faces).
+double largest_face_coefficient(const PressureProblem &p)
+{
+  const Grid &g = p.grid;
+  const int n[3] = {g.nx(), g.ny(), g.nz()};
+  double largest = 0;
+  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) {
+    const std::vector<double> &c = a == 0 ? p.cx : a == 1 ? p.cy : p.cz;
+    int m[3] = {n[0], n[1], n[2]};
+    ++m[a];
+    const bool lo = p.bc[2 * a] == PressureBC::Dirichlet, hi = p.bc[2 * a + 1] == PressureBC::Dirichlet;
+    for (int k = 0; k < m[2]; ++k)
+      for (int j = 0; j < m[1]; ++j)
+        for (int i = 0; i < m[0]; ++i) {
+          const int f = a == 0 ? i : a == 1 ? j : k;
+          if ((f == 0 && !lo) || (f == n[a] && !hi)) continue;
+          largest = std::max(largest, c[i + static_cast<std::size_t>(m[0]) * (j + static_cast<std::size_t>(m[1]) * k)]);
+        }
+  }
+  return largest;
+}
+
+}    // namespace
 
 void MultigridPcgSolver::prepare(bool first_call)
 {
   const std::size_t n = diag_.size();
   if (first_call) {
     mg_ = std::make_unique<AggregationMultigrid>(*problem_, box_levels_, smoothing_);
-    if (hybrid_fft_) {
+    if (uses_fft()) {
       poisson_ = std::make_unique<FftPoisson>(*problem_, FFTW_MEASURE, FftPoisson::Mode::Tridiagonal);
       unit_diag_.resize(n);
       solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
+    }
+    if (hybrid_ != Hybrid::None) {
       t_.resize(n);
       u_.resize(n);
     }
   }
   mg_->set_coefficients(*problem_);
-  if (hybrid_fft_) {
+  if (hybrid_ == Hybrid::FftConstant) {
     double log_mean = 0;
     for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
-    inverse_cbar_ = std::exp(-log_mean / static_cast<double>(n));
+    fft_factor_ = std::exp(-log_mean / static_cast<double>(n));
+  } else if (hybrid_ == Hybrid::FftBounded) {
+    fft_factor_ = 1.0 / largest_face_coefficient(*problem_);
   }
 }
 
@@ -315,15 +256,17 @@ double MultigridPcgSolver::precondition(const double *r, double *z)
 {
   const std::size_t n = diag_.size();
   mg_->apply(r, z);
-  if (hybrid_fft_) {
+  if (hybrid_ != Hybrid::None) {
     double *t = t_.data(), *u = u_.data();
     auto residual = [&]() {
       apply_pressure_operator(*problem_, z, t);
       for (std::size_t c = 0; c < n; ++c) t[c] = r[c] - t[c];
     };
-    residual();
-    poisson_->apply(t, u, inverse_cbar_);
-    for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
+    if (uses_fft()) {
+      residual();
+      poisson_->apply(t, u, fft_factor_);
+      for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
+    }
     residual();
     mg_->apply(t, u);
     for (std::size_t c = 0; c < n; ++c) z[c] += u[c];

@@ -70,13 +70,10 @@ class JacobiPcgSolver : public PcgPressureSolver {
 // products and two coarse solves per iteration), with the start x += Q (b - A x).
 class FftPcgSolver : public PcgPressureSolver {
  public:
-  enum class Scaling { Constant, Diagonal, Maximum };
-  enum class CoarseForm { Additive, CoarseFine, FineCoarse, Balancing, SmoothFftSmooth, SmoothFftCoarseSmooth };
+  enum class Scaling { Constant, Diagonal };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
-                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal,
-                        int coarse_level = -1, CoarseForm form = CoarseForm::Balancing)
-      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode),
-        coarse_level_(coarse_level), form_(form)
+                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal)
+      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode)
   {
   }
   std::string name() const override { return "fft"; }
@@ -85,22 +82,11 @@ class FftPcgSolver : public PcgPressureSolver {
   void prepare(bool first_call) override;
   double precondition(const double *r, double *z) override;
   bool correct_start(const double *r, double *x) override;
-  bool flexible() const override { return coarse_level_ >= 0; }
 
  private:
-  double smooth(const double *in, double *out);
-  // x += P B P^T r with B the multigrid cycle from the coarse level.
-  void add_coarse(const double *r, double *x);
-
   Scaling scaling_;
   unsigned planner_flags_;
   FftPoisson::Mode mode_;
-  int coarse_level_;
-  CoarseForm form_;
-  int level_ = 0;
-  std::unique_ptr<AggregationMultigrid> mg_;
-  std::vector<int> coarse_of_cell_;
-  std::vector<double> cr_, ce_, t1_, t2_;
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
@@ -108,16 +94,23 @@ class FftPcgSolver : public PcgPressureSolver {
   std::vector<double> az_, qr_, pr_;
 };
 
-// PCG preconditioned by one K-cycle of the aggregation multigrid of solver/multigrid.h
+// PCG preconditioned by one K-cycle B of the aggregation multigrid of solver/multigrid.h
 // (Galerkin coarse levels built from the coefficients at every set_operator); flexible CG
-// because the K-cycle is nonlinear. With hybrid_fft, each preconditioner application also
-// runs the FFT fast-Poisson solve (constant scaling) multiplicatively between two cycles:
-// z = B r, z += M^-1 (r - A z), z += B (r - A z).
+// because the K-cycle is nonlinear. The hybrids (benchmark comparisons, README "FFT with a
+// coefficient-following coarse correction") apply z = B r, z += H (r - A z), z += B (r - A z):
+//   Hybrid::None         z = B r only (the "mg" solver)
+//   Hybrid::FftConstant  H = (cbar L)^-1, fft's scaling: over-corrects the high-conductance
+//                        regions by up to c_max / cbar
+//   Hybrid::FftBounded   H = (c_max L)^-1, c_max the largest conductance of a used face: since
+//                        A <= c_max L, the step never increases the A-norm of the error
+//   Hybrid::SecondCycle  H = 0: two cycles per application, what FftBounded is measured against
+// (L: the unit-coefficient Laplacian inverted by FftPoisson).
 class MultigridPcgSolver : public PcgPressureSolver {
  public:
+  enum class Hybrid { None, FftConstant, FftBounded, SecondCycle };
   explicit MultigridPcgSolver(const SolverOptions &options, int box_levels = AggregationMultigrid::kAllBoxLevels,
-                              int smoothing = 1, bool hybrid_fft = false)
-      : PcgPressureSolver(options), box_levels_(box_levels), smoothing_(smoothing), hybrid_fft_(hybrid_fft)
+                              int smoothing = 1, Hybrid hybrid = Hybrid::None)
+      : PcgPressureSolver(options), box_levels_(box_levels), smoothing_(smoothing), hybrid_(hybrid)
   {
   }
   std::string name() const override { return "mg"; }
@@ -128,11 +121,13 @@ class MultigridPcgSolver : public PcgPressureSolver {
   bool flexible() const override { return true; }
 
  private:
+  bool uses_fft() const { return hybrid_ == Hybrid::FftConstant || hybrid_ == Hybrid::FftBounded; }
+
   int box_levels_, smoothing_;
-  bool hybrid_fft_;
+  Hybrid hybrid_;
   std::unique_ptr<AggregationMultigrid> mg_;
   std::unique_ptr<FftPoisson> poisson_;
-  double inverse_cbar_ = 1;
+  double fft_factor_ = 1;
   std::vector<double> unit_diag_, t_, u_;
 };
 
