@@ -8,6 +8,12 @@ target_include_directories(cfddem_coupler
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cfddem_coupler PUBLIC Eigen3::Eigen FFTW3::fftw3)
 target_compile_options(cfddem_coupler PRIVATE -Wall -Wextra)
+# Floating-point operations never trap (the IEEE default, non-stop arithmetic): lets the
+# compiler turn the selects of the per-particle kernels (fast_math.h, drag laws) into vector
+# blends. Values are unchanged (no reassociation, no contraction beyond the default).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(cfddem_coupler PRIVATE -fno-trapping-math)
+endif()
 
 file(GLOB CFDDEM_COUPLER_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
 foreach(src ${CFDDEM_COUPLER_EXAMPLES})

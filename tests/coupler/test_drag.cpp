@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace cfddem;
 
@@ -265,4 +267,57 @@ TEST(Drag, RegistryAndErrors)
   EXPECT_THROW(drag->beta(input(1e-3, 0.5, 0.0), *guar), SolverError);
   EXPECT_THROW(drag->beta(input(std::nan(""), 0.5), *guar), SolverError);
   EXPECT_THROW(drag->beta(input(-1.0, 0.5), *guar), SolverError);
+}
+
+// beta_many (the coupler's loop) gives exactly beta() for every particle, with the same
+// slip-floor and cap counts, for every law; particles at alpha = 1 get 0 and count nothing.
+TEST(Drag, ManyParticlesAtOnceGiveTheSameBitsAndCounts)
+{
+  RheologyParams p;
+  p.name = "powerlaw";
+  p.K = 11;
+  p.n = 0.41;
+  p.gamma_min = 1.0;
+  p.gamma_max = 300.0;
+  const auto guar = make_rheology(p);
+  const auto water = newtonian(1e-3);
+  std::vector<double> slip, alpha, diameter;
+  for (int i = 0; i < 257; ++i) {
+    slip.push_back(i % 5 == 0 ? 0.0 : 1e-6 * std::pow(1.13, i));    // zero slip up to ~40 m/s
+    alpha.push_back(i % 11 == 0 ? 1.0 : 0.2 + 0.7 * ((i * 37) % 100) / 100.0);
+    diameter.push_back(1e-3 * (1 + (i % 3)));
+  }
+  // (law, fluid): the power laws with guar (clamps active) and with water (n = 1 kernels).
+  const std::pair<std::string, const Rheology *> cases[] = {
+      {"powerlaw", guar.get()}, {"powerlaw/bk", guar.get()}, {"powerlaw", water.get()},
+      {"powerlaw/bk", water.get()}, {"difelice", water.get()}};
+  for (const auto &[law, fluid] : cases) {
+    const Rheology &rh = *fluid;
+    const std::string name = law + (fluid == water.get() ? " (water)" : " (guar)");
+    const bool newtonian_fluid = fluid == water.get();
+    auto one = make_drag(law), many = make_drag(law);
+    std::vector<double> out(slip.size());
+    many->beta_many(slip.size(), slip.data(), alpha.data(), diameter.data(), 1000.0, rh, out.data());
+    for (std::size_t i = 0; i < slip.size(); ++i) {
+      const double b = one->beta(input(slip[i], alpha[i], diameter[i]), rh);
+      EXPECT_EQ(out[i], b) << name << " particle " << i;
+      if (alpha[i] == 1.0 && law != "difelice") EXPECT_EQ(out[i], 0.0);
+    }
+    EXPECT_EQ(many->floor_hits, one->floor_hits) << name;
+    EXPECT_EQ(many->cap_hits, one->cap_hits) << name;
+    if (!newtonian_fluid) {
+      EXPECT_GT(one->floor_hits, 0) << name;
+      EXPECT_GT(one->cap_hits, 0) << name;
+    }
+  }
+  // A bad value anywhere is reported as beta() reports it.
+  alpha[100] = 0.0;
+  auto drag = make_drag("powerlaw");
+  std::vector<double> out(slip.size());
+  try {
+    drag->beta_many(slip.size(), slip.data(), alpha.data(), diameter.data(), 1000.0, *guar, out.data());
+    FAIL() << "no error for alpha = 0";
+  } catch (const SolverError &e) {
+    EXPECT_NE(std::string(e.what()).find("void fraction must be in (0, 1], got 0"), std::string::npos) << e.what();
+  }
 }

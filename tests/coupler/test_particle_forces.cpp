@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 #include <random>
 
 using namespace cfddem;
@@ -168,4 +169,22 @@ TEST(ParticleForces, SpreadingConservesTheForceSum)
       EXPECT_NEAR(on_particles + on_fluid, 0.0, 1e-14 * scale) << name << " component " << k;
     }
   }
+}
+
+// The many-particle loop (vectorised, fast_math.h) gives the scalar function's bits, over
+// beta dt/m from 1e-14 (beta_eff = beta) to 1e4 (beta_eff = m/dt) and for beta = 0.
+TEST(ParticleForces, EffectiveDragOfManyParticlesIsBitIdentical)
+{
+  const double dt = 1e-4;
+  std::vector<double> beta, mass;
+  for (int i = 0; i < 301; ++i) {
+    mass.push_back(1e-5 * (1 + i % 7));
+    beta.push_back(i % 50 == 1 ? 0.0 : mass.back() / dt * std::pow(10.0, -14.0 + 18.0 * i / 300.0));
+  }
+  std::vector<double> out(beta.size());
+  effective_drag_coefficients(beta.size(), beta.data(), mass.data(), dt, out.data());
+  for (std::size_t i = 0; i < beta.size(); ++i)
+    EXPECT_EQ(out[i], effective_drag_coefficient(beta[i], mass[i], dt)) << "particle " << i;
+  EXPECT_EQ(out[1], 0.0);
+  EXPECT_DOUBLE_EQ(out.back(), mass.back() / dt);
 }

@@ -67,6 +67,11 @@ class DragModel {
   // Momentum exchange coefficient beta (kg/s) of one particle; finite, > 0 for alpha < 1.
   // Throws SolverError on non-physical input (alpha outside (0, 1], d <= 0, rho_f <= 0, slip < 0 or NaN).
   virtual double beta(const DragInput &, const Rheology &) const = 0;
+  // beta of n particles at once (the coupler's per-step loop): out[i] = beta() of slip[i],
+  // alpha[i], diameter[i] and rho_f, the same bits, checks and counters. The power-law laws
+  // override it with a loop the compiler can vectorise; the default calls beta() n times.
+  virtual void beta_many(std::size_t n, const double *slip, const double *alpha, const double *diameter,
+                         double rho_f, const Rheology &rh, double *out) const;
 
   // Diagnostics of the power-law laws: evaluations whose in-situ shear rate was raised to
   // gamma_min (slip floor active) or lowered to gamma_max.

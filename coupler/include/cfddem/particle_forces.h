@@ -23,19 +23,26 @@
 #ifndef CFDDEM_PARTICLE_FORCES_H
 #define CFDDEM_PARTICLE_FORCES_H
 
+#include "cfddem/fast_math.h"
 #include "cfddem/void_fraction.h"
 
 #include <cmath>
+#include <cstddef>
 
 namespace cfddem {
 
-// beta (kg/s) >= 0, mass (kg) > 0, dt (s); dt <= 0 returns beta (the limit).
+// beta (kg/s) >= 0, mass (kg) > 0, dt (s); dt <= 0 returns beta (the limit). expm1 is the
+// branch-free kernel of fast_math.h, so the coupler's vectorised loop gives the same bits.
 inline double effective_drag_coefficient(double beta, double mass, double dt)
 {
   if (!(dt > 0) || beta <= 0) return beta > 0 ? beta : 0.0;
   const double x = beta * dt / mass;
-  return -(mass / dt) * std::expm1(-x);
+  return -(mass / dt) * fastmath::expm1(-x);
 }
+
+// The same for n particles (out[i] for beta[i], mass[i]; dt > 0): one vectorised loop
+// (particle_forces.cpp), bit-identical to effective_drag_coefficient.
+void effective_drag_coefficients(std::size_t n, const double *beta, const double *mass, double dt, double *out);
 
 inline void drag_force(double beta, const double u[3], const double v[3], double f[3])
 {

@@ -63,6 +63,7 @@ struct Coupler::Impl {
   mutable std::vector<double> scratch_up, scratch_f;
   bool drag_current = false;    // scratch_f holds the drag of the last advance() (drag_exchange)
   std::vector<double> scratch_vp, scratch_fnd, scratch_gpp, scratch_dtp, scratch_cells;
+  std::vector<double> scratch_diam, scratch_slip, scratch_ap, scratch_beta;    // drag_coefficients
   // Initial guess of the momentum CG per axis when not empty (a later Picard pass starts from
   // the previous pass's velocity, closer than the old one); otherwise u itself.
   std::vector<double> momentum_guess[3];

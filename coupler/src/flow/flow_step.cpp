@@ -214,29 +214,31 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
   }
   if (!drag_on && !solid_terms) return;
   if (new_step || scratch_vp.size() != n) {
-    // Fixed over the step: particle volumes and the non-drag force of the last interval.
+    // Fixed over the step: particle volumes and diameters, the non-drag force of the last
+    // interval.
     scratch_vp.resize(n);
-    for (std::size_t i = 0; i < n; ++i) scratch_vp[i] = sphere_volume(pr[i]);
+    scratch_diam.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch_vp[i] = sphere_volume(pr[i]);
+      scratch_diam[i] = 2 * pr[i];
+    }
     if (drag_on) non_drag_force();
   }
-  // One pass over the particles (and their cell weights) for everything spread to cells: the
-  // exchange terms (beta_eff, beta_eff v + offset) and, for the implicit continuity, the
-  // solid-flux terms that depend on them (solid_flux.cpp). u and alpha are interpolated and
-  // the terms spread in the same loop, so no per-particle field is stored but beta_eff and
-  // the offsets.
+  // Drag in three passes over the particles: (1) slip and void fraction at each particle,
+  // (2) beta of all of them (DragModel::beta_many, a vectorisable loop for the power laws)
+  // and beta_eff, (3) one pass over the particles and their cell weights for everything spread
+  // to cells: the exchange terms (beta_eff, beta_eff v + offset) and, for the implicit
+  // continuity, the solid-flux terms that depend on them (solid_flux.cpp).
   const int ncomp = (drag_on ? 4 : 0) + (solid_terms ? flow::kSolidComponents : 0);
   constexpr int kMaxComp = 4 + flow::kSolidComponents;
-  scratch_cells.assign(ncomp * nc, 0.0);
-  double *xc = scratch_cells.data();
-  const double *vp = scratch_vp.data(), *fnd = scratch_fnd.data(), *uc = ucell.data(), *al = alpha.data();
   const std::size_t *woff = w.offset.data(), *wcell = w.cell.data();
   const double *wt = w.weight.data();
-  DragInput in;
-  in.rho_f = cfg.density;
-  for (std::size_t i = 0; i < n; ++i) {
-    double qi[kMaxComp];
-    double *qs = qi;
-    if (drag_on) {
+  if (drag_on) {
+    scratch_slip.resize(n);
+    scratch_ap.resize(n);
+    scratch_beta.resize(n);
+    const double *uc = ucell.data(), *al = alpha.data();
+    for (std::size_t i = 0; i < n; ++i) {
       double up[3] = {0, 0, 0}, ap = 0;
       for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
         const double we = wt[e];
@@ -249,21 +251,34 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
         const double d = up[k] - pv[3 * i + k];
         s2 += d * d;
       }
-      in.slip = std::sqrt(s2);
-      in.alpha = ap;
-      in.diameter = 2 * pr[i];
-      const double beta = drag->beta(in, *rheology);
-      const double be = have_mass ? effective_drag_coefficient(beta, pm[i], dt) : beta;
-      beta_eff[i] = be;
-      double *off = &drag_offset[3 * i];
-      if (have_mass)
-        held_drag_offset(beta, be, &fnd[3 * i], off);
-      else
-        off[0] = off[1] = off[2] = 0;
+      scratch_slip[i] = std::sqrt(s2);
+      scratch_ap[i] = ap;
+    }
+    drag->beta_many(n, scratch_slip.data(), scratch_ap.data(), scratch_diam.data(), cfg.density, *rheology,
+                    scratch_beta.data());
+    const double *beta = scratch_beta.data();
+    double *be = beta_eff.data();
+    if (have_mass) {
+      effective_drag_coefficients(n, beta, pm.data(), dt, be);
+      const double *fnd = scratch_fnd.data();
+      for (std::size_t i = 0; i < n; ++i) held_drag_offset(beta[i], be[i], &fnd[3 * i], &drag_offset[3 * i]);
+    } else {
+      std::copy(beta, beta + n, be);
+      std::fill(drag_offset.begin(), drag_offset.end(), 0.0);
+    }
+  }
+  scratch_cells.assign(ncomp * nc, 0.0);
+  double *xc = scratch_cells.data();
+  const double *vp = scratch_vp.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    double qi[kMaxComp];
+    double *qs = qi;
+    if (drag_on) {
       // The fluid takes -D = -beta_eff (u - v) + offset = -(K u - Kv): K implicit, the offset
       // an explicit part of Kv.
-      qi[0] = be;
-      for (int k = 0; k < 3; ++k) qi[1 + k] = be * pv[3 * i + k] + off[k];
+      const double *off = &drag_offset[3 * i];
+      qi[0] = beta_eff[i];
+      for (int k = 0; k < 3; ++k) qi[1 + k] = beta_eff[i] * pv[3 * i + k] + off[k];
       qs += 4;
     }
     if (solid_terms) solid_particle_terms(i, vp[i], dt, qs);

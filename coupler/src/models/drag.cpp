@@ -2,7 +2,9 @@
 #include "cfddem/drag.h"
 
 #include "cfddem/errors.h"
+#include "cfddem/fast_math.h"
 
+#include <cfloat>
 #include <cmath>
 #include <functional>
 
@@ -24,6 +26,66 @@ void check_input(const char *model, const DragInput &in)
                "drag " << model << ": slip speed must be finite and >= 0 (m/s), got " << in.slip);
 }
 
+// All inputs of beta_many inside check_input's ranges (comparisons only: NaN fails them).
+bool inputs_valid(std::size_t n, const double *slip, const double *alpha, const double *diameter, double rho_f)
+{
+  bool ok = rho_f > 0 && rho_f <= DBL_MAX;
+  for (std::size_t i = 0; i < n; ++i)
+    ok &= (alpha[i] > 0) & (alpha[i] <= 1) & (diameter[i] > 0) & (diameter[i] <= DBL_MAX) & (slip[i] >= 0) &
+          (slip[i] <= DBL_MAX);
+  return ok;
+}
+
+struct ManyArgs {
+  const double *slip, *alpha, *diameter;
+  double *out;
+  double K, exponent, factor, gmin, gmax;
+};
+
+// One loop without branches (selects only), so that the compiler can vectorise it.
+template <bool kBK, bool kPowerLaw>
+inline __attribute__((always_inline)) void many_kernel(std::size_t np, const ManyArgs &m, long &low_hits,
+                                                       long &high_hits)
+{
+  long low = 0, high = 0;    // local sums: the references would be stored every iteration
+  for (std::size_t i = 0; i < np; ++i) {
+    const double d = m.diameter[i], a = m.alpha[i], solid = 1.0 - a;
+    double mu_eff = m.K;
+    if (kPowerLaw) {
+      const double s = kBK ? solid / a : solid / (a * a);
+      const double gamma = m.factor * s * m.slip[i] / d;
+      const bool present = a < 1, below = gamma < m.gmin, above = gamma > m.gmax;
+      low += present & below;
+      high += present & !below & above;
+      const double clamped = below ? m.gmin : (above ? m.gmax : gamma);
+      mu_eff = m.K * fastmath::pow(clamped, m.exponent);
+    }
+    const double volume = kPi * d * d * d / 6.0;
+    const double b = 150.0 * mu_eff * (kBK ? solid : solid * solid) * volume / (d * d * a);
+    m.out[i] = a >= 1 ? 0.0 : b;
+  }
+  low_hits += low;
+  high_hits += high;
+}
+
+// The four variants of the kernel, each compiled for AVX2 and the baseline (fast_math.h).
+CFDDEM_VECTOR_CLONES void many_bk_powerlaw(std::size_t np, const ManyArgs &m, long &low, long &high)
+{
+  many_kernel<true, true>(np, m, low, high);
+}
+CFDDEM_VECTOR_CLONES void many_powerlaw(std::size_t np, const ManyArgs &m, long &low, long &high)
+{
+  many_kernel<false, true>(np, m, low, high);
+}
+CFDDEM_VECTOR_CLONES void many_bk_newtonian(std::size_t np, const ManyArgs &m, long &low, long &high)
+{
+  many_kernel<true, false>(np, m, low, high);
+}
+CFDDEM_VECTOR_CLONES void many_newtonian(std::size_t np, const ManyArgs &m, long &low, long &high)
+{
+  many_kernel<false, false>(np, m, low, high);
+}
+
 // Christopher-Middleman in the effective-viscosity form of drag.h:
 // beta = 150 mu_eff (1-alpha)^m V_p / (d^2 alpha), m = 2 ("powerlaw") or 1 ("powerlaw/bk"),
 // mu_eff = K gamma_eff^(n-1), gamma_eff = c(n) s(alpha) |w| / d clamped to the rheology bounds.
@@ -40,11 +102,7 @@ class ChristopherMiddleman : public DragModel {
     double mu_eff = K;
     if (n != 1.0) {
       const double s = bk_ ? solid / alpha : solid / (alpha * alpha);
-      if (n != factor_n_) {    // exp and two logs: once per index, not per particle
-        factor_ = christopher_middleman_shear_factor(n);
-        factor_n_ = n;
-      }
-      double gamma = factor_ * s * in.slip / d;
+      double gamma = shear_factor(n) * s * in.slip / d;
       if (gamma < rh.gamma_min()) {
         gamma = rh.gamma_min();
         ++floor_hits;
@@ -52,13 +110,41 @@ class ChristopherMiddleman : public DragModel {
         gamma = rh.gamma_max();
         ++cap_hits;
       }
-      mu_eff = K * std::pow(gamma, n - 1.0);
+      mu_eff = K * fastmath::pow(gamma, n - 1.0);
     }
     const double volume = kPi * d * d * d / 6.0;
     return 150.0 * mu_eff * (bk_ ? solid : solid * solid) * volume / (d * d * alpha);
   }
 
+  // The same arithmetic as beta(), branch-free per particle (selects instead of returns).
+  void beta_many(std::size_t np, const double *slip, const double *alpha, const double *diameter, double rho_f,
+                 const Rheology &rh, double *out) const override
+  {
+    if (!inputs_valid(np, slip, alpha, diameter, rho_f)) {
+      DragModel::beta_many(np, slip, alpha, diameter, rho_f, rh, out);    // throws, naming the value
+      return;
+    }
+    const double n = rh.index();
+    const ManyArgs args{slip, alpha, diameter, out, rh.consistency(), n - 1.0, n != 1.0 ? shear_factor(n) : 0.0,
+                        rh.gamma_min(), rh.gamma_max()};
+    long low = 0, high = 0;
+    if (n == 1.0)
+      bk_ ? many_bk_newtonian(np, args, low, high) : many_newtonian(np, args, low, high);
+    else
+      bk_ ? many_bk_powerlaw(np, args, low, high) : many_powerlaw(np, args, low, high);
+    floor_hits += low;
+    cap_hits += high;
+  }
+
  private:
+  double shear_factor(double n) const
+  {
+    if (n != factor_n_) {    // exp and two logs: once per index, not per particle
+      factor_ = christopher_middleman_shear_factor(n);
+      factor_n_ = n;
+    }
+    return factor_;
+  }
   bool bk_;
   mutable double factor_n_ = 1.0, factor_ = 0.0;    // shear factor cached for index factor_n_ (!= 1)
 };
@@ -121,6 +207,19 @@ std::vector<std::string> drag_names()
   std::vector<std::string> names;
   for (const auto &e : registry()) names.emplace_back(e.name);
   return names;
+}
+
+void DragModel::beta_many(std::size_t n, const double *slip, const double *alpha, const double *diameter,
+                          double rho_f, const Rheology &rh, double *out) const
+{
+  DragInput in;
+  in.rho_f = rho_f;
+  for (std::size_t i = 0; i < n; ++i) {
+    in.slip = slip[i];
+    in.alpha = alpha[i];
+    in.diameter = diameter[i];
+    out[i] = beta(in, rh);
+  }
 }
 
 std::unique_ptr<DragModel> make_drag(const std::string &name)
