@@ -1,5 +1,5 @@
 # Imported targets for every dependency (Debian 12 packages).
-#   Eigen3::Eigen, FFTW3::fftw3, MPI::MPI_CXX, GTest::gtest, LAMMPS::lammps, cfddem::lammps_internal
+#   Eigen3::Eigen, FFTW3::fftw3, FFTW3::fftw3f, MPI::MPI_CXX, GTest::gtest, LAMMPS::lammps, cfddem::lammps_internal
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 
@@ -8,6 +8,12 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 if(NOT TARGET FFTW3::fftw3)
   add_library(FFTW3::fftw3 INTERFACE IMPORTED)
   target_link_libraries(FFTW3::fftw3 INTERFACE PkgConfig::FFTW3)
+endif()
+# Single precision (fftwf_*, the float fast-Poisson preconditioner): same Debian package.
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+if(NOT TARGET FFTW3::fftw3f)
+  add_library(FFTW3::fftw3f INTERFACE IMPORTED)
+  target_link_libraries(FFTW3::fftw3f INTERFACE PkgConfig::FFTW3F)
 endif()
 
 if(CFDDEM_BUILD_TESTS)

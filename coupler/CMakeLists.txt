@@ -6,7 +6,7 @@ add_library(cfddem::coupler ALIAS cfddem_coupler)
 target_include_directories(cfddem_coupler
   PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cfddem_coupler PUBLIC Eigen3::Eigen FFTW3::fftw3)
+target_link_libraries(cfddem_coupler PUBLIC Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f)
 target_compile_options(cfddem_coupler PRIVATE -Wall -Wextra)
 # Floating-point operations never trap (the IEEE default, non-stop arithmetic): lets the
 # compiler turn the selects of the per-particle kernels (fast_math.h, drag laws) into vector

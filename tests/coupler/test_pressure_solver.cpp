@@ -8,10 +8,12 @@
 #include "solver/deflation.h"
 #include "solver/fft_poisson.h"
 #include "solver/pcg_solvers.h"
+#include "solver/pressure_kernels.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -135,13 +137,41 @@ void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const 
   }
   std::vector<double> b(g.cells()), z(g.cells());
   apply_pressure_operator(p, x.data(), b.data());
-  for (const auto mode : {FftPoisson::Mode::Transform, FftPoisson::Mode::Tridiagonal}) {
-    FftPoisson fft(p, FFTW_ESTIMATE, mode);
-    fft.apply(b.data(), z.data(), 1.0 / c);
-    double err = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
-    EXPECT_LT(err, 1e-11) << label << (mode == FftPoisson::Mode::Transform ? " (transforms)" : " (tridiagonal)");
-  }
+  double xmax = 0;
+  for (double v : x) xmax = std::max(xmax, std::abs(v));
+  // Condition number of L on the space it inverts (the constant mode excluded if singular),
+  // from the eigenvalues of every mode.
+  double lmin = 0, lmax = 0;
+  const int dims = g.is2d() ? 2 : 3;
+  for (int k = 0; k < (dims == 3 ? g.nz() : 1); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const int mode[3] = {i, j, k};
+        double lambda = 0;
+        for (int a = 0; a < dims; ++a)
+          lambda += solver_kernels::laplacian_eigenvalue(bc[2 * a], bc[2 * a + 1], mode[a], g.n[a], g.h(a));
+        if (lambda <= 0) continue;
+        lmin = lmin == 0 ? lambda : std::min(lmin, lambda);
+        lmax = std::max(lmax, lambda);
+      }
+  const double kappa = lmax / lmin;
+  for (const auto precision : {FftPoisson::Precision::Double, FftPoisson::Precision::Single})
+    for (const auto mode : {FftPoisson::Mode::Transform, FftPoisson::Mode::Tridiagonal}) {
+      FftPoisson fft(p, FFTW_ESTIMATE, mode, precision);
+      fft.apply(b.data(), z.data(), 1.0 / c);
+      double err = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
+      const std::string what = label + (mode == FftPoisson::Mode::Transform ? " (transforms" : " (tridiagonal") +
+                               (precision == FftPoisson::Precision::Double ? ", double)" : ", single)");
+      if (precision == FftPoisson::Precision::Double) {
+        EXPECT_LT(err, 1e-11) << what;    // round-off of double
+      } else {
+        // Exact up to float rounding amplified by at most the condition of L (measured here:
+        // err / max|x| between 1e-7 and 4.4e-6, at most 0.06 FLT_EPSILON kappa).
+        EXPECT_LT(err, FLT_EPSILON * kappa * xmax) << what << ", kappa " << kappa;
+        EXPECT_GT(err, 1e-9 * xmax) << what;    // it really ran in float
+      }
+    }
 }
 
 }    // namespace
@@ -406,6 +436,81 @@ TEST(PressureSolver, HighContrastStaysFiniteWithBoundedIterations)
   std::printf("fft iterations 128^2, contrast 1e2 -> 1e4: %d -> %d\n", i100, i10000);
   EXPECT_LT(i10000, 15 * i100) << i100 << " -> " << i10000;
   EXPECT_LT(i10000, 2000);
+}
+
+namespace {
+SolverOptions with_precision(double tol, int maxiter, FftPrecision precision)
+{
+  SolverOptions o{tol, maxiter};
+  o.fft_precision = precision;
+  return o;
+}
+}    // namespace
+
+TEST(PressureSolver, SinglePrecisionPreconditionerReachesTolAndAgreesWithDouble)
+{
+  // Float transforms and sweeps, CG in double with the flexible beta: the same tolerance is
+  // reached on the true residual and the solution is the double path's to solver accuracy.
+  const double tol = 1e-10;
+  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
+  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
+  struct Case {
+    Grid grid;
+    std::array<PressureBC, 6> bc;
+    std::string label;
+  };
+  for (const Case &cs : {Case{g2, kSceneBC, "2D scene"}, Case{g2, kAllNeumann, "2D all-Neumann"},
+                         Case{g2, {N, D, D, N, N, N}, "2D ND, DN"}, Case{g2, {D, D, D, D, N, N}, "2D all-Dirichlet"},
+                         Case{g3, kSceneBC, "3D scene"}, Case{g3, kAllNeumann, "3D all-Neumann"},
+                         Case{g3, {N, D, N, N, D, N}, "3D ND, NN, DN"}}) {
+    for (const double contrast : {1e2, 1e4}) {
+      const PressureProblem p = make_problem(cs.grid, cs.bc, blocky(cs.grid, contrast));
+      const std::vector<double> b = random_vector(cs.grid.cells(), 8);
+      std::vector<double> x[2];
+      int its[2] = {0, 0};
+      for (int single = 0; single < 2; ++single) {
+        auto solver = make_pressure_solver(
+            "fft", with_precision(tol, 5000, single ? FftPrecision::Single : FftPrecision::Double));
+        solver->set_operator(p);
+        x[single].assign(cs.grid.cells(), 0.0);
+        const SolveStats s = solver->solve(b, x[single]);
+        its[single] = s.iterations;
+        const double res = relative_residual(p, b, x[single]);
+        EXPECT_TRUE(s.converged) << cs.label;
+        EXPECT_LT(res, tol) << cs.label << (single ? " single" : " double");
+        EXPECT_NEAR(s.residual, res, 1e-3 * tol) << cs.label;
+        if (cs.bc == kAllNeumann) {
+          EXPECT_NEAR(mean(x[single]), 0.0, 1e-12 * norm(x[single])) << cs.label;
+        }
+      }
+      std::printf("%s, contrast %g: fft double %d, single %d iterations\n", cs.label.c_str(), contrast, its[0], its[1]);
+      // Same discrete solution: both residuals are below tol, so they differ by at most about
+      // kappa(A) tol relative (kappa <= contrast times that of L).
+      double diff = 0;
+      for (std::size_t c = 0; c < x[0].size(); ++c) diff = std::max(diff, std::abs(x[1][c] - x[0][c]));
+      EXPECT_LT(diff, 1e-6 * norm(x[0]) / std::sqrt(x[0].size())) << cs.label;
+      EXPECT_LE(its[1], its[0] + std::max(3, its[0] / 5)) << cs.label << ", contrast " << contrast;
+    }
+  }
+}
+
+TEST(PressureSolver, SinglePrecisionIterationsStayCloseToDoubleOnLargerGrids)
+{
+  // 128^2 scene, blocky contrast 1e2: within a few iterations of the double preconditioner.
+  const Grid g({128, 128, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(g, kSceneBC, blocky(g, 1e2));
+  const std::vector<double> b = random_vector(g.cells(), 4);
+  int its[2];
+  for (int single = 0; single < 2; ++single) {
+    auto solver =
+        make_pressure_solver("fft", with_precision(1e-10, 5000, single ? FftPrecision::Single : FftPrecision::Double));
+    solver->set_operator(p);
+    std::vector<double> x(g.cells(), 0.0);
+    its[single] = solver->solve(b, x).iterations;
+    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+  }
+  std::printf("128^2, contrast 1e2: fft double %d, single %d iterations\n", its[0], its[1]);
+  EXPECT_LE(its[1], its[0] + 3);
 }
 
 TEST(PressureSolver, UnknownNameListsTheValidOnes)

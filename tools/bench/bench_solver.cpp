@@ -1,7 +1,7 @@
 // Pressure solver benchmark: FFT-PCG and multigrid-PCG (mg) vs Jacobi-PCG, Eigen's Jacobi-PCG
 // and Eigen IC-PCG on the same problems.
 //
-// Also times deflated fft (fft-deflB), mg with at most B box levels (mgbB), the
+// Also times fft with the preconditioner in float or double (fft-single, fft-double), deflated fft (fft-deflB), mg with at most B box levels (mgbB), the
 // multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
 // application (mg2), for comparisons.
 // Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
@@ -56,7 +56,7 @@ void usage()
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
       "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg,\n"
-      "                               fftmg-bounded,mg2]\n"
+      "                               fftmg-bounded,mg2,fft-single,fft-double]\n"
       "                    [--field blocky|twovalue|random|smooth|discs] [--aspect ny/nx]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
       "  mg: flexible PCG with the aggregation multigrid K-cycle (default solver list: fft,mg,jacobi,eigen-jacobi,eigen-ic)\n"
@@ -68,7 +68,8 @@ void usage()
       "  fft-constant-deflB: constant scaling + B x B block deflation (comparison)\n"
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
-      "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal");
+      "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal\n"
+      "  fft-single, fft-double: fft with the preconditioner in float (flexible CG) or in double");
 }
 
 template <class T> std::vector<T> parse_list(const char *arg)
@@ -208,6 +209,11 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     SolverOptions d = so;
     d.deflation_block = std::atoi(name.c_str() + 17);
     return std::make_unique<FftPcgSolver>(d, FftPcgSolver::Scaling::Constant);
+  }
+  if (name == "fft-single" || name == "fft-double") {
+    SolverOptions d = so;
+    d.fft_precision = name == "fft-single" ? FftPrecision::Single : FftPrecision::Double;
+    return make_pressure_solver("fft", d);
   }
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
   if (name.rfind("mgb", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, std::atoi(name.c_str() + 3));

@@ -40,6 +40,10 @@ struct PressureProblem {
 // values and must not alias.
 void apply_pressure_operator(const PressureProblem &problem, const double *x, double *y);
 
+// Floating-point precision of the "fft" solver's fast-Poisson preconditioner (its transforms
+// and tridiagonal sweeps); the CG iteration itself is always in double.
+enum class FftPrecision { Double, Single };
+
 struct SolverOptions {
   double tol = 1e-8;      // relative residual ||b - A x||_2 / ||b||_2 to reach
   int maxiter = 2000;     // iterations before SolverError
@@ -48,6 +52,10 @@ struct SolverOptions {
   // preconditioner; coupler/src/solver/README.md: helps on high-contrast piecewise-constant
   // fields, costs on per-cell random ones). Ignored by the other solvers.
   int deflation_block = 0;
+  // "fft" only: Single applies the preconditioner with fftwf_* transforms and float sweeps
+  // (input and output in double); it is then not exactly symmetric and the CG uses the
+  // flexible (Polak-Ribiere) beta. Measured speed and iterations: coupler/src/solver/README.md.
+  FftPrecision fft_precision = FftPrecision::Double;
 };
 
 struct SolveStats {

@@ -5,6 +5,9 @@
 
 #include "cfddem/errors.h"
 
+#include <cmath>
+#include <type_traits>
+
 namespace cfddem {
 
 namespace {
@@ -25,7 +28,8 @@ void transform_kinds(PressureBC lo, PressureBC hi, fftw_r2r_kind &forward, fftw_
 }
 }    // namespace
 
-FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode) : mode_(mode)
+FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode, Precision precision)
+    : mode_(mode), precision_(precision)
 {
   const Grid &g = problem.grid;
   const int dims = g.is2d() ? 2 : 3;
@@ -82,8 +86,6 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
     }
   }
 
-  buffer_ = fftw_alloc_real(cells_);
-  CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
   // FFTW is row-major: the slowest transformed axis first, x (the contiguous one) last.
   int n[3];
   fftw_r2r_kind fk[3], ik[3];
@@ -94,12 +96,26 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
   }
   const int howmany = mode == Mode::Transform ? 1 : lines_;
   const int dist = static_cast<int>(mode == Mode::Transform ? cells_ : plane_);
-  forward_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
-                                     fk, planner_flags);
-  inverse_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
-                                     ik, planner_flags);
-  CFDDEM_CHECK(forward_plan_ != nullptr && inverse_plan_ != nullptr, SolverError,
-               "pressure solver fft: FFTW could not plan the r2r transforms");
+  if (precision == Precision::Double) {
+    buffer_ = fftw_alloc_real(cells_);
+    CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
+    forward_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
+                                       fk, planner_flags);
+    inverse_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
+                                       ik, planner_flags);
+    CFDDEM_CHECK(forward_plan_ != nullptr && inverse_plan_ != nullptr, SolverError,
+                 "pressure solver fft: FFTW could not plan the r2r transforms");
+  } else {
+    single_factors_.assign(factors_.begin(), factors_.end());
+    single_buffer_ = fftwf_alloc_real(cells_);
+    CFDDEM_CHECK(single_buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " floats");
+    single_forward_plan_ = fftwf_plan_many_r2r(transformed_, n, howmany, single_buffer_, nullptr, 1, dist,
+                                               single_buffer_, nullptr, 1, dist, fk, planner_flags);
+    single_inverse_plan_ = fftwf_plan_many_r2r(transformed_, n, howmany, single_buffer_, nullptr, 1, dist,
+                                               single_buffer_, nullptr, 1, dist, ik, planner_flags);
+    CFDDEM_CHECK(single_forward_plan_ != nullptr && single_inverse_plan_ != nullptr, SolverError,
+                 "pressure solver fft: FFTW could not plan the single-precision r2r transforms");
+  }
 }
 
 FftPoisson::~FftPoisson()
@@ -107,71 +123,99 @@ FftPoisson::~FftPoisson()
   if (forward_plan_ != nullptr) fftw_destroy_plan(forward_plan_);
   if (inverse_plan_ != nullptr) fftw_destroy_plan(inverse_plan_);
   if (buffer_ != nullptr) fftw_free(buffer_);
+  if (single_forward_plan_ != nullptr) fftwf_destroy_plan(single_forward_plan_);
+  if (single_inverse_plan_ != nullptr) fftwf_destroy_plan(single_inverse_plan_);
+  if (single_buffer_ != nullptr) fftwf_free(single_buffer_);
 }
 
-void FftPoisson::solve_in_buffer(double factor)
+template <class Real> void FftPoisson::solve_in_buffer(Real *buf, const Real *f, double factor)
 {
-  double *buf = buffer_;
-  const double *f = factors_.data();
-  fftw_execute(forward_plan_);
+  execute(forward_plan(buf));
+  const Real scale = static_cast<Real>(factor);
   if (mode_ == Mode::Transform) {
-    for (std::size_t c = 0; c < cells_; ++c) buf[c] *= factor * f[c];
+    for (std::size_t c = 0; c < cells_; ++c) buf[c] *= scale * f[c];
   } else {
     const std::size_t P = plane_;
-    const double a = offdiag_;
-    if (singular_) {
-      // Drop the constant mode of the right-hand side (the q = 0 line's mean).
+    const Real a = static_cast<Real>(offdiag_);
+    // The constant mode of the q = 0 line (all-Neumann only): its mean, summed in double.
+    auto remove_line_mean = [&]() {
       double mean = 0;
       for (int m = 0; m < lines_; ++m) mean += buf[P * m];
-      mean /= lines_;
-      for (int m = 0; m < lines_; ++m) buf[P * m] -= mean;
-    }
+      const Real shift = static_cast<Real>(mean / lines_);
+      for (int m = 0; m < lines_; ++m) buf[P * m] -= shift;
+    };
+    // Drop the constant mode of the right-hand side.
+    if (singular_) remove_line_mean();
     // Thomas algorithm along the last axis for all modes at once (inner loop contiguous).
-    for (std::size_t q = 0; q < P; ++q) buf[q] *= factor * f[q];
+    for (std::size_t q = 0; q < P; ++q) buf[q] *= scale * f[q];
     for (int m = 1; m < lines_; ++m) {
-      double *g = buf + P * m;
-      const double *gp = g - P, *fm = f + P * m;
-      for (std::size_t q = 0; q < P; ++q) g[q] = (factor * g[q] - a * gp[q]) * fm[q];
+      Real *g = buf + P * m;
+      const Real *gp = g - P, *fm = f + P * m;
+      for (std::size_t q = 0; q < P; ++q) g[q] = (scale * g[q] - a * gp[q]) * fm[q];
     }
     for (int m = lines_ - 2; m >= 0; --m) {
-      double *u = buf + P * m;
-      const double *un = u + P, *fm = f + P * m;
+      Real *u = buf + P * m;
+      const Real *un = u + P, *fm = f + P * m;
       for (std::size_t q = 0; q < P; ++q) u[q] -= a * fm[q] * un[q];
     }
-    if (singular_) {
-      double mean = 0;
-      for (int m = 0; m < lines_; ++m) mean += buf[P * m];
-      mean /= lines_;
-      for (int m = 0; m < lines_; ++m) buf[P * m] -= mean;
-    }
+    if (singular_) remove_line_mean();
   }
-  fftw_execute(inverse_plan_);
+  execute(inverse_plan(buf));
+}
+
+template <class Real>
+double FftPoisson::apply_impl(Real *buf, const Real *f, const double *scale, const double *r, double *z, double factor)
+{
+  using solver_detail::blocked_sum;
+  const std::size_t n = cells_;
+  // Double: the factor goes into the first sweep, as it always did. Single: the float stage
+  // sees r scaled by a power of two to unit root-mean-square and the unit-coefficient L, so
+  // neither a small residual late in CG nor an extreme coefficient unit under- or overflows
+  // the float range; factor and that scaling are applied to the double output.
+  double inner = factor, outer = 1.0;
+  if (std::is_same<Real, float>::value) {
+    const double rr = scale ? blocked_sum(n, [&](std::size_t c) { return (scale[c] * r[c]) * (scale[c] * r[c]); })
+                            : blocked_sum(n, [&](std::size_t c) { return r[c] * r[c]; });
+    const double rms = std::sqrt(rr / static_cast<double>(n));
+    const double to_unit = rms > 0 && std::isfinite(rms) ? std::ldexp(1.0, -std::ilogb(rms)) : 1.0;
+    inner = 1.0;
+    outer = factor / to_unit;
+    if (scale)
+      for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(to_unit * scale[c] * r[c]);
+    else
+      for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(to_unit * r[c]);
+  } else if (scale) {
+    for (std::size_t c = 0; c < n; ++c) buf[c] = scale[c] * r[c];
+  } else {
+    for (std::size_t c = 0; c < n; ++c) buf[c] = r[c];
+  }
+  solve_in_buffer(buf, f, inner);
+  if (scale)
+    return blocked_sum(n, [&](std::size_t c) {
+      z[c] = scale[c] * (outer * buf[c]);
+      return r[c] * z[c];
+    });
+  if (outer == 1.0)
+    return blocked_sum(n, [&](std::size_t c) {
+      z[c] = buf[c];
+      return r[c] * z[c];
+    });
+  return blocked_sum(n, [&](std::size_t c) {
+    z[c] = outer * buf[c];
+    return r[c] * z[c];
+  });
 }
 
 double FftPoisson::apply(const double *r, double *z, double factor)
 {
-  double *buf = buffer_;
-  for (std::size_t c = 0; c < cells_; ++c) buf[c] = r[c];
-  solve_in_buffer(factor);
-  double rz = 0;
-  for (std::size_t c = 0; c < cells_; ++c) {
-    z[c] = buf[c];
-    rz += r[c] * buf[c];
-  }
-  return rz;
+  return precision_ == Precision::Double ? apply_impl(buffer_, factors_.data(), nullptr, r, z, factor)
+                                         : apply_impl(single_buffer_, single_factors_.data(), nullptr, r, z, factor);
 }
 
 double FftPoisson::apply_scaled(const double *scale, const double *r, double *z)
 {
-  double *buf = buffer_;
-  for (std::size_t c = 0; c < cells_; ++c) buf[c] = scale[c] * r[c];
-  solve_in_buffer(1.0);
-  double rz = 0;
-  for (std::size_t c = 0; c < cells_; ++c) {
-    z[c] = scale[c] * buf[c];
-    rz += r[c] * z[c];
-  }
-  return rz;
+  return precision_ == Precision::Double ? apply_impl(buffer_, factors_.data(), scale, r, z, 1.0)
+                                         : apply_impl(single_buffer_, single_factors_.data(), scale, r, z, 1.0);
 }
 
 }    // namespace cfddem

@@ -18,6 +18,12 @@
 //                     the transform work in 2D and replaces the strided transforms.
 // With no Dirichlet face, the constant mode is removed from the input and the output
 // (the result is the zero-mean solution: the pseudo-inverse).
+//
+// Precision::Single runs the transforms (fftwf_* plans), the pivots and the Thomas sweeps in
+// float; input and output stay double, and r.z is summed in double. The result is then the
+// exact inverse of a nearby operator only: relative error ~ float eps times the condition of
+// L (measured: test_pressure_solver.cpp), and not exactly symmetric, so CG with it must use
+// the flexible beta.
 #ifndef CFDDEM_SOLVER_FFT_POISSON_H
 #define CFDDEM_SOLVER_FFT_POISSON_H
 
@@ -32,10 +38,11 @@ namespace cfddem {
 class FftPoisson {
  public:
   enum class Mode { Transform, Tridiagonal };
+  enum class Precision { Double, Single };
   // planner_flags: FFTW_MEASURE (default; plans once per grid, the fast choice for many solves)
   // or FFTW_ESTIMATE (instant plans, for one-off use).
   explicit FftPoisson(const PressureProblem &problem, unsigned planner_flags = FFTW_MEASURE,
-                      Mode mode = Mode::Tridiagonal);
+                      Mode mode = Mode::Tridiagonal, Precision precision = Precision::Double);
   ~FftPoisson();
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
@@ -46,27 +53,43 @@ class FftPoisson {
   double apply_scaled(const double *scale, const double *r, double *z);
 
   Mode mode() const { return mode_; }
+  Precision precision() const { return precision_; }
   // Number of transformed axes (the fastest ones) and their r2r kinds (forward, inverse).
   int transformed_axes() const { return transformed_; }
   fftw_r2r_kind forward_kind(int axis) const { return forward_[axis]; }
   fftw_r2r_kind inverse_kind(int axis) const { return inverse_[axis]; }
 
  private:
-  // buffer_ = L^-1 buffer_ * factor.
-  void solve_in_buffer(double factor);
+  // buffer = L^-1 buffer * factor, in the precision of Real (buffer_ or single_buffer_).
+  template <class Real> void solve_in_buffer(Real *buffer, const Real *factors, double factor);
+  // z = scale_out L^-1 (scale_in r) * factor (scales may be null: 1); returns r.z.
+  template <class Real>
+  double apply_impl(Real *buffer, const Real *factors, const double *scale, const double *r, double *z, double factor);
+  void execute(fftw_plan plan) { fftw_execute(plan); }
+  void execute(fftwf_plan plan) { fftwf_execute(plan); }
+  fftw_plan forward_plan(double *) const { return forward_plan_; }
+  fftw_plan inverse_plan(double *) const { return inverse_plan_; }
+  fftwf_plan forward_plan(float *) const { return single_forward_plan_; }
+  fftwf_plan inverse_plan(float *) const { return single_inverse_plan_; }
 
   Mode mode_;
+  Precision precision_;
   bool singular_ = false;
   int transformed_ = 0;
   std::size_t cells_ = 0;
   std::size_t plane_ = 0;     // Tridiagonal: modes per slice of the last axis
   int lines_ = 0;             // Tridiagonal: cells along the last axis
   double offdiag_ = 0;        // Tridiagonal: -N/h^2 of the last axis (N: normalisation)
-  double *buffer_ = nullptr;  // fftw_malloc'd, aligned for SIMD transforms
+  // fftw_malloc'd, aligned for SIMD transforms; one of the two, by precision.
+  double *buffer_ = nullptr;
+  float *single_buffer_ = nullptr;
   fftw_plan forward_plan_ = nullptr, inverse_plan_ = nullptr;
+  fftwf_plan single_forward_plan_ = nullptr, single_inverse_plan_ = nullptr;
   // Transform: 1/(lambda N) per mode (0 for the null mode). Tridiagonal: inverse Thomas
-  // pivots per (slice, mode) (0 for the last pivot of the null mode).
+  // pivots per (slice, mode) (0 for the last pivot of the null mode). Computed in double;
+  // single_factors_ is their float rounding (Precision::Single).
   std::vector<double> factors_;
+  std::vector<float> single_factors_;
   fftw_r2r_kind forward_[3]{}, inverse_[3]{};
 };
 

@@ -68,9 +68,7 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
   auto precondition_projected = [&]() {
     const double rz = precondition(r, z);
     if (!singular_) return rz;
-    double mean = 0;
-    for (std::size_t c = 0; c < n; ++c) mean += z[c];
-    mean /= static_cast<double>(n);
+    const double mean = solver_detail::blocked_sum(n, [z](std::size_t c) { return z[c]; }) / static_cast<double>(n);
     for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
     return dot(r, z, n);
   };
@@ -92,12 +90,11 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
                    "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
                                       << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
       const double alpha = rz / pq;
-      double rr = 0;
-      for (std::size_t c = 0; c < n; ++c) {
+      const double rr = solver_detail::blocked_sum(n, [&](std::size_t c) {
         xp[c] += alpha * p[c];
         r[c] -= alpha * q[c];
-        rr += r[c] * r[c];
-      }
+        return r[c] * r[c];
+      });
       rnorm = std::sqrt(rr);
       ++it;
       if (!(rnorm > target) || it >= options_.maxiter) break;
@@ -147,7 +144,10 @@ void FftPcgSolver::prepare(bool first_call)
 {
   const std::size_t n = diag_.size();
   if (first_call) {
-    poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_, mode_);
+    poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_, mode_,
+                                            options_.fft_precision == FftPrecision::Single
+                                                ? FftPoisson::Precision::Single
+                                                : FftPoisson::Precision::Double);
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);

@@ -65,6 +65,8 @@ class JacobiPcgSolver : public PcgPressureSolver {
 //     iterations for smooth coefficients, but across a jump of c the scaled smooth modes jump
 //     too and kappa grows like 1/h (measured: README): kept for that comparison only.
 // Both are exact (one iteration) for constant coefficients.
+// options.fft_precision = Single applies L^-1 in float (FftPoisson::Precision::Single) and
+// switches CG to the flexible beta, since float rounding leaves M^-1 slightly unsymmetric.
 // options.deflation_block = B > 0 adds the block coarse space of solver/deflation.h as the
 // balancing two-level preconditioner z = Q r + P^T M^-1 P r, P = I - A Q (two more operator
 // products and two coarse solves per iteration), with the start x += Q (b - A x).
@@ -82,6 +84,7 @@ class FftPcgSolver : public PcgPressureSolver {
   void prepare(bool first_call) override;
   double precondition(const double *r, double *z) override;
   bool correct_start(const double *r, double *x) override;
+  bool flexible() const override { return options_.fft_precision == FftPrecision::Single; }
 
  private:
   Scaling scaling_;

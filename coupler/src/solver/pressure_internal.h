@@ -37,6 +37,22 @@ void project_zero_mean(std::vector<double> &v);
 
 double dot(const double *a, const double *b, std::size_t n);
 
+// Sum of term(i) for i = 0 .. n-1 (term may also write, e.g. a fused vector update), in eight
+// interleaved partial sums: one running sum waits for each add to finish (the add latency
+// bounds it, about twice the time of the eight-way form at 512^2, measured); with eight
+// independent ones the compiler pipelines and vectorises them. Rounding differs from the
+// sequential order only by the usual reassociation error of a sum.
+template <class Term> double blocked_sum(std::size_t n, Term &&term)
+{
+  double s[8] = {};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int k = 0; k < 8; ++k) s[k] += term(i + k);
+  double tail = 0;
+  for (; i < n; ++i) tail += term(i);
+  return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7])) + tail;
+}
+
 }    // namespace solver_detail
 }    // namespace cfddem
 

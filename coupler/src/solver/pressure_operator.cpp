@@ -40,7 +40,7 @@ Geometry geometry(const PressureProblem &p)
   return r;
 }
 
-// y = A x on all cells; returns x.y if Dot (the PCG's p.Ap comes for free with the product).
+// y = A x on all cells; returns x.y if Dot (the PCG's p.Ap comes with the product).
 template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, const double *x, double *y)
 {
   const Geometry g = geometry(p);
@@ -73,13 +73,15 @@ template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, con
                                             cn[i], kn, bn, xn[i]);
         if (ThreeD) v += face_term(cb[i], kb, bb, xr[i], xb[i]) + face_term(ct[i], kt, bt, xr[i], xt[i]);
         yr[i] = v;
-        if (Dot) dot += v * xr[i];
       };
       // Peel the two boundary cells of the row so that the interior loop has no branches.
       const std::size_t last = nx - 1;
       cell(0, X.k_in(false), X.k_lo(false), xr[0], X.k_in(nx > 1), X.k_hi(nx > 1), xr[nx > 1 ? 1 : 0]);
       for (std::size_t i = 1; i < last; ++i) cell(i, X.ih2, 0.0, xr[i - 1], X.ih2, 0.0, xr[i + 1]);
       if (nx > 1) cell(last, X.ih2, 0.0, xr[last - 1], 0.0, X.fhi * X.ih2, xr[last]);
+      // x.y per row (still in cache) in partial sums: a running sum in the stencil loop would
+      // be bound by the add latency.
+      if (Dot) dot += solver_detail::blocked_sum(nx, [xr, yr](std::size_t i) { return xr[i] * yr[i]; });
     }
   }
   return dot;
@@ -197,9 +199,7 @@ void project_zero_mean(std::vector<double> &v)
 
 double dot(const double *a, const double *b, std::size_t n)
 {
-  double s = 0;
-  for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  return blocked_sum(n, [a, b](std::size_t i) { return a[i] * b[i]; });
 }
 
 }    // namespace solver_detail
