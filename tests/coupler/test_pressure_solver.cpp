@@ -155,13 +155,27 @@ void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const 
         lmax = std::max(lmax, lambda);
       }
   const double kappa = lmax / lmin;
+  using Transforms = FftPoisson::Transforms;
+  struct Variant {
+    FftPoisson::Mode mode;
+    Transforms transforms;
+    const char *name;
+  };
+  const Variant variants[] = {{FftPoisson::Mode::Transform, Transforms::Dft, "transforms"},
+                              {FftPoisson::Mode::Tridiagonal, Transforms::Dft, "tridiagonal, DFT rows"},
+                              {FftPoisson::Mode::Tridiagonal, Transforms::R2r, "tridiagonal, r2r"}};
   for (const auto precision : {FftPoisson::Precision::Double, FftPoisson::Precision::Single})
-    for (const auto mode : {FftPoisson::Mode::Transform, FftPoisson::Mode::Tridiagonal}) {
-      FftPoisson fft(p, FFTW_ESTIMATE, mode, precision);
+    for (const Variant &v : variants) {
+      FftPoisson fft(p, FFTW_ESTIMATE, v.mode, precision, v.transforms);
+      // DFT rows: 2D tridiagonal, any n for the half-wave pairs, even n for the quarter-wave ones.
+      const bool quarter_wave = p.bc[0] != p.bc[1];
+      EXPECT_EQ(fft.dft_rows(), v.transforms == Transforms::Dft && v.mode == FftPoisson::Mode::Tridiagonal &&
+                                    g.is2d() && (!quarter_wave || g.nx() % 2 == 0))
+          << label;
       fft.apply(b.data(), z.data(), 1.0 / c);
       double err = 0;
       for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
-      const std::string what = label + (mode == FftPoisson::Mode::Transform ? " (transforms" : " (tridiagonal") +
+      const std::string what = label + " (" + v.name +
                                (precision == FftPoisson::Precision::Double ? ", double)" : ", single)");
       if (precision == FftPoisson::Precision::Double) {
         EXPECT_LT(err, 1e-11) << what;    // round-off of double
@@ -206,15 +220,16 @@ TEST(PressureOperator, StencilMatchesHandComputedValues)
 TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
 {
   // Unequal spacings and sizes so that a swapped axis or kind shows up.
-  const Grid g({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01});
   // One cell across either axis: a single transform point, or a single tridiagonal row.
   for (const Grid &line : {Grid({1, 5, 1}, {0, 0, 0}, {1, 1, 1}), Grid({5, 1, 1}, {0, 0, 0}, {1, 1, 1})})
     for (const auto &bc : {kSceneBC, kAllNeumann}) expect_fft_exact(line, bc, "single row or column");
-  for (int px = 0; px < 4; ++px)
-    for (int py = 0; py < 4; ++py) {
-      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
-      expect_fft_exact(g, bc, "x " + pair_name(px) + ", y " + pair_name(py));
-    }
+  // Even and odd nx: the quarter-wave DFT rows need an even n (odd: r2r).
+  for (const Grid &g : {Grid({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01}), Grid({11, 8, 1}, {0, 0, 0}, {0.9, 1.1, 0.01})})
+    for (int px = 0; px < 4; ++px)
+      for (int py = 0; py < 4; ++py) {
+        const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
+        expect_fft_exact(g, bc, "nx " + std::to_string(g.nx()) + ", x " + pair_name(px) + ", y " + pair_name(py));
+      }
 }
 
 TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair3D)
@@ -491,6 +506,33 @@ TEST(PressureSolver, SinglePrecisionPreconditionerReachesTolAndAgreesWithDouble)
       EXPECT_LT(diff, 1e-6 * norm(x[0]) / std::sqrt(x[0].size())) << cs.label;
       EXPECT_LE(its[1], its[0] + std::max(3, its[0] / 5)) << cs.label << ", contrast " << contrast;
     }
+  }
+}
+
+TEST(PressureSolver, DftRowsAndR2rRowsGiveTheSameIterations)
+{
+  // The same preconditioner to round-off: the same iterations within a few, same solution.
+  const Grid g({64, 48, 1}, {0, 0, 0}, {1.0, 0.75, 0.002});
+  for (const auto &bc : {kSceneBC, kAllNeumann, std::array<PressureBC, 6>{D, D, N, N, N, N},
+                         std::array<PressureBC, 6>{N, D, D, N, N, N}}) {
+    const PressureProblem p = make_problem(g, bc, blocky(g, 1e3));
+    const std::vector<double> b = random_vector(g.cells(), 6);
+    std::vector<double> x[2];
+    int its[2];
+    for (int r2r = 0; r2r < 2; ++r2r) {
+      FftPcgSolver solver({1e-10, 5000}, FftPcgSolver::Scaling::Constant, FFTW_ESTIMATE, FftPoisson::Mode::Tridiagonal,
+                          r2r ? FftPoisson::Transforms::R2r : FftPoisson::Transforms::Dft);
+      solver.set_operator(p);
+      x[r2r].assign(g.cells(), 0.0);
+      its[r2r] = solver.solve(b, x[r2r]).iterations;
+      EXPECT_LT(relative_residual(p, b, x[r2r]), 1e-10);
+    }
+    std::printf("contrast 1e3: fft %d (DFT rows), %d (r2r) iterations\n", its[0], its[1]);
+    // Round-off differs, and CG's iteration count at this contrast reacts to it a little.
+    EXPECT_LE(std::abs(its[0] - its[1]), 3);
+    double diff = 0;
+    for (std::size_t c = 0; c < x[0].size(); ++c) diff = std::max(diff, std::abs(x[1][c] - x[0][c]));
+    EXPECT_LT(diff, 1e-7 * norm(x[0]) / std::sqrt(x[0].size()));
   }
 }
 

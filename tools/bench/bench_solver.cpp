@@ -1,8 +1,9 @@
 // Pressure solver benchmark: FFT-PCG and multigrid-PCG (mg) vs Jacobi-PCG, Eigen's Jacobi-PCG
 // and Eigen IC-PCG on the same problems.
 //
-// Also times fft with the preconditioner in float or double (fft-single, fft-double), deflated fft (fft-deflB), mg with at most B box levels (mgbB), the
-// multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
+// Also times fft with the preconditioner in float or double (fft-single, fft-double), fft with
+// FFTW's r2r row transforms (fft-r2r), deflated fft (fft-deflB), mg with at most B box levels
+// (mgbB), the multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
 // application (mg2), for comparisons.
 // Problem: the 5-point variable-coefficient operator -div(c grad p) on the unit square with the
 // scenes' conditions (p = 0 on xlo, ylo, yhi; Neumann on xhi), a random right-hand side and
@@ -56,7 +57,7 @@ void usage()
   std::puts(
       "usage: bench_solver [--max-grid N] [--grids 64,128,...] [--contrasts 10,100,...]\n"
       "                    [--solvers fft,mg,jacobi,eigen-jacobi,eigen-ic,fft-defl8,fft-diagonal,fft-transform,mgb0,fftmg,\n"
-      "                               fftmg-bounded,mg2,fft-single,fft-double]\n"
+      "                               fftmg-bounded,mg2,fft-single,fft-double,fft-r2r]\n"
       "                    [--field blocky|twovalue|random|smooth|discs] [--aspect ny/nx]\n"
       "                    [--blocks B] [--tol T] [--repeat R] [--clock cpu|wall]\n"
       "  mg: flexible PCG with the aggregation multigrid K-cycle (default solver list: fft,mg,jacobi,eigen-jacobi,eigen-ic)\n"
@@ -69,7 +70,8 @@ void usage()
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
       "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal\n"
-      "  fft-single, fft-double: fft with the preconditioner in float (flexible CG) or in double");
+      "  fft-single, fft-double: fft with the preconditioner in float (flexible CG) or in double\n"
+      "  fft-r2r: the rows by FFTW's r2r kinds instead of DFTs with twiddles (the previous fft)");
 }
 
 template <class T> std::vector<T> parse_list(const char *arg)
@@ -225,6 +227,9 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
   if (name == "mg2") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::SecondCycle);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
+  if (name == "fft-r2r")
+    return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE,
+                                          FftPoisson::Mode::Tridiagonal, FftPoisson::Transforms::R2r);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
   return make_pressure_solver(name, so);
 }

@@ -5,6 +5,7 @@
 
 #include "cfddem/errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -26,9 +27,61 @@ void transform_kinds(PressureBC lo, PressureBC hi, fftw_r2r_kind &forward, fftw_
     forward = inverse = FFTW_REDFT11;
   }
 }
+
+// FFTW planners by precision (the overload picks fftw_* or fftwf_*). Rows of n samples,
+// howmany of them, contiguous; r2c/c2r spectra of n/2+1, complex DFTs of n points.
+fftw_plan plan_r2c(int n, int howmany, double *in, std::complex<double> *out, unsigned flags)
+{
+  return fftw_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, n, reinterpret_cast<fftw_complex *>(out), nullptr, 1,
+                                n / 2 + 1, flags);
+}
+fftwf_plan plan_r2c(int n, int howmany, float *in, std::complex<float> *out, unsigned flags)
+{
+  return fftwf_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, n, reinterpret_cast<fftwf_complex *>(out), nullptr,
+                                 1, n / 2 + 1, flags);
+}
+fftw_plan plan_c2r(int n, int howmany, std::complex<double> *in, double *out, unsigned flags)
+{
+  return fftw_plan_many_dft_c2r(1, &n, howmany, reinterpret_cast<fftw_complex *>(in), nullptr, 1, n / 2 + 1, out,
+                                nullptr, 1, n, flags);
+}
+fftwf_plan plan_c2r(int n, int howmany, std::complex<float> *in, float *out, unsigned flags)
+{
+  return fftwf_plan_many_dft_c2r(1, &n, howmany, reinterpret_cast<fftwf_complex *>(in), nullptr, 1, n / 2 + 1, out,
+                                 nullptr, 1, n, flags);
+}
+fftw_plan plan_dft(int n, int howmany, std::complex<double> *data, unsigned flags)
+{
+  auto *d = reinterpret_cast<fftw_complex *>(data);
+  return fftw_plan_many_dft(1, &n, howmany, d, nullptr, 1, n, d, nullptr, 1, n, FFTW_FORWARD, flags);
+}
+fftwf_plan plan_dft(int n, int howmany, std::complex<float> *data, unsigned flags)
+{
+  auto *d = reinterpret_cast<fftwf_complex *>(data);
+  return fftwf_plan_many_dft(1, &n, howmany, d, nullptr, 1, n, d, nullptr, 1, n, FFTW_FORWARD, flags);
+}
+fftw_plan plan_r2r(int rank, const int *n, int howmany, double *data, int dist, const fftw_r2r_kind *kind,
+                   unsigned flags)
+{
+  return fftw_plan_many_r2r(rank, n, howmany, data, nullptr, 1, dist, data, nullptr, 1, dist, kind, flags);
+}
+fftwf_plan plan_r2r(int rank, const int *n, int howmany, float *data, int dist, const fftw_r2r_kind *kind,
+                    unsigned flags)
+{
+  return fftwf_plan_many_r2r(rank, n, howmany, data, nullptr, 1, dist, data, nullptr, 1, dist, kind, flags);
+}
+
+// (a + ib)(c + id), written out: std::complex's operator* handles NaN/infinity cases
+// through a library call that keeps the loops from vectorising.
+template <class Real> inline void multiply(Real a, Real b, Real c, Real d, Real &re, Real &im)
+{
+  re = a * c - b * d;
+  im = a * d + b * c;
+}
 }    // namespace
 
-FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode, Precision precision)
+FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode, Precision precision,
+                       Transforms transforms)
     : mode_(mode), precision_(precision)
 {
   const Grid &g = problem.grid;
@@ -49,6 +102,32 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
     eig[a].resize(g.n[a]);
     for (int k = 0; k < g.n[a]; ++k) eig[a][k] = solver_kernels::laplacian_eigenvalue(lo, hi, k, g.n[a], g.h(a));
     normalisation *= 2.0 * g.n[a];
+  }
+  if (transforms == Transforms::Dft && mode == Mode::Tridiagonal && transformed_ == 1) {
+    const bool half_wave = forward_[0] == FFTW_REDFT10 || forward_[0] == FFTW_RODFT10;
+    if (half_wave || g.n[0] % 2 == 0) rows_ = half_wave ? RowKind::HalfWave : RowKind::QuarterWave;
+  }
+  if (rows_ != RowKind::None) {
+    const int n = row_length_ = g.n[0];
+    const bool sine = forward_[0] == FFTW_RODFT10 || forward_[0] == FFTW_RODFT11;
+    // A DST is the DCT of the alternating-sign row with the modes reversed: slot k holds mode n-1-k.
+    if (sine) std::reverse(eig[0].begin(), eig[0].end());
+    row_order_.resize(n);
+    row_sign_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      row_sign_[i] = sine && i % 2 == 1 ? -1.0 : 1.0;
+      row_order_[i] = rows_ == RowKind::HalfWave ? (i % 2 == 0 ? i / 2 : n - 1 - i / 2) : i;
+    }
+    if (rows_ == RowKind::HalfWave) {
+      for (int k = 0; k <= n / 2; ++k) twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * k / (2.0 * n)));
+    } else {
+      for (int j = 0; j < n / 2; ++j) {
+        twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * (4 * j + 1) / (4.0 * n)));
+        twiddle_b_.push_back(std::polar(1.0, -solver_kernels::kPi * j / n));
+      }
+    }
+    single_twiddle_a_.assign(twiddle_a_.begin(), twiddle_a_.end());
+    single_twiddle_b_.assign(twiddle_b_.begin(), twiddle_b_.end());
   }
 
   factors_.resize(cells_);
@@ -96,25 +175,42 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
   }
   const int howmany = mode == Mode::Transform ? 1 : lines_;
   const int dist = static_cast<int>(mode == Mode::Transform ? cells_ : plane_);
+  const std::size_t spectrum_size =
+      rows_ == RowKind::HalfWave ? (row_length_ / 2 + 1) * std::size_t(lines_) : cells_ / 2;
+  const char *what = precision == Precision::Double ? "double" : "single";
+  auto make_plans = [&](auto *buf, auto *spectrum, auto &forward, auto &inverse) {
+    if (rows_ == RowKind::HalfWave) {
+      forward = plan_r2c(row_length_, lines_, buf, spectrum, planner_flags);
+      inverse = plan_c2r(row_length_, lines_, spectrum, buf, planner_flags);
+    } else if (rows_ == RowKind::QuarterWave) {
+      // The DCT-IV is its own inverse (times 2n): the same DFT both ways, two plans so that
+      // each is destroyed once.
+      forward = plan_dft(row_length_ / 2, lines_, spectrum, planner_flags);
+      inverse = plan_dft(row_length_ / 2, lines_, spectrum, planner_flags);
+    } else {
+      forward = plan_r2r(transformed_, n, howmany, buf, dist, fk, planner_flags);
+      inverse = plan_r2r(transformed_, n, howmany, buf, dist, ik, planner_flags);
+    }
+    CFDDEM_CHECK(forward != nullptr && inverse != nullptr, SolverError,
+                 "pressure solver fft: FFTW could not plan the " << what << "-precision transforms");
+  };
   if (precision == Precision::Double) {
     buffer_ = fftw_alloc_real(cells_);
     CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
-    forward_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
-                                       fk, planner_flags);
-    inverse_plan_ = fftw_plan_many_r2r(transformed_, n, howmany, buffer_, nullptr, 1, dist, buffer_, nullptr, 1, dist,
-                                       ik, planner_flags);
-    CFDDEM_CHECK(forward_plan_ != nullptr && inverse_plan_ != nullptr, SolverError,
-                 "pressure solver fft: FFTW could not plan the r2r transforms");
+    if (rows_ != RowKind::None) {
+      spectrum_ = reinterpret_cast<std::complex<double> *>(fftw_alloc_complex(spectrum_size));
+      CFDDEM_CHECK(spectrum_ != nullptr, SolverError, "pressure solver fft: cannot allocate the spectrum");
+    }
+    make_plans(buffer_, spectrum_, forward_plan_, inverse_plan_);
   } else {
     single_factors_.assign(factors_.begin(), factors_.end());
     single_buffer_ = fftwf_alloc_real(cells_);
     CFDDEM_CHECK(single_buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " floats");
-    single_forward_plan_ = fftwf_plan_many_r2r(transformed_, n, howmany, single_buffer_, nullptr, 1, dist,
-                                               single_buffer_, nullptr, 1, dist, fk, planner_flags);
-    single_inverse_plan_ = fftwf_plan_many_r2r(transformed_, n, howmany, single_buffer_, nullptr, 1, dist,
-                                               single_buffer_, nullptr, 1, dist, ik, planner_flags);
-    CFDDEM_CHECK(single_forward_plan_ != nullptr && single_inverse_plan_ != nullptr, SolverError,
-                 "pressure solver fft: FFTW could not plan the single-precision r2r transforms");
+    if (rows_ != RowKind::None) {
+      single_spectrum_ = reinterpret_cast<std::complex<float> *>(fftwf_alloc_complex(spectrum_size));
+      CFDDEM_CHECK(single_spectrum_ != nullptr, SolverError, "pressure solver fft: cannot allocate the spectrum");
+    }
+    make_plans(single_buffer_, single_spectrum_, single_forward_plan_, single_inverse_plan_);
   }
 }
 
@@ -126,11 +222,86 @@ FftPoisson::~FftPoisson()
   if (single_forward_plan_ != nullptr) fftwf_destroy_plan(single_forward_plan_);
   if (single_inverse_plan_ != nullptr) fftwf_destroy_plan(single_inverse_plan_);
   if (single_buffer_ != nullptr) fftwf_free(single_buffer_);
+  if (spectrum_ != nullptr) fftw_free(spectrum_);
+  if (single_spectrum_ != nullptr) fftwf_free(single_spectrum_);
+}
+
+template <class Real> void FftPoisson::transform_rows(Real *buf, bool forward)
+{
+  std::complex<Real> *spectrum = nullptr;
+  const std::complex<Real> *ta = nullptr, *tb = nullptr;
+  if constexpr (std::is_same<Real, double>::value) {
+    spectrum = spectrum_;
+    ta = twiddle_a_.data();
+    tb = twiddle_b_.data();
+  } else {
+    spectrum = single_spectrum_;
+    ta = single_twiddle_a_.data();
+    tb = single_twiddle_b_.data();
+  }
+  const int n = row_length_;
+  if (rows_ == RowKind::HalfWave) {
+    // Row y (slots k = 0 .. n-1) <-> spectrum V (k = 0 .. n/2) of the permuted row v:
+    // y_k = 2 Re(w_k V_k), y_{n-k} = -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}; back,
+    // V_k = conj(w_k) (y_k - i y_{n-k}) (y_n = 0), and the c2r then gives 2n v.
+    const int h = n / 2 + 1, top = (n - 1) / 2;
+    if (forward) execute(forward_plan(buf));
+    for (int m = 0; m < lines_; ++m) {
+      Real *y = buf + static_cast<std::size_t>(n) * m;
+      Real *v = reinterpret_cast<Real *>(spectrum + static_cast<std::size_t>(h) * m);    // re, im pairs
+      const Real *w = reinterpret_cast<const Real *>(ta);
+      if (forward) {
+        y[0] = 2 * v[0];
+        for (int k = 1; k <= top; ++k) {
+          Real re, im;
+          multiply(w[2 * k], w[2 * k + 1], v[2 * k], v[2 * k + 1], re, im);
+          y[k] = 2 * re;
+          y[n - k] = -2 * im;
+        }
+        if (n % 2 == 0) {
+          Real re, im;
+          multiply(w[n], w[n + 1], v[n], v[n + 1], re, im);
+          y[n / 2] = 2 * re;
+        }
+      } else {
+        v[0] = y[0];
+        v[1] = 0;
+        for (int k = 1; k <= top; ++k) multiply(w[2 * k], -w[2 * k + 1], y[k], -y[n - k], v[2 * k], v[2 * k + 1]);
+        if (n % 2 == 0) multiply(w[n], -w[n + 1], y[n / 2], -y[n / 2], v[n], v[n + 1]);
+      }
+    }
+    if (!forward) execute(inverse_plan(buf));
+    return;
+  }
+  // Quarter-wave (DCT-IV, n even): t_j = (x_{2j} + i x_{n-1-2j}) a_j, T = DFT_{n/2}(t),
+  // u_q = T_q b_q; y_{2q} = 2 Re u_q, y_{n-1-2q} = -2 Im u_q. Applied twice: 2n x.
+  const int h = n / 2;
+  for (int m = 0; m < lines_; ++m) {
+    const Real *x = buf + static_cast<std::size_t>(n) * m;
+    Real *t = reinterpret_cast<Real *>(spectrum + static_cast<std::size_t>(h) * m);
+    const Real *a = reinterpret_cast<const Real *>(ta);
+    for (int j = 0; j < h; ++j) multiply(x[2 * j], x[n - 1 - 2 * j], a[2 * j], a[2 * j + 1], t[2 * j], t[2 * j + 1]);
+  }
+  execute(forward ? forward_plan(buf) : inverse_plan(buf));
+  for (int m = 0; m < lines_; ++m) {
+    Real *y = buf + static_cast<std::size_t>(n) * m;
+    const Real *t = reinterpret_cast<const Real *>(spectrum + static_cast<std::size_t>(h) * m);
+    const Real *b = reinterpret_cast<const Real *>(tb);
+    for (int q = 0; q < h; ++q) {
+      Real re, im;
+      multiply(t[2 * q], t[2 * q + 1], b[2 * q], b[2 * q + 1], re, im);
+      y[2 * q] = 2 * re;
+      y[n - 1 - 2 * q] = -2 * im;
+    }
+  }
 }
 
 template <class Real> void FftPoisson::solve_in_buffer(Real *buf, const Real *f, double factor)
 {
-  execute(forward_plan(buf));
+  if (dft_rows())
+    transform_rows(buf, true);
+  else
+    execute(forward_plan(buf));
   const Real scale = static_cast<Real>(factor);
   if (mode_ == Mode::Transform) {
     for (std::size_t c = 0; c < cells_; ++c) buf[c] *= scale * f[c];
@@ -160,7 +331,10 @@ template <class Real> void FftPoisson::solve_in_buffer(Real *buf, const Real *f,
     }
     if (singular_) remove_line_mean();
   }
-  execute(inverse_plan(buf));
+  if (dft_rows())
+    transform_rows(buf, false);
+  else
+    execute(inverse_plan(buf));
 }
 
 template <class Real>
@@ -172,36 +346,42 @@ double FftPoisson::apply_impl(Real *buf, const Real *f, const double *scale, con
   // sees r scaled by a power of two to unit root-mean-square and the unit-coefficient L, so
   // neither a small residual late in CG nor an extreme coefficient unit under- or overflows
   // the float range; factor and that scaling are applied to the double output.
-  double inner = factor, outer = 1.0;
+  double inner = factor, outer = 1.0, to_unit = 1.0;
   if (std::is_same<Real, float>::value) {
     const double rr = scale ? blocked_sum(n, [&](std::size_t c) { return (scale[c] * r[c]) * (scale[c] * r[c]); })
                             : blocked_sum(n, [&](std::size_t c) { return r[c] * r[c]; });
     const double rms = std::sqrt(rr / static_cast<double>(n));
-    const double to_unit = rms > 0 && std::isfinite(rms) ? std::ldexp(1.0, -std::ilogb(rms)) : 1.0;
+    to_unit = rms > 0 && std::isfinite(rms) ? std::ldexp(1.0, -std::ilogb(rms)) : 1.0;
     inner = 1.0;
     outer = factor / to_unit;
-    if (scale)
-      for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(to_unit * scale[c] * r[c]);
-    else
-      for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(to_unit * r[c]);
-  } else if (scale) {
-    for (std::size_t c = 0; c < n; ++c) buf[c] = scale[c] * r[c];
-  } else {
-    for (std::size_t c = 0; c < n; ++c) buf[c] = r[c];
   }
+  auto input = [&](std::size_t c) { return scale ? to_unit * scale[c] * r[c] : to_unit * r[c]; };
+  // z_c from the buffer value v; returns r_c z_c.
+  auto output = [&](std::size_t c, double v) {
+    z[c] = scale ? scale[c] * (outer * v) : outer * v;
+    return r[c] * z[c];
+  };
+  if (dft_rows()) {
+    // Each row in the order and with the signs of its DFT form (load), and back (store).
+    const std::size_t len = row_length_;
+    const int *order = row_order_.data();
+    const double *sign = row_sign_.data();
+    for (std::size_t row = 0; row < n; row += len)
+      for (std::size_t i = 0; i < len; ++i) buf[row + order[i]] = static_cast<Real>(sign[i] * input(row + i));
+    solve_in_buffer(buf, f, inner);
+    double rz = 0;
+    for (std::size_t row = 0; row < n; row += len)
+      rz += blocked_sum(len, [&](std::size_t i) { return output(row + i, sign[i] * buf[row + order[i]]); });
+    return rz;
+  }
+  if (scale || to_unit != 1.0)
+    for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(input(c));
+  else
+    for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(r[c]);
   solve_in_buffer(buf, f, inner);
-  if (scale)
-    return blocked_sum(n, [&](std::size_t c) {
-      z[c] = scale[c] * (outer * buf[c]);
-      return r[c] * z[c];
-    });
-  if (outer == 1.0)
-    return blocked_sum(n, [&](std::size_t c) {
-      z[c] = buf[c];
-      return r[c] * z[c];
-    });
+  if (scale || outer != 1.0) return blocked_sum(n, [&](std::size_t c) { return output(c, buf[c]); });
   return blocked_sum(n, [&](std::size_t c) {
-    z[c] = outer * buf[c];
+    z[c] = buf[c];
     return r[c] * z[c];
   });
 }

@@ -19,6 +19,16 @@
 // With no Dirichlet face, the constant mode is removed from the input and the output
 // (the result is the zero-mean solution: the pseudo-inverse).
 //
+// Transforms::Dft (default) computes the same transforms in the 2D Tridiagonal mode (one
+// transformed axis, x) through FFTW's DFTs, which FFTW vectorises (the r2r kinds it does not;
+// measured: one r2c + c2r pair over 512 rows of 512 costs about a quarter of the REDFT10 +
+// REDFT01 pair): the half-wave kinds (NN, DD) by one real DFT of the row permuted to even
+// samples then odd ones reversed and a twiddle per frequency (Makhoul's DCT-II), the
+// quarter-wave kinds (ND, DN; n even) by one complex DFT of n/2 points with twiddles before
+// and after. DST-II and DST-IV are the DCTs of the row with alternating signs, their modes in
+// reverse order (eigenvalues are stored per slot accordingly). Other cases (3D, Transform
+// mode, a quarter-wave pair on an odd n) use the r2r kinds; Transforms::R2r forces them.
+//
 // Precision::Single runs the transforms (fftwf_* plans), the pivots and the Thomas sweeps in
 // float; input and output stay double, and r.z is summed in double. The result is then the
 // exact inverse of a nearby operator only: relative error ~ float eps times the condition of
@@ -31,6 +41,8 @@
 
 #include <fftw3.h>
 
+#include <complex>
+
 #include <vector>
 
 namespace cfddem {
@@ -39,10 +51,12 @@ class FftPoisson {
  public:
   enum class Mode { Transform, Tridiagonal };
   enum class Precision { Double, Single };
+  enum class Transforms { Dft, R2r };
   // planner_flags: FFTW_MEASURE (default; plans once per grid, the fast choice for many solves)
   // or FFTW_ESTIMATE (instant plans, for one-off use).
   explicit FftPoisson(const PressureProblem &problem, unsigned planner_flags = FFTW_MEASURE,
-                      Mode mode = Mode::Tridiagonal, Precision precision = Precision::Double);
+                      Mode mode = Mode::Tridiagonal, Precision precision = Precision::Double,
+                      Transforms transforms = Transforms::Dft);
   ~FftPoisson();
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
@@ -54,6 +68,8 @@ class FftPoisson {
 
   Mode mode() const { return mode_; }
   Precision precision() const { return precision_; }
+  // True if the rows are transformed by FFTW's DFTs with twiddles (Transforms::Dft applied).
+  bool dft_rows() const { return rows_ != RowKind::None; }
   // Number of transformed axes (the fastest ones) and their r2r kinds (forward, inverse).
   int transformed_axes() const { return transformed_; }
   fftw_r2r_kind forward_kind(int axis) const { return forward_[axis]; }
@@ -65,6 +81,10 @@ class FftPoisson {
   // z = scale_out L^-1 (scale_in r) * factor (scales may be null: 1); returns r.z.
   template <class Real>
   double apply_impl(Real *buffer, const Real *factors, const double *scale, const double *r, double *z, double factor);
+  // Transforms::Dft: forward or inverse row transform of buffer (in place; complex scratch).
+  template <class Real> void transform_rows(Real *buffer, bool forward);
+  // Row order and signs of the input (load) and output (store) of the DFT-row path.
+  template <class Real, class In> void load_rows(Real *buffer, In &&in) const;
   void execute(fftw_plan plan) { fftw_execute(plan); }
   void execute(fftwf_plan plan) { fftwf_execute(plan); }
   fftw_plan forward_plan(double *) const { return forward_plan_; }
@@ -72,8 +92,20 @@ class FftPoisson {
   fftwf_plan forward_plan(float *) const { return single_forward_plan_; }
   fftwf_plan inverse_plan(float *) const { return single_inverse_plan_; }
 
+  enum class RowKind { None, HalfWave, QuarterWave };
+
   Mode mode_;
   Precision precision_;
+  RowKind rows_ = RowKind::None;
+  int row_length_ = 0;                   // n of the transformed axis (DFT rows)
+  std::vector<int> row_order_;           // DFT rows: buffer slot of row sample i
+  std::vector<double> row_sign_;         // DFT rows: +1, or -1 for the odd samples of a DST
+  // DFT rows: twiddles e^{-i pi k / (2n)} (half-wave), or before e^{-i pi (4j+1)/(4n)} and
+  // after e^{-i pi q / n} (quarter-wave); single_* their float rounding.
+  std::vector<std::complex<double>> twiddle_a_, twiddle_b_;
+  std::vector<std::complex<float>> single_twiddle_a_, single_twiddle_b_;
+  std::complex<double> *spectrum_ = nullptr;       // DFT rows: fftw_malloc'd complex scratch
+  std::complex<float> *single_spectrum_ = nullptr;
   bool singular_ = false;
   int transformed_ = 0;
   std::size_t cells_ = 0;

@@ -147,7 +147,8 @@ void FftPcgSolver::prepare(bool first_call)
     poisson_ = std::make_unique<FftPoisson>(*problem_, planner_flags_, mode_,
                                             options_.fft_precision == FftPrecision::Single
                                                 ? FftPoisson::Precision::Single
-                                                : FftPoisson::Precision::Double);
+                                                : FftPoisson::Precision::Double,
+                                            transforms_);
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);

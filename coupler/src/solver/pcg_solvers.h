@@ -74,8 +74,10 @@ class FftPcgSolver : public PcgPressureSolver {
  public:
   enum class Scaling { Constant, Diagonal };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
-                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal)
-      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode)
+                        unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal,
+                        FftPoisson::Transforms transforms = FftPoisson::Transforms::Dft)
+      : PcgPressureSolver(options), scaling_(scaling), planner_flags_(planner_flags), mode_(mode),
+        transforms_(transforms)
   {
   }
   std::string name() const override { return "fft"; }
@@ -90,6 +92,7 @@ class FftPcgSolver : public PcgPressureSolver {
   Scaling scaling_;
   unsigned planner_flags_;
   FftPoisson::Mode mode_;
+  FftPoisson::Transforms transforms_;
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
