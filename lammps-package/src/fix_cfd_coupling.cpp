@@ -76,7 +76,7 @@ int axis_from_name(const char *name)
 const char *const kAxisNames[] = {"x", "y", "z"};
 
 constexpr double kRestartMagic = 4.0416e7;    // marks a cfd/coupling restart record
-constexpr int kRestartVersion = 3;    // 3: per-atom sums of the whole force (2: non-fluid force sums)
+constexpr int kRestartVersion = 4;    // 4: per-atom velocities at the interval start (3, 2: force sums)
 
 }    // namespace
 
@@ -125,7 +125,7 @@ FixCfdCoupling::~FixCfdCoupling()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(fluid_force_);
-  memory->destroy(other_force_);
+  memory->destroy(start_v_);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -466,28 +466,13 @@ bool FixCfdCoupling::measure_other_force() const { return !frozen_ && config_->f
 
 int FixCfdCoupling::setmask()
 {
-  // The non-fluid force is measured only where the interval-mean drag uses it: drag on
-  // mobile particles. A frozen bed or a scene without drag pays nothing for it.
-  return POST_FORCE | POST_RUN | (measure_other_force() ? END_OF_STEP : 0);
+  return POST_FORCE | POST_RUN;
 }
 
 void FixCfdCoupling::init()
 {
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix cfd/coupling does not support run_style respa");
-
-  // The non-fluid force is f at the end of the step minus ours. When no fix after this one
-  // changes f in post_force, f is final once ours is added: post_force sums it in the same
-  // loop, and end_of_step has nothing to do.
-  sum_in_post_force_ = true;
-  bool after_this = false;
-  for (int i = 0; i < modify->nfix; ++i) {
-    if (modify->fix[i] == this) {
-      after_this = true;
-    } else if (after_this && (modify->fmask[i] & POST_FORCE)) {
-      sum_in_post_force_ = false;
-    }
-  }
 
   for (int f = 0; f < 6; ++f) {
     if (inlet_variable_[f].empty()) continue;
@@ -533,7 +518,7 @@ void FixCfdCoupling::setup(int vflag)
   time_gather_ = time_fluid_ = time_scatter_ = time_apply_ = 0;
   const cfddem::CouplerTimers &t = coupler_->timers();
   coupler_time_at_setup_ = {t.mapping, t.momentum, t.pressure, t.forces};
-  // The setup force call is not a step: end_of_step does not follow it, so it is not summed.
+  // A fluid step at setup records full-step velocities (see interval_start).
   in_setup_ = true;
   post_force(vflag);
   in_setup_ = false;
@@ -615,49 +600,50 @@ void FixCfdCoupling::post_force(int)
   const int nlocal = atom->nlocal;
   // Group "all" (index 0) holds every atom: no mask test.
   const bool all = igroup == 0;
-  if (measure_other_force() && sum_in_post_force_ && !in_setup_) {
-    for (int i = 0; i < nlocal; ++i)
-      if (all || (mask[i] & groupbit)) {
-        double *o = other_force_[i];
-        for (int a = 0; a < 3; ++a) {
-          f[i][a] += fluid_force_[i][a];
-          o[a] += f[i][a];
-        }
-        o[3] += 1;
-      }
-  } else {
-    for (int i = 0; i < nlocal; ++i)
-      if (all || (mask[i] & groupbit)) {
-        f[i][0] += fluid_force_[i][0];
-        f[i][1] += fluid_force_[i][1];
-        f[i][2] += fluid_force_[i][2];
-      }
-  }
+  for (int i = 0; i < nlocal; ++i)
+    if (all || (mask[i] & groupbit)) {
+      f[i][0] += fluid_force_[i][0];
+      f[i][1] += fluid_force_[i][1];
+      f[i][2] += fluid_force_[i][2];
+    }
   time_apply_ += MPI_Wtime() - t0;
 }
 
-// The non-fluid force of the step: f after every fix's post_force (and after
-// final_integrate, which reads f but does not change it) minus our own fluid force. This is
-// the force the integrator actually applied besides ours, whatever the fix order: a fix
-// setforce 0 after this one gives -fluid force (held: the full drag next interval), one
-// before it gives 0 (the particle moves freely under the drag, as it does in the DEM).
-void FixCfdCoupling::end_of_step()
+// The mean non-fluid force of the interval that ends now, on local atom i (N): the momentum
+// the particle gained, m (v - v_start)/T, minus this fix's constant force over it. v is taken
+// in post_force, after initial_integrate and before final_integrate, where velocity Verlet
+// gives v(now) - v(start) = (dt/m) sum over the interval's steps of the final f, so this is
+// exactly the mean of what every other force and fix applied, whatever their order, including
+// fixes that set v (walls, fix move) and particles no fix integrates (held: -fluid force).
+// T = (steps since the last fluid step) dt, the current timestep (a timestep changed within
+// an interval is not accounted for); an interval that began at a setup fluid step (full-step
+// v, half a kick fewer) counts T - dt/2.
+void FixCfdCoupling::non_fluid_force(int i, double out[3]) const
 {
-  // Sums of the whole force and the number of steps; the fluid force is the same at every
-  // step of an interval, so gather_particles subtracts it once from the mean.
-  if (sum_in_post_force_) return;
-  const double *const *f = atom->f;
+  const double *s = start_v_[i];
+  const double span = static_cast<double>(update->ntimestep - last_fluid_step_) * update->dt -
+                      (interval_from_setup_ ? 0.5 * update->dt : 0.0);
+  if (!(s[3] > 0) || last_fluid_step_ < 0 || !(span > 0)) {
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
+  const double m = atom->rmass[i] / span;
+  const double *const *v = atom->v;
+  for (int a = 0; a < 3; ++a) out[a] = m * (v[i][a] - s[a]) - fluid_force_[i][a];
+}
+
+// A new interval starts at this fluid step: remember every particle's velocity.
+void FixCfdCoupling::interval_start()
+{
+  const double *const *v = atom->v;
   const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const bool all = igroup == 0;
-  for (int i = 0; i < nlocal; ++i)
-    if (all || (mask[i] & groupbit)) {
-      double *o = other_force_[i];
-      o[0] += f[i][0];
-      o[1] += f[i][1];
-      o[2] += f[i][2];
-      o[3] += 1;
-    }
+  for (int i = 0; i < atom->nlocal; ++i) {
+    double *s = start_v_[i];
+    const bool member = mask[i] & groupbit;
+    for (int a = 0; a < 3; ++a) s[a] = member ? v[i][a] : 0.0;
+    s[3] = member ? 1.0 : 0.0;
+  }
+  interval_from_setup_ = in_setup_;
 }
 
 void FixCfdCoupling::fluid_step()
@@ -675,8 +661,7 @@ void FixCfdCoupling::fluid_step()
     coupler_->set_inlet_value(static_cast<cfddem::Face>(f), u);
   }
   gather_particles();
-  // A new interval: the sums start again (other_ holds the means of the last one).
-  for (int i = 0; i < atom->nlocal; ++i) other_force_[i][0] = other_force_[i][1] = other_force_[i][2] = other_force_[i][3] = 0;
+  if (measure_other_force()) interval_start();
   double t1 = MPI_Wtime();
   time_gather_ += t1 - t0;
 
@@ -766,6 +751,7 @@ void FixCfdCoupling::gather_particles()
   for (int i = 0; i < nlocal; ++i)
     if (mask[i] & groupbit) local_index_.push_back(i);
   if (comm->nprocs == 1 && gather_local_directly()) return;
+  const bool measure = measure_other_force();
   send_.resize(kRecord * local_index_.size());
   for (size_t j = 0; j < local_index_.size(); ++j) {
     const int i = local_index_[j];
@@ -779,8 +765,8 @@ void FixCfdCoupling::gather_particles()
     rec[6] = v[i][2];
     rec[7] = radius[i];
     rec[8] = rmass[i];
-    const double *o = other_force_[i];
-    for (int a = 0; a < 3; ++a) rec[9 + a] = o[3] > 0 ? o[a] / o[3] - fluid_force_[i][a] : 0.0;
+    if (measure) non_fluid_force(i, &rec[9]);
+    else rec[9] = rec[10] = rec[11] = 0.0;
   }
   const int nprocs = comm->nprocs;
   counts_.assign(nprocs, 0);
@@ -864,6 +850,7 @@ bool FixCfdCoupling::gather_local_directly()
   const double *const *x = atom->x;
   const double *const *v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
+  const bool measure = measure_other_force();
   x_.resize(3 * static_cast<size_t>(n));
   v_.resize(3 * static_cast<size_t>(n));
   radius_.resize(n);
@@ -876,11 +863,12 @@ bool FixCfdCoupling::gather_local_directly()
     const int s = static_cast<int>(tag[i] - tmin);
     sorted_index_[j] = s;
     tags_[s] = tag[i];
-    const double *o = other_force_[i];
+    double other[3] = {0, 0, 0};
+    if (measure) non_fluid_force(i, other);
     for (int a = 0; a < 3; ++a) {
       x_[3 * s + a] = x[i][a];
       v_[3 * s + a] = v[i][a];
-      other_[3 * s + a] = o[3] > 0 ? o[a] / o[3] - fluid_force_[i][a] : 0.0;
+      other_[3 * s + a] = other[a];
     }
     radius_[s] = radius[i];
     mass_[s] = rmass[i];
@@ -965,6 +953,7 @@ void FixCfdCoupling::write_restart(FILE *fp)
                              static_cast<double>(last_fluid_step_),
                              static_cast<double>(nfluid_steps_),
                              static_cast<double>(nremap_requests_),
+                             interval_from_setup_ ? 1.0 : 0.0,
                              static_cast<double>(NumEntries)};
   buf.insert(buf.end(), vector_.begin(), vector_.end());
   buf.push_back(static_cast<double>(state.size()));
@@ -990,8 +979,9 @@ void FixCfdCoupling::restart(char *raw)
   last_fluid_step_ = static_cast<bigint>(buf[2]);
   nfluid_steps_ = static_cast<long>(buf[3]);
   nremap_requests_ = static_cast<long>(buf[4]);
-  const int nvec = static_cast<int>(buf[5]);
-  size_t m = 6;
+  interval_from_setup_ = buf[5] != 0;
+  const int nvec = static_cast<int>(buf[6]);
+  size_t m = 7;
   for (int k = 0; k < nvec && k < NumEntries; ++k) vector_[k] = buf[m + k];
   m += nvec;
   const size_t nstate = static_cast<size_t>(buf[m++]);
@@ -1027,7 +1017,7 @@ double FixCfdCoupling::memory_usage()
 void FixCfdCoupling::grow_arrays(int nmax)
 {
   memory->grow(fluid_force_, nmax, 3, "cfd/coupling:fluid_force");
-  memory->grow(other_force_, nmax, 4, "cfd/coupling:other_force");
+  memory->grow(start_v_, nmax, 4, "cfd/coupling:start_v");
   array_atom = fluid_force_;
 }
 
@@ -1036,13 +1026,13 @@ void FixCfdCoupling::copy_arrays(int i, int j, int)
   fluid_force_[j][0] = fluid_force_[i][0];
   fluid_force_[j][1] = fluid_force_[i][1];
   fluid_force_[j][2] = fluid_force_[i][2];
-  for (int a = 0; a < 4; ++a) other_force_[j][a] = other_force_[i][a];
+  for (int a = 0; a < 4; ++a) start_v_[j][a] = start_v_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
 {
   fluid_force_[i][0] = fluid_force_[i][1] = fluid_force_[i][2] = 0;
-  for (int a = 0; a < 4; ++a) other_force_[i][a] = 0;
+  for (int a = 0; a < 4; ++a) start_v_[i][a] = 0;
 }
 
 int FixCfdCoupling::pack_exchange(int i, double *buf)
@@ -1050,7 +1040,7 @@ int FixCfdCoupling::pack_exchange(int i, double *buf)
   buf[0] = fluid_force_[i][0];
   buf[1] = fluid_force_[i][1];
   buf[2] = fluid_force_[i][2];
-  for (int a = 0; a < 4; ++a) buf[3 + a] = other_force_[i][a];
+  for (int a = 0; a < 4; ++a) buf[3 + a] = start_v_[i][a];
   return 7;
 }
 
@@ -1059,7 +1049,7 @@ int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
   fluid_force_[nlocal][0] = buf[0];
   fluid_force_[nlocal][1] = buf[1];
   fluid_force_[nlocal][2] = buf[2];
-  for (int a = 0; a < 4; ++a) other_force_[nlocal][a] = buf[3 + a];
+  for (int a = 0; a < 4; ++a) start_v_[nlocal][a] = buf[3 + a];
   return 7;
 }
 
@@ -1069,7 +1059,7 @@ int FixCfdCoupling::pack_restart(int i, double *buf)
   buf[1] = fluid_force_[i][0];
   buf[2] = fluid_force_[i][1];
   buf[3] = fluid_force_[i][2];
-  for (int a = 0; a < 4; ++a) buf[4 + a] = other_force_[i][a];
+  for (int a = 0; a < 4; ++a) buf[4 + a] = start_v_[i][a];
   return 8;
 }
 
@@ -1082,7 +1072,7 @@ void FixCfdCoupling::unpack_restart(int nlocal, int nth)
   fluid_force_[nlocal][0] = extra[nlocal][m++];
   fluid_force_[nlocal][1] = extra[nlocal][m++];
   fluid_force_[nlocal][2] = extra[nlocal][m++];
-  for (int a = 0; a < 4; ++a) other_force_[nlocal][a] = extra[nlocal][m++];
+  for (int a = 0; a < 4; ++a) start_v_[nlocal][a] = extra[nlocal][m++];
 }
 
 int FixCfdCoupling::size_restart(int)

@@ -60,7 +60,6 @@ class FixCfdCoupling : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
-  void end_of_step() override;
   void post_run() override;
   double compute_vector(int) override;
 
@@ -99,9 +98,12 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::Coupler> coupler_;
   bool gravity_given_ = false;                   // 'gravity' keyword, else fix gravity
   bool frozen_ = false;                          // 'frozen yes': the DEM holds the group fixed
-  // The interval-mean drag on mobile particles needs the non-fluid force of each interval.
+  // The interval-mean drag on mobile particles needs the non-fluid force of each interval,
+  // measured from the particles' velocity change (non_fluid_force).
   bool measure_other_force() const;
-  bool sum_in_post_force_ = false;               // no later fix has post_force: sum f there
+  void non_fluid_force(int i, double out[3]) const;
+  void interval_start();
+  bool interval_from_setup_ = false;             // that fluid step ran in setup (full-step v)
   bool in_setup_ = false;
   bool frozen_warned_ = false;
   std::array<std::string, 6> inlet_variable_;    // per face: name of an equal-style variable
@@ -112,10 +114,9 @@ class FixCfdCoupling : public Fix {
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
   double **fluid_force_ = nullptr;               // per-atom force of the last fluid step (N)
-  // Per atom: sum over the DEM steps since the last fluid step of the whole force f at
-  // end_of_step (N) and the number of steps summed; the mean minus fluid_force_ is the
-  // non-fluid force of the interval.
-  double **other_force_ = nullptr;
+  // Per atom: velocity at the last fluid step (3, m/s) and 1 if the atom was in the group
+  // then (0: created since, no interval to measure).
+  double **start_v_ = nullptr;
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved

@@ -79,10 +79,9 @@ TEST(FixCfdCouplingHeld, SetforceBeforeTheFixLeavesTheBedFree)
 }
 
 // A restart in the middle of a coupling interval (step 25, every 10) of a spring-held bed: the
-// per-atom sums of the non-fluid force (which vary every step here) go into the restart file,
-// so the continuation is bit-identical. Without them the inlet pressure at step 30 differs
-// (measured 1359.80 vs 1345.53 Pa with the sums zeroed on read).
-TEST(FixCfdCouplingHeld, MidIntervalRestartKeepsTheForceSums)
+// per-atom velocities at the start of the interval, from which the non-fluid force of the
+// interval is measured, go into the restart file, so the continuation is bit-identical.
+TEST(FixCfdCouplingHeld, MidIntervalRestartKeepsTheIntervalStart)
 {
   const std::string dir = cfddem_test::make_temp_dir("cfd_held_restart_");
   const std::string restart = dir + "/held.restart";
@@ -119,11 +118,10 @@ TEST(FixCfdCouplingHeld, MidIntervalRestartKeepsTheForceSums)
   EXPECT_GT(straight.back(), 1000);
 }
 
-// The non-fluid force is summed in post_force when no later fix changes f there (spring/self
-// before the coupling fix), else at end_of_step (spring/self after it). Both must give the same
-// interval means: the inlet pressure histories agree to round-off (the only difference is the
-// order in which the two forces are added to f).
-TEST(FixCfdCouplingHeld, NonFluidForceIsTheSameWhereverItIsSummed)
+// The non-fluid force is measured from the velocity change over the interval, so the order of
+// the fixes does not matter: a spring/self before or after the coupling fix gives the same
+// inlet pressure history to round-off (the forces are added to f in a different order).
+TEST(FixCfdCouplingHeld, NonFluidForceDoesNotDependOnTheFixOrder)
 {
   auto history = [](const std::string &before, const std::string &after) {
     LammpsInstance lmp;
@@ -137,10 +135,21 @@ TEST(FixCfdCouplingHeld, NonFluidForceIsTheSameWhereverItIsSummed)
     return p;
   };
   const std::string spring = "fix hold all spring/self 2000\n";
-  const std::vector<double> in_post_force = history(spring, "");
-  const std::vector<double> at_end_of_step = history("", spring);
-  ASSERT_EQ(in_post_force.size(), at_end_of_step.size());
-  for (size_t k = 0; k < in_post_force.size(); ++k)
-    EXPECT_NEAR(in_post_force[k], at_end_of_step[k], 1e-9 * std::fabs(at_end_of_step[k])) << "row " << k;
-  EXPECT_GT(at_end_of_step.back(), 500);
+  const std::vector<double> before = history(spring, "");
+  const std::vector<double> after = history("", spring);
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t k = 0; k < before.size(); ++k)
+    EXPECT_NEAR(before[k], after[k], 1e-9 * std::fabs(after[k])) << "row " << k;
+  EXPECT_GT(after.back(), 500);
+}
+
+// A bed that no fix integrates (frozen no, no fix nve) does not move: its velocity does not
+// change, so the measured non-fluid force is minus the fluid force (held) and the drag is the
+// full beta: the inlet pressure is the frozen bed's.
+TEST(FixCfdCouplingHeld, BedWithoutTimeIntegrationIsHeld)
+{
+  const double frozen = inlet_pressure("", true, "", 400);
+  const double unintegrated = inlet_pressure("", false, "", 400);
+  std::printf("inlet pressure: frozen yes %.8g Pa, not integrated (frozen no) %.8g Pa\n", frozen, unintegrated);
+  EXPECT_NEAR(unintegrated / frozen, 1.0, 1e-6);
 }
