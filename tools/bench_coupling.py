@@ -5,7 +5,8 @@ The scene is the paper's one-layer cell: 45000 spheres of 2 mm on a square latti
 0.6 x 0.3 x 0.002 m (--scale 1), every lattice neighbour in contact (diameter 2.01 mm on a
 2 mm lattice) and bonded at setup with the paper's Table 1 material (pair gran/jkr/bond,
 `pair_modify bond/form yes`; --pair granular for LAMMPS's own style, unbonded), z motion
-suppressed, reflecting side walls; the fluid grid has cells of about 3 diameters and one
+suppressed, reflecting side walls, a light viscous damping (fix viscous 0.01 in both runs,
+so that the DEM-only lattice stays at rest as the fluid keeps the coupled one); the fluid grid has cells of about 3 diameters and one
 cell across the gap, the fluid advances every 10 DEM steps (dt 1e-5 s). The inlet is the
 wellbore mouth (y in [0.125, 0.175] m times scale on xhi), outlets on xlo, ylo, yhi. The DEM
 is the same in both runs (a bonded bed computes every bonded pair whether the fluid pushes
@@ -51,6 +52,10 @@ def scene(scale, warmup, steps, fix_args, pair="gran/jkr/bond"):
         "neighbor 0.0002 bin", "neigh_modify delay 0", "timestep 1e-5",
         "fix move all nve/sphere", "fix flat all setforce NULL NULL 0.0",
         "fix box all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE",
+        # Light damping in both runs: without it the bonded square lattice drifts (kinetic
+        # energy grows, 5 neighbour-list builds in 600 steps) while the fluid holds the coupled
+        # one still, and the DEM work would differ between the two runs.
+        "fix calm all viscous 0.01",
     ]
     if pair == "gran/jkr/bond":
         lines.append("pair_modify bond/form yes")
