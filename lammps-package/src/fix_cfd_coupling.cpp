@@ -31,6 +31,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -172,6 +173,39 @@ void FixCfdCoupling::parse(int narg, char **arg)
     const double v = number(keyword, text, what);
     if (v <= 0) config_error(keyword, fmt::format("{} must be > 0, got {}", what, text));
     return v;
+  };
+  // Optional "tol T" and "maxiter M" pairs after word `first` of a keyword (solver, momentum,
+  // picard); returns the words used. tol_zero: T = 0 allowed ([0, 1) instead of (0, 1)).
+  auto tol_maxiter = [&](const char *keyword, int first, bool tol_zero, int maxiter_max, double &tol, int &maxiter) {
+    int used = first;
+    while (iarg + 1 + used < narg) {
+      const std::string opt = arg[iarg + 1 + used];
+      if (opt == "tol") {
+        const char *t = value(keyword, used + 1, "tol T");
+        if (tol_zero) {
+          const double v = utils::is_double(t) ? std::atof(t) : -1;
+          if (!(v >= 0 && v < 1)) config_error(keyword, fmt::format("tol T must be in [0, 1), got '{}'", t));
+          tol = v;
+        } else {
+          const double v = positive(keyword, t, "tol T");
+          if (v >= 1) config_error(keyword, fmt::format("tol T must be in (0, 1), got {}", v));
+          tol = v;
+        }
+      } else if (opt == "maxiter") {
+        const char *t = value(keyword, used + 1, "maxiter M");
+        const bool ok = utils::is_integer(t) && std::atoi(t) >= 1 && std::atoi(t) <= maxiter_max;
+        if (!ok && maxiter_max == INT_MAX)
+          config_error(keyword, fmt::format("maxiter M must be an integer >= 1, got '{}'", t));
+        if (!ok)
+          config_error(keyword, fmt::format("maxiter M (passes per fluid step) must be an integer in [1, {}], got '{}'",
+                                            maxiter_max, t));
+        maxiter = std::atoi(t);
+      } else {
+        break;
+      }
+      used += 2;
+    }
+    return used;
   };
   auto face_of = [&](const char *keyword, const char *text) {
     cfddem::Face f;
@@ -345,63 +379,13 @@ void FixCfdCoupling::parse(int narg, char **arg)
       if (std::find(names.begin(), names.end(), name) == names.end())
         config_error(kw, fmt::format("unknown solver '{}' (use {})", name, cfddem::join_names(names)));
       cfg.solver = name;
-      int used = 1;
-      while (iarg + 1 + used < narg) {
-        const std::string opt = arg[iarg + 1 + used];
-        if (opt == "tol") {
-          const double tol = positive(kw, value(kw, used + 1, "tol T"), "tol T");
-          if (tol >= 1) config_error(kw, fmt::format("tol T must be in (0, 1), got {}", tol));
-          cfg.solver_options.tol = tol;
-        } else if (opt == "maxiter") {
-          const char *t = value(kw, used + 1, "maxiter M");
-          if (!utils::is_integer(t) || std::atoi(t) < 1)
-            config_error(kw, fmt::format("maxiter M must be an integer >= 1, got '{}'", t));
-          cfg.solver_options.maxiter = std::atoi(t);
-        } else {
-          break;
-        }
-        used += 2;
-      }
-      iarg += 1 + used;
+      iarg += 1 + tol_maxiter(kw, 1, false, INT_MAX, cfg.solver_options.tol, cfg.solver_options.maxiter);
     } else if (std::strcmp(kw, "momentum") == 0) {
-      int used = 0;
-      while (iarg + 1 + used < narg) {
-        const std::string opt = arg[iarg + 1 + used];
-        if (opt == "tol") {
-          const double tol = positive(kw, value(kw, used + 1, "tol T"), "tol T");
-          if (tol >= 1) config_error(kw, fmt::format("tol T must be in (0, 1), got {}", tol));
-          cfg.momentum_tol = tol;
-        } else if (opt == "maxiter") {
-          const char *t = value(kw, used + 1, "maxiter M");
-          if (!utils::is_integer(t) || std::atoi(t) < 1)
-            config_error(kw, fmt::format("maxiter M must be an integer >= 1, got '{}'", t));
-          cfg.momentum_maxiter = std::atoi(t);
-        } else {
-          break;
-        }
-        used += 2;
-      }
+      const int used = tol_maxiter(kw, 0, false, INT_MAX, cfg.momentum_tol, cfg.momentum_maxiter);
       if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
       iarg += 1 + used;
     } else if (std::strcmp(kw, "picard") == 0) {
-      int used = 0;
-      while (iarg + 1 + used < narg) {
-        const std::string opt = arg[iarg + 1 + used];
-        if (opt == "tol") {
-          const char *t = value(kw, used + 1, "tol T");
-          const double tol = utils::is_double(t) ? std::atof(t) : -1;
-          if (!(tol >= 0 && tol < 1)) config_error(kw, fmt::format("tol T must be in [0, 1), got '{}'", t));
-          cfg.picard_tol = tol;
-        } else if (opt == "maxiter") {
-          const char *t = value(kw, used + 1, "maxiter M");
-          if (!utils::is_integer(t) || std::atoi(t) < 1 || std::atoi(t) > 20)
-            config_error(kw, fmt::format("maxiter M (passes per fluid step) must be an integer in [1, 20], got '{}'", t));
-          cfg.picard_passes = std::atoi(t);
-        } else {
-          break;
-        }
-        used += 2;
-      }
+      const int used = tol_maxiter(kw, 0, true, 20, cfg.picard_tol, cfg.picard_passes);
       if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
       iarg += 1 + used;
     } else if (std::strcmp(kw, "vtk") == 0) {

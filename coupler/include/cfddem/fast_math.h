@@ -55,24 +55,32 @@ constexpr double kLn2Lo = 1.90821492927058770002e-10;    // ln 2 - kLn2Hi
 constexpr double kInvLn2 = 1.44269504088896338700e+00;
 constexpr double kRoundShift = 6755399441055744.0;        // 1.5 2^52: x + shift rounds x to an integer
 
-// e^r for |r| <= 0.35: Taylor polynomial to degree 13 (Horner).
-inline double exp_reduced(double r)
+// 1/k! for k = 0..17 (each factorial is exact in double, so each entry is correctly rounded).
+struct InverseFactorials {
+  double v[18];
+  constexpr InverseFactorials() : v()
+  {
+    double f = 1;
+    for (int k = 0; k < 18; ++k) {
+      if (k > 0) f *= k;
+      v[k] = 1.0 / f;
+    }
+  }
+};
+constexpr InverseFactorials kInvFactorial{};
+
+// x^2/2! + x^3/3! + ... + x^N/N!, Horner from the highest term: the Taylor tail of e^x
+// after 1 + x (exp_reduced, expm1).
+template <int N> inline double exp_tail(double x)
 {
-  double p = 1.0 / 6227020800.0;    // 1/13!
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  return p * r + 1.0;
+  static_assert(N >= 2 && N < 18, "exp_tail: degree 2 to 17");
+  double p = kInvFactorial.v[N];
+  for (int k = N - 1; k >= 2; --k) p = p * x + kInvFactorial.v[k];
+  return (p * x) * x;
 }
+
+// e^r for |r| <= 0.35: the Taylor polynomial to degree 13.
+inline double exp_reduced(double r) { return 1.0 + (r + exp_tail<13>(r)); }
 
 inline double exp(double x)
 {
@@ -89,23 +97,7 @@ inline double exp(double x)
 inline double expm1(double x)
 {
   // Taylor polynomial of e^x - 1 to degree 17 for |x| < 0.5 (truncation < 1e-21 relative).
-  double p = 1.0 / 355687428096000.0;    // 1/17!
-  p = p * x + 1.0 / 20922789888000.0;
-  p = p * x + 1.0 / 1307674368000.0;
-  p = p * x + 1.0 / 87178291200.0;
-  p = p * x + 1.0 / 6227020800.0;
-  p = p * x + 1.0 / 479001600.0;
-  p = p * x + 1.0 / 39916800.0;
-  p = p * x + 1.0 / 3628800.0;
-  p = p * x + 1.0 / 362880.0;
-  p = p * x + 1.0 / 40320.0;
-  p = p * x + 1.0 / 5040.0;
-  p = p * x + 1.0 / 720.0;
-  p = p * x + 1.0 / 120.0;
-  p = p * x + 1.0 / 24.0;
-  p = p * x + 1.0 / 6.0;
-  p = p * x + 0.5;
-  const double small = (p * x) * x + x;
+  const double small = x + exp_tail<17>(x);
   const double large = fastmath::exp(x) - 1.0;
   return (x > -0.5 && x < 0.5) ? small : large;
 }
