@@ -9,6 +9,17 @@
 #include <cmath>
 #include <type_traits>
 
+// The DFT-row application (twiddles, sweeps, loads and stores) is compiled for AVX2 and for
+// the baseline where the compiler supports it, the loader picking the one the CPU runs (as the
+// drag kernels do): the complex twiddles vectorise poorly in two lanes. No FMA in either, so
+// both do the same IEEE operations.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__) && \
+    !defined(CFDDEM_NO_CLONES)
+#define CFDDEM_FFT_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CFDDEM_FFT_ROW_CLONES
+#endif
+
 namespace cfddem {
 
 namespace {
@@ -112,12 +123,7 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
     const bool sine = forward_[0] == FFTW_RODFT10 || forward_[0] == FFTW_RODFT11;
     // A DST is the DCT of the alternating-sign row with the modes reversed: slot k holds mode n-1-k.
     if (sine) std::reverse(eig[0].begin(), eig[0].end());
-    row_order_.resize(n);
-    row_sign_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      row_sign_[i] = sine && i % 2 == 1 ? -1.0 : 1.0;
-      row_order_[i] = rows_ == RowKind::HalfWave ? (i % 2 == 0 ? i / 2 : n - 1 - i / 2) : i;
-    }
+    odd_sign_ = sine ? -1.0 : 1.0;
     if (rows_ == RowKind::HalfWave) {
       for (int k = 0; k <= n / 2; ++k) twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * k / (2.0 * n)));
     } else {
@@ -226,82 +232,166 @@ FftPoisson::~FftPoisson()
   if (single_spectrum_ != nullptr) fftwf_free(single_spectrum_);
 }
 
-template <class Real> void FftPoisson::transform_rows(Real *buf, bool forward)
+template <class Real, class In, class Out>
+CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, double factor, In &&input, Out &&output)
 {
-  std::complex<Real> *spectrum = nullptr;
-  const std::complex<Real> *ta = nullptr, *tb = nullptr;
+  std::complex<Real> *spectrum_c = nullptr;
+  const std::complex<Real> *ta_c = nullptr, *tb_c = nullptr;
   if constexpr (std::is_same<Real, double>::value) {
-    spectrum = spectrum_;
-    ta = twiddle_a_.data();
-    tb = twiddle_b_.data();
+    spectrum_c = spectrum_;
+    ta_c = twiddle_a_.data();
+    tb_c = twiddle_b_.data();
   } else {
-    spectrum = single_spectrum_;
-    ta = single_twiddle_a_.data();
-    tb = single_twiddle_b_.data();
+    spectrum_c = single_spectrum_;
+    ta_c = single_twiddle_a_.data();
+    tb_c = single_twiddle_b_.data();
   }
+  // Complex values as (re, im) pairs of Real.
+  Real *spectrum = reinterpret_cast<Real *>(spectrum_c);
+  const Real *ta = reinterpret_cast<const Real *>(ta_c), *tb = reinterpret_cast<const Real *>(tb_c);
   const int n = row_length_;
-  if (rows_ == RowKind::HalfWave) {
-    // Row y (slots k = 0 .. n-1) <-> spectrum V (k = 0 .. n/2) of the permuted row v:
-    // y_k = 2 Re(w_k V_k), y_{n-k} = -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}; back,
-    // V_k = conj(w_k) (y_k - i y_{n-k}) (y_n = 0), and the c2r then gives 2n v.
-    const int h = n / 2 + 1, top = (n - 1) / 2;
-    if (forward) execute(forward_plan(buf));
-    for (int m = 0; m < lines_; ++m) {
-      Real *y = buf + static_cast<std::size_t>(n) * m;
-      Real *v = reinterpret_cast<Real *>(spectrum + static_cast<std::size_t>(h) * m);    // re, im pairs
-      const Real *w = reinterpret_cast<const Real *>(ta);
-      if (forward) {
-        y[0] = 2 * v[0];
-        for (int k = 1; k <= top; ++k) {
-          Real re, im;
-          multiply(w[2 * k], w[2 * k + 1], v[2 * k], v[2 * k + 1], re, im);
-          y[k] = 2 * re;
-          y[n - k] = -2 * im;
-        }
-        if (n % 2 == 0) {
-          Real re, im;
-          multiply(w[n], w[n + 1], v[n], v[n + 1], re, im);
-          y[n / 2] = 2 * re;
-        }
-      } else {
-        v[0] = y[0];
-        v[1] = 0;
-        for (int k = 1; k <= top; ++k) multiply(w[2 * k], -w[2 * k + 1], y[k], -y[n - k], v[2 * k], v[2 * k + 1]);
-        if (n % 2 == 0) multiply(w[n], -w[n + 1], y[n / 2], -y[n / 2], v[n], v[n + 1]);
+  const std::size_t len = n, P = plane_;
+  const bool half_wave = rows_ == RowKind::HalfWave;
+  // Complex values per row of the spectrum: n/2 + 1 (r2c) or n/2 (quarter-wave DFT).
+  const std::size_t h = half_wave ? n / 2 + 1 : n / 2;
+  const int top = (n - 1) / 2;
+  const double odd_sign = odd_sign_;
+  const Real scale = static_cast<Real>(factor), a = static_cast<Real>(offdiag_);
+
+  // 1. Rows in their DFT form: half-wave, the even/odd order into buf for the r2c;
+  //    quarter-wave, t_j = (x_{2j} + i x_{n-1-2j}) a_j straight into the spectrum.
+  for (int m = 0; m < lines_; ++m) {
+    const std::size_t row = len * m;
+    if (half_wave) {
+      // v_j = x_{2j}, v_{n-1-j} = x_{2j+1}.
+      Real *v = buf + row;
+      for (std::size_t j = 0; 2 * j < len; ++j) v[j] = static_cast<Real>(input(row + 2 * j));
+      for (std::size_t j = 0; 2 * j + 1 < len; ++j) v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
+    } else {
+      Real *t = spectrum + 2 * h * m;
+      for (std::size_t j = 0; j < h; ++j) {
+        const std::size_t e = 2 * j, o = len - 1 - 2 * j;
+        // n even: e is even, o odd.
+        multiply(static_cast<Real>(input(row + e)), static_cast<Real>(odd_sign * input(row + o)), ta[2 * j],
+                 ta[2 * j + 1], t[2 * j], t[2 * j + 1]);
       }
     }
-    if (!forward) execute(inverse_plan(buf));
-    return;
   }
-  // Quarter-wave (DCT-IV, n even): t_j = (x_{2j} + i x_{n-1-2j}) a_j, T = DFT_{n/2}(t),
-  // u_q = T_q b_q; y_{2q} = 2 Re u_q, y_{n-1-2q} = -2 Im u_q. Applied twice: 2n x.
-  const int h = n / 2;
-  for (int m = 0; m < lines_; ++m) {
-    const Real *x = buf + static_cast<std::size_t>(n) * m;
-    Real *t = reinterpret_cast<Real *>(spectrum + static_cast<std::size_t>(h) * m);
-    const Real *a = reinterpret_cast<const Real *>(ta);
-    for (int j = 0; j < h; ++j) multiply(x[2 * j], x[n - 1 - 2 * j], a[2 * j], a[2 * j + 1], t[2 * j], t[2 * j + 1]);
+  execute(forward_plan(buf));
+
+  // Spectrum row m -> transformed row y (slots 0 .. n-1). Half-wave: y_k = 2 Re(w_k V_k),
+  // y_{n-k} = -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}. Quarter-wave: u_q = T_q b_q,
+  // y_{2q} = 2 Re u_q, y_{n-1-2q} = -2 Im u_q.
+  auto spectrum_to_row = [&](const Real *v, Real *y) {
+    if (half_wave) {
+      y[0] = 2 * v[0];
+      for (int k = 1; k <= top; ++k) {
+        Real re, im;
+        multiply(ta[2 * k], ta[2 * k + 1], v[2 * k], v[2 * k + 1], re, im);
+        y[k] = 2 * re;
+        y[n - k] = -2 * im;
+      }
+      if (n % 2 == 0) {
+        Real re, im;
+        multiply(ta[n], ta[n + 1], v[n], v[n + 1], re, im);
+        y[n / 2] = 2 * re;
+      }
+    } else {
+      for (std::size_t q = 0; q < h; ++q) {
+        Real re, im;
+        multiply(v[2 * q], v[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
+        y[2 * q] = 2 * re;
+        y[len - 1 - 2 * q] = -2 * im;
+      }
+    }
+  };
+  // Transformed row y -> spectrum row for the inverse. Half-wave: V_k = conj(w_k)(y_k - i y_{n-k})
+  // (y_n = 0), the c2r then gives 2n times the even/odd row. Quarter-wave: the forward step again
+  // (the DCT-IV applied twice is 2n times the identity).
+  auto row_to_spectrum = [&](const Real *y, Real *v) {
+    if (half_wave) {
+      v[0] = y[0];
+      v[1] = 0;
+      for (int k = 1; k <= top; ++k) multiply(ta[2 * k], -ta[2 * k + 1], y[k], -y[n - k], v[2 * k], v[2 * k + 1]);
+      if (n % 2 == 0) multiply(ta[n], -ta[n + 1], y[n / 2], -y[n / 2], v[n], v[n + 1]);
+    } else {
+      for (std::size_t j = 0; j < h; ++j)
+        multiply(y[2 * j], y[len - 1 - 2 * j], ta[2 * j], ta[2 * j + 1], v[2 * j], v[2 * j + 1]);
+    }
+  };
+
+  // 2. Thomas forward sweep along the lines, each row first made from its spectrum (in cache).
+  //    All-Neumann (half-wave only): the constant mode's right-hand side, slot 0 of every row,
+  //    y_0 = 2 Re V_0, loses its mean first.
+  Real dc_shift = 0;
+  if (singular_) {
+    double mean = 0;
+    for (int m = 0; m < lines_; ++m) mean += 2 * spectrum[2 * h * m];
+    dc_shift = static_cast<Real>(mean / lines_);
   }
-  execute(forward ? forward_plan(buf) : inverse_plan(buf));
   for (int m = 0; m < lines_; ++m) {
-    Real *y = buf + static_cast<std::size_t>(n) * m;
-    const Real *t = reinterpret_cast<const Real *>(spectrum + static_cast<std::size_t>(h) * m);
-    const Real *b = reinterpret_cast<const Real *>(tb);
-    for (int q = 0; q < h; ++q) {
-      Real re, im;
-      multiply(t[2 * q], t[2 * q + 1], b[2 * q], b[2 * q + 1], re, im);
-      y[2 * q] = 2 * re;
-      y[n - 1 - 2 * q] = -2 * im;
+    Real *y = buf + P * m;
+    const Real *fm = f + P * m;
+    spectrum_to_row(spectrum + 2 * h * m, y);
+    y[0] -= dc_shift;
+    if (m == 0) {
+      for (std::size_t q = 0; q < P; ++q) y[q] *= scale * fm[q];
+    } else {
+      const Real *yp = y - P;
+      for (std::size_t q = 0; q < P; ++q) y[q] = (scale * y[q] - a * yp[q]) * fm[q];
     }
   }
+  // The constant mode's line (slot 0, all-Neumann): back-substituted alone first so that its
+  // mean can be removed as each row is finished below.
+  std::vector<Real> &line0 = constant_line<Real>();
+  if (singular_) {
+    line0.resize(lines_);
+    double mean = 0;
+    for (int m = lines_ - 1; m >= 0; --m) {
+      line0[m] = buf[P * m] - (m < lines_ - 1 ? a * f[P * m] * line0[m + 1] : Real(0));
+      mean += line0[m];
+    }
+    const Real shift = static_cast<Real>(mean / lines_);
+    for (Real &v : line0) v -= shift;
+  }
+  // 3. Back-substitution, each finished row turned into its inverse spectrum (in cache).
+  for (int m = lines_ - 1; m >= 0; --m) {
+    Real *u = buf + P * m;
+    if (m < lines_ - 1) {
+      const Real *un = u + P, *fm = f + P * m;
+      for (std::size_t q = 0; q < P; ++q) u[q] -= a * fm[q] * un[q];
+    }
+    if (singular_) u[0] = line0[m];
+    row_to_spectrum(u, spectrum + 2 * h * m);
+  }
+  execute(inverse_plan(buf));
+
+  // 4. Back to natural order (half-wave: from buf after the c2r; quarter-wave: the last
+  //    post-twiddle, from the spectrum), into z with r.z.
+  double rz = 0;
+  for (int m = 0; m < lines_; ++m) {
+    const std::size_t row = len * m;
+    if (half_wave) {
+      const Real *v = buf + row;
+      rz += solver_detail::blocked_sum((len + 1) / 2, [&](std::size_t j) { return output(row + 2 * j, v[j]); });
+      rz += solver_detail::blocked_sum(
+          len / 2, [&](std::size_t j) { return output(row + 2 * j + 1, odd_sign * v[len - 1 - j]); });
+    } else {
+      const Real *t = spectrum + 2 * h * m;
+      rz += solver_detail::blocked_sum(h, [&](std::size_t q) {
+        Real re, im;
+        multiply(t[2 * q], t[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
+        const std::size_t e = 2 * q, o = len - 1 - 2 * q;
+        return output(row + e, 2 * re) + output(row + o, odd_sign * (-2 * im));
+      });
+    }
+  }
+  return rz;
 }
 
 template <class Real> void FftPoisson::solve_in_buffer(Real *buf, const Real *f, double factor)
 {
-  if (dft_rows())
-    transform_rows(buf, true);
-  else
-    execute(forward_plan(buf));
+  execute(forward_plan(buf));
   const Real scale = static_cast<Real>(factor);
   if (mode_ == Mode::Transform) {
     for (std::size_t c = 0; c < cells_; ++c) buf[c] *= scale * f[c];
@@ -331,10 +421,7 @@ template <class Real> void FftPoisson::solve_in_buffer(Real *buf, const Real *f,
     }
     if (singular_) remove_line_mean();
   }
-  if (dft_rows())
-    transform_rows(buf, false);
-  else
-    execute(inverse_plan(buf));
+  execute(inverse_plan(buf));
 }
 
 template <class Real>
@@ -355,31 +442,29 @@ double FftPoisson::apply_impl(Real *buf, const Real *f, const double *scale, con
     inner = 1.0;
     outer = factor / to_unit;
   }
-  auto input = [&](std::size_t c) { return scale ? to_unit * scale[c] * r[c] : to_unit * r[c]; };
-  // z_c from the buffer value v; returns r_c z_c.
+  // input(c): the value the float or double stage starts from; output(c, v): z_c from the
+  // stage's value v, returning r_c z_c. Separate lambdas per case keep the loops branch-free.
+  auto input = [&](std::size_t c) { return to_unit * scale[c] * r[c]; };
   auto output = [&](std::size_t c, double v) {
-    z[c] = scale ? scale[c] * (outer * v) : outer * v;
+    z[c] = scale[c] * (outer * v);
     return r[c] * z[c];
   };
-  if (dft_rows()) {
-    // Each row in the order and with the signs of its DFT form (load), and back (store).
-    const std::size_t len = row_length_;
-    const int *order = row_order_.data();
-    const double *sign = row_sign_.data();
-    for (std::size_t row = 0; row < n; row += len)
-      for (std::size_t i = 0; i < len; ++i) buf[row + order[i]] = static_cast<Real>(sign[i] * input(row + i));
-    solve_in_buffer(buf, f, inner);
-    double rz = 0;
-    for (std::size_t row = 0; row < n; row += len)
-      rz += blocked_sum(len, [&](std::size_t i) { return output(row + i, sign[i] * buf[row + order[i]]); });
-    return rz;
-  }
-  if (scale || to_unit != 1.0)
+  auto input_unscaled = [&](std::size_t c) { return to_unit * r[c]; };
+  auto output_unscaled = [&](std::size_t c, double v) {
+    z[c] = outer * v;
+    return r[c] * z[c];
+  };
+  if (dft_rows())
+    return scale ? solve_rows(buf, f, inner, input, output) : solve_rows(buf, f, inner, input_unscaled, output_unscaled);
+  if (scale)
     for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(input(c));
+  else if (to_unit != 1.0)
+    for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(input_unscaled(c));
   else
     for (std::size_t c = 0; c < n; ++c) buf[c] = static_cast<Real>(r[c]);
   solve_in_buffer(buf, f, inner);
-  if (scale || outer != 1.0) return blocked_sum(n, [&](std::size_t c) { return output(c, buf[c]); });
+  if (scale) return blocked_sum(n, [&](std::size_t c) { return output(c, buf[c]); });
+  if (outer != 1.0) return blocked_sum(n, [&](std::size_t c) { return output_unscaled(c, buf[c]); });
   return blocked_sum(n, [&](std::size_t c) {
     z[c] = buf[c];
     return r[c] * z[c];

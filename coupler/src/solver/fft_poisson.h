@@ -81,10 +81,12 @@ class FftPoisson {
   // z = scale_out L^-1 (scale_in r) * factor (scales may be null: 1); returns r.z.
   template <class Real>
   double apply_impl(Real *buffer, const Real *factors, const double *scale, const double *r, double *z, double factor);
-  // Transforms::Dft: forward or inverse row transform of buffer (in place; complex scratch).
-  template <class Real> void transform_rows(Real *buffer, bool forward);
-  // Row order and signs of the input (load) and output (store) of the DFT-row path.
-  template <class Real, class In> void load_rows(Real *buffer, In &&in) const;
+  // Transforms::Dft: the whole application with DFT rows, each pass over the grid fused with
+  // its neighbours (load with the first twiddle, twiddle with each Thomas sweep, the last
+  // twiddle with the store). input(c): the scaled r_c; output(c, v) stores z_c, returns r_c z_c.
+  template <class Real, class In, class Out>
+  double solve_rows(Real *buffer, const Real *factors, double factor, In &&input, Out &&output);
+  template <class Real> std::vector<Real> &constant_line();
   void execute(fftw_plan plan) { fftw_execute(plan); }
   void execute(fftwf_plan plan) { fftwf_execute(plan); }
   fftw_plan forward_plan(double *) const { return forward_plan_; }
@@ -98,14 +100,16 @@ class FftPoisson {
   Precision precision_;
   RowKind rows_ = RowKind::None;
   int row_length_ = 0;                   // n of the transformed axis (DFT rows)
-  std::vector<int> row_order_;           // DFT rows: buffer slot of row sample i
-  std::vector<double> row_sign_;         // DFT rows: +1, or -1 for the odd samples of a DST
+  double odd_sign_ = 1;                  // DFT rows: -1 for a DST (its odd samples change sign)
   // DFT rows: twiddles e^{-i pi k / (2n)} (half-wave), or before e^{-i pi (4j+1)/(4n)} and
   // after e^{-i pi q / n} (quarter-wave); single_* their float rounding.
   std::vector<std::complex<double>> twiddle_a_, twiddle_b_;
   std::vector<std::complex<float>> single_twiddle_a_, single_twiddle_b_;
   std::complex<double> *spectrum_ = nullptr;       // DFT rows: fftw_malloc'd complex scratch
   std::complex<float> *single_spectrum_ = nullptr;
+  // DFT rows, all-Neumann: the constant mode's line, solved ahead of the other modes.
+  std::vector<double> constant_line_;
+  std::vector<float> single_constant_line_;
   bool singular_ = false;
   int transformed_ = 0;
   std::size_t cells_ = 0;
@@ -124,6 +128,9 @@ class FftPoisson {
   std::vector<float> single_factors_;
   fftw_r2r_kind forward_[3]{}, inverse_[3]{};
 };
+
+template <> inline std::vector<double> &FftPoisson::constant_line<double>() { return constant_line_; }
+template <> inline std::vector<float> &FftPoisson::constant_line<float>() { return single_constant_line_; }
 
 }    // namespace cfddem
 
