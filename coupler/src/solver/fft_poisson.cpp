@@ -121,8 +121,24 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
   if (rows_ != RowKind::None) {
     const int n = row_length_ = g.n[0];
     const bool sine = forward_[0] == FFTW_RODFT10 || forward_[0] == FFTW_RODFT11;
-    // A DST is the DCT of the alternating-sign row with the modes reversed: slot k holds mode n-1-k.
+    // A DST is the DCT of the alternating-sign row with the modes reversed: DCT index k is
+    // mode n-1-k.
     if (sine) std::reverse(eig[0].begin(), eig[0].end());
+    // Slots of a transformed row, in the order the twiddles write them (contiguous, so they
+    // vectorise): half-wave, the real parts k = 0 .. n/2, then the imaginary parts k = 1 ..
+    // (n-1)/2 standing for DCT index n-k; quarter-wave, the real parts (index 2q), then the
+    // imaginary ones (index n-1-2q).
+    std::vector<double> by_slot(n);
+    if (rows_ == RowKind::HalfWave) {
+      for (int k = 0; k <= n / 2; ++k) by_slot[k] = eig[0][k];
+      for (int k = 1; k <= (n - 1) / 2; ++k) by_slot[n / 2 + k] = eig[0][n - k];
+    } else {
+      for (int q = 0; q < n / 2; ++q) {
+        by_slot[q] = eig[0][2 * q];
+        by_slot[n / 2 + q] = eig[0][n - 1 - 2 * q];
+      }
+    }
+    eig[0] = by_slot;
     odd_sign_ = sine ? -1.0 : 1.0;
     if (rows_ == RowKind::HalfWave) {
       for (int k = 0; k <= n / 2; ++k) twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * k / (2.0 * n)));
@@ -279,17 +295,18 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
   }
   execute(forward_plan(buf));
 
-  // Spectrum row m -> transformed row y (slots 0 .. n-1). Half-wave: y_k = 2 Re(w_k V_k),
-  // y_{n-k} = -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}. Quarter-wave: u_q = T_q b_q,
-  // y_{2q} = 2 Re u_q, y_{n-1-2q} = -2 Im u_q.
+  // Spectrum row m -> transformed row y, by slot (constructor). Half-wave: DCT-II index k is
+  // 2 Re(w_k V_k) and index n-k is -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}. Quarter-wave:
+  // u_q = T_q b_q; index 2q is 2 Re u_q, index n-1-2q is -2 Im u_q.
   auto spectrum_to_row = [&](const Real *v, Real *y) {
     if (half_wave) {
       y[0] = 2 * v[0];
+      Real *y_im = y + n / 2;    // slot n/2 + k: the imaginary part of frequency k
       for (int k = 1; k <= top; ++k) {
         Real re, im;
         multiply(ta[2 * k], ta[2 * k + 1], v[2 * k], v[2 * k + 1], re, im);
         y[k] = 2 * re;
-        y[n - k] = -2 * im;
+        y_im[k] = -2 * im;
       }
       if (n % 2 == 0) {
         Real re, im;
@@ -300,23 +317,23 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       for (std::size_t q = 0; q < h; ++q) {
         Real re, im;
         multiply(v[2 * q], v[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
-        y[2 * q] = 2 * re;
-        y[len - 1 - 2 * q] = -2 * im;
+        y[q] = 2 * re;
+        y[h + q] = -2 * im;
       }
     }
   };
-  // Transformed row y -> spectrum row for the inverse. Half-wave: V_k = conj(w_k)(y_k - i y_{n-k})
-  // (y_n = 0), the c2r then gives 2n times the even/odd row. Quarter-wave: the forward step again
-  // (the DCT-IV applied twice is 2n times the identity).
+  // Transformed row y -> spectrum row for the inverse. Half-wave: V_k = conj(w_k)(Y_k - i Y_{n-k})
+  // (Y: by DCT index; Y_n = 0), the c2r then gives 2n times the even/odd row. Quarter-wave: the
+  // forward step again (the DCT-IV applied twice is 2n times the identity).
   auto row_to_spectrum = [&](const Real *y, Real *v) {
     if (half_wave) {
       v[0] = y[0];
       v[1] = 0;
-      for (int k = 1; k <= top; ++k) multiply(ta[2 * k], -ta[2 * k + 1], y[k], -y[n - k], v[2 * k], v[2 * k + 1]);
+      const Real *y_im = y + n / 2;
+      for (int k = 1; k <= top; ++k) multiply(ta[2 * k], -ta[2 * k + 1], y[k], -y_im[k], v[2 * k], v[2 * k + 1]);
       if (n % 2 == 0) multiply(ta[n], -ta[n + 1], y[n / 2], -y[n / 2], v[n], v[n + 1]);
     } else {
-      for (std::size_t j = 0; j < h; ++j)
-        multiply(y[2 * j], y[len - 1 - 2 * j], ta[2 * j], ta[2 * j + 1], v[2 * j], v[2 * j + 1]);
+      for (std::size_t j = 0; j < h; ++j) multiply(y[j], y[h + j], ta[2 * j], ta[2 * j + 1], v[2 * j], v[2 * j + 1]);
     }
   };
 
