@@ -13,8 +13,8 @@ is the same in both runs (a bonded bed computes every bonded pair whether the fl
 it or not), so the coupled/DEM-only ratio is the fluid's cost.
 
 Each variant runs a warm-up (--warmup DEM steps from rest, untimed: the fluid's start-up
-transient, where the Picard iteration needs its second pass) and then --steps timed steps,
---repeat times (fastest kept); the per-step cost is LAMMPS's "Loop time" of the timed run
+transient, where the Picard iteration needs its second pass) and then --steps timed steps;
+--repeat rounds run every variant in turn (each one's fastest run kept); the per-step cost is LAMMPS's "Loop time" of the timed run
 divided by its steps. The table gives each variant's cost relative to the DEM-only run of the
 same invocation ("x DEM"), and relative to the DEM part of the same run ("x own DEM": loop
 time over loop time minus the coupling's Modify time, robust to the load of a shared
@@ -22,7 +22,7 @@ machine), plus the fix's own breakdown for the coupled scene.
 Goal (issue 4): full coupled scene <= 1.25 x DEM only.
 
   tools/bench_coupling.py [--lmp build/lmp_cfddem] [--scale 1] [--warmup 200] [--steps 400]
-                          [--np 1] [--pair gran/jkr/bond|granular] [--quick] [--repeat 2]
+                          [--np 1] [--pair gran/jkr/bond|granular] [--quick] [--repeat 3]
 """
 import argparse
 import os
@@ -121,32 +121,38 @@ def main():
                     help="pair style of the bed (gran/jkr/bond: bonded at setup)")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks")
     ap.add_argument("--quick", action="store_true", help="only DEM only and the coupled scene")
-    ap.add_argument("--repeat", type=int, default=2, help="runs per variant, the fastest counts")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds over all variants, each one's fastest run counts")
     args = ap.parse_args()
 
     variants = VARIANTS[:2] if args.quick else VARIANTS
     lmp = os.path.abspath(args.lmp)
-    results = []
+    texts = []
+    for label, fix_args in variants:
+        text, nx, ny = scene(args.scale, args.warmup, args.steps, fix_args, args.pair)
+        texts.append(text)
+    # Rounds of all variants in turn (DEM only first in each), so that a change of load on a
+    # shared machine hits every variant alike; each variant's fastest run counts.
+    best = [None] * len(variants)
+    dem_runs = []
     with tempfile.TemporaryDirectory(prefix="bench_coupling_") as work:
-        for k, (label, fix_args) in enumerate(variants):
-            text, nx, ny = scene(args.scale, args.warmup, args.steps, fix_args, args.pair)
-            best = None
-            for rep in range(args.repeat):
-                r = run(lmp, args.np, text, work, f"v{k}_{rep}")
-                if best is None or r[0] < best[0]:
-                    best = r
-            per_step, natoms, timing, modify, builds, pair = best
-            results.append((label, per_step, timing, modify, builds, pair))
-            print(f"  ran {label}: {per_step * 1e3:.3f} ms/step", flush=True)
-        # DEM only again at the end: the machine is shared, so take the faster of the two.
-        text, _, _ = scene(args.scale, args.warmup, args.steps, None, args.pair)
-        dem_again = run(lmp, args.np, text, work, "dem2")[0]
+        for rep in range(args.repeat):
+            for k, (label, _) in enumerate(variants):
+                r = run(lmp, args.np, texts[k], work, f"v{k}_{rep}")
+                if k == 0:
+                    dem_runs.append(r[0])
+                if best[k] is None or r[0] < best[k][0]:
+                    best[k] = r
+                print(f"  round {rep + 1}: {label}: {r[0] * 1e3:.3f} ms/step", flush=True)
+    results = []
+    for k, (label, _) in enumerate(variants):
+        per_step, natoms, timing, modify, builds, pair = best[k]
+        results.append((label, per_step, timing, modify, builds, pair))
 
-    dem = min(results[0][1], dem_again)
+    dem = results[0][1]
     print(f"\nfix cfd/coupling benchmark: {natoms} particles, grid {nx} x {ny} x 1 "
           f"(cells {CELL_DIAMETERS} d), every 10, {args.pair}, {args.warmup} warm-up + {args.steps} timed steps, "
-          f"{args.np} rank(s)")
-    print(f"DEM only: {dem * 1e3:.3f} ms/step (two runs: {results[0][1] * 1e3:.3f}, {dem_again * 1e3:.3f})")
+          f"{args.np} rank(s), fastest of {args.repeat} rounds")
+    print("DEM only: %.3f ms/step (runs: %s)" % (dem * 1e3, ", ".join("%.3f" % (t * 1e3) for t in dem_runs)))
     # Within one coupled run, the coupling's own cost is its Modify time above the DEM-only
     # run's Modify time (nve/sphere, setforce, wall/reflect): robust to load drifting
     # between runs on a shared machine.
@@ -163,9 +169,8 @@ def main():
     ratio = results[1][1] / dem
     fix = max(0.0, results[1][3] - dem_modify)
     own = results[1][1] / (results[1][1] - fix)
-    print(f"\ncoupled/DEM-only per-step cost ratio: {ratio:.3f} between runs, {own:.3f} within the "
-          f"coupled run (loop / (loop - coupling)); goal <= 1.25: "
-          f"{'met' if min(ratio, own) <= 1.25 else 'NOT met'}")
+    print(f"\ncoupled/DEM-only per-step cost ratio: {ratio:.3f} between runs (the goal's measure), {own:.3f} "
+          f"within the coupled run (loop / (loop - coupling)); goal <= 1.25: {'met' if ratio <= 1.25 else 'NOT met'}")
     if results[1][2]:
         print("fix breakdown of the coupled scene (timed run):\n" + results[1][2])
 
