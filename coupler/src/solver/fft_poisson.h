@@ -42,7 +42,6 @@
 #include <fftw3.h>
 
 #include <complex>
-
 #include <vector>
 
 namespace cfddem {
