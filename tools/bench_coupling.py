@@ -5,20 +5,24 @@ The scene is the paper's one-layer cell: 45000 spheres of 2 mm on a square latti
 0.6 x 0.3 x 0.002 m (--scale 1), every lattice neighbour in contact (diameter 2.01 mm on a
 2 mm lattice) and bonded at setup with the paper's Table 1 material (pair gran/jkr/bond,
 `pair_modify bond/form yes`; --pair granular for LAMMPS's own style, unbonded), z motion
-suppressed, reflecting side walls, a light viscous damping (fix viscous 0.01 in both runs,
-so that the DEM-only lattice stays at rest as the fluid keeps the coupled one); the fluid grid has cells of about 3 diameters and one
-cell across the gap, the fluid advances every 10 DEM steps (dt 1e-5 s). The inlet is the
-wellbore mouth (y in [0.125, 0.175] m times scale on xhi), outlets on xlo, ylo, yhi. The DEM
-is the same in both runs (a bonded bed computes every bonded pair whether the fluid pushes
-it or not), so the coupled/DEM-only ratio is the fluid's cost.
+suppressed, reflecting side walls, a light viscous damping (fix viscous 0.01); the fluid grid
+has cells of about 3 diameters and one cell across the gap, the fluid advances every 10 DEM
+steps (dt 1e-5 s). The inlet is the wellbore mouth (y in [0.125, 0.175] m times scale on
+xhi), outlets on xlo, ylo, yhi.
 
-Each variant runs a warm-up (--warmup DEM steps from rest, untimed: the fluid's start-up
-transient, where the Picard iteration needs its second pass) and then --steps timed steps;
---repeat rounds run every variant in turn (each one's fastest run kept); the per-step cost is LAMMPS's "Loop time" of the timed run
-divided by its steps. The table gives each variant's cost relative to the DEM-only run of the
-same invocation ("x DEM"), and relative to the DEM part of the same run ("x own DEM": loop
-time over loop time minus the coupling's Modify time, robust to the load of a shared
-machine), plus the fix's own breakdown for the coupled scene.
+Every run, DEM only included, first bonds the lattice and injects the scene's fluid for
+--warmup DEM steps from rest (the start-up transient, where the Picard iteration takes its
+second pass); then DEM only removes the fluid (unfix) and the other variants put in their own
+coupling. So the DEM work is the same in all runs: the fluid's load changes the contacts'
+state and with it the pair style's cost (measured: the fresh lattice costs about 15 % less per
+step than the loaded one, with or without the fluid; a bed read from a restart file costs
+more, its bonds being stored in another order). Each variant runs 20 untimed steps (first
+solves, FFT plans) and then --steps timed steps; --repeat rounds run every variant in turn (each one's
+fastest run kept); the per-step cost is LAMMPS's "Loop time" of the timed run divided by its
+steps. The table gives each variant's cost relative to the DEM-only run of the same
+invocation ("x DEM", the goal's measure), and relative to the DEM part of the same run
+("x own DEM": loop time over loop time minus the coupling's Modify time), LAMMPS's Pair row,
+and the fix's own breakdown for the coupled scene.
 Goal (issue 4): full coupled scene <= 1.25 x DEM only.
 
   tools/bench_coupling.py [--lmp build/lmp_cfddem] [--scale 1] [--warmup 200] [--steps 400]
@@ -35,11 +39,23 @@ DIAMETER = 0.002    # m
 CELL_DIAMETERS = 3
 
 
-def scene(scale, warmup, steps, fix_args, pair="gran/jkr/bond"):
-    lx, ly, gap = 0.6 * scale, 0.3 * scale, 1.005 * DIAMETER    # the slab is one particle thick
-    nx = max(1, round(lx / (CELL_DIAMETERS * DIAMETER)))
-    ny = max(1, round(ly / (CELL_DIAMETERS * DIAMETER)))
+def grid(scale):
+    return (max(1, round(0.6 * scale / (CELL_DIAMETERS * DIAMETER))),
+            max(1, round(0.3 * scale / (CELL_DIAMETERS * DIAMETER))))
+
+
+def fluid_line(scale, fix_id, fix_args):
+    nx, ny = grid(scale)
     yc, half = 0.15 * scale, 0.025 * scale
+    return (f"fix {fix_id} all cfd/coupling every 10 grid {nx} {ny} 1 density 1000 {fix_args} "
+            f"inlet xhi velocity 5e-4 patch y {yc - half} {yc + half} outlet xlo outlet ylo outlet yhi")
+
+
+def variant_input(scale, warmup, steps, fix_args, pair):
+    """One run: the bonded lattice injected with the scene's fluid for `warmup` steps from rest
+    (the same in every variant), then the variant's coupling (none for DEM only), a short
+    untimed run (first solves, FFT plans) and the timed run."""
+    lx, ly, gap = 0.6 * scale, 0.3 * scale, 1.005 * DIAMETER    # the slab is one particle thick
     lines = [
         "units si", "atom_style sphere", "atom_modify map array", "boundary f f f",
         "processors * * 1", "comm_modify vel yes", "newton off",
@@ -52,21 +68,24 @@ def scene(scale, warmup, steps, fix_args, pair="gran/jkr/bond"):
         "neighbor 0.0002 bin", "neigh_modify delay 0", "timestep 1e-5",
         "fix move all nve/sphere", "fix flat all setforce NULL NULL 0.0",
         "fix box all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE",
-        # Light damping in both runs: without it the bonded square lattice drifts (kinetic
-        # energy grows, 5 neighbour-list builds in 600 steps) while the fluid holds the coupled
-        # one still, and the DEM work would differ between the two runs.
+        # Light damping: without it the bonded square lattice drifts when no fluid holds it.
         "fix calm all viscous 0.01",
     ]
     if pair == "gran/jkr/bond":
         lines.append("pair_modify bond/form yes")
+    lines += [fluid_line(scale, "warm", VARIANTS[1][1]), "thermo 100", f"run {warmup}"]
+    if fix_args != VARIANTS[1][1]:
+        lines.append("unfix warm")
+        if fix_args is not None:
+            lines.append(fluid_line(scale, "cfd", fix_args))
+    fid = "warm" if fix_args == VARIANTS[1][1] else "cfd"
     if fix_args is not None:
-        lines.append(
-            f"fix cfd all cfd/coupling every 10 grid {nx} {ny} 1 density 1000 {fix_args} "
-            f"inlet xhi velocity 5e-4 patch y {yc - half} {yc + half} "
-            "outlet xlo outlet ylo outlet yhi")
-        lines.append("thermo_style custom step ke f_cfd[1] f_cfd[4] f_cfd[25]")
-    lines += ["thermo 100", f"run {warmup}", f"run {steps}"]
-    return "\n".join(lines) + "\n", nx, ny
+        lines.append(f"thermo_style custom step ke f_{fid}[1] f_{fid}[4] f_{fid}[25]")
+    lines += [f"run {SETTLE}", f"run {steps}"]
+    return "\n".join(lines) + "\n"
+
+
+SETTLE = 20    # untimed DEM steps before the timed run (two fluid steps)
 
 
 VARIANTS = [
@@ -100,7 +119,7 @@ def run(lmp, nprocs, text, workdir, name):
     if not loops:
         sys.exit(f"bench_coupling: no loop time in the output of {name}")
     loop = loops[-1]
-    timing = re.findall(r"(fix cfd/coupling cfd timing.*\n.*\n)", out.stdout)
+    timing = re.findall(r"(fix cfd/coupling \w+ timing.*\n.*\n)", out.stdout)
     modify = re.findall(r"^Modify\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
     builds = re.findall(r"^Neighbor list builds = (\d+)", out.stdout, re.M)
     pair = re.findall(r"^Pair\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
@@ -126,15 +145,17 @@ def main():
 
     variants = VARIANTS[:2] if args.quick else VARIANTS
     lmp = os.path.abspath(args.lmp)
-    texts = []
-    for label, fix_args in variants:
-        text, nx, ny = scene(args.scale, args.warmup, args.steps, fix_args, args.pair)
-        texts.append(text)
+    nx, ny = grid(args.scale)
     # Rounds of all variants in turn (DEM only first in each), so that a change of load on a
     # shared machine hits every variant alike; each variant's fastest run counts.
     best = [None] * len(variants)
     dem_runs = []
     with tempfile.TemporaryDirectory(prefix="bench_coupling_") as work:
+        # Every variant starts from the same bed: bonded and injected with the scene's fluid for
+        # the warm-up (the fluid's load changes the contact state, and with it the cost of the
+        # pair style: a fresh lattice costs about 15 % less per step), so the DEM work is the
+        # same in all runs; DEM only then removes the fluid.
+        texts = [variant_input(args.scale, args.warmup, args.steps, fix_args, args.pair) for _, fix_args in variants]
         for rep in range(args.repeat):
             for k, (label, _) in enumerate(variants):
                 r = run(lmp, args.np, texts[k], work, f"v{k}_{rep}")
