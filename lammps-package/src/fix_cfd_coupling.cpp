@@ -602,18 +602,23 @@ void FixCfdCoupling::post_force(int)
 // T = (steps since the last fluid step) dt, the current timestep (a timestep changed within
 // an interval is not accounted for); an interval that began at a setup fluid step (full-step
 // v, half a kick fewer) counts T - dt/2.
-void FixCfdCoupling::non_fluid_force(int i, double out[3]) const
+double FixCfdCoupling::interval_inverse_span() const
 {
-  const double *s = start_v_[i];
   const double span = static_cast<double>(update->ntimestep - last_fluid_step_) * update->dt -
                       (interval_from_setup_ ? 0.5 * update->dt : 0.0);
-  if (!(s[3] > 0) || last_fluid_step_ < 0 || !(span > 0)) {
+  return last_fluid_step_ >= 0 && span > 0 ? 1.0 / span : 0.0;
+}
+
+void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) const
+{
+  const double *s = start_v_[i];
+  if (!(s[3] > 0) || inv_span == 0) {
     out[0] = out[1] = out[2] = 0;
     return;
   }
-  const double m = atom->rmass[i] / span;
-  const double *const *v = atom->v;
-  for (int a = 0; a < 3; ++a) out[a] = m * (v[i][a] - s[a]) - fluid_force_[i][a];
+  const double m = atom->rmass[i] * inv_span;
+  const double *vi = atom->v[i];
+  for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[a]) - fluid_force_[i][a];
 }
 
 // A new interval starts at this fluid step: remember every particle's velocity.
@@ -736,6 +741,7 @@ void FixCfdCoupling::gather_particles()
     if (mask[i] & groupbit) local_index_.push_back(i);
   if (comm->nprocs == 1 && gather_local_directly()) return;
   const bool measure = measure_other_force();
+  const double inv_span = measure ? interval_inverse_span() : 0.0;
   send_.resize(kRecord * local_index_.size());
   for (size_t j = 0; j < local_index_.size(); ++j) {
     const int i = local_index_[j];
@@ -749,7 +755,7 @@ void FixCfdCoupling::gather_particles()
     rec[6] = v[i][2];
     rec[7] = radius[i];
     rec[8] = rmass[i];
-    if (measure) non_fluid_force(i, &rec[9]);
+    if (measure) non_fluid_force(i, inv_span, &rec[9]);
     else rec[9] = rec[10] = rec[11] = 0.0;
   }
   const int nprocs = comm->nprocs;
@@ -835,6 +841,7 @@ bool FixCfdCoupling::gather_local_directly()
   const double *const *v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
   const bool measure = measure_other_force();
+  const double inv_span = measure ? interval_inverse_span() : 0.0;
   x_.resize(3 * static_cast<size_t>(n));
   v_.resize(3 * static_cast<size_t>(n));
   radius_.resize(n);
@@ -848,7 +855,7 @@ bool FixCfdCoupling::gather_local_directly()
     sorted_index_[j] = s;
     tags_[s] = tag[i];
     double other[3] = {0, 0, 0};
-    if (measure) non_fluid_force(i, other);
+    if (measure) non_fluid_force(i, inv_span, other);
     for (int a = 0; a < 3; ++a) {
       x_[3 * s + a] = x[i][a];
       v_[3 * s + a] = v[i][a];

@@ -101,7 +101,8 @@ class FixCfdCoupling : public Fix {
   // The interval-mean drag on mobile particles needs the non-fluid force of each interval,
   // measured from the particles' velocity change (non_fluid_force).
   bool measure_other_force() const;
-  void non_fluid_force(int i, double out[3]) const;
+  double interval_inverse_span() const;    // 1/T of the interval ending now (0: none)
+  void non_fluid_force(int i, double inv_span, double out[3]) const;
   void interval_start();
   bool interval_from_setup_ = false;             // that fluid step ran in setup (full-step v)
   bool in_setup_ = false;

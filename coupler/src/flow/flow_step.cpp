@@ -487,19 +487,20 @@ void Coupler::Impl::apply_momentum(int a, const std::vector<double> &x, std::vec
   const flow::FaceLayout &L = layout[a];
   const std::size_t nf = L.size();
   y.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) y[f] = diag[f] * x[f];
+  double *yy = y.data();
+  const double *xx = x.data(), *d = diag.data();
+  for (std::size_t f = 0; f < nf; ++f) yy[f] = d[f] * xx[f];
+  // The symmetric couplings c_b[f] between faces f and f + stride_b, as two gathers per axis
+  // (the upper and the lower neighbour), so that each loop vectorises.
   for (int b = 0; b < 3; ++b) {
     const std::size_t st = L.stride(b);
-    const std::vector<double> &cb = coef[b];
-    for (std::size_t f = 0; f + st < nf; ++f) {
-      const double cc = cb[f];
-      if (cc == 0) continue;
-      y[f] -= cc * x[f + st];
-      y[f + st] -= cc * x[f];
-    }
+    if (st >= nf) continue;    // one layer along b: no couplings
+    const double *cb = coef[b].data();
+    for (std::size_t f = 0; f < nf - st; ++f) yy[f] -= cb[f] * xx[f + st];
+    for (std::size_t f = st; f < nf; ++f) yy[f] -= cb[f - st] * xx[f - st];
   }
-  for (std::size_t f = 0; f < nf; ++f)
-    if (fixed[a][f]) y[f] = 0;
+  const char *fx = fixed[a].data();
+  for (std::size_t f = 0; f < nf; ++f) yy[f] = fx[f] ? 0.0 : yy[f];
 }
 
 void Coupler::Impl::momentum_predictor(double dt)
