@@ -5,6 +5,7 @@
 // iteration count is bounded and nearly flat under refinement up to contrast 1e4. The FFT step
 // between two cycles (bench_solver fftmg-bounded): same solution, flat iterations, and no more
 // (and at most a quarter fewer) iterations than the two cycles alone.
+#include "pressure_test_helpers.h"
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 
@@ -24,6 +25,11 @@
 using namespace cfddem;
 
 namespace {
+
+using pressure_test::has_dirichlet;
+using pressure_test::mean;
+using pressure_test::norm;
+using pressure_test::random_vector;
 
 const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
 const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
@@ -94,35 +100,6 @@ PressureProblem make_problem(const Grid &g, const std::array<PressureBC, 6> &bc,
   return make_problem(g, bc, make_cells(g, field, contrast, blocks, seed));
 }
 
-std::vector<double> random_vector(std::size_t n, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> v(n);
-  for (double &x : v) x = u(rng);
-  return v;
-}
-
-double norm(const std::vector<double> &v)
-{
-  double s = 0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s);
-}
-
-double mean(const std::vector<double> &v)
-{
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-bool has_dirichlet(const PressureProblem &p)
-{
-  for (int f = 0; f < (p.grid.is2d() ? 4 : 6); ++f)
-    if (p.bc[f] == D) return true;
-  return false;
-}
 
 double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
 {

@@ -2,6 +2,7 @@
 // every boundary-condition pair, PCG reaches the tolerance (residual recomputed here with
 // apply_pressure_operator) for every solver, a manufactured solution converges at second
 // order, fft-PCG iterations do not grow with the grid, and errors carry their numbers.
+#include "pressure_test_helpers.h"
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 
@@ -23,6 +24,11 @@
 using namespace cfddem;
 
 namespace {
+
+using pressure_test::has_dirichlet;
+using pressure_test::mean;
+using pressure_test::norm;
+using pressure_test::random_vector;
 
 constexpr double kPi = 3.14159265358979323846;
 using Coefficient = std::function<double(double, double, double)>;    // c at a face centre
@@ -73,35 +79,6 @@ Coefficient blocky(const Grid &g, double contrast, unsigned seed = 7)
   };
 }
 
-std::vector<double> random_vector(std::size_t n, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> v(n);
-  for (double &x : v) x = u(rng);
-  return v;
-}
-
-double norm(const std::vector<double> &v)
-{
-  double s = 0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s);
-}
-
-double mean(const std::vector<double> &v)
-{
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-bool has_dirichlet(const PressureProblem &p)
-{
-  for (int f = 0; f < (p.grid.is2d() ? 4 : 6); ++f)
-    if (p.bc[f] == PressureBC::Dirichlet) return true;
-  return false;
-}
 
 // ||b' - A x|| / ||b'|| recomputed from the operator, b' = b projected like the solver does.
 double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
