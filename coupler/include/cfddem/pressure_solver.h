@@ -87,8 +87,9 @@ class PressureSolver {
 //   eigen-ic Eigen::ConjugateGradient with Eigen::IncompleteCholesky (baseline)
 //   mg       flexible PCG preconditioned by an aggregation multigrid K-cycle whose coarse
 //            levels are Galerkin operators built from the coefficients (2D and 3D, every
-//            boundary condition): iterations nearly independent of grid and contrast; the
-//            fastest solver here from 64^2 up (README)
+//            boundary condition): iterations nearly independent of grid and contrast
+//            (14-15); faster than fft from contrast 100 up on most fields, about even at
+//            contrast 10 and on random or disc-shaped fields (README)
 std::vector<std::string> pressure_solver_names();
 
 // unknown name -> ConfigError("unknown pressure solver 'x' (use fft, jacobi, eigen-ic or mg)")
