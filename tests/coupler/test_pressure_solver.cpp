@@ -9,6 +9,7 @@
 #include "solver/deflation.h"
 #include "solver/fft_poisson.h"
 #include "solver/pcg_solvers.h"
+#include "solver/pressure_internal.h"
 #include "solver/pressure_kernels.h"
 
 #include <gtest/gtest.h>
@@ -192,6 +193,49 @@ TEST(PressureOperator, StencilMatchesHandComputedValues)
     vau += v[i] * au[i];
   }
   EXPECT_NEAR(uav, vau, 1e-12 * std::abs(uav));
+}
+
+// The PCG's direction updates fused into the operator's pass (row by row ahead of the
+// stencil) give exactly what the separate passes give, on grids with one row, one column and
+// planes, and where the update must run a whole plane ahead (3D).
+TEST(PressureOperator, FusedDirectionUpdatesMatchTheSeparatePassesBitForBit)
+{
+  const Grid grids[] = {Grid({7, 5, 1}, {0, 0, 0}, {1.4, 1, 1}), Grid({1, 4, 1}, {0, 0, 0}, {0.25, 1, 1}),
+                        Grid({6, 1, 1}, {0, 0, 0}, {1.5, 0.25, 1}), Grid({5, 4, 3}, {0, 0, 0}, {1, 0.8, 0.6}),
+                        Grid({3, 1, 4}, {0, 0, 0}, {0.75, 0.25, 1})};
+  for (const Grid &g : grids) {
+    PressureProblem p = make_problem(g, kSceneBC, [](double, double, double) { return 1.0; });
+    unsigned seed = 20;
+    for (auto *c : {&p.cx, &p.cy, &p.cz}) {
+      const std::vector<double> u = random_vector(c->size(), seed++);
+      for (std::size_t f = 0; f < c->size(); ++f) (*c)[f] = std::pow(100.0, 0.5 * (u[f] + 1));
+    }
+    const std::size_t n = g.cells();
+    const std::vector<double> z = random_vector(n, 3), p0 = random_vector(n, 4), w0 = random_vector(n, 5);
+    const double alpha = 0.37, beta = 0.81;
+    const std::string label = std::to_string(g.nx()) + "x" + std::to_string(g.ny()) + "x" + std::to_string(g.nz());
+
+    std::vector<double> x = p0, y(n), x_ref = z, y_ref(n);
+    const double dot_ref = solver_detail::apply_operator_dot(p, x_ref.data(), y_ref.data());
+    EXPECT_EQ(solver_detail::copy_apply_operator_dot(p, z.data(), x.data(), y.data()), dot_ref) << label;
+    EXPECT_EQ(x, x_ref) << label;
+    EXPECT_EQ(y, y_ref) << label;
+
+    std::vector<double> w = w0, w_ref = w0;
+    x = p0;
+    x_ref = p0;
+    for (std::size_t c = 0; c < n; ++c) {
+      w_ref[c] += alpha * x_ref[c];
+      x_ref[c] = z[c] + beta * x_ref[c];
+    }
+    const double step_ref = solver_detail::apply_operator_dot(p, x_ref.data(), y_ref.data());
+    EXPECT_EQ(solver_detail::step_apply_operator_dot(p, alpha, w.data(), z.data(), beta, x.data(), y.data()),
+              step_ref)
+        << label;
+    EXPECT_EQ(w, w_ref) << label;
+    EXPECT_EQ(x, x_ref) << label;
+    EXPECT_EQ(y, y_ref) << label;
+  }
 }
 
 TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)

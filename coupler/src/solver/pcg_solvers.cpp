@@ -83,25 +83,30 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
       if (!(rnorm > target)) break;
     }
     double rz = precondition_projected();
-    for (std::size_t c = 0; c < n; ++c) p[c] = z[c];
+    // The passes over the vectors are fused into the operator's: it forms p (p = z, then
+    // p = z + beta p) row by row just ahead of its stencil, and with it the iterate's step
+    // x += alpha p along the old direction, which is therefore one iteration late (applied
+    // after the loop for the last one). The values are those of the unfused loop.
+    double pq = solver_detail::copy_apply_operator_dot(A, z, p, q);
     while (true) {
-      const double pq = solver_detail::apply_operator_dot(A, p, q);
       CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
                    "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
                                       << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
       const double alpha = rz / pq;
       const double rr = solver_detail::blocked_sum(n, [&](std::size_t c) {
-        xp[c] += alpha * p[c];
         r[c] -= alpha * q[c];
         return r[c] * r[c];
       });
       rnorm = std::sqrt(rr);
       ++it;
-      if (!(rnorm > target) || it >= options_.maxiter) break;
+      if (!(rnorm > target) || it >= options_.maxiter) {
+        for (std::size_t c = 0; c < n; ++c) xp[c] += alpha * p[c];
+        break;
+      }
       const double rz_new = precondition_projected();
       const double beta = flexible() ? -dot(z, q, n) / pq : rz_new / rz;
       rz = rz_new;
-      for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + beta * p[c];
+      pq = solver_detail::step_apply_operator_dot(A, alpha, xp, z, beta, p, q);
     }
     CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
                  "pressure solver " << name() << ": residual became " << rnorm << " after " << it << " iterations");

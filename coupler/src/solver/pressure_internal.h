@@ -23,6 +23,15 @@ bool same_layout(const PressureProblem &a, const PressureProblem &b);
 // y = A x (as apply_pressure_operator) and returns x.y from the same pass.
 double apply_operator_dot(const PressureProblem &problem, const double *x, double *y);
 
+// The PCG's direction updates fused into that product (the stencil's pass updates each row of
+// x just before it is first read; x, y, z, w must not alias):
+//   copy_apply_operator_dot: x = z, y = A x, returns x.y;
+//   step_apply_operator_dot: w += alpha x, x = z + beta x, y = A x, returns x.y.
+// The values are those of the separate passes, bit for bit.
+double copy_apply_operator_dot(const PressureProblem &problem, const double *z, double *x, double *y);
+double step_apply_operator_dot(const PressureProblem &problem, double alpha, double *w, const double *z,
+                               double beta, double *x, double *y);
+
 // diag(A), grid.cells() values.
 void operator_diagonal(const PressureProblem &problem, double *diag);
 

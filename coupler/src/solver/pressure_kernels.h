@@ -36,6 +36,15 @@ inline double stencil5(double xc, double cw, double kw, double bw, double xw, do
          face_term(cn, kn, bn, xc, xn);
 }
 
+// stencil5 for a cell whose four faces are interior (k_bd = 0 on each, k_in = kx on west and
+// east, ky on south and north): the same value for finite x (the dropped terms are 0 * x_c),
+// in about 15 instead of 23 operations.
+inline double interior_stencil5(double xc, double kx, double ky, double cw, double xw, double ce, double xe,
+                                double cs, double xs, double cn, double xn)
+{
+  return cw * (kx * (xc - xw)) + ce * (kx * (xc - xe)) + cs * (ky * (xc - xs)) + cn * (ky * (xc - xn));
+}
+
 // Eigenvalue k (k = 0 .. n-1) of the 1D constant-coefficient operator
 // (2 p_i - p_{i-1} - p_{i+1}) / h^2 on n cells with the given face conditions:
 //   Neumann-Neumann     eigenvector cos(pi k (i+1/2)/n)        -> theta = pi k / n

@@ -3,9 +3,12 @@
 #include "solver/pressure_kernels.h"
 
 #include "cfddem/errors.h"
+#include "cfddem/fast_math.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 
 namespace cfddem {
 
@@ -40,18 +43,38 @@ Geometry geometry(const PressureProblem &p)
   return r;
 }
 
-// y = A x on all cells; returns x.y if Dot (the PCG's p.Ap comes with the product).
-template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, const double *x, double *y)
+// Updates rows of the operator's input in place before the stencil reads them (the PCG's
+// direction update, fused into the product): update(first, count) for rows of nx cells.
+struct NoUpdate {
+  static constexpr bool active = false;
+  void operator()(std::size_t, std::size_t) const {}
+};
+
+// y = A x on all cells, x first updated in place by update (writing through its own
+// pointer to x); returns x.y if Dot (the PCG's p.Ap comes with the product). Compiled for
+// AVX2 and the baseline (fast_math.h: the same IEEE operations, so the same bits).
+template <bool Dot, bool ThreeD, class RowUpdate>
+CFDDEM_VECTOR_CLONES double apply_impl(const PressureProblem &p, const double *x, double *y, RowUpdate &&update)
 {
   const Geometry g = geometry(p);
   const AxisFactors &X = g.ax[0], &Y = g.ax[1], &Z = g.ax[2];
   const std::size_t nx = g.nx, plane = nx * g.ny;
+  // The update runs this many rows ahead of the stencil, which reads the rows beside it (in
+  // 3D also the planes): every row is updated once, before its first read, and is still in
+  // cache when the stencil reads it.
+  const std::size_t rows = static_cast<std::size_t>(g.ny) * g.nz, lead = ThreeD ? g.ny : 1;
+  std::size_t updated = 0;
   double dot = 0;
   for (int k = 0; k < g.nz; ++k) {
     const bool hb = k > 0, ht = k < g.nz - 1;
     for (int j = 0; j < g.ny; ++j) {
       const bool hs = j > 0, hn = j < g.ny - 1;
       const std::size_t row = nx * (j + static_cast<std::size_t>(g.ny) * k);
+      if constexpr (std::decay_t<RowUpdate>::active) {
+        const std::size_t through = std::min(row / nx + lead, rows - 1) + 1;
+        update(updated, through - updated);
+        updated = through;
+      }
       const double *cx = p.cx.data() + (nx + 1) * (j + static_cast<std::size_t>(g.ny) * k);
       const double *cs = p.cy.data() + nx * (j + static_cast<std::size_t>(g.ny + 1) * k), *cn = cs + nx;
       const double *xr = x + row;
@@ -77,7 +100,18 @@ template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, con
       // Peel the two boundary cells of the row so that the interior loop has no branches.
       const std::size_t last = nx - 1;
       cell(0, X.k_in(false), X.k_lo(false), xr[0], X.k_in(nx > 1), X.k_hi(nx > 1), xr[nx > 1 ? 1 : 0]);
-      for (std::size_t i = 1; i < last; ++i) cell(i, X.ih2, 0.0, xr[i - 1], X.ih2, 0.0, xr[i + 1]);
+      if (hs && hn && (!ThreeD || (hb && ht))) {
+        // No boundary face: the interior kernel (same values, fewer operations).
+        const double kx = X.ih2, ky = Y.ih2, kz = Z.ih2;
+        for (std::size_t i = 1; i < last; ++i) {
+          double v = solver_kernels::interior_stencil5(xr[i], kx, ky, cx[i], xr[i - 1], cx[i + 1], xr[i + 1], cs[i],
+                                                       xs[i], cn[i], xn[i]);
+          if (ThreeD) v += cb[i] * (kz * (xr[i] - xb[i])) + ct[i] * (kz * (xr[i] - xt[i]));
+          yr[i] = v;
+        }
+      } else {
+        for (std::size_t i = 1; i < last; ++i) cell(i, X.ih2, 0.0, xr[i - 1], X.ih2, 0.0, xr[i + 1]);
+      }
       if (nx > 1) cell(last, X.ih2, 0.0, xr[last - 1], 0.0, X.fhi * X.ih2, xr[last]);
       // x.y per row (still in cache) in partial sums: a running sum in the stencil loop would
       // be bound by the add latency.
@@ -87,21 +121,65 @@ template <bool Dot, bool ThreeD> double apply_impl(const PressureProblem &p, con
   return dot;
 }
 
+// x = z for rows [first, first + count).
+struct CopyRows {
+  static constexpr bool active = true;
+  std::size_t nx;
+  const double *z;
+  double *x;
+  void operator()(std::size_t first, std::size_t count) const
+  {
+    std::copy(z + nx * first, z + nx * (first + count), x + nx * first);
+  }
+};
+
+// w += alpha x, then x = z + beta x, for rows [first, first + count).
+struct StepRows {
+  static constexpr bool active = true;
+  std::size_t nx;
+  double alpha;
+  double *w;
+  const double *z;
+  double beta;
+  double *x;
+  void operator()(std::size_t first, std::size_t count) const
+  {
+    for (std::size_t c = nx * first, end = nx * (first + count); c < end; ++c) {
+      w[c] += alpha * x[c];
+      x[c] = z[c] + beta * x[c];
+    }
+  }
+};
+
+template <bool Dot, class RowUpdate>
+double apply_any(const PressureProblem &p, const double *x, double *y, RowUpdate &&update)
+{
+  return p.grid.is2d() ? apply_impl<Dot, false>(p, x, y, update) : apply_impl<Dot, true>(p, x, y, update);
+}
+
 }    // namespace
 
 void apply_pressure_operator(const PressureProblem &p, const double *x, double *y)
 {
-  if (p.grid.is2d())
-    apply_impl<false, false>(p, x, y);
-  else
-    apply_impl<false, true>(p, x, y);
+  apply_any<false>(p, x, y, NoUpdate{});
 }
 
 namespace solver_detail {
 
 double apply_operator_dot(const PressureProblem &p, const double *x, double *y)
 {
-  return p.grid.is2d() ? apply_impl<true, false>(p, x, y) : apply_impl<true, true>(p, x, y);
+  return apply_any<true>(p, x, y, NoUpdate{});
+}
+
+double copy_apply_operator_dot(const PressureProblem &p, const double *z, double *x, double *y)
+{
+  return apply_any<true>(p, x, y, CopyRows{static_cast<std::size_t>(p.grid.nx()), z, x});
+}
+
+double step_apply_operator_dot(const PressureProblem &p, double alpha, double *w, const double *z, double beta,
+                               double *x, double *y)
+{
+  return apply_any<true>(p, x, y, StepRows{static_cast<std::size_t>(p.grid.nx()), alpha, w, z, beta, x});
 }
 
 namespace {
