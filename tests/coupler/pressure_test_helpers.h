@@ -1,4 +1,4 @@
-// Small vector helpers shared by the pressure-solver tests.
+// Small helpers shared by the pressure-solver tests.
 #pragma once
 
 #include "cfddem/pressure_solver.h"
@@ -39,6 +39,19 @@ inline bool has_dirichlet(const cfddem::PressureProblem &p)
   for (int f = 0; f < (p.grid.is2d() ? 4 : 6); ++f)
     if (p.bc[f] == cfddem::PressureBC::Dirichlet) return true;
   return false;
+}
+
+// ||b' - A x|| / ||b'|| recomputed from the operator, b' = b projected like the solver does.
+inline double relative_residual(const cfddem::PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
+{
+  if (!has_dirichlet(p)) {
+    const double m = mean(b);
+    for (double &v : b) v -= m;
+  }
+  std::vector<double> ax(b.size());
+  cfddem::apply_pressure_operator(p, x.data(), ax.data());
+  for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
+  return norm(ax) / norm(b);
 }
 
 }    // namespace pressure_test

@@ -30,6 +30,7 @@ using pressure_test::has_dirichlet;
 using pressure_test::mean;
 using pressure_test::norm;
 using pressure_test::random_vector;
+using pressure_test::relative_residual;
 
 const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
 const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
@@ -101,17 +102,6 @@ PressureProblem make_problem(const Grid &g, const std::array<PressureBC, 6> &bc,
 }
 
 
-double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
-{
-  if (!has_dirichlet(p)) {
-    const double m = mean(b);
-    for (double &v : b) v -= m;
-  }
-  std::vector<double> ax(b.size());
-  apply_pressure_operator(p, x.data(), ax.data());
-  for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
-  return norm(ax) / norm(b);
-}
 
 // Every coarse operator equals P^T A_l P with P the 0/1 matrix of the level's aggregates,
 // applied to random coarse vectors; level 0 is the pressure operator itself.

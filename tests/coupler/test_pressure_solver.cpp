@@ -30,6 +30,7 @@ using pressure_test::has_dirichlet;
 using pressure_test::mean;
 using pressure_test::norm;
 using pressure_test::random_vector;
+using pressure_test::relative_residual;
 
 constexpr double kPi = 3.14159265358979323846;
 using Coefficient = std::function<double(double, double, double)>;    // c at a face centre
@@ -81,18 +82,6 @@ Coefficient blocky(const Grid &g, double contrast, unsigned seed = 7)
 }
 
 
-// ||b' - A x|| / ||b'|| recomputed from the operator, b' = b projected like the solver does.
-double relative_residual(const PressureProblem &p, std::vector<double> b, const std::vector<double> &x)
-{
-  if (!has_dirichlet(p)) {
-    const double m = mean(b);
-    for (double &v : b) v -= m;
-  }
-  std::vector<double> ax(b.size());
-  apply_pressure_operator(p, x.data(), ax.data());
-  for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
-  return norm(ax) / norm(b);
-}
 
 const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
 // The four (lo, hi) pairs of one axis.
