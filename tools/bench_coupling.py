@@ -15,8 +15,7 @@ Every run, DEM only included, first bonds the lattice and injects the scene's fl
 second pass); then DEM only removes the fluid (unfix) and the other variants put in their own
 coupling. So the DEM work is the same in all runs: the fluid's load changes the contacts'
 state and with it the pair style's cost (measured: the fresh lattice costs about 15 % less per
-step than the loaded one, with or without the fluid; a bed read from a restart file costs
-more, its bonds being stored in another order). Each variant runs 20 untimed steps (first
+step than the loaded one, with or without the fluid). Each variant runs 20 untimed steps (first
 solves, FFT plans) and then --steps timed steps; --repeat rounds run every variant in turn (each one's
 fastest run kept); the per-step cost is LAMMPS's "Loop time" of the timed run divided by its
 steps. The table gives each variant's cost relative to the DEM-only run of the same
