@@ -191,6 +191,33 @@ TEST(FlowBed, PicardPassesStopOnceTheVelocitySettles)
   EXPECT_NEAR(steady[1] / closed.expected, 1.0, 1e-6);
 }
 
+// A power law with n = 1 (mu = K, power-law drag independent of the slip) and a Newtonian
+// fluid with the power-law drag are linear: one pass per step, the same steady pressure as the
+// Newtonian closed form.
+TEST(FlowBed, LinearProblemsRunOnePicardPass)
+{
+  const Grid g({kCells, 2, 2}, {0, 0, 0}, {kCells * kH, 2 * kH, 2 * kH});
+  const flowtest::Lattice bed = flowtest::lattice(g, 2, kD);
+  for (const RheologyParams &rh : {RheologyParams{"powerlaw", 0, 3.0, 1.0}, RheologyParams{"newtonian", 3.0, 0, 1}}) {
+    CouplerConfig cfg = flowtest::channel(g, 5e-4);
+    cfg.rheology = rh;
+    cfg.picard_tol = 0.0;    // would always run picard_passes passes if the problem were nonlinear
+    Coupler fluid(cfg);
+    EXPECT_FALSE(fluid.nonlinear()) << rh.name;
+    for (int s = 0; s < 3; ++s) {
+      fluid.set_particles(bed.n(), bed.x.data(), bed.v.data(), bed.r.data(), nullptr, s == 0);
+      fluid.advance(0.05);
+      EXPECT_EQ(fluid.counters().last_picard_passes, 1) << rh.name;
+    }
+  }
+  CouplerConfig cfg = flowtest::channel(g, 5e-4);
+  cfg.rheology = RheologyParams{"powerlaw", 0, 11, 0.41};
+  EXPECT_TRUE(Coupler(cfg).nonlinear());
+  cfg.rheology = RheologyParams{"newtonian", 1e-3, 0, 1};
+  cfg.drag = "difelice";
+  EXPECT_TRUE(Coupler(cfg).nonlinear());
+}
+
 TEST(FlowBed, PicardToleranceOutsideItsRangeIsAConfigError)
 {
   const Grid g({kCells, 2, 2}, {0, 0, 0}, {kCells * kH, 2 * kH, 2 * kH});

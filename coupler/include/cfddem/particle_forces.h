@@ -90,8 +90,8 @@ inline void buoyancy_force(double rho_f, double volume, const double g[3], doubl
 
 namespace detail {
 
-// The loops of interpolate_to_particles / spread_to_cells with a compile-time width; the
-// same operations in the same order, so results are identical to the generic loop.
+// The loop of interpolate_to_particles with a compile-time width; the same operations in the
+// same order, so results are identical to the generic loop.
 template <int N> void interpolate_fixed(const ParticleCellWeights &w, const double *cell_field, double *out)
 {
   const int n = w.particles();
@@ -102,20 +102,6 @@ template <int N> void interpolate_fixed(const ParticleCellWeights &w, const doub
     for (std::size_t e = off[p]; e < off[p + 1]; ++e)
       for (int k = 0; k < N; ++k) acc[k] += wt[e] * cell_field[N * cell[e] + k];
     for (int k = 0; k < N; ++k) out[N * p + k] = acc[k];
-  }
-}
-
-template <int N> void spread_fixed(const ParticleCellWeights &w, const double *per_particle, double *cell_field)
-{
-  const int n = w.particles();
-  const std::size_t *off = w.offset.data(), *cell = w.cell.data();
-  const double *wt = w.weight.data();
-  for (int p = 0; p < n; ++p) {
-    const double *src = per_particle + static_cast<std::size_t>(N) * p;
-    for (std::size_t e = off[p]; e < off[p + 1]; ++e) {
-      double *dst = cell_field + N * cell[e];
-      for (int k = 0; k < N; ++k) dst[k] += wt[e] * src[k];
-    }
   }
 }
 
@@ -157,12 +143,6 @@ inline void interpolate_component(const ParticleCellWeights &w, const double *ce
 inline void spread_to_cells(const ParticleCellWeights &w, const double *per_particle, int ncomp,
                             double *cell_field)
 {
-  switch (ncomp) {
-    case 4: detail::spread_fixed<4>(w, per_particle, cell_field); return;
-    case 6: detail::spread_fixed<6>(w, per_particle, cell_field); return;
-    case 10: detail::spread_fixed<10>(w, per_particle, cell_field); return;
-    default: break;
-  }
   const int n = w.particles();
   for (int p = 0; p < n; ++p)
     for (std::size_t e = w.offset[p]; e < w.offset[p + 1]; ++e)

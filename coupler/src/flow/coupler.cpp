@@ -441,7 +441,8 @@ const CouplerCounters &Coupler::counters() const { return impl_->counters; }
 bool Coupler::nonlinear() const
 {
   const Impl &m = *impl_;
-  return !m.rheology->newtonian() || m.cfg.drag == "difelice" || m.rheology->index() != 1;
+  // A power law with n = 1 has mu = K and the power-law drag beta independent of the slip.
+  return m.rheology->index() != 1 || m.cfg.drag == "difelice";
 }
 const MomentumExchange &Coupler::momentum_exchange() const { return impl_->exchange; }
 double Coupler::time() const { return impl_->t; }

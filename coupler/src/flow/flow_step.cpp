@@ -203,7 +203,7 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
   const bool solid_terms = implicit_continuity() && np > 0;
   beta_eff.resize(n);
   drag_offset.resize(3 * n);
-  if (!drag_on) {
+  if (!drag_on && new_step) {    // zero for the whole step (later passes leave them)
     std::fill(beta_eff.begin(), beta_eff.end(), 0.0);
     std::fill(drag_offset.begin(), drag_offset.end(), 0.0);
     kcell.assign(4 * nc, 0.0);
@@ -214,17 +214,21 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
   }
   if (!drag_on && !solid_terms) return;
   if (new_step || scratch_vp.size() != n) {
-    // Fixed over the step: particle volumes and diameters, the non-drag force of the last
-    // interval.
+    // Fixed over the step: particle volumes and diameters, the void fraction at the particles,
+    // the non-drag force of the last interval.
     scratch_vp.resize(n);
     scratch_diam.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       scratch_vp[i] = sphere_volume(pr[i]);
       scratch_diam[i] = 2 * pr[i];
     }
-    if (drag_on) non_drag_force();
+    if (drag_on) {
+      scratch_ap.resize(n);
+      interpolate_to_particles(w, alpha.data(), 1, scratch_ap.data());
+      non_drag_force();
+    }
   }
-  // Drag in three passes over the particles: (1) slip and void fraction at each particle,
+  // Drag in three passes over the particles: (1) the slip at each particle,
   // (2) beta of all of them (DragModel::beta_many, a vectorisable loop for the power laws)
   // and beta_eff, (3) one pass over the particles and their cell weights for everything spread
   // to cells: the exchange terms (beta_eff, beta_eff v + offset) and, for the implicit
@@ -235,24 +239,17 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
   const double *wt = w.weight.data();
   if (drag_on) {
     scratch_slip.resize(n);
-    scratch_ap.resize(n);
     scratch_beta.resize(n);
-    const double *uc = ucell.data(), *al = alpha.data();
+    std::vector<double> &up = scratch_up;    // u at the particles, from this pass's ucell
+    up.resize(3 * n);
+    interpolate_to_particles(w, ucell.data(), 3, up.data());
     for (std::size_t i = 0; i < n; ++i) {
-      double up[3] = {0, 0, 0}, ap = 0;
-      for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
-        const double we = wt[e];
-        const double *u3 = uc + 3 * wcell[e];
-        for (int k = 0; k < 3; ++k) up[k] += we * u3[k];
-        ap += we * al[wcell[e]];
-      }
       double s2 = 0;
       for (int k = 0; k < 3; ++k) {
-        const double d = up[k] - pv[3 * i + k];
+        const double d = up[3 * i + k] - pv[3 * i + k];
         s2 += d * d;
       }
       scratch_slip[i] = std::sqrt(s2);
-      scratch_ap[i] = ap;
     }
     drag->beta_many(n, scratch_slip.data(), scratch_ap.data(), scratch_diam.data(), cfg.density, *rheology,
                     scratch_beta.data());
