@@ -794,13 +794,8 @@ void FixCfdCoupling::gather_particles()
               [&](int a, int b) { return recv_[kRecord * a] < recv_[kRecord * b]; });
     for (int s = 0; s < n; ++s) rank_of[order[s]] = s;
   }
-  x_.resize(3 * static_cast<size_t>(n));
-  v_.resize(3 * static_cast<size_t>(n));
-  radius_.resize(n);
-  mass_.resize(n);
-  other_.resize(3 * static_cast<size_t>(n));
+  resize_gathered(n);
   std::vector<tagint> &tags = tags_;
-  tags.resize(n);
   for (int r = 0; r < n; ++r) {
     const double *rec = &recv_[kRecord * static_cast<size_t>(r)];
     const int s = rank_of[r];
@@ -816,9 +811,24 @@ void FixCfdCoupling::gather_particles()
   const int first = displs_[comm->me] / kRecord;
   sorted_index_.resize(local_index_.size());
   for (size_t j = 0; j < local_index_.size(); ++j) sorted_index_[j] = rank_of[first + j];
-  // Tags are part of "moved": a different set of particles needs a new mapping.
-  if (tags != previous_tags_) {
-    previous_tags_ = tags;
+  note_particle_set();
+}
+
+void FixCfdCoupling::resize_gathered(int n)
+{
+  x_.resize(3 * static_cast<size_t>(n));
+  v_.resize(3 * static_cast<size_t>(n));
+  radius_.resize(n);
+  mass_.resize(n);
+  other_.resize(3 * static_cast<size_t>(n));
+  tags_.resize(n);
+}
+
+// Tags are part of "moved": a different set of particles needs a new mapping.
+void FixCfdCoupling::note_particle_set()
+{
+  if (tags_ != previous_tags_) {
+    previous_tags_ = tags_;
     previous_x_.clear();
   }
 }
@@ -842,12 +852,7 @@ bool FixCfdCoupling::gather_local_directly()
   const double *radius = atom->radius, *rmass = atom->rmass;
   const bool measure = measure_other_force();
   const double inv_span = measure ? interval_inverse_span() : 0.0;
-  x_.resize(3 * static_cast<size_t>(n));
-  v_.resize(3 * static_cast<size_t>(n));
-  radius_.resize(n);
-  mass_.resize(n);
-  other_.resize(3 * static_cast<size_t>(n));
-  tags_.resize(n);
+  resize_gathered(n);
   sorted_index_.resize(n);
   for (int j = 0; j < n; ++j) {
     const int i = local_index_[j];
@@ -864,10 +869,7 @@ bool FixCfdCoupling::gather_local_directly()
     radius_[s] = radius[i];
     mass_[s] = rmass[i];
   }
-  if (tags_ != previous_tags_) {
-    previous_tags_ = tags_;
-    previous_x_.clear();
-  }
+  note_particle_set();
   return true;
 }
 

@@ -89,6 +89,8 @@ class FixCfdCoupling : public Fix {
   void fluid_step();
   void gather_particles();
   bool gather_local_directly();
+  void resize_gathered(int n);    // the tag-ordered arrays for n particles
+  void note_particle_set();       // a changed set of tags forces a new mapping
   void scatter_forces();
   void write_vtk_snapshot();
   [[noreturn]] void config_error(const std::string &keyword, const std::string &message);
