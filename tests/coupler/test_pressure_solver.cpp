@@ -93,7 +93,8 @@ const std::array<PressureBC, 6> kSceneBC{D, N, D, D, N, N};
 const std::array<PressureBC, 6> kAllNeumann{N, N, N, N, N, N};
 
 // The unit-coefficient FFT inverse, scaled by 1/c, applied to A x for constant c, returns x.
-void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const std::string &label)
+// row_block: rows per FFTW call of the DFT rows (0: FftPoisson's choice).
+void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const std::string &label, int row_block = 0)
 {
   const double c = 2.5;
   const PressureProblem p = make_problem(g, bc, [c](double, double, double) { return c; });
@@ -133,7 +134,8 @@ void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const 
                               {FftPoisson::Mode::Tridiagonal, Transforms::R2r, "tridiagonal, r2r"}};
   for (const auto precision : {FftPoisson::Precision::Double, FftPoisson::Precision::Single})
     for (const Variant &v : variants) {
-      FftPoisson fft(p, FFTW_ESTIMATE, v.mode, precision, v.transforms);
+      FftPoisson fft(p, FFTW_ESTIMATE, v.mode, precision, v.transforms, row_block);
+      if (fft.dft_rows() && row_block > 0) EXPECT_EQ(fft.row_block(), std::min(row_block, g.ny())) << label;
       // DFT rows: 2D tridiagonal, any n for the half-wave pairs, even n for the quarter-wave ones.
       const bool quarter_wave = p.bc[0] != p.bc[1];
       EXPECT_EQ(fft.dft_rows(), v.transforms == Transforms::Dft && v.mode == FftPoisson::Mode::Tridiagonal &&
@@ -238,7 +240,11 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
     for (int px = 0; px < 4; ++px)
       for (int py = 0; py < 4; ++py) {
         const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
-        expect_fft_exact(g, bc, "nx " + std::to_string(g.nx()) + ", x " + pair_name(px) + ", y " + pair_name(py));
+        const std::string label = "nx " + std::to_string(g.nx()) + ", x " + pair_name(px) + ", y " + pair_name(py);
+        expect_fft_exact(g, bc, label);
+        // The DFT rows go through the grid in blocks of rows: one row per block, blocks with a
+        // shorter last one (9 rows in blocks of 2 and 4), and whole blocks (8 rows in 4s).
+        for (int block : {1, 2, 4}) expect_fft_exact(g, bc, label + ", blocks of " + std::to_string(block), block);
       }
 }
 

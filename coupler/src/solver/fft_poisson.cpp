@@ -92,7 +92,7 @@ template <class Real> inline void multiply(Real a, Real b, Real c, Real d, Real 
 }    // namespace
 
 FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, Mode mode, Precision precision,
-                       Transforms transforms)
+                       Transforms transforms, int row_block)
     : mode_(mode), precision_(precision)
 {
   const Grid &g = problem.grid;
@@ -197,18 +197,24 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
   }
   const int howmany = mode == Mode::Transform ? 1 : lines_;
   const int dist = static_cast<int>(mode == Mode::Transform ? cells_ : plane_);
+  // DFT rows: blocks of rows small enough that a block's samples and spectra stay in the
+  // L2 cache between the transform and the sweep that uses them (8192 values: 64 KB each).
+  if (rows_ != RowKind::None) {
+    const int fit = std::max(1, 8192 / row_length_);
+    block_ = std::min(lines_, row_block > 0 ? row_block : fit);
+  }
   const std::size_t spectrum_size =
-      rows_ == RowKind::HalfWave ? (row_length_ / 2 + 1) * std::size_t(lines_) : cells_ / 2;
+      (rows_ == RowKind::HalfWave ? row_length_ / 2 + 1 : row_length_ / 2) * static_cast<std::size_t>(block_);
   const char *what = precision == Precision::Double ? "double" : "single";
-  auto make_plans = [&](auto *buf, auto *spectrum, auto &forward, auto &inverse) {
+  auto make_plans = [&](auto *buf, auto *scratch, auto *spectrum, auto &forward, auto &inverse) {
     if (rows_ == RowKind::HalfWave) {
-      forward = plan_r2c(row_length_, lines_, buf, spectrum, planner_flags);
-      inverse = plan_c2r(row_length_, lines_, spectrum, buf, planner_flags);
+      forward = plan_r2c(row_length_, block_, scratch, spectrum, planner_flags);
+      inverse = plan_c2r(row_length_, block_, spectrum, scratch, planner_flags);
     } else if (rows_ == RowKind::QuarterWave) {
       // The DCT-IV is its own inverse (times 2n): the same DFT both ways, two plans so that
       // each is destroyed once.
-      forward = plan_dft(row_length_ / 2, lines_, spectrum, planner_flags);
-      inverse = plan_dft(row_length_ / 2, lines_, spectrum, planner_flags);
+      forward = plan_dft(row_length_ / 2, block_, spectrum, planner_flags);
+      inverse = plan_dft(row_length_ / 2, block_, spectrum, planner_flags);
     } else {
       forward = plan_r2r(transformed_, n, howmany, buf, dist, fk, planner_flags);
       inverse = plan_r2r(transformed_, n, howmany, buf, dist, ik, planner_flags);
@@ -216,34 +222,43 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
     CFDDEM_CHECK(forward != nullptr && inverse != nullptr, SolverError,
                  "pressure solver fft: FFTW could not plan the " << what << "-precision transforms");
   };
+  const std::size_t scratch_size = static_cast<std::size_t>(row_length_) * block_;
   if (precision == Precision::Double) {
     buffer_ = fftw_alloc_real(cells_);
     CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
     if (rows_ != RowKind::None) {
+      row_scratch_ = fftw_alloc_real(scratch_size);
       spectrum_ = reinterpret_cast<std::complex<double> *>(fftw_alloc_complex(spectrum_size));
-      CFDDEM_CHECK(spectrum_ != nullptr, SolverError, "pressure solver fft: cannot allocate the spectrum");
+      CFDDEM_CHECK(row_scratch_ != nullptr && spectrum_ != nullptr, SolverError,
+                   "pressure solver fft: cannot allocate the row scratch");
+      line_.resize(plane_);
     }
-    make_plans(buffer_, spectrum_, forward_plan_, inverse_plan_);
+    make_plans(buffer_, row_scratch_, spectrum_, forward_plan_, inverse_plan_);
   } else {
     single_factors_.assign(factors_.begin(), factors_.end());
     single_buffer_ = fftwf_alloc_real(cells_);
     CFDDEM_CHECK(single_buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " floats");
     if (rows_ != RowKind::None) {
+      single_row_scratch_ = fftwf_alloc_real(scratch_size);
       single_spectrum_ = reinterpret_cast<std::complex<float> *>(fftwf_alloc_complex(spectrum_size));
-      CFDDEM_CHECK(single_spectrum_ != nullptr, SolverError, "pressure solver fft: cannot allocate the spectrum");
+      CFDDEM_CHECK(single_row_scratch_ != nullptr && single_spectrum_ != nullptr, SolverError,
+                   "pressure solver fft: cannot allocate the row scratch");
+      single_line_.resize(plane_);
     }
-    make_plans(single_buffer_, single_spectrum_, single_forward_plan_, single_inverse_plan_);
+    make_plans(single_buffer_, single_row_scratch_, single_spectrum_, single_forward_plan_, single_inverse_plan_);
   }
 }
 
 FftPoisson::~FftPoisson()
 {
-  if (forward_plan_ != nullptr) fftw_destroy_plan(forward_plan_);
-  if (inverse_plan_ != nullptr) fftw_destroy_plan(inverse_plan_);
+  for (fftw_plan plan : {forward_plan_, inverse_plan_})
+    if (plan != nullptr) fftw_destroy_plan(plan);
+  for (fftwf_plan plan : {single_forward_plan_, single_inverse_plan_})
+    if (plan != nullptr) fftwf_destroy_plan(plan);
   if (buffer_ != nullptr) fftw_free(buffer_);
-  if (single_forward_plan_ != nullptr) fftwf_destroy_plan(single_forward_plan_);
-  if (single_inverse_plan_ != nullptr) fftwf_destroy_plan(single_inverse_plan_);
   if (single_buffer_ != nullptr) fftwf_free(single_buffer_);
+  if (row_scratch_ != nullptr) fftw_free(row_scratch_);
+  if (single_row_scratch_ != nullptr) fftwf_free(single_row_scratch_);
   if (spectrum_ != nullptr) fftw_free(spectrum_);
   if (single_spectrum_ != nullptr) fftwf_free(single_spectrum_);
 }
@@ -274,31 +289,38 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
   const double odd_sign = odd_sign_;
   const Real scale = static_cast<Real>(factor), a = static_cast<Real>(offdiag_);
 
-  // 1. Rows in their DFT form: half-wave, the even/odd order into buf for the r2c;
-  //    quarter-wave, t_j = (x_{2j} + i x_{n-1-2j}) a_j straight into the spectrum.
-  for (int m = 0; m < lines_; ++m) {
-    const std::size_t row = len * m;
-    if (half_wave) {
-      // v_j = x_{2j}, v_{n-1-j} = x_{2j+1}.
-      Real *v = buf + row;
-      for (std::size_t j = 0; 2 * j < len; ++j) v[j] = static_cast<Real>(input(row + 2 * j));
-      for (std::size_t j = 0; 2 * j + 1 < len; ++j) v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
-    } else {
-      Real *t = spectrum + 2 * h * m;
-      for (std::size_t j = 0; j < h; ++j) {
-        const std::size_t e = 2 * j, o = len - 1 - 2 * j;
-        // n even: e is even, o odd.
-        multiply(static_cast<Real>(input(row + e)), static_cast<Real>(odd_sign * input(row + o)), ta[2 * j],
-                 ta[2 * j + 1], t[2 * j], t[2 * j + 1]);
+  Real *scratch = row_scratch(buf);
+  const int B = block_;
+  // Two passes over the grid, each a sequence of blocks of B rows kept in cache: rows into their
+  // DFT form, transformed, made into transformed rows and swept forward (Thomas) into buf; then
+  // from the top, back-substituted, made into spectra, transformed back and stored into z.
+
+  // Rows m0 .. m0+rows-1 in their DFT form: half-wave, the even/odd order into the scratch for
+  // the r2c; quarter-wave, t_j = (x_{2j} + i x_{n-1-2j}) a_j straight into the spectrum.
+  auto load_block = [&](int m0, int rows) CFDDEM_ALWAYS_INLINE_LAMBDA {
+    for (int b = 0; b < rows; ++b) {
+      const std::size_t row = len * (m0 + b);
+      if (half_wave) {
+        // v_j = x_{2j}, v_{n-1-j} = x_{2j+1}.
+        Real *v = scratch + len * b;
+        for (std::size_t j = 0; 2 * j < len; ++j) v[j] = static_cast<Real>(input(row + 2 * j));
+        for (std::size_t j = 0; 2 * j + 1 < len; ++j)
+          v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
+      } else {
+        Real *t = spectrum + 2 * h * b;
+        for (std::size_t j = 0; j < h; ++j) {
+          const std::size_t e = 2 * j, o = len - 1 - 2 * j;
+          // n even: e is even, o odd.
+          multiply(static_cast<Real>(input(row + e)), static_cast<Real>(odd_sign * input(row + o)), ta[2 * j],
+                   ta[2 * j + 1], t[2 * j], t[2 * j + 1]);
+        }
       }
     }
-  }
-  execute(forward_plan(buf));
-
-  // Spectrum row m -> transformed row y, by slot (constructor). Half-wave: DCT-II index k is
+  };
+  // Spectrum row -> transformed row y, by slot (constructor). Half-wave: DCT-II index k is
   // 2 Re(w_k V_k) and index n-k is -2 Im(w_k V_k), w_k = e^{-i pi k/(2n)}. Quarter-wave:
   // u_q = T_q b_q; index 2q is 2 Re u_q, index n-1-2q is -2 Im u_q.
-  auto spectrum_to_row = [&](const Real *v, Real *y) {
+  auto spectrum_to_row = [&](const Real *v, Real *y) CFDDEM_ALWAYS_INLINE_LAMBDA {
     if (half_wave) {
       y[0] = 2 * v[0];
       Real *y_im = y + n / 2;    // slot n/2 + k: the imaginary part of frequency k
@@ -325,7 +347,7 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
   // Transformed row y -> spectrum row for the inverse. Half-wave: V_k = conj(w_k)(Y_k - i Y_{n-k})
   // (Y: by DCT index; Y_n = 0), the c2r then gives 2n times the even/odd row. Quarter-wave: the
   // forward step again (the DCT-IV applied twice is 2n times the identity).
-  auto row_to_spectrum = [&](const Real *y, Real *v) {
+  auto row_to_spectrum = [&](const Real *y, Real *v) CFDDEM_ALWAYS_INLINE_LAMBDA {
     if (half_wave) {
       v[0] = y[0];
       v[1] = 0;
@@ -336,72 +358,90 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       for (std::size_t j = 0; j < h; ++j) multiply(y[j], y[h + j], ta[2 * j], ta[2 * j + 1], v[2 * j], v[2 * j + 1]);
     }
   };
+  // Rows m0 .. m0+rows-1 back to natural order (half-wave: from the scratch after the c2r;
+  // quarter-wave: the last post-twiddle, from the spectrum), into z; returns their r.z.
+  auto store_block = [&](int m0, int rows) CFDDEM_ALWAYS_INLINE_LAMBDA {
+    double rz = 0;
+    for (int b = 0; b < rows; ++b) {
+      const std::size_t row = len * (m0 + b);
+      if (half_wave) {
+        const Real *v = scratch + len * b;
+        rz += solver_detail::blocked_sum((len + 1) / 2, [&](std::size_t j) { return output(row + 2 * j, v[j]); });
+        rz += solver_detail::blocked_sum(
+            len / 2, [&](std::size_t j) { return output(row + 2 * j + 1, odd_sign * v[len - 1 - j]); });
+      } else {
+        const Real *t = spectrum + 2 * h * b;
+        rz += solver_detail::blocked_sum(h, [&](std::size_t q) {
+          Real re, im;
+          multiply(t[2 * q], t[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
+          const std::size_t e = 2 * q, o = len - 1 - 2 * q;
+          return output(row + e, 2 * re) + output(row + o, odd_sign * (-2 * im));
+        });
+      }
+    }
+    return rz;
+  };
 
-  // 2. Thomas forward sweep along the lines, each row first made from its spectrum (in cache).
-  //    All-Neumann (half-wave only): the constant mode's right-hand side, slot 0 of every row,
-  //    y_0 = 2 Re V_0, loses its mean first.
-  Real dc_shift = 0;
-  if (singular_) {
-    double mean = 0;
-    for (int m = 0; m < lines_; ++m) mean += 2 * spectrum[2 * h * m];
-    dc_shift = static_cast<Real>(mean / lines_);
-  }
-  for (int m = 0; m < lines_; ++m) {
-    Real *y = buf + P * m;
-    const Real *fm = f + P * m;
-    spectrum_to_row(spectrum + 2 * h * m, y);
-    y[0] -= dc_shift;
-    if (m == 0) {
-      for (std::size_t q = 0; q < P; ++q) y[q] *= scale * fm[q];
-    } else {
-      const Real *yp = y - P;
-      for (std::size_t q = 0; q < P; ++q) y[q] = (scale * y[q] - a * yp[q]) * fm[q];
+  // 1. Forward: transform a block, then make its transformed rows and sweep them (Thomas,
+  //    g_m = (s y_m - a g_{m-1}) f_m) into buf.
+  double dc_sum = 0;    // all-Neumann: sum of slot 0 (the constant mode) over the rows
+  for (int m0 = 0; m0 < lines_; m0 += B) {
+    const int rows = std::min(B, lines_ - m0);
+    load_block(m0, rows);
+    execute(forward_plan(buf));
+    for (int b = 0; b < rows; ++b) {
+      const int m = m0 + b;
+      Real *y = buf + P * m;
+      const Real *fm = f + P * m;
+      spectrum_to_row(spectrum + 2 * h * b, y);
+      if (singular_) dc_sum += y[0];
+      if (m == 0) {
+        for (std::size_t q = 0; q < P; ++q) y[q] *= scale * fm[q];
+      } else {
+        const Real *yp = y - P;
+        for (std::size_t q = 0; q < P; ++q) y[q] = (scale * y[q] - a * yp[q]) * fm[q];
+      }
     }
   }
-  // The constant mode's line (slot 0, all-Neumann): back-substituted alone first so that its
-  // mean can be removed as each row is finished below.
+  // All-Neumann (half-wave only): the constant mode's line (slot 0) is solved alone here so that
+  // its means can be removed. Its right-hand side loses its mean d first: the sweep is linear, so
+  // that is subtracting d times the sweep of ones (e_0 = s f_0, e_m = (s - a e_{m-1}) f_m).
   std::vector<Real> &line0 = constant_line<Real>();
   if (singular_) {
+    const Real shift = static_cast<Real>(dc_sum / lines_);
+    Real e = 0;
+    for (int m = 0; m < lines_; ++m) {
+      e = (m == 0 ? scale : scale - a * e) * f[P * m];
+      buf[P * m] -= shift * e;
+    }
     line0.resize(lines_);
     double mean = 0;
     for (int m = lines_ - 1; m >= 0; --m) {
       line0[m] = buf[P * m] - (m < lines_ - 1 ? a * f[P * m] * line0[m + 1] : Real(0));
       mean += line0[m];
     }
-    const Real shift = static_cast<Real>(mean / lines_);
-    for (Real &v : line0) v -= shift;
+    const Real shift0 = static_cast<Real>(mean / lines_);
+    for (Real &v : line0) v -= shift0;
   }
-  // 3. Back-substitution, each finished row turned into its inverse spectrum (in cache).
-  for (int m = lines_ - 1; m >= 0; --m) {
-    Real *u = buf + P * m;
-    if (m < lines_ - 1) {
-      const Real *un = u + P, *fm = f + P * m;
-      for (std::size_t q = 0; q < P; ++q) u[q] -= a * fm[q] * un[q];
-    }
-    if (singular_) u[0] = line0[m];
-    row_to_spectrum(u, spectrum + 2 * h * m);
-  }
-  execute(inverse_plan(buf));
-
-  // 4. Back to natural order (half-wave: from buf after the c2r; quarter-wave: the last
-  //    post-twiddle, from the spectrum), into z with r.z.
+  // 2. Back-substitution from the top (u_m = g_m - a f_m u_{m+1}, u kept in one row), each row
+  //    made into its spectrum; a block's spectra transformed back and stored into z.
+  Real *u = back_line<Real>().data();
   double rz = 0;
-  for (int m = 0; m < lines_; ++m) {
-    const std::size_t row = len * m;
-    if (half_wave) {
-      const Real *v = buf + row;
-      rz += solver_detail::blocked_sum((len + 1) / 2, [&](std::size_t j) { return output(row + 2 * j, v[j]); });
-      rz += solver_detail::blocked_sum(
-          len / 2, [&](std::size_t j) { return output(row + 2 * j + 1, odd_sign * v[len - 1 - j]); });
-    } else {
-      const Real *t = spectrum + 2 * h * m;
-      rz += solver_detail::blocked_sum(h, [&](std::size_t q) {
-        Real re, im;
-        multiply(t[2 * q], t[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
-        const std::size_t e = 2 * q, o = len - 1 - 2 * q;
-        return output(row + e, 2 * re) + output(row + o, odd_sign * (-2 * im));
-      });
+  for (int m0 = (lines_ - 1) / B * B; m0 >= 0; m0 -= B) {
+    const int rows = std::min(B, lines_ - m0);
+    for (int b = rows - 1; b >= 0; --b) {
+      const int m = m0 + b;
+      const Real *g = buf + P * m, *fm = f + P * m;
+      if (m == lines_ - 1) {
+        for (std::size_t q = 0; q < P; ++q) u[q] = g[q];
+      } else {
+        for (std::size_t q = 0; q < P; ++q) u[q] = g[q] - a * fm[q] * u[q];
+      }
+      if (singular_) u[0] = line0[m];
+      row_to_spectrum(u, spectrum + 2 * h * b);
     }
+    execute(inverse_plan(buf));
+    rz += store_block(m0, rows);
   }
   return rz;
 }
@@ -461,13 +501,13 @@ double FftPoisson::apply_impl(Real *buf, const Real *f, const double *scale, con
   }
   // input(c): the value the float or double stage starts from; output(c, v): z_c from the
   // stage's value v, returning r_c z_c. Separate lambdas per case keep the loops branch-free.
-  auto input = [&](std::size_t c) { return to_unit * scale[c] * r[c]; };
-  auto output = [&](std::size_t c, double v) {
+  auto input = [&](std::size_t c) CFDDEM_ALWAYS_INLINE_LAMBDA { return to_unit * scale[c] * r[c]; };
+  auto output = [&](std::size_t c, double v) CFDDEM_ALWAYS_INLINE_LAMBDA {
     z[c] = scale[c] * (outer * v);
     return r[c] * z[c];
   };
-  auto input_unscaled = [&](std::size_t c) { return to_unit * r[c]; };
-  auto output_unscaled = [&](std::size_t c, double v) {
+  auto input_unscaled = [&](std::size_t c) CFDDEM_ALWAYS_INLINE_LAMBDA { return to_unit * r[c]; };
+  auto output_unscaled = [&](std::size_t c, double v) CFDDEM_ALWAYS_INLINE_LAMBDA {
     z[c] = outer * v;
     return r[c] * z[c];
   };

@@ -26,8 +26,12 @@
 // samples then odd ones reversed and a twiddle per frequency (Makhoul's DCT-II), the
 // quarter-wave kinds (ND, DN; n even) by one complex DFT of n/2 points with twiddles before
 // and after. DST-II and DST-IV are the DCTs of the row with alternating signs, their modes in
-// reverse order (eigenvalues are stored per slot accordingly). Other cases (3D, Transform
-// mode, a quarter-wave pair on an odd n) use the r2r kinds; Transforms::R2r forces them.
+// reverse order (eigenvalues are stored per slot accordingly). The application is two passes
+// over the grid, each through blocks of rows that stay in cache (row_block rows, default
+// about 8192 values): rows loaded, transformed and swept forward (Thomas) into the buffer;
+// then from the top, back-substituted, transformed back and stored. Other cases (3D,
+// Transform mode, a quarter-wave pair on an odd n) use the r2r kinds; Transforms::R2r forces
+// them.
 //
 // Precision::Single runs the transforms (fftwf_* plans), the pivots and the Thomas sweeps in
 // float; input and output stay double, and r.z is summed in double. The result is then the
@@ -55,7 +59,7 @@ class FftPoisson {
   // or FFTW_ESTIMATE (instant plans, for one-off use).
   explicit FftPoisson(const PressureProblem &problem, unsigned planner_flags = FFTW_MEASURE,
                       Mode mode = Mode::Tridiagonal, Precision precision = Precision::Double,
-                      Transforms transforms = Transforms::Dft);
+                      Transforms transforms = Transforms::Dft, int row_block = 0);
   ~FftPoisson();
   FftPoisson(const FftPoisson &) = delete;
   FftPoisson &operator=(const FftPoisson &) = delete;
@@ -69,6 +73,9 @@ class FftPoisson {
   Precision precision() const { return precision_; }
   // True if the rows are transformed by FFTW's DFTs with twiddles (Transforms::Dft applied).
   bool dft_rows() const { return rows_ != RowKind::None; }
+  // DFT rows: rows transformed per FFTW call (the block kept in cache between a transform and
+  // its Thomas sweep); 0 without DFT rows.
+  int row_block() const { return block_; }
   // Number of transformed axes (the fastest ones) and their r2r kinds (forward, inverse).
   int transformed_axes() const { return transformed_; }
   fftw_r2r_kind forward_kind(int axis) const { return forward_[axis]; }
@@ -86,12 +93,15 @@ class FftPoisson {
   template <class Real, class In, class Out>
   double solve_rows(Real *buffer, const Real *factors, double factor, In &&input, Out &&output);
   template <class Real> std::vector<Real> &constant_line();
+  template <class Real> std::vector<Real> &back_line();
   void execute(fftw_plan plan) { fftw_execute(plan); }
   void execute(fftwf_plan plan) { fftwf_execute(plan); }
   fftw_plan forward_plan(double *) const { return forward_plan_; }
   fftw_plan inverse_plan(double *) const { return inverse_plan_; }
   fftwf_plan forward_plan(float *) const { return single_forward_plan_; }
   fftwf_plan inverse_plan(float *) const { return single_inverse_plan_; }
+  double *row_scratch(double *) const { return row_scratch_; }
+  float *row_scratch(float *) const { return single_row_scratch_; }
 
   enum class RowKind { None, HalfWave, QuarterWave };
 
@@ -104,20 +114,30 @@ class FftPoisson {
   // after e^{-i pi q / n} (quarter-wave); single_* their float rounding.
   std::vector<std::complex<double>> twiddle_a_, twiddle_b_;
   std::vector<std::complex<float>> single_twiddle_a_, single_twiddle_b_;
-  std::complex<double> *spectrum_ = nullptr;       // DFT rows: fftw_malloc'd complex scratch
+  // DFT rows: fftw_malloc'd scratch for one block of rows, as samples and as spectra.
+  int block_ = 0;
+  double *row_scratch_ = nullptr;
+  float *single_row_scratch_ = nullptr;
+  std::complex<double> *spectrum_ = nullptr;
   std::complex<float> *single_spectrum_ = nullptr;
   // DFT rows, all-Neumann: the constant mode's line, solved ahead of the other modes.
   std::vector<double> constant_line_;
   std::vector<float> single_constant_line_;
+  // DFT rows: the back-substitution's latest row (one value per mode).
+  std::vector<double> line_;
+  std::vector<float> single_line_;
   bool singular_ = false;
   int transformed_ = 0;
   std::size_t cells_ = 0;
   std::size_t plane_ = 0;     // Tridiagonal: modes per slice of the last axis
   int lines_ = 0;             // Tridiagonal: cells along the last axis
   double offdiag_ = 0;        // Tridiagonal: -N/h^2 of the last axis (N: normalisation)
-  // fftw_malloc'd, aligned for SIMD transforms; one of the two, by precision.
+  // fftw_malloc'd, aligned for SIMD transforms; one of the two, by precision. DFT rows: the
+  // forward sweep's values.
   double *buffer_ = nullptr;
   float *single_buffer_ = nullptr;
+  // DFT rows: the plans transform one block of rows of the scratch (a shorter last block is
+  // transformed whole too: its unused rows are never read back).
   fftw_plan forward_plan_ = nullptr, inverse_plan_ = nullptr;
   fftwf_plan single_forward_plan_ = nullptr, single_inverse_plan_ = nullptr;
   // Transform: 1/(lambda N) per mode (0 for the null mode). Tridiagonal: inverse Thomas
@@ -130,6 +150,8 @@ class FftPoisson {
 
 template <> inline std::vector<double> &FftPoisson::constant_line<double>() { return constant_line_; }
 template <> inline std::vector<float> &FftPoisson::constant_line<float>() { return single_constant_line_; }
+template <> inline std::vector<double> &FftPoisson::back_line<double>() { return line_; }
+template <> inline std::vector<float> &FftPoisson::back_line<float>() { return single_line_; }
 
 }    // namespace cfddem
 

@@ -51,7 +51,17 @@ double dot(const double *a, const double *b, std::size_t n);
 // bounds it, about twice the time of the eight-way form at 512^2, measured); with eight
 // independent ones the compiler pipelines and vectorises them. Rounding differs from the
 // sequential order only by the usual reassociation error of a sum.
-template <class Term> double blocked_sum(std::size_t n, Term &&term)
+// Always inlined: inside a kernel compiled for AVX2 (target_clones) an out-of-line copy would
+// be the baseline build of the loop (this holds for lambdas too: CFDDEM_ALWAYS_INLINE_LAMBDA
+// after their parameter list).
+#if defined(__GNUC__) || defined(__clang__)
+#define CFDDEM_ALWAYS_INLINE __attribute__((always_inline)) inline
+#define CFDDEM_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define CFDDEM_ALWAYS_INLINE inline
+#define CFDDEM_ALWAYS_INLINE_LAMBDA
+#endif
+template <class Term> CFDDEM_ALWAYS_INLINE double blocked_sum(std::size_t n, Term &&term)
 {
   double s[8] = {};
   std::size_t i = 0;
