@@ -682,6 +682,45 @@ TEST(PressureSolver, ConstantLaplacianBeatsDiagonalScalingOnJumpingCoefficients)
   EXPECT_GT(static_cast<double>(its[1][1]) / its[0][1], 1.5);
 }
 
+// M^-1 = L^-1 A(1/c) L^-1 (the reciprocal face coefficients between two FFT solves) is the
+// exact inverse for constant c (A(1/c) = L / c), in 2D and 3D, with and without the null
+// space, and on jumping coefficients it needs well under half of the constant scaling's
+// iterations (this problem: 44 vs 108).
+TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIterations)
+{
+  for (const Grid &g : {Grid({16, 12, 1}, {0, 0, 0}, {1.6, 1.0, 1}), Grid({6, 5, 4}, {0, 0, 0}, {0.6, 0.5, 0.4})})
+    for (const auto &bc : {kSceneBC, kAllNeumann}) {
+      PressureProblem p = make_problem(g, bc, [](double, double, double) { return 2.5; });
+      // Neumann boundary faces are never read, zero included (no 1/0 in the sandwich).
+      p.cx[static_cast<std::size_t>(g.nx())] = 0.0;
+      std::vector<double> b = random_vector(g.cells(), 8);
+      FftPcgSolver solver({1e-10, 100}, FftPcgSolver::Scaling::Reciprocal, FFTW_ESTIMATE);
+      solver.set_operator(p);
+      std::vector<double> x;
+      const SolveStats s = solver.solve(b, x);
+      if (!has_dirichlet(p)) {
+        const double m = mean(b);
+        for (double &v : b) v -= m;
+      }
+      EXPECT_LE(s.iterations, 1) << g.nx() << "x" << g.ny() << "x" << g.nz();
+      EXPECT_LT(relative_residual(p, b, x), 1e-10);
+    }
+  const Grid grid({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
+  const PressureProblem p = make_problem(grid, kSceneBC, blocky(grid, 100.0));
+  const std::vector<double> b = random_vector(grid.cells(), 4);
+  int its[2];
+  for (int s = 0; s < 2; ++s) {
+    FftPcgSolver solver({1e-10, 5000}, s == 0 ? FftPcgSolver::Scaling::Constant : FftPcgSolver::Scaling::Reciprocal,
+                        FFTW_ESTIMATE);
+    solver.set_operator(p);
+    std::vector<double> x(grid.cells(), 0.0);
+    its[s] = solver.solve(b, x).iterations;
+    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+  }
+  std::printf("fft iterations 64^2, contrast 100: constant %d, reciprocal %d\n", its[0], its[1]);
+  EXPECT_LT(2 * its[1], its[0]);
+}
+
 namespace {
 SolverOptions deflated(double tol, int maxiter, int block)
 {

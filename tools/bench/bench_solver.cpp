@@ -2,6 +2,7 @@
 // and Eigen IC-PCG on the same problems.
 //
 // Also times fft with the preconditioner in float or double (fft-single, fft-double), fft with
+// the reciprocal sandwich L^-1 A(1/c) L^-1 (fft-reciprocal) or the constant one (fft-constant), fft with
 // FFTW's r2r row transforms (fft-r2r), deflated fft (fft-deflB), mg with at most B box levels
 // (mgbB), the multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
 // application (mg2), for comparisons.
@@ -14,7 +15,9 @@
 // harmonic means of the two cells. --aspect A: n x round(A n) cells on [0,1] x [0,A]
 // (the scenes: 100 x 50).
 // Seconds: one set_operator (new coefficients; FFT plans / patterns made before, untimed) plus
-// one solve, the minimum over --repeat runs, in thread CPU time by default (--clock wall).
+// one solve, the minimum over --repeat rounds (each round runs every solver once, so that a
+// slow spell of a shared machine falls on all of them), in thread CPU time by default
+// (--clock wall).
 // Prints a table with the speedups of every fft* and mg* variant over each baseline.
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
@@ -69,6 +72,8 @@ void usage()
       "  fft-constant-deflB: constant scaling + B x B block deflation (comparison)\n"
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
+      "  fft-reciprocal: the preconditioner L^-1 A(1/c) L^-1 (two FFT solves and a stencil; comparison)\n"
+      "  fft-constant: the constant-coefficient scaling (cbar L)^-1 explicitly\n"
       "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal\n"
       "  fft-single, fft-double: fft with the preconditioner in float (flexible CG) or in double\n"
       "  fft-r2r: the rows by FFTW's r2r kinds instead of DFTs with twiddles (the previous fft)");
@@ -231,6 +236,8 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE,
                                           FftPoisson::Mode::Tridiagonal, FftPoisson::Transforms::R2r);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
+  if (name == "fft-constant") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant);
+  if (name == "fft-reciprocal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Reciprocal);
   return make_pressure_solver(name, so);
 }
 
@@ -252,27 +259,49 @@ struct Result {
   double residual = 0;
 };
 
-Result run(const std::string &name, const PressureProblem &p, const std::vector<double> &b, const Options &o)
+// One timed solve from x0 = 0 (set_operator included), the residual recomputed independently
+// of the solver.
+Result timed_solve(PressureSolver &solver, const PressureProblem &p, const std::vector<double> &b, const Options &o)
 {
-  auto solver = make_solver(name, {o.tol, o.maxiter});
-  solver->set_operator(p);    // first call: FFTW plans (FFTW_MEASURE), workspaces
-  Result best;
-  for (int r = 0; r < o.repeat; ++r) {
-    std::vector<double> x(b.size(), 0.0);
-    const double t0 = now(o.cpu_clock);
-    solver->set_operator(p);
-    const SolveStats s = solver->solve(b, x);
-    const double sec = now(o.cpu_clock) - t0;
-    // Residual recomputed independently of the solver.
-    std::vector<double> ax(b.size());
-    apply_pressure_operator(p, x.data(), ax.data());
-    double rr = 0, bb = 0;
-    for (std::size_t c = 0; c < b.size(); ++c) {
-      rr += (b[c] - ax[c]) * (b[c] - ax[c]);
-      bb += b[c] * b[c];
-    }
-    if (r == 0 || sec < best.seconds) best = {s.iterations, sec, std::sqrt(rr / bb)};
+  std::vector<double> x(b.size(), 0.0);
+  const double t0 = now(o.cpu_clock);
+  solver.set_operator(p);
+  const SolveStats s = solver.solve(b, x);
+  const double sec = now(o.cpu_clock) - t0;
+  std::vector<double> ax(b.size());
+  apply_pressure_operator(p, x.data(), ax.data());
+  double rr = 0, bb = 0;
+  for (std::size_t c = 0; c < b.size(); ++c) {
+    rr += (b[c] - ax[c]) * (b[c] - ax[c]);
+    bb += b[c] * b[c];
   }
+  return {s.iterations, sec, std::sqrt(rr / bb)};
+}
+
+// Every solver on one problem, the repeats interleaved (round r times each solver once) so
+// that a slow spell of this shared machine falls on all of them alike; each keeps its fastest.
+// A solver that fails (SolverError) is reported as failed (iterations -1).
+std::vector<Result> run_all(const PressureProblem &p, const std::vector<double> &b, const Options &o)
+{
+  std::vector<std::unique_ptr<PressureSolver>> solvers;
+  std::vector<Result> best(o.solvers.size());
+  std::vector<bool> ok(o.solvers.size(), true);
+  for (std::size_t s = 0; s < o.solvers.size(); ++s) {
+    solvers.push_back(make_solver(o.solvers[s], {o.tol, o.maxiter}));
+    solvers.back()->set_operator(p);    // first call: FFTW plans (FFTW_MEASURE), workspaces
+  }
+  for (int r = 0; r < o.repeat; ++r)
+    for (std::size_t s = 0; s < solvers.size(); ++s) {
+      if (!ok[s]) continue;
+      try {
+        const Result res = timed_solve(*solvers[s], p, b, o);
+        if (r == 0 || res.seconds < best[s].seconds) best[s] = res;
+      } catch (const SolverError &e) {
+        ok[s] = false;
+        best[s] = {};
+        std::fprintf(stderr, "%s: %s\n", o.solvers[s].c_str(), e.what());
+      }
+    }
   return best;
 }
 
@@ -304,18 +333,14 @@ int main(int argc, char **argv)
         else
           std::printf("%4dx%d %9g", n, rows(n, o), contrast);
         std::fflush(stdout);
-        std::vector<Result> res;
-        for (const auto &s : o.solvers) {
-          try {
-            res.push_back(run(s, p, b, o));
-            std::printf(" | %15d %10.4f", res.back().iterations, res.back().seconds);
-            if (res.back().residual > o.tol) std::printf("!");
-          } catch (const SolverError &e) {
-            res.push_back({});
+        const std::vector<Result> res = run_all(p, b, o);
+        for (const Result &r : res) {
+          if (r.iterations < 0) {
             std::printf(" | %26s", "failed");
-            std::fprintf(stderr, "%s\n", e.what());
+            continue;
           }
-          std::fflush(stdout);
+          std::printf(" | %15d %10.4f", r.iterations, r.seconds);
+          if (r.residual > o.tol) std::printf("!");
         }
         for (std::size_t f = 0; f < res.size(); ++f)
           for (std::size_t s = 0; s < res.size(); ++s)

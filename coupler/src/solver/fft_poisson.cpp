@@ -302,10 +302,13 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       const std::size_t row = len * (m0 + b);
       if (half_wave) {
         // v_j = x_{2j}, v_{n-1-j} = x_{2j+1}.
+        // One loop over the pairs (2j, 2j+1): contiguous loads that vectorise.
         Real *v = scratch + len * b;
-        for (std::size_t j = 0; 2 * j < len; ++j) v[j] = static_cast<Real>(input(row + 2 * j));
-        for (std::size_t j = 0; 2 * j + 1 < len; ++j)
+        for (std::size_t j = 0; j < len / 2; ++j) {
+          v[j] = static_cast<Real>(input(row + 2 * j));
           v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
+        }
+        if (len % 2 == 1) v[len / 2] = static_cast<Real>(input(row + len - 1));
       } else {
         Real *t = spectrum + 2 * h * b;
         for (std::size_t j = 0; j < h; ++j) {
@@ -366,9 +369,10 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       const std::size_t row = len * (m0 + b);
       if (half_wave) {
         const Real *v = scratch + len * b;
-        rz += solver_detail::blocked_sum((len + 1) / 2, [&](std::size_t j) { return output(row + 2 * j, v[j]); });
-        rz += solver_detail::blocked_sum(
-            len / 2, [&](std::size_t j) { return output(row + 2 * j + 1, odd_sign * v[len - 1 - j]); });
+        rz += solver_detail::blocked_sum(len / 2, [&](std::size_t j) {
+          return output(row + 2 * j, v[j]) + output(row + 2 * j + 1, odd_sign * v[len - 1 - j]);
+        });
+        if (len % 2 == 1) rz += output(row + len - 1, v[len / 2]);
       } else {
         const Real *t = spectrum + 2 * h * b;
         rz += solver_detail::blocked_sum(h, [&](std::size_t q) {

@@ -93,14 +93,10 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
                    "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
                                       << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
       const double alpha = rz / pq;
-      const double rr = solver_detail::blocked_sum(n, [&](std::size_t c) {
-        r[c] -= alpha * q[c];
-        return r[c] * r[c];
-      });
-      rnorm = std::sqrt(rr);
+      rnorm = std::sqrt(solver_detail::residual_step(alpha, q, r, n));
       ++it;
       if (!(rnorm > target) || it >= options_.maxiter) {
-        for (std::size_t c = 0; c < n; ++c) xp[c] += alpha * p[c];
+        solver_detail::add_scaled(alpha, p, xp, n);
         break;
       }
       const double rz_new = precondition_projected();
@@ -157,6 +153,11 @@ void FftPcgSolver::prepare(bool first_call)
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);
+    if (scaling_ == Scaling::Reciprocal) {
+      reciprocal_ = *problem_;
+      sandwich_in_.resize(n);
+      sandwich_mid_.resize(n);
+    }
     if (options_.deflation_block > 0) {
       deflation_ = std::make_unique<BlockDeflation>(*problem_, options_.deflation_block);
       az_.resize(n);
@@ -167,6 +168,14 @@ void FftPcgSolver::prepare(bool first_call)
   if (deflation_) deflation_->set_coefficients(*problem_);
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
+  } else if (scaling_ == Scaling::Reciprocal) {
+    // Faces the operator does not use (Neumann boundary entries) may hold anything: 1 there.
+    auto invert = [](const std::vector<double> &from, std::vector<double> &to) {
+      for (std::size_t f = 0; f < from.size(); ++f) to[f] = from[f] > 0 && std::isfinite(from[f]) ? 1.0 / from[f] : 1.0;
+    };
+    invert(problem_->cx, reciprocal_.cx);
+    invert(problem_->cy, reciprocal_.cy);
+    invert(problem_->cz, reciprocal_.cz);
   } else {
     double log_mean = 0;
     for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
@@ -176,9 +185,16 @@ void FftPcgSolver::prepare(bool first_call)
 
 double FftPcgSolver::precondition(const double *r, double *z)
 {
+  // Returns in.out.
   auto smooth = [&](const double *in, double *out) {
-    return scaling_ == Scaling::Diagonal ? poisson_->apply_scaled(scale_.data(), in, out)
-                                         : poisson_->apply(in, out, inverse_cbar_);
+    if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), in, out);
+    if (scaling_ == Scaling::Constant) return poisson_->apply(in, out, inverse_cbar_);
+    // in.out = (L^-1 in).A(1/c)(L^-1 in) since L is symmetric: the stencil's dot.
+    double *w = sandwich_in_.data(), *v = sandwich_mid_.data();
+    poisson_->apply(in, w);
+    const double rz = solver_detail::apply_operator_dot(reciprocal_, w, v);
+    poisson_->apply(v, out);
+    return rz;
   };
   if (!deflation_) return smooth(r, z);
   // Balancing form z = Q r + P^T M^-1 P r (P = I - A Q): symmetric positive definite for any

@@ -61,10 +61,15 @@ class JacobiPcgSolver : public PcgPressureSolver {
 //     cmin L <= A <= cmax L, kappa(M^-1 A) <= cmax / cmin for every grid: the iteration
 //     count does not grow with refinement. (CG does not depend on cbar; it only makes the
 //     preconditioner the exact inverse for constant coefficients.)
+//   Scaling::Reciprocal: M^-1 = L^-1 A(1/c) L^-1, A(1/c) the operator with the reciprocal
+//     face coefficients (same boundary conditions). Also exact for constant c (A(1/c) = L/c);
+//     2.2-2.9x fewer iterations than Constant, iterations growing slowly with the grid, but
+//     two FFT solves and a stencil per application: about as fast at 512^2 (README
+//     "The reciprocal sandwich"; benchmark comparison).
 //   Scaling::Diagonal: S = (D / D_L)^-1/2, so that S A S has the diagonal of L. Fewer
 //     iterations for smooth coefficients, but across a jump of c the scaled smooth modes jump
 //     too and kappa grows like 1/h (measured: README): kept for that comparison only.
-// Both are exact (one iteration) for constant coefficients.
+// All three are exact (one iteration) for constant coefficients.
 // options.fft_precision = Single applies L^-1 in float (FftPoisson::Precision::Single) and
 // switches CG to the flexible beta, since float rounding leaves M^-1 slightly unsymmetric.
 // options.deflation_block = B > 0 adds the block coarse space of solver/deflation.h as the
@@ -72,7 +77,7 @@ class JacobiPcgSolver : public PcgPressureSolver {
 // products and two coarse solves per iteration), with the start x += Q (b - A x).
 class FftPcgSolver : public PcgPressureSolver {
  public:
-  enum class Scaling { Constant, Diagonal };
+  enum class Scaling { Constant, Diagonal, Reciprocal };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
                         unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal,
                         FftPoisson::Transforms transforms = FftPoisson::Transforms::Dft)
@@ -96,6 +101,9 @@ class FftPcgSolver : public PcgPressureSolver {
   std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
+  // Scaling::Reciprocal: the problem with the face coefficients 1/c, and L^-1 r, A(1/c) L^-1 r.
+  PressureProblem reciprocal_;
+  std::vector<double> sandwich_in_, sandwich_mid_;
   std::unique_ptr<BlockDeflation> deflation_;
   std::vector<double> az_, qr_, pr_;
 };

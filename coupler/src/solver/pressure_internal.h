@@ -45,6 +45,10 @@ void check_finite(const char *solver, const char *what, const double *v, std::si
 void project_zero_mean(std::vector<double> &v);
 
 double dot(const double *a, const double *b, std::size_t n);
+// r -= alpha q, returns r.r (the updated r) from the same pass.
+double residual_step(double alpha, const double *q, double *r, std::size_t n);
+// x += alpha p.
+void add_scaled(double alpha, const double *p, double *x, std::size_t n);
 
 // Sum of term(i) for i = 0 .. n-1 (term may also write, e.g. a fused vector update), in eight
 // interleaved partial sums: one running sum waits for each add to finish (the add latency

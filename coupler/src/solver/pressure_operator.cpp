@@ -275,9 +275,24 @@ void project_zero_mean(std::vector<double> &v)
   for (double &x : v) x -= mean;
 }
 
-double dot(const double *a, const double *b, std::size_t n)
+// The PCG's vector kernels, compiled for AVX2 and the baseline like the operator (no FMA in
+// either: the same bits).
+CFDDEM_VECTOR_CLONES double dot(const double *a, const double *b, std::size_t n)
 {
   return blocked_sum(n, [a, b](std::size_t i) { return a[i] * b[i]; });
+}
+
+CFDDEM_VECTOR_CLONES double residual_step(double alpha, const double *q, double *r, std::size_t n)
+{
+  return blocked_sum(n, [=](std::size_t c) {
+    r[c] -= alpha * q[c];
+    return r[c] * r[c];
+  });
+}
+
+CFDDEM_VECTOR_CLONES void add_scaled(double alpha, const double *p, double *x, std::size_t n)
+{
+  for (std::size_t c = 0; c < n; ++c) x[c] += alpha * p[c];
 }
 
 }    // namespace solver_detail
