@@ -140,16 +140,27 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
     }
     eig[0] = by_slot;
     odd_sign_ = sine ? -1.0 : 1.0;
+    std::vector<std::complex<double>> ta, tb;
     if (rows_ == RowKind::HalfWave) {
-      for (int k = 0; k <= n / 2; ++k) twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * k / (2.0 * n)));
+      for (int k = 0; k <= n / 2; ++k) ta.push_back(std::polar(1.0, -solver_kernels::kPi * k / (2.0 * n)));
     } else {
       for (int j = 0; j < n / 2; ++j) {
-        twiddle_a_.push_back(std::polar(1.0, -solver_kernels::kPi * (4 * j + 1) / (4.0 * n)));
-        twiddle_b_.push_back(std::polar(1.0, -solver_kernels::kPi * j / n));
+        ta.push_back(std::polar(1.0, -solver_kernels::kPi * (4 * j + 1) / (4.0 * n)));
+        tb.push_back(std::polar(1.0, -solver_kernels::kPi * j / n));
       }
     }
-    single_twiddle_a_.assign(twiddle_a_.begin(), twiddle_a_.end());
-    single_twiddle_b_.assign(twiddle_b_.begin(), twiddle_b_.end());
+    for (const auto &w : ta) {
+      twiddle_a_re_.push_back(w.real());
+      twiddle_a_im_.push_back(w.imag());
+    }
+    for (const auto &w : tb) {
+      twiddle_b_re_.push_back(w.real());
+      twiddle_b_im_.push_back(w.imag());
+    }
+    single_twiddle_a_re_.assign(twiddle_a_re_.begin(), twiddle_a_re_.end());
+    single_twiddle_a_im_.assign(twiddle_a_im_.begin(), twiddle_a_im_.end());
+    single_twiddle_b_re_.assign(twiddle_b_re_.begin(), twiddle_b_re_.end());
+    single_twiddle_b_im_.assign(twiddle_b_im_.begin(), twiddle_b_im_.end());
   }
 
   factors_.resize(cells_);
@@ -267,19 +278,17 @@ template <class Real, class In, class Out>
 CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, double factor, In &&input, Out &&output)
 {
   std::complex<Real> *spectrum_c = nullptr;
-  const std::complex<Real> *ta_c = nullptr, *tb_c = nullptr;
+  const Real *ar = nullptr, *ai = nullptr, *br = nullptr, *bi = nullptr;    // twiddles a, b: re, im
   if constexpr (std::is_same<Real, double>::value) {
     spectrum_c = spectrum_;
-    ta_c = twiddle_a_.data();
-    tb_c = twiddle_b_.data();
+    ar = twiddle_a_re_.data(), ai = twiddle_a_im_.data(), br = twiddle_b_re_.data(), bi = twiddle_b_im_.data();
   } else {
     spectrum_c = single_spectrum_;
-    ta_c = single_twiddle_a_.data();
-    tb_c = single_twiddle_b_.data();
+    ar = single_twiddle_a_re_.data(), ai = single_twiddle_a_im_.data();
+    br = single_twiddle_b_re_.data(), bi = single_twiddle_b_im_.data();
   }
   // Complex values as (re, im) pairs of Real.
   Real *spectrum = reinterpret_cast<Real *>(spectrum_c);
-  const Real *ta = reinterpret_cast<const Real *>(ta_c), *tb = reinterpret_cast<const Real *>(tb_c);
   const int n = row_length_;
   const std::size_t len = n, P = plane_;
   const bool half_wave = rows_ == RowKind::HalfWave;
@@ -295,28 +304,22 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
   // DFT form, transformed, made into transformed rows and swept forward (Thomas) into buf; then
   // from the top, back-substituted, made into spectra, transformed back and stored into z.
 
-  // Rows m0 .. m0+rows-1 in their DFT form: half-wave, the even/odd order into the scratch for
-  // the r2c; quarter-wave, t_j = (x_{2j} + i x_{n-1-2j}) a_j straight into the spectrum.
+  // Rows m0 .. m0+rows-1 in their DFT form. First the even/odd order v_j = x_{2j}, v_{n-1-j} =
+  // x_{2j+1} into the scratch (one loop over the pairs: contiguous loads that vectorise); that is
+  // the r2c's input (half-wave), or, n even, the pairs (v_j, v_{n/2+j}) = (x_{2j}, x_{n-1-2j})
+  // of the quarter-wave's t_j = (x_{2j} + i x_{n-1-2j}) a_j, formed into the spectrum.
   auto load_block = [&](int m0, int rows) CFDDEM_ALWAYS_INLINE_LAMBDA {
     for (int b = 0; b < rows; ++b) {
       const std::size_t row = len * (m0 + b);
-      if (half_wave) {
-        // v_j = x_{2j}, v_{n-1-j} = x_{2j+1}.
-        // One loop over the pairs (2j, 2j+1): contiguous loads that vectorise.
-        Real *v = scratch + len * b;
-        for (std::size_t j = 0; j < len / 2; ++j) {
-          v[j] = static_cast<Real>(input(row + 2 * j));
-          v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
-        }
-        if (len % 2 == 1) v[len / 2] = static_cast<Real>(input(row + len - 1));
-      } else {
+      Real *v = scratch + len * b;
+      for (std::size_t j = 0; j < len / 2; ++j) {
+        v[j] = static_cast<Real>(input(row + 2 * j));
+        v[len - 1 - j] = static_cast<Real>(odd_sign * input(row + 2 * j + 1));
+      }
+      if (len % 2 == 1) v[len / 2] = static_cast<Real>(input(row + len - 1));
+      if (!half_wave) {
         Real *t = spectrum + 2 * h * b;
-        for (std::size_t j = 0; j < h; ++j) {
-          const std::size_t e = 2 * j, o = len - 1 - 2 * j;
-          // n even: e is even, o odd.
-          multiply(static_cast<Real>(input(row + e)), static_cast<Real>(odd_sign * input(row + o)), ta[2 * j],
-                   ta[2 * j + 1], t[2 * j], t[2 * j + 1]);
-        }
+        for (std::size_t j = 0; j < h; ++j) multiply(v[j], v[h + j], ar[j], ai[j], t[2 * j], t[2 * j + 1]);
       }
     }
   };
@@ -329,19 +332,19 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       Real *y_im = y + n / 2;    // slot n/2 + k: the imaginary part of frequency k
       for (int k = 1; k <= top; ++k) {
         Real re, im;
-        multiply(ta[2 * k], ta[2 * k + 1], v[2 * k], v[2 * k + 1], re, im);
+        multiply(ar[k], ai[k], v[2 * k], v[2 * k + 1], re, im);
         y[k] = 2 * re;
         y_im[k] = -2 * im;
       }
       if (n % 2 == 0) {
         Real re, im;
-        multiply(ta[n], ta[n + 1], v[n], v[n + 1], re, im);
+        multiply(ar[n / 2], ai[n / 2], v[n], v[n + 1], re, im);
         y[n / 2] = 2 * re;
       }
     } else {
       for (std::size_t q = 0; q < h; ++q) {
         Real re, im;
-        multiply(v[2 * q], v[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
+        multiply(v[2 * q], v[2 * q + 1], br[q], bi[q], re, im);
         y[q] = 2 * re;
         y[h + q] = -2 * im;
       }
@@ -355,33 +358,34 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
       v[0] = y[0];
       v[1] = 0;
       const Real *y_im = y + n / 2;
-      for (int k = 1; k <= top; ++k) multiply(ta[2 * k], -ta[2 * k + 1], y[k], -y_im[k], v[2 * k], v[2 * k + 1]);
-      if (n % 2 == 0) multiply(ta[n], -ta[n + 1], y[n / 2], -y[n / 2], v[n], v[n + 1]);
+      for (int k = 1; k <= top; ++k) multiply(ar[k], -ai[k], y[k], -y_im[k], v[2 * k], v[2 * k + 1]);
+      if (n % 2 == 0) multiply(ar[n / 2], -ai[n / 2], y[n / 2], -y[n / 2], v[n], v[n + 1]);
     } else {
-      for (std::size_t j = 0; j < h; ++j) multiply(y[j], y[h + j], ta[2 * j], ta[2 * j + 1], v[2 * j], v[2 * j + 1]);
+      for (std::size_t j = 0; j < h; ++j) multiply(y[j], y[h + j], ar[j], ai[j], v[2 * j], v[2 * j + 1]);
     }
   };
-  // Rows m0 .. m0+rows-1 back to natural order (half-wave: from the scratch after the c2r;
-  // quarter-wave: the last post-twiddle, from the spectrum), into z; returns their r.z.
+  // Rows m0 .. m0+rows-1 back to natural order, into z; returns their r.z. The quarter-wave's
+  // last post-twiddle first writes the even/odd order into the scratch (2 Re(t_q b_q) at q,
+  // -2 Im(t_q b_q) at n/2+q), where the half-wave's c2r left it; then z_{2j} = v_j, z_{2j+1} =
+  // v_{n-1-j}.
   auto store_block = [&](int m0, int rows) CFDDEM_ALWAYS_INLINE_LAMBDA {
     double rz = 0;
     for (int b = 0; b < rows; ++b) {
       const std::size_t row = len * (m0 + b);
-      if (half_wave) {
-        const Real *v = scratch + len * b;
-        rz += solver_detail::blocked_sum(len / 2, [&](std::size_t j) {
-          return output(row + 2 * j, v[j]) + output(row + 2 * j + 1, odd_sign * v[len - 1 - j]);
-        });
-        if (len % 2 == 1) rz += output(row + len - 1, v[len / 2]);
-      } else {
+      Real *v = scratch + len * b;
+      if (!half_wave) {
         const Real *t = spectrum + 2 * h * b;
-        rz += solver_detail::blocked_sum(h, [&](std::size_t q) {
+        for (std::size_t q = 0; q < h; ++q) {
           Real re, im;
-          multiply(t[2 * q], t[2 * q + 1], tb[2 * q], tb[2 * q + 1], re, im);
-          const std::size_t e = 2 * q, o = len - 1 - 2 * q;
-          return output(row + e, 2 * re) + output(row + o, odd_sign * (-2 * im));
-        });
+          multiply(t[2 * q], t[2 * q + 1], br[q], bi[q], re, im);
+          v[q] = 2 * re;
+          v[h + q] = -2 * im;
+        }
       }
+      rz += solver_detail::blocked_sum(len / 2, [&](std::size_t j) {
+        return output(row + 2 * j, v[j]) + output(row + 2 * j + 1, odd_sign * v[len - 1 - j]);
+      });
+      if (len % 2 == 1) rz += output(row + len - 1, v[len / 2]);
     }
     return rz;
   };

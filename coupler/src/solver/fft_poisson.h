@@ -112,8 +112,9 @@ class FftPoisson {
   double odd_sign_ = 1;                  // DFT rows: -1 for a DST (its odd samples change sign)
   // DFT rows: twiddles e^{-i pi k / (2n)} (half-wave), or before e^{-i pi (4j+1)/(4n)} and
   // after e^{-i pi q / n} (quarter-wave); single_* their float rounding.
-  std::vector<std::complex<double>> twiddle_a_, twiddle_b_;
-  std::vector<std::complex<float>> single_twiddle_a_, single_twiddle_b_;
+  // Stored as separate real and imaginary parts (contiguous loads that vectorise).
+  std::vector<double> twiddle_a_re_, twiddle_a_im_, twiddle_b_re_, twiddle_b_im_;
+  std::vector<float> single_twiddle_a_re_, single_twiddle_a_im_, single_twiddle_b_re_, single_twiddle_b_im_;
   // DFT rows: fftw_malloc'd scratch for one block of rows, as samples and as spectra.
   int block_ = 0;
   double *row_scratch_ = nullptr;
