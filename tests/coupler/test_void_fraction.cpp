@@ -178,6 +178,49 @@ TEST(VoidFraction, DividedSplitsAParticleOnAFaceEqually)
   EXPECT_NEAR(wl, 0.316, 0.05) << wl;
 }
 
+// The divided model samples only the axes along which a particle crosses a cell face (and not
+// at all inside one cell): every weight is k/28, a particle's weights sum to 1 in ascending cell
+// order, all its cells lie within its bounding box's cells, and a particle crossing a face
+// along one axis only stays in the two cells beside that face.
+TEST(VoidFraction, DividedEntriesStayWithinTheCellsTheParticleSpans)
+{
+  auto model = make_void_fraction("divided");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int t = 0; t < 400; ++t) {
+    // Radii from a tenth of a cell to 1.5 cells (5 mm cells), centres anywhere in the box.
+    const double r = 0.5e-3 + 7e-3 * u(rng);
+    double x[3];
+    for (int a = 0; a < 3; ++a) x[a] = kGrid3d.lo[a] + (kGrid3d.hi[a] - kGrid3d.lo[a]) * u(rng);
+    ParticleCellWeights w;
+    model->map(kGrid3d, 1, x, &r, w);
+    double sum = 0;
+    for (std::size_t e = 0; e < w.cell.size(); ++e) {
+      const double k = w.weight[e] * 28;
+      EXPECT_NEAR(k, std::round(k), 1e-12);
+      sum += w.weight[e];
+      if (e > 0) EXPECT_LT(w.cell[e - 1], w.cell[e]);
+      const std::size_t c = w.cell[e];
+      const int idx[3] = {static_cast<int>(c % kGrid3d.nx()), static_cast<int>(c / kGrid3d.nx() % kGrid3d.ny()),
+                          static_cast<int>(c / (std::size_t(kGrid3d.nx()) * kGrid3d.ny()))};
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(idx[a], kGrid3d.cell_of(a, x[a] - r));
+        EXPECT_LE(idx[a], kGrid3d.cell_of(a, x[a] + r));
+      }
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-14);
+  }
+  // Across the x face between cells 1 and 2 only (mid-cell in y and z): the two cells beside it.
+  const double r = 1e-3;
+  const double x[3] = {kGrid3d.lo[0] + 2 * kGrid3d.h(0) - 0.3e-3, kGrid3d.centre(1, 2), kGrid3d.centre(2, 2)};
+  ParticleCellWeights w;
+  model->map(kGrid3d, 1, x, &r, w);
+  ASSERT_EQ(w.cell.size(), 2u);
+  EXPECT_EQ(w.cell[0], kGrid3d.index(1, 2, 2));
+  EXPECT_EQ(w.cell[1], kGrid3d.index(2, 2, 2));
+  EXPECT_GT(w.weight[0], w.weight[1]);
+}
+
 TEST(VoidFraction, ParticlesBeyondTheBoxAreClampedIntoBoundaryCells)
 {
   const double r = 1e-3;

@@ -78,11 +78,30 @@ class DividedMapping : public VoidFractionModel {
     w.offset.reserve(static_cast<std::size_t>(n) + 1);
     std::array<std::size_t, kPieces> cells;
     for (int p = 0; p < n; ++p) {
-      const double r = radius[p];
-      for (int i = 0; i < kPieces; ++i)
-        cells[i] = cell_of_point(g, x[3 * p] + r * samples_[i][0], x[3 * p + 1] + r * samples_[i][1],
-                                 x[3 * p + 2] + r * samples_[i][2]);
-      // One entry per distinct cell, weight = (pieces in it)/28.
+      const double r = radius[p], *xp = x + 3 * p;
+      // The samples lie inside the sphere, so along an axis whose [x - r, x + r] falls in one
+      // cell every sample has that cell index (cell_of is monotone, and so is rounding): a
+      // sphere inside one cell is one entry of weight 28/28 = 1 without sampling, and only the
+      // axes it crosses are sampled. Same entries and weights as sampling everything.
+      int lo[3], hi[3];
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = g.cell_of(a, xp[a] - r);
+        hi[a] = g.cell_of(a, xp[a] + r);
+        inside = inside && lo[a] == hi[a];
+      }
+      if (inside) {
+        w.cell.push_back(g.index(lo[0], lo[1], lo[2]));
+        w.weight.push_back(1.0);
+        w.offset.push_back(w.cell.size());
+        continue;
+      }
+      for (int i = 0; i < kPieces; ++i) {
+        int c[3];
+        for (int a = 0; a < 3; ++a) c[a] = lo[a] == hi[a] ? lo[a] : g.cell_of(a, xp[a] + r * samples_[i][a]);
+        cells[i] = g.index(c[0], c[1], c[2]);
+      }
+      // One entry per distinct cell in ascending order, weight = (pieces in it)/28.
       std::sort(cells.begin(), cells.end());
       for (int i = 0; i < kPieces;) {
         int j = i;
