@@ -76,7 +76,14 @@ class DividedMapping : public VoidFractionModel {
   {
     w.clear();
     w.offset.reserve(static_cast<std::size_t>(n) + 1);
+    // Grid::cell_of with the spacing computed once (the same expression, the same values).
+    const double h[3] = {g.h(0), g.h(1), g.h(2)};
+    auto cell_of = [&](int a, double v) {
+      const int i = static_cast<int>((v - g.lo[a]) / h[a]);
+      return i < 0 ? 0 : (i >= g.n[a] ? g.n[a] - 1 : i);
+    };
     std::array<std::size_t, kPieces> cells;
+    std::array<int, kPieces> count;
     for (int p = 0; p < n; ++p) {
       const double r = radius[p], *xp = x + 3 * p;
       // The samples lie inside the sphere, so along an axis whose [x - r, x + r] falls in one
@@ -86,8 +93,8 @@ class DividedMapping : public VoidFractionModel {
       int lo[3], hi[3];
       bool inside = true;
       for (int a = 0; a < 3; ++a) {
-        lo[a] = g.cell_of(a, xp[a] - r);
-        hi[a] = g.cell_of(a, xp[a] + r);
+        lo[a] = cell_of(a, xp[a] - r);
+        hi[a] = cell_of(a, xp[a] + r);
         inside = inside && lo[a] == hi[a];
       }
       if (inside) {
@@ -96,19 +103,29 @@ class DividedMapping : public VoidFractionModel {
         w.offset.push_back(w.cell.size());
         continue;
       }
+      // Distinct cells with their piece counts (a few when the particle is smaller than a cell).
+      int distinct = 0;
       for (int i = 0; i < kPieces; ++i) {
         int c[3];
-        for (int a = 0; a < 3; ++a) c[a] = lo[a] == hi[a] ? lo[a] : g.cell_of(a, xp[a] + r * samples_[i][a]);
-        cells[i] = g.index(c[0], c[1], c[2]);
+        for (int a = 0; a < 3; ++a) c[a] = lo[a] == hi[a] ? lo[a] : cell_of(a, xp[a] + r * samples_[i][a]);
+        const std::size_t cell = g.index(c[0], c[1], c[2]);
+        int k = 0;
+        while (k < distinct && cells[k] != cell) ++k;
+        if (k == distinct) {
+          cells[distinct] = cell;
+          count[distinct++] = 0;
+        }
+        ++count[k];
       }
       // One entry per distinct cell in ascending order, weight = (pieces in it)/28.
-      std::sort(cells.begin(), cells.end());
-      for (int i = 0; i < kPieces;) {
-        int j = i;
-        while (j < kPieces && cells[j] == cells[i]) ++j;
-        w.cell.push_back(cells[i]);
-        w.weight.push_back(double(j - i) / kPieces);
-        i = j;
+      for (int k = 1; k < distinct; ++k)
+        for (int j = k; j > 0 && cells[j - 1] > cells[j]; --j) {
+          std::swap(cells[j - 1], cells[j]);
+          std::swap(count[j - 1], count[j]);
+        }
+      for (int k = 0; k < distinct; ++k) {
+        w.cell.push_back(cells[k]);
+        w.weight.push_back(double(count[k]) / kPieces);
       }
       w.offset.push_back(w.cell.size());
     }
