@@ -141,6 +141,8 @@ void expect_fft_exact(const Grid &g, const std::array<PressureBC, 6> &bc, const 
       EXPECT_EQ(fft.dft_rows(), v.transforms == Transforms::Dft && v.mode == FftPoisson::Mode::Tridiagonal &&
                                     g.is2d() && (!quarter_wave || g.nx() % 2 == 0))
           << label;
+      // Twice: nothing left over from one application may change the next.
+      fft.apply(b.data(), z.data(), 1.0 / c);
       fft.apply(b.data(), z.data(), 1.0 / c);
       double err = 0;
       for (std::size_t i = 0; i < x.size(); ++i) err = std::max(err, std::abs(z[i] - x[i]));
@@ -234,7 +236,8 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
   // Unequal spacings and sizes so that a swapped axis or kind shows up.
   // One cell across either axis: a single transform point, or a single tridiagonal row.
   for (const Grid &line : {Grid({1, 5, 1}, {0, 0, 0}, {1, 1, 1}), Grid({5, 1, 1}, {0, 0, 0}, {1, 1, 1})})
-    for (const auto &bc : {kSceneBC, kAllNeumann}) expect_fft_exact(line, bc, "single row or column");
+    for (const auto &bc : {kSceneBC, kAllNeumann})
+      for (int block : {0, 2}) expect_fft_exact(line, bc, "single row or column, block " + std::to_string(block), block);
   // Even and odd nx: the quarter-wave DFT rows need an even n (odd: r2r).
   for (const Grid &g : {Grid({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01}), Grid({11, 8, 1}, {0, 0, 0}, {0.9, 1.1, 0.01})})
     for (int px = 0; px < 4; ++px)
@@ -243,8 +246,10 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
         const std::string label = "nx " + std::to_string(g.nx()) + ", x " + pair_name(px) + ", y " + pair_name(py);
         expect_fft_exact(g, bc, label);
         // The DFT rows go through the grid in blocks of rows: one row per block, blocks with a
-        // shorter last one (9 rows in blocks of 2 and 4), and whole blocks (8 rows in 4s).
-        for (int block : {1, 2, 4}) expect_fft_exact(g, bc, label + ", blocks of " + std::to_string(block), block);
+        // shorter last one (9 rows in blocks of 2 and 4, 8 rows in 3s: also with odd nx), and
+        // whole blocks (8 rows in 2s and 4s).
+        for (int block : {1, 2, 3, 4})
+          expect_fft_exact(g, bc, label + ", blocks of " + std::to_string(block), block);
       }
 }
 
@@ -691,7 +696,8 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
   for (const Grid &g : {Grid({16, 12, 1}, {0, 0, 0}, {1.6, 1.0, 1}), Grid({6, 5, 4}, {0, 0, 0}, {0.6, 0.5, 0.4})})
     for (const auto &bc : {kSceneBC, kAllNeumann}) {
       PressureProblem p = make_problem(g, bc, [](double, double, double) { return 2.5; });
-      // Neumann boundary faces are never read, zero included (no 1/0 in the sandwich).
+      // A Neumann boundary face enters with a zero factor and may hold zero: the sandwich must
+      // not turn it into 1/0 (0 * inf would be NaN).
       p.cx[static_cast<std::size_t>(g.nx())] = 0.0;
       std::vector<double> b = random_vector(g.cells(), 8);
       FftPcgSolver solver({1e-10, 100}, FftPcgSolver::Scaling::Reciprocal, FFTW_ESTIMATE);
@@ -705,6 +711,20 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
       EXPECT_LE(s.iterations, 1) << g.nx() << "x" << g.ny() << "x" << g.nz();
       EXPECT_LT(relative_residual(p, b, x), 1e-10);
     }
+  {
+    // 2D: cz may be empty in one call and full in the next (the reciprocal copy follows it).
+    const Grid g({16, 12, 1}, {0, 0, 0}, {1.6, 1.0, 1});
+    PressureProblem p = make_problem(g, kSceneBC, blocky(g, 10.0));
+    FftPcgSolver solver({1e-10, 200}, FftPcgSolver::Scaling::Reciprocal, FFTW_ESTIMATE);
+    const std::vector<double> b = random_vector(g.cells(), 9);
+    for (std::size_t cz : {std::size_t(0), g.cells() * 2, std::size_t(0)}) {
+      p.cz.assign(cz, 1.0);
+      solver.set_operator(p);
+      std::vector<double> x;
+      solver.solve(b, x);
+      EXPECT_LT(relative_residual(p, b, x), 1e-10) << "cz size " << cz;
+    }
+  }
   const Grid grid({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
   const PressureProblem p = make_problem(grid, kSceneBC, blocky(grid, 100.0));
   const std::vector<double> b = random_vector(grid.cells(), 4);

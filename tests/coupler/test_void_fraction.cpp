@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <string>
@@ -219,6 +220,35 @@ TEST(VoidFraction, DividedEntriesStayWithinTheCellsTheParticleSpans)
   EXPECT_EQ(w.cell[0], kGrid3d.index(1, 2, 2));
   EXPECT_EQ(w.cell[1], kGrid3d.index(2, 2, 2));
   EXPECT_GT(w.weight[0], w.weight[1]);
+}
+
+// Grid::cell_of clamps in double before converting: positions far outside the box, infinite
+// or NaN map to a boundary cell (NaN: 0) instead of an out-of-range int conversion, and the
+// map stays monotone, which the divided model's axis skipping relies on.
+TEST(VoidFraction, CellOfIsDefinedAndMonotoneForAnyCoordinate)
+{
+  const Grid &g = kGrid3d;
+  EXPECT_EQ(g.cell_of(0, 1e300), g.nx() - 1);
+  EXPECT_EQ(g.cell_of(0, std::numeric_limits<double>::infinity()), g.nx() - 1);
+  EXPECT_EQ(g.cell_of(0, -1e300), 0);
+  EXPECT_EQ(g.cell_of(0, -std::numeric_limits<double>::infinity()), 0);
+  EXPECT_EQ(g.cell_of(0, std::nan("")), 0);
+  EXPECT_EQ(g.cell_of(1, g.lo[1] + 2.5 * g.h(1)), 2);
+  EXPECT_EQ(g.cell_of(1, g.lo[1] - 0.5 * g.h(1)), 0);
+  // Non-decreasing along increasing coordinates, from -inf through every cell to +inf.
+  std::vector<double> xs{-std::numeric_limits<double>::infinity(), -1e300, -1e12, -1.0, -1e-9};
+  for (int k = 0; k <= g.nz(); ++k)
+    for (double d : {-1e-12, 0.0, 1e-12}) xs.push_back(g.lo[2] + k * g.h(2) + d);
+  for (double v : {1.0, 1e12, 1e300, std::numeric_limits<double>::infinity()}) xs.push_back(v);
+  for (std::size_t i = 1; i < xs.size(); ++i) EXPECT_GE(g.cell_of(2, xs[i]), g.cell_of(2, xs[i - 1])) << xs[i];
+  // A huge particle (radius beyond 2^31 cells) covers the whole box along every axis.
+  const double x[3] = {0.02, 0.015, 0.0125}, r = 1e9;
+  ParticleCellWeights w;
+  make_void_fraction("divided")->map(g, 1, x, &r, w);
+  double sum = 0;
+  for (double v : w.weight) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-14);
+  EXPECT_GT(w.cell.size(), 1u);
 }
 
 TEST(VoidFraction, ParticlesBeyondTheBoxAreClampedIntoBoundaryCells)

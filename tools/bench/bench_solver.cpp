@@ -288,7 +288,12 @@ std::vector<Result> run_all(const PressureProblem &p, const std::vector<double> 
   std::vector<bool> ok(o.solvers.size(), true);
   for (std::size_t s = 0; s < o.solvers.size(); ++s) {
     solvers.push_back(make_solver(o.solvers[s], {o.tol, o.maxiter}));
-    solvers.back()->set_operator(p);    // first call: FFTW plans (FFTW_MEASURE), workspaces
+    try {
+      solvers.back()->set_operator(p);    // first call: FFTW plans (FFTW_MEASURE), workspaces
+    } catch (const SolverError &e) {
+      ok[s] = false;
+      std::fprintf(stderr, "%s: %s\n", o.solvers[s].c_str(), e.what());
+    }
   }
   for (int r = 0; r < o.repeat; ++r)
     for (std::size_t s = 0; s < solvers.size(); ++s) {

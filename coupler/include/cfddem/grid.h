@@ -47,10 +47,13 @@ struct Grid {
   }
   double centre(int axis, int i) const { return lo[axis] + (i + 0.5) * h(axis); }
   // Cell holding coordinate x along axis (clamped to the grid).
+  // Clamped in double before the conversion, so any x (far outside, infinite, NaN -> 0) is
+  // defined and the map is monotone.
   int cell_of(int axis, double x) const
   {
-    int i = static_cast<int>((x - lo[axis]) / h(axis));
-    return i < 0 ? 0 : (i >= n[axis] ? n[axis] - 1 : i);
+    const double t = (x - lo[axis]) / h(axis);
+    if (!(t >= 1.0)) return 0;
+    return t >= n[axis] ? n[axis] - 1 : static_cast<int>(t);
   }
 };
 

@@ -79,8 +79,9 @@ class DividedMapping : public VoidFractionModel {
     // Grid::cell_of with the spacing computed once (the same expression, the same values).
     const double h[3] = {g.h(0), g.h(1), g.h(2)};
     auto cell_of = [&](int a, double v) {
-      const int i = static_cast<int>((v - g.lo[a]) / h[a]);
-      return i < 0 ? 0 : (i >= g.n[a] ? g.n[a] - 1 : i);
+      const double t = (v - g.lo[a]) / h[a];
+      if (!(t >= 1.0)) return 0;
+      return t >= g.n[a] ? g.n[a] - 1 : static_cast<int>(t);
     };
     std::array<std::size_t, kPieces> cells;
     std::array<int, kPieces> count;

@@ -382,7 +382,7 @@ CFDDEM_FFT_ROW_CLONES double FftPoisson::solve_rows(Real *buf, const Real *f, do
           v[h + q] = -2 * im;
         }
       }
-      rz += solver_detail::blocked_sum(len / 2, [&](std::size_t j) {
+      rz += solver_detail::blocked_sum(len / 2, [&](std::size_t j) CFDDEM_ALWAYS_INLINE_LAMBDA {
         return output(row + 2 * j, v[j]) + output(row + 2 * j + 1, odd_sign * v[len - 1 - j]);
       });
       if (len % 2 == 1) rz += output(row + len - 1, v[len / 2]);

@@ -169,8 +169,11 @@ void FftPcgSolver::prepare(bool first_call)
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
   } else if (scaling_ == Scaling::Reciprocal) {
-    // Faces the operator does not use (Neumann boundary entries) may hold anything: 1 there.
+    // Neumann boundary entries enter the stencil with a zero factor and may hold anything
+    // (zero included): 1 there, so that 0 * (1/0) cannot make a NaN.
+    // (cz may be empty or full in 2D and may change between calls: sized from the source.)
     auto invert = [](const std::vector<double> &from, std::vector<double> &to) {
+      to.resize(from.size());
       for (std::size_t f = 0; f < from.size(); ++f) to[f] = from[f] > 0 && std::isfinite(from[f]) ? 1.0 / from[f] : 1.0;
     };
     invert(problem_->cx, reciprocal_.cx);
@@ -189,7 +192,8 @@ double FftPcgSolver::precondition(const double *r, double *z)
   auto smooth = [&](const double *in, double *out) {
     if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), in, out);
     if (scaling_ == Scaling::Constant) return poisson_->apply(in, out, inverse_cbar_);
-    // in.out = (L^-1 in).A(1/c)(L^-1 in) since L is symmetric: the stencil's dot.
+    // in.out = (L^-1 in).A(1/c)(L^-1 in) since L^-1 is symmetric (exactly in double; to float
+    // rounding with the float preconditioner, where CG uses the flexible beta): the stencil's dot.
     double *w = sandwich_in_.data(), *v = sandwich_mid_.data();
     poisson_->apply(in, w);
     const double rz = solver_detail::apply_operator_dot(reciprocal_, w, v);
