@@ -3,11 +3,31 @@
 
 #include "cfddem/pressure_solver.h"
 
+#include <array>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace pressure_test {
+
+// The four (lo, hi) face-condition pairs of one axis, and their names.
+inline const std::array<std::pair<cfddem::PressureBC, cfddem::PressureBC>, 4> kPairs{
+    {{cfddem::PressureBC::Neumann, cfddem::PressureBC::Neumann},
+     {cfddem::PressureBC::Dirichlet, cfddem::PressureBC::Dirichlet},
+     {cfddem::PressureBC::Neumann, cfddem::PressureBC::Dirichlet},
+     {cfddem::PressureBC::Dirichlet, cfddem::PressureBC::Neumann}}};
+inline std::string pair_name(int pair) { return std::array<const char *, 4>{"NN", "DD", "ND", "DN"}[pair]; }
+// Conditions with pair px on x, py on y and pz on z (indices into kPairs).
+inline std::array<cfddem::PressureBC, 6> pair_bc(int px, int py, int pz)
+{
+  return {kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, kPairs[pz].first,
+          kPairs[pz].second};
+}
+// Scene-like conditions: outlets p = 0 on xlo, ylo, yhi; a wall on xhi (and on z).
+inline const std::array<cfddem::PressureBC, 6> kSceneBC = pair_bc(3, 1, 0);
+inline const std::array<cfddem::PressureBC, 6> kAllNeumann = pair_bc(0, 0, 0);
 
 // n values uniform in [-1, 1) from a fixed seed.
 inline std::vector<double> random_vector(std::size_t n, unsigned seed)

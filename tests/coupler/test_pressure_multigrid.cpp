@@ -32,10 +32,9 @@ using pressure_test::norm;
 using pressure_test::random_vector;
 using pressure_test::relative_residual;
 
-const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
-const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
-const std::array<PressureBC, 6> kSceneBC{D, N, D, D, N, N};
-const std::array<PressureBC, 6> kAllNeumann{N, N, N, N, N, N};
+using pressure_test::kAllNeumann;
+using pressure_test::kSceneBC;
+using pressure_test::pair_bc;
 
 enum class Field { Blocky, TwoValue, Random };
 
@@ -245,7 +244,7 @@ TEST(MgSolver, AgreesWithFftForEveryBoundaryCombination2D)
   const Grid g({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
   for (int px = 0; px < 4; ++px)
     for (int py = 0; py < 4; ++py) {
-      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, N, N};
+      const std::array<PressureBC, 6> bc = pair_bc(px, py, 0);
       const std::string label = "2D " + std::to_string(px) + std::to_string(py);
       const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Blocky, 100.0, 5), label);
       EXPECT_LE(it, 40) << label;
@@ -258,8 +257,7 @@ TEST(MgSolver, AgreesWithFftForBoundaryCombinations3D)
   // Every pair on every axis at least once, the all-Neumann and all-Dirichlet cases included.
   const int combos[][3] = {{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}, {0, 1, 2}, {1, 0, 3}, {2, 2, 2}, {3, 3, 3}};
   for (const auto &cb : combos) {
-    const std::array<PressureBC, 6> bc{kPairs[cb[0]].first, kPairs[cb[0]].second, kPairs[cb[1]].first,
-                                       kPairs[cb[1]].second, kPairs[cb[2]].first, kPairs[cb[2]].second};
+    const std::array<PressureBC, 6> bc = pair_bc(cb[0], cb[1], cb[2]);
     const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
     const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Random, 100.0), label);
     EXPECT_LE(it, 40) << label;
@@ -362,7 +360,7 @@ TEST(MgSolver, BoundedFftHybridAgreesWithFftForBoundaryCombinations)
   const Grid g2({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
   for (int px = 0; px < 4; ++px)
     for (int py = 0; py < 4; ++py) {
-      const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, N, N};
+      const std::array<PressureBC, 6> bc = pair_bc(px, py, 0);
       const std::string label = "2D " + std::to_string(px) + std::to_string(py);
       const int it = expect_agrees_with_fft(make_problem(g2, bc, Field::Blocky, 100.0, 5), label,
                                             hybrid_solver(Hybrid::FftBounded));
@@ -370,8 +368,7 @@ TEST(MgSolver, BoundedFftHybridAgreesWithFftForBoundaryCombinations)
     }
   const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1});
   for (const auto &cb : {std::array<int, 3>{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}}) {
-    const std::array<PressureBC, 6> bc{kPairs[cb[0]].first, kPairs[cb[0]].second, kPairs[cb[1]].first,
-                                       kPairs[cb[1]].second, kPairs[cb[2]].first, kPairs[cb[2]].second};
+    const std::array<PressureBC, 6> bc = pair_bc(cb[0], cb[1], cb[2]);
     const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
     const int it = expect_agrees_with_fft(make_problem(g3, bc, Field::Random, 1e4), label,
                                           hybrid_solver(Hybrid::FftBounded));

@@ -84,13 +84,10 @@ Coefficient blocky(const Grid &g, double contrast, unsigned seed = 7)
 
 
 const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
-// The four (lo, hi) pairs of one axis.
-const std::array<std::pair<PressureBC, PressureBC>, 4> kPairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
-std::string pair_name(int pair) { return std::array<const char *, 4>{"NN", "DD", "ND", "DN"}[pair]; }
-
-// Scene-like conditions: outlets p = 0 on xlo, ylo, yhi; a wall on xhi (and on z).
-const std::array<PressureBC, 6> kSceneBC{D, N, D, D, N, N};
-const std::array<PressureBC, 6> kAllNeumann{N, N, N, N, N, N};
+using pressure_test::kAllNeumann;
+using pressure_test::kSceneBC;
+using pressure_test::pair_bc;
+using pressure_test::pair_name;
 
 // The unit-coefficient FFT inverse, scaled by 1/c, applied to A x for constant c, returns x.
 // row_block: rows per FFTW call of the DFT rows (0: FftPoisson's choice).
@@ -242,7 +239,7 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair2D)
   for (const Grid &g : {Grid({12, 9, 1}, {0, 0, 0}, {1.3, 0.7, 0.01}), Grid({11, 8, 1}, {0, 0, 0}, {0.9, 1.1, 0.01})})
     for (int px = 0; px < 4; ++px)
       for (int py = 0; py < 4; ++py) {
-        const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first, kPairs[py].second, D, D};
+        const std::array<PressureBC, 6> bc = pair_bc(px, py, 1);
         const std::string label = "nx " + std::to_string(g.nx()) + ", x " + pair_name(px) + ", y " + pair_name(py);
         expect_fft_exact(g, bc, label);
         // The DFT rows go through the grid in blocks of rows: one row per block, blocks with a
@@ -259,9 +256,7 @@ TEST(FftPreconditioner, ExactForConstantCoefficientEveryBoundaryPair3D)
   for (int px = 0; px < 4; ++px)
     for (int py = 0; py < 4; ++py)
       for (int pz = 0; pz < 4; ++pz) {
-        const std::array<PressureBC, 6> bc{kPairs[px].first, kPairs[px].second, kPairs[py].first,
-                                           kPairs[py].second, kPairs[pz].first, kPairs[pz].second};
-        expect_fft_exact(g, bc, "x " + pair_name(px) + ", y " + pair_name(py) + ", z " + pair_name(pz));
+        expect_fft_exact(g, pair_bc(px, py, pz), "x " + pair_name(px) + ", y " + pair_name(py) + ", z " + pair_name(pz));
       }
 }
 
@@ -296,18 +291,33 @@ TEST(PressureSolver, FftPcgSolvesConstantCoefficientInOneIteration)
   }
 }
 
+namespace {
+struct SolverCase {
+  Grid grid;
+  std::array<PressureBC, 6> bc;
+  std::string label;
+};
+// The solver tests' 2D (48 x 40) and 3D (14 x 12 x 10) grids with the scene's and all-Neumann
+// conditions; mixed adds pairs that take the quarter-wave transforms and all-Dirichlet.
+std::vector<SolverCase> solver_cases(bool mixed)
+{
+  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
+  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
+  std::vector<SolverCase> cases{{g2, kSceneBC, "2D scene"}, {g2, kAllNeumann, "2D all-Neumann"},
+                                {g3, kSceneBC, "3D scene"}, {g3, kAllNeumann, "3D all-Neumann"}};
+  if (mixed) {
+    cases.push_back({g2, {N, D, D, N, N, N}, "2D ND, DN"});
+    cases.push_back({g2, {D, D, D, D, N, N}, "2D all-Dirichlet"});
+    cases.push_back({g3, {N, D, N, N, D, N}, "3D ND, NN, DN"});
+  }
+  return cases;
+}
+}    // namespace
+
 TEST(PressureSolver, AllSolversReachToleranceOnVariableCoefficients)
 {
   const double tol = 1e-10;
-  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
-  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
-  struct Case {
-    Grid grid;
-    std::array<PressureBC, 6> bc;
-    std::string label;
-  };
-  for (const Case &cs : {Case{g2, kSceneBC, "2D scene"}, Case{g2, kAllNeumann, "2D all-Neumann"},
-                         Case{g3, kSceneBC, "3D scene"}, Case{g3, kAllNeumann, "3D all-Neumann"}}) {
+  for (const SolverCase &cs : solver_cases(false)) {
     const Coefficient block = blocky(cs.grid, 100.0);
     const PressureProblem p = make_problem(cs.grid, cs.bc, [&](double x, double y, double z) {
       return block(x, y, z) * (1.0 + 0.3 * std::sin(5 * x) * std::cos(3 * y + z));
@@ -488,17 +498,7 @@ TEST(PressureSolver, SinglePrecisionPreconditionerReachesTolAndAgreesWithDouble)
   // Float transforms and sweeps, CG in double with the flexible beta: the same tolerance is
   // reached on the true residual and the solution is the double path's to solver accuracy.
   const double tol = 1e-10;
-  const Grid g2({48, 40, 1}, {0, 0, 0}, {1.2, 1.0, 0.002});
-  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1.0});
-  struct Case {
-    Grid grid;
-    std::array<PressureBC, 6> bc;
-    std::string label;
-  };
-  for (const Case &cs : {Case{g2, kSceneBC, "2D scene"}, Case{g2, kAllNeumann, "2D all-Neumann"},
-                         Case{g2, {N, D, D, N, N, N}, "2D ND, DN"}, Case{g2, {D, D, D, D, N, N}, "2D all-Dirichlet"},
-                         Case{g3, kSceneBC, "3D scene"}, Case{g3, kAllNeumann, "3D all-Neumann"},
-                         Case{g3, {N, D, N, N, D, N}, "3D ND, NN, DN"}}) {
+  for (const SolverCase &cs : solver_cases(true)) {
     for (const double contrast : {1e2, 1e4}) {
       const PressureProblem p = make_problem(cs.grid, cs.bc, blocky(cs.grid, contrast));
       const std::vector<double> b = random_vector(cs.grid.cells(), 8);

@@ -82,6 +82,18 @@ fftwf_plan plan_r2r(int rank, const int *n, int howmany, float *data, int dist, 
   return fftwf_plan_many_r2r(rank, n, howmany, data, nullptr, 1, dist, data, nullptr, 1, dist, kind, flags);
 }
 
+// FFTW's aligned allocation by precision; p is null if it failed.
+void fftw_allocate(double *&p, std::size_t n) { p = fftw_alloc_real(n); }
+void fftw_allocate(float *&p, std::size_t n) { p = fftwf_alloc_real(n); }
+void fftw_allocate(std::complex<double> *&p, std::size_t n)
+{
+  p = reinterpret_cast<std::complex<double> *>(fftw_alloc_complex(n));
+}
+void fftw_allocate(std::complex<float> *&p, std::size_t n)
+{
+  p = reinterpret_cast<std::complex<float> *>(fftwf_alloc_complex(n));
+}
+
 // (a + ib)(c + id), written out: std::complex's operator* handles NaN/infinity cases
 // through a library call that keeps the loops from vectorising.
 template <class Real> inline void multiply(Real a, Real b, Real c, Real d, Real &re, Real &im)
@@ -234,29 +246,26 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
                  "pressure solver fft: FFTW could not plan the " << what << "-precision transforms");
   };
   const std::size_t scratch_size = static_cast<std::size_t>(row_length_) * block_;
-  if (precision == Precision::Double) {
-    buffer_ = fftw_alloc_real(cells_);
-    CFDDEM_CHECK(buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " doubles");
+  // The buffer, and for DFT rows the block scratch, spectrum and back-substitution row, in the
+  // precision's FFTW allocation (aligned for its SIMD), then the plans.
+  auto set_up = [&](auto *&buf, auto *&scratch, auto *&spectrum, auto &line, auto &forward, auto &inverse) {
+    fftw_allocate(buf, cells_);
+    CFDDEM_CHECK(buf != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " " << what << " values");
     if (rows_ != RowKind::None) {
-      row_scratch_ = fftw_alloc_real(scratch_size);
-      spectrum_ = reinterpret_cast<std::complex<double> *>(fftw_alloc_complex(spectrum_size));
-      CFDDEM_CHECK(row_scratch_ != nullptr && spectrum_ != nullptr, SolverError,
+      fftw_allocate(scratch, scratch_size);
+      fftw_allocate(spectrum, spectrum_size);
+      CFDDEM_CHECK(scratch != nullptr && spectrum != nullptr, SolverError,
                    "pressure solver fft: cannot allocate the row scratch");
-      line_.resize(plane_);
+      line.resize(plane_);
     }
-    make_plans(buffer_, row_scratch_, spectrum_, forward_plan_, inverse_plan_);
+    make_plans(buf, scratch, spectrum, forward, inverse);
+  };
+  if (precision == Precision::Double) {
+    set_up(buffer_, row_scratch_, spectrum_, line_, forward_plan_, inverse_plan_);
   } else {
     single_factors_.assign(factors_.begin(), factors_.end());
-    single_buffer_ = fftwf_alloc_real(cells_);
-    CFDDEM_CHECK(single_buffer_ != nullptr, SolverError, "pressure solver fft: cannot allocate " << cells_ << " floats");
-    if (rows_ != RowKind::None) {
-      single_row_scratch_ = fftwf_alloc_real(scratch_size);
-      single_spectrum_ = reinterpret_cast<std::complex<float> *>(fftwf_alloc_complex(spectrum_size));
-      CFDDEM_CHECK(single_row_scratch_ != nullptr && single_spectrum_ != nullptr, SolverError,
-                   "pressure solver fft: cannot allocate the row scratch");
-      single_line_.resize(plane_);
-    }
-    make_plans(single_buffer_, single_row_scratch_, single_spectrum_, single_forward_plan_, single_inverse_plan_);
+    set_up(single_buffer_, single_row_scratch_, single_spectrum_, single_line_, single_forward_plan_,
+           single_inverse_plan_);
   }
 }
 
