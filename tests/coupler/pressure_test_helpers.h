@@ -3,6 +3,8 @@
 
 #include "cfddem/pressure_solver.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <random>
@@ -72,6 +74,18 @@ inline double relative_residual(const cfddem::PressureProblem &p, std::vector<do
   cfddem::apply_pressure_operator(p, x.data(), ax.data());
   for (std::size_t c = 0; c < b.size(); ++c) ax[c] = b[c] - ax[c];
   return norm(ax) / norm(b);
+}
+
+// Iterations of solver on p from x = 0, after checking (gtest) that it reached tol on the
+// recomputed residual.
+inline int iterations_to_tol(cfddem::PressureSolver &solver, const cfddem::PressureProblem &p,
+                             const std::vector<double> &b, double tol)
+{
+  solver.set_operator(p);
+  std::vector<double> x(p.grid.cells(), 0.0);
+  const int it = solver.solve(b, x).iterations;
+  EXPECT_LT(relative_residual(p, b, x), tol);
+  return it;
 }
 
 }    // namespace pressure_test

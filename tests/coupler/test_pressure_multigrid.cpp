@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -237,31 +238,46 @@ int expect_agrees_with_fft(const PressureProblem &p, const std::string &label,
   return s.iterations;
 }
 
+using Combination = std::array<int, 3>;    // kPairs indices on x, y, z
+
+// The 16 pair combinations of a 2D grid (z unused: Neumann).
+std::vector<Combination> all_2d_combinations()
+{
+  std::vector<Combination> combos;
+  for (int px = 0; px < 4; ++px)
+    for (int py = 0; py < 4; ++py) combos.push_back({px, py, 0});
+  return combos;
+}
+
+// expect_agrees_with_fft on g for each combination (the multigrid solver from make_mg, or mg),
+// each within max_iterations.
+void expect_combinations_agree(const Grid &g, const std::vector<Combination> &combos, Field field, double contrast,
+                               int blocks, int max_iterations,
+                               const std::function<std::unique_ptr<PressureSolver>()> &make_mg = {})
+{
+  for (const Combination &cb : combos) {
+    const std::string label = std::string(g.is2d() ? "2D " : "3D ") + std::to_string(cb[0]) + std::to_string(cb[1]) +
+                              (g.is2d() ? "" : std::to_string(cb[2]));
+    const PressureProblem p = make_problem(g, pair_bc(cb[0], cb[1], cb[2]), field, contrast, blocks);
+    const int it = expect_agrees_with_fft(p, label, make_mg ? make_mg() : nullptr);
+    EXPECT_LE(it, max_iterations) << label;
+  }
+}
+
 }    // namespace
 
 TEST(MgSolver, AgreesWithFftForEveryBoundaryCombination2D)
 {
-  const Grid g({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
-  for (int px = 0; px < 4; ++px)
-    for (int py = 0; py < 4; ++py) {
-      const std::array<PressureBC, 6> bc = pair_bc(px, py, 0);
-      const std::string label = "2D " + std::to_string(px) + std::to_string(py);
-      const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Blocky, 100.0, 5), label);
-      EXPECT_LE(it, 40) << label;
-    }
+  expect_combinations_agree(Grid({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1}), all_2d_combinations(), Field::Blocky, 100.0, 5,
+                            40);
 }
 
 TEST(MgSolver, AgreesWithFftForBoundaryCombinations3D)
 {
-  const Grid g({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1});
   // Every pair on every axis at least once, the all-Neumann and all-Dirichlet cases included.
-  const int combos[][3] = {{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}, {0, 1, 2}, {1, 0, 3}, {2, 2, 2}, {3, 3, 3}};
-  for (const auto &cb : combos) {
-    const std::array<PressureBC, 6> bc = pair_bc(cb[0], cb[1], cb[2]);
-    const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
-    const int it = expect_agrees_with_fft(make_problem(g, bc, Field::Random, 100.0), label);
-    EXPECT_LE(it, 40) << label;
-  }
+  expect_combinations_agree(Grid({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1}),
+                            {{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}, {0, 1, 2}, {1, 0, 3}, {2, 2, 2}, {3, 3, 3}},
+                            Field::Random, 100.0, 8, 40);
 }
 
 TEST(MgSolver, SetOperatorRebuildsTheLevels)
@@ -357,23 +373,11 @@ TEST(MgSolver, BoundedFftHybridAgreesWithFftForBoundaryCombinations)
 {
   // FFT step scaled by 1/c_max between two cycles: same solution as fft-PCG on variable
   // coefficients for every 2D pair combination and 3D ones with all-Neumann and all-Dirichlet.
-  const Grid g2({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1});
-  for (int px = 0; px < 4; ++px)
-    for (int py = 0; py < 4; ++py) {
-      const std::array<PressureBC, 6> bc = pair_bc(px, py, 0);
-      const std::string label = "2D " + std::to_string(px) + std::to_string(py);
-      const int it = expect_agrees_with_fft(make_problem(g2, bc, Field::Blocky, 100.0, 5), label,
-                                            hybrid_solver(Hybrid::FftBounded));
-      EXPECT_LE(it, 30) << label;
-    }
-  const Grid g3({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1});
-  for (const auto &cb : {std::array<int, 3>{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}}) {
-    const std::array<PressureBC, 6> bc = pair_bc(cb[0], cb[1], cb[2]);
-    const std::string label = "3D " + std::to_string(cb[0]) + std::to_string(cb[1]) + std::to_string(cb[2]);
-    const int it = expect_agrees_with_fft(make_problem(g3, bc, Field::Random, 1e4), label,
-                                          hybrid_solver(Hybrid::FftBounded));
-    EXPECT_LE(it, 40) << label;
-  }
+  auto bounded = [] { return hybrid_solver(Hybrid::FftBounded); };
+  expect_combinations_agree(Grid({45, 38, 1}, {0, 0, 0}, {1.5, 1, 1}), all_2d_combinations(), Field::Blocky, 100.0, 5,
+                            30, bounded);
+  expect_combinations_agree(Grid({14, 12, 10}, {0, 0, 0}, {1.4, 1.2, 1}), {{0, 0, 0}, {1, 1, 1}, {2, 3, 0}, {3, 2, 1}},
+                            Field::Random, 1e4, 8, 40, bounded);
 }
 
 TEST(MgSolver, BoundedFftHybridIterationsFlatFrom64To256)

@@ -27,6 +27,7 @@ using namespace cfddem;
 namespace {
 
 using pressure_test::has_dirichlet;
+using pressure_test::iterations_to_tol;
 using pressure_test::mean;
 using pressure_test::norm;
 using pressure_test::random_vector;
@@ -485,10 +486,12 @@ TEST(PressureSolver, HighContrastStaysFiniteWithBoundedIterations)
 }
 
 namespace {
-SolverOptions with_precision(double tol, int maxiter, FftPrecision precision)
+// SolverOptions with the fft-only settings.
+SolverOptions fft_options(double tol, int maxiter, FftPrecision precision, int deflation_block = 0)
 {
   SolverOptions o{tol, maxiter};
   o.fft_precision = precision;
+  o.deflation_block = deflation_block;
   return o;
 }
 }    // namespace
@@ -506,7 +509,7 @@ TEST(PressureSolver, SinglePrecisionPreconditionerReachesTolAndAgreesWithDouble)
       int its[2] = {0, 0};
       for (int single = 0; single < 2; ++single) {
         auto solver = make_pressure_solver(
-            "fft", with_precision(tol, 5000, single ? FftPrecision::Single : FftPrecision::Double));
+            "fft", fft_options(tol, 5000, single ? FftPrecision::Single : FftPrecision::Double));
         solver->set_operator(p);
         x[single].assign(cs.grid.cells(), 0.0);
         const SolveStats s = solver->solve(b, x[single]);
@@ -566,11 +569,8 @@ TEST(PressureSolver, SinglePrecisionIterationsStayCloseToDoubleOnLargerGrids)
   int its[2];
   for (int single = 0; single < 2; ++single) {
     auto solver =
-        make_pressure_solver("fft", with_precision(1e-10, 5000, single ? FftPrecision::Single : FftPrecision::Double));
-    solver->set_operator(p);
-    std::vector<double> x(g.cells(), 0.0);
-    its[single] = solver->solve(b, x).iterations;
-    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+        make_pressure_solver("fft", fft_options(1e-10, 5000, single ? FftPrecision::Single : FftPrecision::Double));
+    its[single] = iterations_to_tol(*solver, p, b, 1e-10);
   }
   std::printf("128^2, contrast 1e2: fft double %d, single %d iterations\n", its[0], its[1]);
   EXPECT_LE(its[1], its[0] + 3);
@@ -673,10 +673,7 @@ TEST(PressureSolver, ConstantLaplacianBeatsDiagonalScalingOnJumpingCoefficients)
     for (int s = 0; s < 2; ++s) {
       FftPcgSolver solver({1e-10, 5000}, s == 0 ? FftPcgSolver::Scaling::Constant : FftPcgSolver::Scaling::Diagonal,
                           FFTW_ESTIMATE);
-      solver.set_operator(p);
-      std::vector<double> x(grid.cells(), 0.0);
-      its[g][s] = solver.solve(b, x).iterations;
-      EXPECT_LT(relative_residual(p, b, x), 1e-10);
+      its[g][s] = iterations_to_tol(solver, p, b, 1e-10);
     }
   }
   RecordProperty("constant_32_128", std::to_string(its[0][0]) + " " + std::to_string(its[1][0]));
@@ -732,10 +729,7 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
   for (int s = 0; s < 2; ++s) {
     FftPcgSolver solver({1e-10, 5000}, s == 0 ? FftPcgSolver::Scaling::Constant : FftPcgSolver::Scaling::Reciprocal,
                         FFTW_ESTIMATE);
-    solver.set_operator(p);
-    std::vector<double> x(grid.cells(), 0.0);
-    its[s] = solver.solve(b, x).iterations;
-    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+    its[s] = iterations_to_tol(solver, p, b, 1e-10);
   }
   std::printf("fft iterations 64^2, contrast 100: constant %d, reciprocal %d\n", its[0], its[1]);
   EXPECT_LT(2 * its[1], its[0]);
@@ -744,9 +738,7 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
 namespace {
 SolverOptions deflated(double tol, int maxiter, int block)
 {
-  SolverOptions o{tol, maxiter};
-  o.deflation_block = block;
-  return o;
+  return fft_options(tol, maxiter, FftPrecision::Double, block);
 }
 }    // namespace
 
@@ -859,10 +851,7 @@ TEST(Deflation, NoMoreIterationsThanPlainFftAtContrast1e3)
   int its[2];
   for (int d = 0; d < 2; ++d) {
     auto solver = make_pressure_solver("fft", deflated(1e-10, 20000, d ? 4 : 0));
-    solver->set_operator(p);
-    std::vector<double> x(g.cells(), 0.0);
-    its[d] = solver->solve(b, x).iterations;
-    EXPECT_LT(relative_residual(p, b, x), 1e-10);
+    its[d] = iterations_to_tol(*solver, p, b, 1e-10);
   }
   RecordProperty("fft_iterations_100_contrast_1e3", its[0]);
   RecordProperty("deflated_iterations_100_contrast_1e3", its[1]);
