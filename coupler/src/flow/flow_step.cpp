@@ -285,8 +285,8 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
       for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
     }
   }
-  if (drag_on) counters.drag_evaluations += np;
   if (drag_on) {
+    counters.drag_evaluations += np;
     kcell.resize(4 * nc);
     for (std::size_t c = 0; c < nc; ++c)
       for (int k = 0; k < 4; ++k) kcell[4 * c + k] = xc[ncomp * c + k] / vol;

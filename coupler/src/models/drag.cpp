@@ -96,27 +96,11 @@ class ChristopherMiddleman : public DragModel {
   double beta(const DragInput &in, const Rheology &rh) const override
   {
     check_input(bk_ ? "powerlaw/bk" : "powerlaw", in);
-    if (in.alpha >= 1) return 0.0;
-    const double d = in.diameter, alpha = in.alpha, solid = 1.0 - alpha;
-    const double n = rh.index(), K = rh.consistency();
-    double mu_eff = K;
-    if (n != 1.0) {
-      const double s = bk_ ? solid / alpha : solid / (alpha * alpha);
-      double gamma = shear_factor(n) * s * in.slip / d;
-      if (gamma < rh.gamma_min()) {
-        gamma = rh.gamma_min();
-        ++floor_hits;
-      } else if (gamma > rh.gamma_max()) {
-        gamma = rh.gamma_max();
-        ++cap_hits;
-      }
-      mu_eff = K * fastmath::pow(gamma, n - 1.0);
-    }
-    const double volume = kPi * d * d * d / 6.0;
-    return 150.0 * mu_eff * (bk_ ? solid : solid * solid) * volume / (d * d * alpha);
+    double out = 0;
+    evaluate(1, &in.slip, &in.alpha, &in.diameter, rh, &out);
+    return out;
   }
 
-  // The same arithmetic as beta(), branch-free per particle (selects instead of returns).
   void beta_many(std::size_t np, const double *slip, const double *alpha, const double *diameter, double rho_f,
                  const Rheology &rh, double *out) const override
   {
@@ -124,6 +108,15 @@ class ChristopherMiddleman : public DragModel {
       DragModel::beta_many(np, slip, alpha, diameter, rho_f, rh, out);    // throws, naming the value
       return;
     }
+    evaluate(np, slip, alpha, diameter, rh, out);
+  }
+
+ private:
+  // beta of np checked inputs through the one kernel (many_kernel: 0 where alpha >= 1, the
+  // clamped shear rate counted at the bounds), for one particle or many alike.
+  void evaluate(std::size_t np, const double *slip, const double *alpha, const double *diameter, const Rheology &rh,
+                double *out) const
+  {
     const double n = rh.index();
     const ManyArgs args{slip, alpha, diameter, out, rh.consistency(), n - 1.0, n != 1.0 ? shear_factor(n) : 0.0,
                         rh.gamma_min(), rh.gamma_max()};
@@ -135,8 +128,6 @@ class ChristopherMiddleman : public DragModel {
     floor_hits += low;
     cap_hits += high;
   }
-
- private:
   double shear_factor(double n) const
   {
     if (n != factor_n_) {    // exp and two logs: once per index, not per particle
