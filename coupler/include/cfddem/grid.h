@@ -47,13 +47,15 @@ struct Grid {
   }
   double centre(int axis, int i) const { return lo[axis] + (i + 0.5) * h(axis); }
   // Cell holding coordinate x along axis (clamped to the grid).
-  // Clamped in double before the conversion, so any x (far outside, infinite, NaN -> 0) is
-  // defined and the map is monotone.
-  int cell_of(int axis, double x) const
+  int cell_of(int axis, double x) const { return cell_along(x, lo[axis], h(axis), n[axis]); }
+  // The cell of x along an axis of n cells of size h from lo, clamped to [0, n-1] in double
+  // before the conversion, so any x (far outside, infinite, NaN -> 0) is defined and the map
+  // is monotone. (For loops that keep h: the same value as cell_of.)
+  static int cell_along(double x, double lo, double h, int n)
   {
-    const double t = (x - lo[axis]) / h(axis);
+    const double t = (x - lo) / h;
     if (!(t >= 1.0)) return 0;
-    return t >= n[axis] ? n[axis] - 1 : static_cast<int>(t);
+    return t >= n ? n - 1 : static_cast<int>(t);
   }
 };
 

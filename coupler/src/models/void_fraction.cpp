@@ -76,13 +76,9 @@ class DividedMapping : public VoidFractionModel {
   {
     w.clear();
     w.offset.reserve(static_cast<std::size_t>(n) + 1);
-    // Grid::cell_of with the spacing computed once (the same expression, the same values).
+    // Grid::cell_of with the spacing computed once.
     const double h[3] = {g.h(0), g.h(1), g.h(2)};
-    auto cell_of = [&](int a, double v) {
-      const double t = (v - g.lo[a]) / h[a];
-      if (!(t >= 1.0)) return 0;
-      return t >= g.n[a] ? g.n[a] - 1 : static_cast<int>(t);
-    };
+    auto cell_of = [&](int a, double v) { return Grid::cell_along(v, g.lo[a], h[a], g.n[a]); };
     std::array<std::size_t, kPieces> cells;
     std::array<int, kPieces> count;
     for (int p = 0; p < n; ++p) {
