@@ -2,7 +2,7 @@
 // and Eigen IC-PCG on the same problems.
 //
 // Also times fft with the preconditioner in float or double (fft-single, fft-double), fft with
-// the reciprocal sandwich L^-1 A(1/c) L^-1 (fft-reciprocal) or the constant one (fft-constant), fft with
+// the reciprocal sandwich L^-1 A(1/c) L^-1 (fft-reciprocal), fft with
 // FFTW's r2r row transforms (fft-r2r), deflated fft (fft-deflB), mg with at most B box levels
 // (mgbB), the multiplicative FFT + multigrid preconditioners (fftmg, fftmg-bounded) and two cycles per
 // application (mg2), for comparisons.
@@ -73,7 +73,6 @@ void usage()
       "  eigen-jacobi: Eigen ConjugateGradient + DiagonalPreconditioner (assembled matrix)\n"
       "  fft-diagonal: the FFT preconditioner with symmetric diagonal scaling (comparison)\n"
       "  fft-reciprocal: the preconditioner L^-1 A(1/c) L^-1 (two FFT solves and a stencil; comparison)\n"
-      "  fft-constant: the constant-coefficient scaling (cbar L)^-1 explicitly\n"
       "  fft-transform: r2r transforms along every axis instead of transforms + tridiagonal\n"
       "  fft-single, fft-double: fft with the preconditioner in float (flexible CG) or in double\n"
       "  fft-r2r: the rows by FFTW's r2r kinds instead of DFTs with twiddles (the previous fft)");
@@ -236,7 +235,6 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE,
                                           FftPoisson::Mode::Tridiagonal, FftPoisson::Transforms::R2r);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
-  if (name == "fft-constant") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant);
   if (name == "fft-reciprocal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Reciprocal);
   return make_pressure_solver(name, so);
 }
