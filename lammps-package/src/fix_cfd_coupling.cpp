@@ -601,6 +601,7 @@ void FixCfdCoupling::setup(int vflag)
   time_gather_ = time_fluid_ = time_scatter_ = time_apply_ = 0;
   const cfddem::CouplerTimers &t = coupler_->timers();
   coupler_time_at_setup_ = {t.mapping, t.momentum, t.pressure, t.forces};
+  indicators_.reset(*coupler_);
   // A fluid step at setup records full-step velocities (see interval_start).
   in_setup_ = true;
   post_force(vflag);
@@ -865,6 +866,13 @@ void FixCfdCoupling::fluid_step()
   } catch (const std::exception &e) {
     error->all(FLERR, "fix cfd/coupling: step {}: {}", update->ntimestep, e.what());
   }
+  if (nfluid_steps_ == 0) {
+    double mine = 0, d_max = 0;
+    for (double r : radius_) mine = std::max(mine, 2.0 * r);
+    MPI_Allreduce(&mine, &d_max, 1, MPI_DOUBLE, MPI_MAX, world);
+    const std::string w = cfddem::cell_size_warning(config_->grid, d_max, config_->smooth_length);
+    if (!w.empty() && comm->me == 0) error->warning(FLERR, "fix cfd/coupling {}: {}", id, w);
+  }
   last_fluid_step_ = update->ntimestep;
   ++nfluid_steps_;
   t0 = MPI_Wtime();
@@ -902,7 +910,15 @@ void FixCfdCoupling::fluid_step()
   vector_[ContinuityResidual] = c.continuity_residual();
   vector_[MomentumIterations] =
       static_cast<double>(c.counters().momentum_iterations - momentum_iterations_before_);
+  indicators_.note_momentum(static_cast<int>(vector_[MomentumIterations]), config_->momentum_maxiter);
   momentum_iterations_before_ = c.counters().momentum_iterations;
+  const bool respond = measure_other_force();
+  if (respond) {
+    beta_over_m_.resize(n);
+    for (int k = 0; k < n; ++k) beta_over_m_[k] = mass_[k] > 0 ? beta_[k] / mass_[k] : 0.0;
+  }
+  indicators_.record(c, every_ * update->dt, n, v_.data(), respond ? beta_over_m_.data() : nullptr,
+                     config_->picard_passes);
   for (int k = 0; k < NumEntries; ++k)
     if (!std::isfinite(vector_[k]))
       error->all(FLERR, "fix cfd/coupling {}: step {}: the fluid state became non-finite (f_{}[{}] = {}): "
@@ -1196,6 +1212,11 @@ void FixCfdCoupling::post_run()
                      ? static_cast<double>(coupler_->counters().picard_passes) / coupler_->counters().steps
                      : 0.0,
                  coupler_->last_solve().iterations);
+  if (indicators_.steps == 0 || comm->me != 0) return;
+  const double tol = config_->solver_options.tol;
+  utils::logmesg(lmp, indicators_.summary(id, tol));
+  const std::string w = indicators_.warnings(tol);
+  if (!w.empty()) error->warning(FLERR, "fix cfd/coupling {}: {}", id, w);
 }
 
 double FixCfdCoupling::compute_vector(int n)

@@ -9,6 +9,8 @@
 
 #include "fix.h"
 
+#include "cfd_run_indicators.h"
+
 #include <array>
 #include <memory>
 #include <string>
@@ -150,6 +152,9 @@ class FixCfdCoupling : public Fix {
 
   // Gathered particles of the group in atom-tag order (identical on every rank).
   std::vector<double> x_, v_, radius_, mass_, force_, other_, beta_;
+  // The run's numerical health, printed at its end (cfd_run_indicators.h).
+  cfddem::RunIndicators indicators_;
+  std::vector<double> beta_over_m_;
   std::vector<double> previous_x_, previous_radius_;
   std::vector<tagint> previous_tags_, tags_;
   // This rank's group atoms at the last gather: local index and position in tag order.
