@@ -4,6 +4,10 @@
 add_test(NAME scenes_analysis
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_analysis.py)
 set_tests_properties(scenes_analysis PROPERTIES TIMEOUT 120)
+# scenes_accuracy_tool: the accuracy study's bookkeeping on hand-made data (no LAMMPS).
+add_test(NAME scenes_accuracy_tool
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_accuracy_tool.py)
+set_tests_properties(scenes_accuracy_tool PROPERTIES TIMEOUT 60)
 
 # The reduced scenes end to end with lmp_cfddem (finite, bounded state; analysis reads them).
 if(TARGET lmp_cfddem)

@@ -15,7 +15,9 @@ a second). The study
      cell, the pressure and momentum tolerances, the Picard passes, the void-fraction mapping
      and its smoothing length;
   4. with --combine, the combinations of each knob's cheapest setting that stayed within
-     --target (relative error of P_peak) of that knob's finest setting.
+     --target (relative error of P_peak) of that knob's finest setting: the DEM step with
+     the coupling interval, then every numerical knob (the void-fraction mapping and its
+     smoothing are model choices: priced, not combined).
 For each case it records the CPU time of the injection run (LAMMPS's loop time times its CPU
 use: the machine may be shared) and what users read off a run: the peak pressure and its time
 (tools/analysis/groups.py: a start-up spike is no peak; a maximum the run does not see the
@@ -63,8 +65,11 @@ KNOBS = {
     "vf": ["divided", "centre"],
     "smooth": [0.004, 0.002, 0.006, 0.0],
 }
-# Knobs with no finer end: their reference is the baseline's value.
+# Knobs with no finer end (model choices): their reference is the baseline's value.
 NO_FINEST = {"vf", "smooth"}
+# --combine: (title, knobs) each run with those knobs at their cheapest good setting.
+COMBINATIONS = [("time steps", ("dt", "interval")),
+                ("all numerics", ("dt", "interval", "cell", "tol", "mtol", "picard"))]
 
 
 def rayleigh_step(radius, rho, E, nu):
@@ -340,22 +345,27 @@ def main(argv=None):
         r["err_base"] = rel(r["P_peak"], base["P_peak"])
         r["speedup_base"] = base["cpu"] / r["cpu"] if r["cpu"] else None
 
-    # 4. the combination of each knob's cheapest good setting
+    # 4. combinations of each knob's cheapest good setting: the two time steps, then every
+    # numerical knob (the void-fraction mapping and smoothing are model choices: priced above,
+    # never combined)
     if args.combine:
-        choice = cheapest_within(rows, args.target)
-        s = dict(BASELINE)
-        s.update(choice)
-        try:
-            scene_vars(s)
-        except ValueError:
-            s["dt"] = BASELINE["dt"]
-        name = case_name(s)
-        if name not in by_name:
+        choice = cheapest_within([r for r in rows if r["knob"] not in NO_FINEST], args.target)
+        for title, group in COMBINATIONS:
+            s = dict(BASELINE)
+            s.update({k: v for k, v in choice.items() if k in group})
+            try:
+                scene_vars(s)
+            except ValueError:
+                s["dt"] = BASELINE["dt"]
+            name = case_name(s)
+            if name in by_name:
+                continue
             m = measure(run_case(args, os.path.join(args.out, "cases", name), extra_of(s)))
-            m.update(knob="combined", value=None, name=name, settings=s, ref="baseline")
+            m.update(knob="combined", value=title, name=name, settings=s, ref="baseline")
             m["err_ref"] = m["err_base"] = rel(m["P_peak"], base["P_peak"])
             m["speedup_base"] = base["cpu"] / m["cpu"] if m["cpu"] else None
             rows.append(m)
+            by_name[name] = m
 
     write_outputs(args, rows, T, base)
     return 0
@@ -372,13 +382,17 @@ def write_outputs(args, rows, T, base):
              "err ref: P_peak against the knob's finest setting (for vf, smooth: the baseline); "
              "err base: against the baseline; '>' no peak within the run (lower bound).",
              "",
-             f"{'case':<28} {'CPU s':>7} {'x base':>7} {'P_peak Pa':>10} {'err ref':>9} "
+             f"{'case':<44} {'CPU s':>7} {'x base':>7} {'P_peak Pa':>10} {'err ref':>9} "
              f"{'err base':>9} {'t_peak s':>8} {'t_break s':>9} {'bonds':>6} {'reach mm':>8}"]
     for r in rows:
-        name = r["name"] if r["knob"] != "dt" else f"{r['name']} ({r['value'] / dt_r:.3f} dt_R)"
+        name = r["name"]
+        if r["knob"] == "dt":
+            name = f"{name} ({r['value'] / dt_r:.3f} dt_R)"
+        elif r["knob"] == "combined":
+            name = f"{r['value']}: {name}"
         tb = "-" if r["t_first_break"] is None else f"{r['t_first_break']:.4g}"
         reach = "-" if r["reach"] is None else f"{1e3 * r['reach']:.1f}"
-        lines.append(f"{name:<28} {r['cpu']:7.1f} {r['speedup_base']:7.2f} {r['P_peak']:10.5g} "
+        lines.append(f"{name:<44} {r['cpu']:7.1f} {r['speedup_base']:7.2f} {r['P_peak']:10.5g} "
                      f"{fmt_err(r['err_ref'], r['confirmed']):>9} "
                      f"{fmt_err(r['err_base'], r['confirmed']):>9} {r['t_peak']:8.4g} {tb:>9} "
                      f"{int(r['bonds'] or 0):6d} {reach:>8}")
