@@ -335,12 +335,34 @@ CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "high_rate": high_rate,
 LONG_CASES = {"stiff_long": stiff_long}
 
 
+# --coarse: every case at the coarser setting the accuracy study recommends (docs/accuracy.md):
+# the coupling interval COARSE_INTERVAL_FACTOR times the input's (every x that factor, at
+# the input's own DEM step), over the same fluid time (n_fluid divided by the factor). Each
+# case's every and n_fluid are its input's defaults. (A DEM step of 0.18 of the Rayleigh step,
+# which keeps the guar injection's peak within 1 %, fails xanthan_rest and alpha_bounds:
+# docs/accuracy.md.)
+COARSE_INTERVAL_FACTOR = 5
+CASE_DEFAULTS = {"stiff": (10, 150), "xanthan_rest": (10, 60), "high_rate": (10, 100),
+                 "alpha_bounds": (10, 60), "crossing": (10, 60)}
+
+
 def main():
     lmp, args = sys.argv[1], sys.argv[2:]
+    coarse = "--coarse" in args
+    args = [a for a in args if a != "--coarse"]
     if "-var" in args:
         EXTRA.extend(args[args.index("-var"):])
         args = args[:args.index("-var")]
+    user_extra = list(EXTRA)
     for name in args or list(CASES):
+        if coarse:
+            if name not in CASE_DEFAULTS:
+                sys.exit(f"--coarse: no defaults known for case {name}")
+            every0, n0 = CASE_DEFAULTS[name]
+            every, n_fluid = every0 * COARSE_INTERVAL_FACTOR, max(1, n0 // COARSE_INTERVAL_FACTOR)
+            print(f"{name}: coarse setting every {every} ({COARSE_INTERVAL_FACTOR} x the input's "
+                  f"coupling interval), {n_fluid} fluid steps (the same fluid time)")
+            EXTRA[:] = user_extra + ["-var", "every", str(every), "-var", "n_fluid", str(n_fluid)]
         {**CASES, **LONG_CASES}[name](lmp)
     print(f"{len(FAILURES)} failure(s)")
     return 1 if FAILURES else 0

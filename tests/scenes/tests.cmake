@@ -31,6 +31,11 @@ if(TARGET lmp_cfddem)
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_hardcases PROPERTIES TIMEOUT 300
                        ENVIRONMENT "${CFDDEM_TEST_ENV};MPIEXEC=${MPIEXEC_EXECUTABLE}")
+  # The five cases at the coarser coupling interval the accuracy study recommends (5 x).
+  add_test(NAME scenes_hardcases_coarse
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_hardcases.py
+                   $<TARGET_FILE:lmp_cfddem> stiff xanthan_rest high_rate alpha_bounds crossing --coarse)
+  set_tests_properties(scenes_hardcases_coarse PROPERTIES TIMEOUT 300 ENVIRONMENT "${CFDDEM_TEST_ENV}")
   # The stiff case 20x longer at every 10 and every 2: at rest, the same pressure.
   add_test(NAME scenes_hardcases_stiff_long
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_hardcases.py
