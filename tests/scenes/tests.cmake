@@ -18,6 +18,11 @@ if(TARGET lmp_cfddem)
     set_tests_properties(scenes_${scene} PROPERTIES TIMEOUT 300
                          ENVIRONMENT "${CFDDEM_TEST_ENV}")
   endforeach()
+  # The injection scene to its fracture peak, stopped by its stop criterion.
+  add_test(NAME scenes_injection_peak
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_peak.py
+                   $<TARGET_FILE:lmp_cfddem>)
+  set_tests_properties(scenes_injection_peak PROPERTIES TIMEOUT 600 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
 
 # --- hard cases ------------------------------------------------------------------------
