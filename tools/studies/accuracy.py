@@ -156,17 +156,19 @@ def cheapest_within(rows, target):
 
 
 def loop_cpu(path):
-    """CPU seconds of the last run of a LAMMPS log (loop time x CPU use) and its wall time."""
-    loop = cpu = None
+    """CPU seconds of the last run of a LAMMPS log (loop time x CPU use), its wall time and
+    its DEM steps."""
+    loop = cpu = steps = None
     with open(path, errors="replace") as f:
         for line in f:
             if line.startswith("Loop time of "):
-                loop = float(line.split()[3])
+                w = line.split()
+                loop, steps = float(w[3]), int(w[8])
             elif "% CPU use" in line:
                 cpu = float(line.split("%")[0])
     if loop is None:
-        return None, None
-    return loop * (cpu if cpu else 100.0) / 100.0, loop
+        return None, None, None
+    return loop * (cpu if cpu else 100.0) / 100.0, loop, steps
 
 
 def read_dump(path):
@@ -234,7 +236,7 @@ def measure(log_path):
     """The numbers a user reads off one injection run."""
     log = SceneLog(log_path)
     r = groups.analyse(log)
-    cpu, wall = loop_cpu(log_path)
+    cpu, wall, steps = loop_cpu(log_path)
     folder = os.path.dirname(log_path)
     dumps = dumps_of(folder)
     reach = None
@@ -245,7 +247,8 @@ def measure(log_path):
                              0.5 * log.param("l"))
     return {"P_peak": r["P_peak"], "t_peak": r["t_peak"], "confirmed": r["peak_confirmed"],
             "t_first_break": r["t_first_break"], "bonds": r.get("bonds_broken"),
-            "reach": reach, "cpu": cpu, "wall": wall}
+            "reach": reach, "cpu": cpu, "wall": wall, "steps": steps,
+            "fluid_steps": steps // int(log.param("every")) if steps else None}
 
 
 def rel(a, b):
@@ -382,7 +385,7 @@ def write_outputs(args, rows, T, base):
              "err ref: P_peak against the knob's finest setting (for vf, smooth: the baseline); "
              "err base: against the baseline; '>' no peak within the run (lower bound).",
              "",
-             f"{'case':<44} {'CPU s':>7} {'x base':>7} {'P_peak Pa':>10} {'err ref':>9} "
+             f"{'case':<44} {'steps':>7} {'fluid':>6} {'CPU s':>7} {'x base':>7} {'P_peak Pa':>10} {'err ref':>9} "
              f"{'err base':>9} {'t_peak s':>8} {'t_break s':>9} {'bonds':>6} {'reach mm':>8}"]
     for r in rows:
         name = r["name"]
@@ -392,7 +395,7 @@ def write_outputs(args, rows, T, base):
             name = f"{r['value']}: {name}"
         tb = "-" if r["t_first_break"] is None else f"{r['t_first_break']:.4g}"
         reach = "-" if r["reach"] is None else f"{1e3 * r['reach']:.1f}"
-        lines.append(f"{name:<44} {r['cpu']:7.1f} {r['speedup_base']:7.2f} {r['P_peak']:10.5g} "
+        lines.append(f"{name:<44} {r['steps']:7d} {r['fluid_steps']:6d} {r['cpu']:7.1f} {r['speedup_base']:7.2f} {r['P_peak']:10.5g} "
                      f"{fmt_err(r['err_ref'], r['confirmed']):>9} "
                      f"{fmt_err(r['err_base'], r['confirmed']):>9} {r['t_peak']:8.4g} {tb:>9} "
                      f"{int(r['bonds'] or 0):6d} {reach:>8}")
@@ -402,10 +405,10 @@ def write_outputs(args, rows, T, base):
     print(text)
     with open(os.path.join(args.out, "accuracy.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["case", "knob", "cpu_s", "wall_s", "P_peak_Pa", "peak_confirmed", "t_peak_s",
+        w.writerow(["case", "knob", "dem_steps", "fluid_steps", "cpu_s", "wall_s", "P_peak_Pa", "peak_confirmed", "t_peak_s",
                     "err_ref", "err_base", "t_first_break_s", "bonds_broken", "reach_m"])
         for r in rows:
-            w.writerow([r["name"], r["knob"] or "baseline", r["cpu"], r["wall"], r["P_peak"],
+            w.writerow([r["name"], r["knob"] or "baseline", r["steps"], r["fluid_steps"], r["cpu"], r["wall"], r["P_peak"],
                         r["confirmed"], r["t_peak"], r["err_ref"], r["err_base"],
                         r["t_first_break"], r["bonds"], r["reach"]])
     plot(args, rows)
@@ -440,7 +443,7 @@ def plot(args, rows):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("CPU time of the injection run (s)")
-    ax.set_ylabel("|P_peak error| against the paper's settings (%)")
+    ax.set_ylabel("|P_peak error| against the paper's settings (%; < 0.001 drawn at 0.001)")
     ax.set_title("What accuracy costs in time (hollow: no peak within the run)", fontsize=10)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
