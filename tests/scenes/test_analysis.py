@@ -184,6 +184,24 @@ class Logs(unittest.TestCase):
         self.assertAlmostEqual(r["t_first_break"], 0.002, places=15)   # 10 broken at that row
         self.assertEqual(log.params["fluid"], "guar")
 
+    def test_continued_run_replaces_the_rows_after_its_restart(self):
+        # The first run was killed in its block at step 130 (no Loop line); its continuation
+        # read the restart file of step 120, its clock started again (Time 0.5 there), and it
+        # reran 120 and 130. Merged: steps 100..150 once each, the continuation's values from
+        # 120 on, times (Step - step0) dt continuous whatever the Time column says.
+        first = ("cfddem: param dt 1e-3 step0 100 t0 0\n"
+                 "Step Time v_p_inlet\n  100 0.0 1\n  110 0.01 2\n  120 0.02 3\n  130 0.03 99\n")
+        cont = ("cfddem: param resumed_at 0.02 from x t0 0.48 step0 100 dt 1e-3\n"
+                "Step Time v_p_inlet\n  120 0.5 3\n  130 0.51 4\n  140 0.52 5\n  150 0.53 4\n"
+                "Loop time of 1 on 1 procs for 30 steps with 10 atoms\n")
+        log = SceneLog(write(self.tmp.name, "log.a", first), write(self.tmp.name, "log.b", cont))
+        self.assertEqual(log.column("Step"), [100, 110, 120, 130, 140, 150])
+        self.assertEqual(log.column("v_p_inlet"), [1, 2, 3, 4, 5, 4])
+        for t, expected in zip(log.time(), [0.0, 0.01, 0.02, 0.03, 0.04, 0.05]):
+            self.assertAlmostEqual(t, expected, places=14)
+        # the first log alone keeps its cut-off block
+        self.assertEqual(SceneLog(os.path.join(self.tmp.name, "log.a")).column("v_p_inlet"), [1, 2, 3, 99])
+
     def test_regime_follows_the_run_on_either_side_of_the_criterion(self):
         # Above both thresholds (1/Pi1 = 0.2, tau2 = 6e-4 with E = 1e1 Pa) without a bond
         # broken by the injection: the run says no fracture. Below them with bonds broken by

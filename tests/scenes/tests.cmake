@@ -23,6 +23,11 @@ if(TARGET lmp_cfddem)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_peak.py
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_injection_peak PROPERTIES TIMEOUT 600 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+  # An injection continued from its own restart file follows the run it continues.
+  add_test(NAME scenes_injection_continue
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_continue.py
+                   $<TARGET_FILE:lmp_cfddem>)
+  set_tests_properties(scenes_injection_continue PROPERTIES TIMEOUT 600 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
 
 # --- hard cases ------------------------------------------------------------------------

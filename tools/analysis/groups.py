@@ -265,7 +265,8 @@ def report(r):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("log", help="log.lammps of an injection run")
+    ap.add_argument("log", nargs="+", help="log.lammps of an injection run, then the logs of "
+                    "its continuations from restart files (-var continue yes), in order")
     ap.add_argument("--k", type=float, help="permeability (m^2); default: the log's 'k' parameter")
     ap.add_argument("--perm-log", help="log.lammps of a permeability run to take k from")
     ap.add_argument("--mu", type=float, help="inlet viscosity (Pa s) instead of the log's")
@@ -275,7 +276,7 @@ def main(argv=None):
         if args.perm_log:
             from permeability import analyse as perm_analyse
             k = perm_analyse(SceneLog(args.perm_log))["k"]
-        print(report(analyse(SceneLog(args.log), k=k, mu=args.mu)))
+        print(report(analyse(SceneLog(*args.log), k=k, mu=args.mu)))
     except (LogError, ValueError, OSError) as e:
         print(f"groups: error: {e}", file=sys.stderr)
         return 1

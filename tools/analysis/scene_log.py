@@ -25,6 +25,8 @@ def thermo_blocks(lines):
     for line in lines:
         words = line.split()
         if words[:1] == ["Step"]:
+            if header is not None and rows:
+                yield header, rows    # a block cut off (a killed run) before a continuation
             header, rows = words, []
             continue
         if header is None:
@@ -85,9 +87,20 @@ def result_value(results, name):
 def parse_columns(lines):
     """Concatenate all thermo blocks into {column: list of floats}.
 
-    A column missing from some block is padded with NaN so rows stay aligned."""
+    A column missing from some block is padded with NaN so rows stay aligned. A block that
+    starts at an earlier Step than the rows before it (a run continued from a restart file,
+    its log appended to the first) replaces those rows from its first Step on."""
     columns, nrows = {}, 0
     for header, rows in thermo_blocks(lines):
+        if "Step" in header and "Step" in columns and rows:
+            first = rows[0][header.index("Step")]
+            keep = nrows
+            while keep > 0 and columns["Step"][keep - 1] >= first:
+                keep -= 1
+            if keep < nrows:
+                for name in columns:
+                    del columns[name][keep:]
+                nrows = keep
         for name in header:
             columns.setdefault(name, [float("nan")] * nrows)
         for name in columns:
@@ -103,10 +116,14 @@ def parse_columns(lines):
 class SceneLog:
     """Thermo columns, parameters and result lines of one run."""
 
-    def __init__(self, path):
+    def __init__(self, path, *continued):
+        """path: the log of a run; continued: the logs of its continuations from restart
+        files, in order (their rows replace the first log's from the step they restarted)."""
         self.path = path
-        with open(path, errors="replace") as f:
-            lines = f.readlines()
+        lines = []
+        for p in (path,) + continued:
+            with open(p, errors="replace") as f:
+                lines += f.readlines()
         self.columns = parse_columns(lines)
         self.params = parse_params(lines)
         self.results = parse_results(lines)
@@ -139,8 +156,13 @@ class SceneLog:
         return value
 
     def time(self):
-        """Simulated time of each row (s) since the scene's stage start (parameter t0,
-        LAMMPS keeps counting time through compaction): column Time, else Step times dt."""
+        """Simulated time of each row (s) since the scene's stage start: (Step - step0) dt
+        when the log gives step0 and dt (continuous across a run continued from a restart
+        file, where LAMMPS starts its clock again at 0); else column Time minus the
+        parameter t0 (LAMMPS keeps counting time through compaction); else Step times dt."""
+        step0, dt = self.params.get("step0"), self.params.get("dt")
+        if isinstance(step0, float) and isinstance(dt, float) and self.has("Step"):
+            return [(s - step0) * dt for s in self.columns["Step"]]
         if self.has("Time"):
             t = self.columns["Time"]
         else:
