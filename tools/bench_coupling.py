@@ -22,7 +22,10 @@ steps. The table gives each variant's cost relative to the DEM-only run of the s
 invocation ("x DEM", the goal's measure), and relative to the DEM part of the same run
 ("x own DEM": loop time over loop time minus the coupling's Modify time), LAMMPS's Pair row,
 and the fix's own breakdown for the coupled scene.
-Goal: full coupled scene <= 1.25 x DEM only.
+Each run also gives its CPU time per step (LAMMPS's "% CPU use" of the loop times the loop
+time): on a machine shared with other jobs the wall time counts the time they held the cores,
+the CPU time much less so; both ratios are printed, per round and for the fastest runs.
+Goal: full coupled scene <= 1.10 x DEM only.
 
   tools/bench_coupling.py [--lmp build/lmp_cfddem] [--scale 1] [--warmup 200] [--steps 400]
                           [--np 1] [--pair gran/jkr/bond|granular] [--quick] [--repeat 3]
@@ -85,6 +88,7 @@ def variant_input(scale, warmup, steps, fix_args, pair):
 
 
 SETTLE = 20    # untimed DEM steps before the timed run (two fluid steps)
+GOAL = 1.10    # coupled scene / DEM only, per step
 
 
 VARIANTS = [
@@ -118,14 +122,18 @@ def run(lmp, nprocs, text, workdir, name):
     if not loops:
         sys.exit(f"bench_coupling: no loop time in the output of {name}")
     loop = loops[-1]
+    cpu = re.findall(r"([0-9.]+)% CPU use with", out.stdout)
     timing = re.findall(r"(fix cfd/coupling \w+ timing.*\n.*\n)", out.stdout)
     modify = re.findall(r"^Modify\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
     builds = re.findall(r"^Neighbor list builds = (\d+)", out.stdout, re.M)
     pair = re.findall(r"^Pair\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
     steps = int(loop[1])
+    # CPU time of the loop (LAMMPS's "% CPU use" of the timed run times its loop time): on a
+    # shared machine the wall time also counts the time other jobs held the cores.
+    cpu_per_step = float(loop[0]) * float(cpu[-1]) / 100 / steps if cpu else float("nan")
     return (float(loop[0]) / steps, int(loop[2]),
             timing[-1] if timing else "", float(modify[-1]) / steps if modify else 0.0,
-            int(builds[-1]) if builds else 0, float(pair[-1]) / steps if pair else 0.0)
+            int(builds[-1]) if builds else 0, float(pair[-1]) / steps if pair else 0.0, cpu_per_step)
 
 
 def main():
@@ -148,7 +156,9 @@ def main():
     # Rounds of all variants in turn (DEM only first in each), so that a change of load on a
     # shared machine hits every variant alike; each variant's fastest run counts.
     best = [None] * len(variants)
+    best_cpu = [None] * len(variants)
     dem_runs = []
+    rounds = []    # per round: (wall, cpu) ms/step of each variant
     with tempfile.TemporaryDirectory(prefix="bench_coupling_") as work:
         # Every variant starts from the same bed: bonded and injected with the scene's fluid for
         # the warm-up (the fluid's load changes the contact state, and with it the cost of the
@@ -156,16 +166,21 @@ def main():
         # same in all runs; DEM only then removes the fluid.
         texts = [variant_input(args.scale, args.warmup, args.steps, fix_args, args.pair) for _, fix_args in variants]
         for rep in range(args.repeat):
+            rounds.append([])
             for k, (label, _) in enumerate(variants):
                 r = run(lmp, args.np, texts[k], work, f"v{k}_{rep}")
                 if k == 0:
                     dem_runs.append(r[0])
                 if best[k] is None or r[0] < best[k][0]:
                     best[k] = r
-                print(f"  round {rep + 1}: {label}: {r[0] * 1e3:.3f} ms/step", flush=True)
+                if best_cpu[k] is None or r[6] < best_cpu[k]:
+                    best_cpu[k] = r[6]
+                rounds[-1].append((r[0], r[6]))
+                print(f"  round {rep + 1}: {label}: {r[0] * 1e3:.3f} ms/step, CPU {r[6] * 1e3:.3f} ms/step",
+                      flush=True)
     results = []
     for k, (label, _) in enumerate(variants):
-        per_step, natoms, timing, modify, builds, pair = best[k]
+        per_step, natoms, timing, modify, builds, pair, _ = best[k]
         results.append((label, per_step, timing, modify, builds, pair))
 
     dem = results[0][1]
@@ -189,8 +204,13 @@ def main():
     ratio = results[1][1] / dem
     fix = max(0.0, results[1][3] - dem_modify)
     own = results[1][1] / (results[1][1] - fix)
-    print(f"\ncoupled/DEM-only per-step cost ratio: {ratio:.3f} between runs (the goal's measure), {own:.3f} "
-          f"within the coupled run (loop / (loop - coupling)); goal <= 1.25: {'met' if ratio <= 1.25 else 'NOT met'}")
+    print("CPU ms/step (fastest of the rounds): " +
+          ", ".join(f"{label} {best_cpu[k] * 1e3:.3f}" for k, (label, _) in enumerate(variants)))
+    print("coupled/DEM-only per round, wall (CPU): " +
+          ", ".join(f"{r[1][0] / r[0][0]:.3f} ({r[1][1] / r[0][1]:.3f})" for r in rounds))
+    print(f"\ncoupled/DEM-only per-step cost ratio: {ratio:.3f} between runs (the goal's measure), "
+          f"{best_cpu[1] / best_cpu[0]:.3f} in CPU time, {own:.3f} "
+          f"within the coupled run (loop / (loop - coupling)); goal <= {GOAL}: {'met' if ratio <= GOAL else 'NOT met'}")
     if results[1][2]:
         print("fix breakdown of the coupled scene (timed run):\n" + results[1][2])
 

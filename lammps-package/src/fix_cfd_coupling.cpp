@@ -180,7 +180,7 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
   dynamic_group_allow = 0;
   create_attribute = 1;    // atoms added later start with zero fluid and non-fluid forces
-  maxexchange = 3 + kColumns;    // per-atom values in pack_exchange (fluid force, interval state)
+  maxexchange = kAtomValues;    // per-atom values in pack_exchange (fluid force, interval state)
 
   FixCfdCoupling::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -192,7 +192,7 @@ FixCfdCoupling::~FixCfdCoupling()
 {
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(fluid_force_);
+  memory->destroy(step_);
   memory->destroy(interval_);
 }
 
@@ -694,8 +694,8 @@ void FixCfdCoupling::post_force(int)
     for (int i = 0; i < atom->nlocal; ++i)
       if (mask[i] & groupbit)
         for (int a = 0; a < 3; ++a) {
-          f[i][a] += fluid_force_[i][a];
-          interval_[i][LastV + a] = v[i][a];
+          f[i][a] += step_[i][Force + a];
+          step_[i][LastV + a] = v[i][a];
         }
     last_call_in_setup_ = true;
   } else {
@@ -722,43 +722,60 @@ void FixCfdCoupling::post_force(int)
 // starts an interval: that force gets half a kick and is Base.
 void FixCfdCoupling::drag_response(bool kick)
 {
-  double **f = atom->f;
-  const double *const *v = atom->v;
+  const int nlocal = atom->nlocal;
+  if (nlocal == 0) {
+    last_call_in_setup_ = !kick;
+    return;
+  }
+  // The per-atom arrays are contiguous (memory->grow): flat pointers, no row pointers to load.
+  double *f = &atom->f[0][0];
+  const double *v = &atom->v[0][0];
+  double *state = &step_[0][0];
   const double *rmass = atom->rmass;
   const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const double dt = update->dt;
   // Group "all" (index 0) holds every atom: no mask test.
   const bool all = igroup == 0;
-  // m (v - v_last)/dt is the whole last force, or half of it after a setup (full-step v)
-  const double last_share = last_call_in_setup_ ? 2.0 : 1.0;
-  last_call_in_setup_ = !kick;
   if (!measure_other_force()) {
     // No drag on mobile particles (frozen, or drag off): the force is the coupler's, held
     // over the interval; nothing to measure or respond to.
+    last_call_in_setup_ = !kick;
     for (int i = 0; i < nlocal; ++i)
       if (all || (mask[i] & groupbit))
-        for (int a = 0; a < 3; ++a) f[i][a] += fluid_force_[i][a];
+        for (int a = 0; a < 3; ++a) f[3 * i + a] += state[kStepColumns * i + Force + a];
     return;
   }
+  // m (v - v_last)/dt is the whole last force, or half of it after a setup (full-step v)
+  const double last_share = last_call_in_setup_ ? 2.0 : 1.0;
+  last_call_in_setup_ = !kick;
+  const double share_per_dt = last_share / update->dt;
   const double weight = kick ? 1.0 : 0.5;
   const bool respond = kick;
   for (int i = 0; i < nlocal; ++i) {
     if (!all && !(mask[i] & groupbit)) continue;
-    double *s = interval_[i];
-    double *fl = fluid_force_[i];
-    const double m = rmass[i];
-    const bool exact = respond && s[StepGain] > 0 && s[InGroup] > 0;
-    for (int a = 0; a < 3; ++a) {
-      if (exact) {
-        const double other = last_share * m * (v[i][a] - s[LastV + a]) / dt - fl[a];
-        fl[a] = s[StepGain] * (s[Target + a] - v[i][a]) - s[StepHold] * other;
-      } else {
-        fl[a] = s[Base + a];
+    double *s = state + kStepColumns * static_cast<size_t>(i);
+    const double *vi = v + 3 * static_cast<size_t>(i);
+    double *fi = f + 3 * static_cast<size_t>(i);
+    // StepGain > 0 only for atoms that were in the group at the last fluid step (scatter_forces
+    // sets it for those alone, zero for atoms created or added since).
+    if (respond && s[StepGain] > 0) {
+      const double gain = s[StepGain], hold = s[StepHold], mdt = rmass[i] * share_per_dt;
+      for (int a = 0; a < 3; ++a) {
+        const double other = mdt * (vi[a] - s[LastV + a]) - s[Force + a];
+        const double fl = gain * (s[Target + a] - vi[a]) - hold * other;
+        s[Force + a] = fl;
+        fi[a] += fl;
+        s[AppliedSum + a] += weight * fl;
+        s[LastV + a] = vi[a];
       }
-      f[i][a] += fl[a];
-      s[AppliedSum + a] += weight * fl[a];
-      s[LastV + a] = v[i][a];
+    } else {
+      const double *base = interval_[i] + Base;
+      for (int a = 0; a < 3; ++a) {
+        const double fl = base[a];
+        s[Force + a] = fl;
+        fi[a] += fl;
+        s[AppliedSum + a] += weight * fl;
+        s[LastV + a] = vi[a];
+      }
     }
   }
 }
@@ -789,7 +806,8 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
   const double m = atom->rmass[i] * inv_span;
   const double kick = update->dt * inv_span;    // the weighted sums' share of the span
   const double *vi = atom->v[i];
-  for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * s[AppliedSum + a];
+  const double *applied = step_[i] + AppliedSum;
+  for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * applied[a];
 }
 
 // A new interval starts at this fluid step: remember every particle's velocity and restart
@@ -803,7 +821,7 @@ void FixCfdCoupling::interval_start()
     const bool member = mask[i] & groupbit;
     for (int a = 0; a < 3; ++a) {
       s[StartV + a] = member ? v[i][a] : 0.0;
-      s[AppliedSum + a] = 0.0;
+      step_[i][AppliedSum + a] = 0.0;
     }
     s[InGroup] = member ? 1.0 : 0.0;
   }
@@ -1072,35 +1090,56 @@ void FixCfdCoupling::scatter_forces()
 {
   const int nlocal = atom->nlocal;
   const int n = static_cast<int>(radius_.size());
+  const size_t nown = local_index_.size();
   const bool respond = measure_other_force();
-  beta_.assign(n, 0.0);
-  if (respond) coupler_->particle_drag_coefficients(beta_.data());
   const double dt = update->dt, span = every_ * dt;
   for (int i = 0; i < nlocal; ++i) {
-    double *s = interval_[i];
+    double *s = step_[i], *t = interval_[i];
     for (int a = 0; a < 3; ++a) {
-      s[Base + a] = s[Target + a] = 0.0;
-      if (!respond) fluid_force_[i][a] = 0.0;
+      t[Base + a] = s[Target + a] = 0.0;
+      if (!respond) s[Force + a] = 0.0;
     }
     s[StepGain] = s[StepHold] = 0.0;
   }
-  for (size_t j = 0; j < local_index_.size(); ++j) {
+  // beta of this rank's particles and their beta_eff over the interval and over one DEM step,
+  // in vectorised loops (bit-identical to effective_drag_coefficient).
+  double *beta = nullptr, *gain_span = nullptr, *gain_step = nullptr;
+  if (respond) {
+    beta_.assign(n, 0.0);
+    coupler_->particle_drag_coefficients(beta_.data());
+    scatter_scratch_.resize(4 * nown);
+    beta = scatter_scratch_.data();
+    double *mass = beta + nown;
+    gain_span = mass + nown;
+    gain_step = gain_span + nown;
+    for (size_t j = 0; j < nown; ++j) {
+      const size_t k = static_cast<size_t>(sorted_index_[j]);
+      beta[j] = beta_[k];
+      mass[j] = mass_[k];
+    }
+    cfddem::effective_drag_coefficients(nown, beta, mass, span, gain_span);
+    cfddem::effective_drag_coefficients(nown, beta, mass, dt, gain_step);
+  }
+  for (size_t j = 0; j < nown; ++j) {
     const size_t k = static_cast<size_t>(sorted_index_[j]);
     const double *fs = &force_[3 * k];
-    double *s = interval_[local_index_[j]];
-    for (int a = 0; a < 3; ++a) s[Base + a] = fs[a];
-    // Held over the interval where nothing responds (drag_response adds fluid_force_); else
-    // fluid_force_ keeps the last step's force until drag_response has measured with it.
-    if (!respond)
-      for (int a = 0; a < 3; ++a) fluid_force_[local_index_[j]][a] = fs[a];
-    if (!respond || !(beta_[k] > 0)) continue;
-    const double beta_eff = cfddem::effective_drag_coefficient(beta_[k], mass_[k], span);
+    double *s = step_[local_index_[j]];
+    double *t = interval_[local_index_[j]];
+    for (int a = 0; a < 3; ++a) t[Base + a] = fs[a];
+    // Held over the interval where nothing responds (drag_response adds Force); else Force
+    // keeps the last step's force until drag_response has measured with it.
+    if (!respond) {
+      for (int a = 0; a < 3; ++a) s[Force + a] = fs[a];
+      continue;
+    }
+    if (!(beta[j] > 0)) continue;
+    const double beta_eff = gain_span[j];
     if (!(beta_eff > 0)) continue;
-    const double hold = cfddem::held_fraction(beta_[k], beta_eff);
+    const double hold = cfddem::held_fraction(beta[j], beta_eff);
     for (int a = 0; a < 3; ++a)
       s[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) / beta_eff;
-    s[StepGain] = cfddem::effective_drag_coefficient(beta_[k], mass_[k], dt);
-    s[StepHold] = cfddem::held_fraction(beta_[k], s[StepGain]);
+    s[StepGain] = gain_step[j];
+    s[StepHold] = cfddem::held_fraction(beta[j], s[StepGain]);
   }
 }
 
@@ -1389,7 +1428,7 @@ void FixCfdCoupling::compare_settings(const std::string &kinds, const std::strin
 
 double FixCfdCoupling::memory_usage()
 {
-  double bytes = (3.0 + kColumns) * atom->nmax * sizeof(double);
+  double bytes = static_cast<double>(kAtomValues) * atom->nmax * sizeof(double);
   bytes += (x_.capacity() + v_.capacity() + radius_.capacity() + mass_.capacity() +
             force_.capacity() + other_.capacity() + previous_x_.capacity() + previous_radius_.capacity() +
             send_.capacity() + recv_.capacity() + beta_.capacity()) *
@@ -1399,43 +1438,61 @@ double FixCfdCoupling::memory_usage()
 
 void FixCfdCoupling::grow_arrays(int nmax)
 {
-  memory->grow(fluid_force_, nmax, 3, "cfd/coupling:fluid_force");
-  memory->grow(interval_, nmax, kColumns, "cfd/coupling:interval");
-  array_atom = fluid_force_;
+  memory->grow(step_, nmax, kStepColumns, "cfd/coupling:step");
+  memory->grow(interval_, nmax, kIntervalColumns, "cfd/coupling:interval");
+  array_atom = step_;    // columns 0-2: the fluid force (size_peratom_cols = 3)
 }
 
 void FixCfdCoupling::copy_arrays(int i, int j, int)
 {
-  for (int a = 0; a < 3; ++a) fluid_force_[j][a] = fluid_force_[i][a];
-  for (int a = 0; a < kColumns; ++a) interval_[j][a] = interval_[i][a];
+  for (int a = 0; a < kStepColumns; ++a) step_[j][a] = step_[i][a];
+  for (int a = 0; a < kIntervalColumns; ++a) interval_[j][a] = interval_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
 {
-  for (int a = 0; a < 3; ++a) fluid_force_[i][a] = 0;
-  for (int a = 0; a < kColumns; ++a) interval_[i][a] = 0;
+  for (int a = 0; a < kStepColumns; ++a) step_[i][a] = 0;
+  for (int a = 0; a < kIntervalColumns; ++a) interval_[i][a] = 0;
+}
+
+// The record of one atom in exchange and restart buffers: the fluid force, then StartV,
+// InGroup, Base, Target, LastV, AppliedSum, StepGain, StepHold (the order restart files of
+// earlier versions hold).
+void FixCfdCoupling::pack_atom(int i, double *buf) const
+{
+  const double *s = step_[i], *t = interval_[i];
+  int m = 0;
+  for (int a = 0; a < 3; ++a) buf[m++] = s[Force + a];
+  for (int a = 0; a < kIntervalColumns; ++a) buf[m++] = t[a];
+  for (int a = Target; a < kStepColumns; ++a) buf[m++] = s[a];
+}
+
+void FixCfdCoupling::unpack_atom(int i, const double *buf)
+{
+  double *s = step_[i], *t = interval_[i];
+  int m = 0;
+  for (int a = 0; a < 3; ++a) s[Force + a] = buf[m++];
+  for (int a = 0; a < kIntervalColumns; ++a) t[a] = buf[m++];
+  for (int a = Target; a < kStepColumns; ++a) s[a] = buf[m++];
 }
 
 int FixCfdCoupling::pack_exchange(int i, double *buf)
 {
-  for (int a = 0; a < 3; ++a) buf[a] = fluid_force_[i][a];
-  for (int a = 0; a < kColumns; ++a) buf[3 + a] = interval_[i][a];
-  return 3 + kColumns;
+  pack_atom(i, buf);
+  return kAtomValues;
 }
 
 int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
 {
-  for (int a = 0; a < 3; ++a) fluid_force_[nlocal][a] = buf[a];
-  for (int a = 0; a < kColumns; ++a) interval_[nlocal][a] = buf[3 + a];
-  return 3 + kColumns;
+  unpack_atom(nlocal, buf);
+  return kAtomValues;
 }
 
 int FixCfdCoupling::pack_restart(int i, double *buf)
 {
-  buf[0] = 4 + kColumns;    // count first: other fixes skip this record by it
-  for (int a = 0; a < 3; ++a) buf[1 + a] = fluid_force_[i][a];
-  for (int a = 0; a < kColumns; ++a) buf[4 + a] = interval_[i][a];
-  return 4 + kColumns;
+  buf[0] = 1 + kAtomValues;    // count first: other fixes skip this record by it
+  pack_atom(i, buf + 1);
+  return 1 + kAtomValues;
 }
 
 void FixCfdCoupling::unpack_restart(int nlocal, int nth)
@@ -1443,17 +1500,15 @@ void FixCfdCoupling::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
-  ++m;
-  for (int a = 0; a < 3; ++a) fluid_force_[nlocal][a] = extra[nlocal][m++];
-  for (int a = 0; a < kColumns; ++a) interval_[nlocal][a] = extra[nlocal][m++];
+  unpack_atom(nlocal, &extra[nlocal][m + 1]);
 }
 
 int FixCfdCoupling::size_restart(int)
 {
-  return 4 + kColumns;
+  return 1 + kAtomValues;
 }
 
 int FixCfdCoupling::maxsize_restart()
 {
-  return 4 + kColumns;
+  return 1 + kAtomValues;
 }

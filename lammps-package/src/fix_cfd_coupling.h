@@ -128,21 +128,26 @@ class FixCfdCoupling : public Fix {
   std::string vtk_prefix_;
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
-  double **fluid_force_ = nullptr;               // per-atom fluid force of the last DEM step (N)
-  // Per atom, the state of the current coupling interval, columns named by Column:
-  //   StartV (3) velocity at the last fluid step (m/s); InGroup 1 if the atom was in the group
-  //   then (0: created since, no interval to measure); Base (3) the coupler's interval-mean
-  //   fluid force (N); Target (3) the velocity w = u + (non-drag fluid force)/beta the drag
-  //   pulls the particle to (m/s); LastV (3) the velocity at this fix's last post_force (m/s);
+  // Per atom, two arrays (they move with the atoms; pack_atom/unpack_atom give the record of
+  // exchange and restart). step_ holds what drag_response reads and writes at every DEM step,
+  // kept apart from the rest so that the per-step loop streams 112 bytes per atom:
+  //   Force (3) the fluid force applied at the last DEM step (N; the per-atom output array,
+  //   columns 0-2); Target (3) the velocity w = u + (non-drag fluid force)/beta the drag pulls
+  //   the particle to (m/s); LastV (3) the velocity at this fix's last post_force (m/s);
   //   AppliedSum (3) the fluid force applied over this interval (N, weighted as the kicks);
   //   StepGain beta_dt (kg/s) and StepHold 1 - beta_dt/beta of one DEM step (drag_response).
-  enum Column {
-    StartV = 0, InGroup = 3, Base = 4, Target = 7, LastV = 10, AppliedSum = 13, StepGain = 16,
-    StepHold = 17, kColumns = 18
-  };
+  // interval_ holds what is read and written at fluid steps only: StartV (3) the velocity at
+  //   the last fluid step (m/s); InGroup 1 if the atom was in the group then (0: created
+  //   since, no interval to measure); Base (3) the coupler's interval-mean fluid force (N).
+  enum StepColumn { Force = 0, Target = 3, LastV = 6, AppliedSum = 9, StepGain = 12, StepHold = 13, kStepColumns = 14 };
+  enum IntervalColumn { StartV = 0, InGroup = 3, Base = 4, kIntervalColumns = 7 };
+  static constexpr int kAtomValues = kStepColumns + kIntervalColumns;    // per atom in exchange/restart
+  void pack_atom(int i, double *buf) const;
+  void unpack_atom(int i, const double *buf);
+  double **step_ = nullptr;
   double **interval_ = nullptr;
   bool last_call_in_setup_ = false;    // LastV is a full-step velocity: half a kick since
-  void drag_response(bool kick);    // adds fluid_force_ to f (see the .cpp)
+  void drag_response(bool kick);    // adds the fluid force of this step to f (see the .cpp)
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
@@ -155,6 +160,7 @@ class FixCfdCoupling : public Fix {
   // This rank's group atoms at the last gather: local index and position in tag order.
   std::vector<int> local_index_, sorted_index_, rank_of_;    // kept: no page faults per step
   std::vector<double> send_, recv_;
+  std::vector<double> scatter_scratch_;    // beta, mass and beta_eff of this rank's particles
   std::vector<int> counts_, displs_;
 
   std::array<double, NumEntries> vector_{};
