@@ -193,6 +193,7 @@ FixCfdCoupling::~FixCfdCoupling()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(step_);
+  memory->destroy(response_);
   memory->destroy(interval_);
 }
 
@@ -750,18 +751,20 @@ void FixCfdCoupling::drag_response(bool kick)
   const double share_per_dt = last_share / update->dt;
   const double weight = kick ? 1.0 : 0.5;
   const bool respond = kick;
+  const double *resp = &response_[0][0];
   for (int i = 0; i < nlocal; ++i) {
     if (!all && !(mask[i] & groupbit)) continue;
     double *s = state + kStepColumns * static_cast<size_t>(i);
+    const double *r = resp + kResponseColumns * static_cast<size_t>(i);
     const double *vi = v + 3 * static_cast<size_t>(i);
     double *fi = f + 3 * static_cast<size_t>(i);
     // StepGain > 0 only for atoms that were in the group at the last fluid step (scatter_forces
     // sets it for those alone, zero for atoms created or added since).
-    if (respond && s[StepGain] > 0) {
-      const double gain = s[StepGain], hold = s[StepHold], mdt = rmass[i] * share_per_dt;
+    if (respond && r[StepGain] > 0) {
+      const double gain = r[StepGain], hold = r[StepHold], mdt = rmass[i] * share_per_dt;
       for (int a = 0; a < 3; ++a) {
         const double other = mdt * (vi[a] - s[LastV + a]) - s[Force + a];
-        const double fl = gain * (s[Target + a] - vi[a]) - hold * other;
+        const double fl = gain * (r[Target + a] - vi[a]) - hold * other;
         s[Force + a] = fl;
         fi[a] += fl;
         s[AppliedSum + a] += weight * fl;
@@ -1094,12 +1097,12 @@ void FixCfdCoupling::scatter_forces()
   const bool respond = measure_other_force();
   const double dt = update->dt, span = every_ * dt;
   for (int i = 0; i < nlocal; ++i) {
-    double *s = step_[i], *t = interval_[i];
+    double *s = step_[i], *r = response_[i], *t = interval_[i];
     for (int a = 0; a < 3; ++a) {
-      t[Base + a] = s[Target + a] = 0.0;
+      t[Base + a] = r[Target + a] = 0.0;
       if (!respond) s[Force + a] = 0.0;
     }
-    s[StepGain] = s[StepHold] = 0.0;
+    r[StepGain] = r[StepHold] = 0.0;
   }
   // beta of this rank's particles and their beta_eff over the interval and over one DEM step,
   // in vectorised loops (bit-identical to effective_drag_coefficient).
@@ -1124,6 +1127,7 @@ void FixCfdCoupling::scatter_forces()
     const size_t k = static_cast<size_t>(sorted_index_[j]);
     const double *fs = &force_[3 * k];
     double *s = step_[local_index_[j]];
+    double *r = response_[local_index_[j]];
     double *t = interval_[local_index_[j]];
     for (int a = 0; a < 3; ++a) t[Base + a] = fs[a];
     // Held over the interval where nothing responds (drag_response adds Force); else Force
@@ -1137,9 +1141,9 @@ void FixCfdCoupling::scatter_forces()
     if (!(beta_eff > 0)) continue;
     const double hold = cfddem::held_fraction(beta[j], beta_eff);
     for (int a = 0; a < 3; ++a)
-      s[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) / beta_eff;
-    s[StepGain] = gain_step[j];
-    s[StepHold] = cfddem::held_fraction(beta[j], s[StepGain]);
+      r[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) / beta_eff;
+    r[StepGain] = gain_step[j];
+    r[StepHold] = cfddem::held_fraction(beta[j], r[StepGain]);
   }
 }
 
@@ -1439,6 +1443,7 @@ double FixCfdCoupling::memory_usage()
 void FixCfdCoupling::grow_arrays(int nmax)
 {
   memory->grow(step_, nmax, kStepColumns, "cfd/coupling:step");
+  memory->grow(response_, nmax, kResponseColumns, "cfd/coupling:response");
   memory->grow(interval_, nmax, kIntervalColumns, "cfd/coupling:interval");
   array_atom = step_;    // columns 0-2: the fluid force (size_peratom_cols = 3)
 }
@@ -1446,12 +1451,14 @@ void FixCfdCoupling::grow_arrays(int nmax)
 void FixCfdCoupling::copy_arrays(int i, int j, int)
 {
   for (int a = 0; a < kStepColumns; ++a) step_[j][a] = step_[i][a];
+  for (int a = 0; a < kResponseColumns; ++a) response_[j][a] = response_[i][a];
   for (int a = 0; a < kIntervalColumns; ++a) interval_[j][a] = interval_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
 {
   for (int a = 0; a < kStepColumns; ++a) step_[i][a] = 0;
+  for (int a = 0; a < kResponseColumns; ++a) response_[i][a] = 0;
   for (int a = 0; a < kIntervalColumns; ++a) interval_[i][a] = 0;
 }
 
@@ -1460,20 +1467,28 @@ void FixCfdCoupling::set_arrays(int i)
 // earlier versions hold).
 void FixCfdCoupling::pack_atom(int i, double *buf) const
 {
-  const double *s = step_[i], *t = interval_[i];
+  const double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) buf[m++] = s[Force + a];
   for (int a = 0; a < kIntervalColumns; ++a) buf[m++] = t[a];
-  for (int a = Target; a < kStepColumns; ++a) buf[m++] = s[a];
+  for (int a = 0; a < 3; ++a) buf[m++] = r[Target + a];
+  for (int a = 0; a < 3; ++a) buf[m++] = s[LastV + a];
+  for (int a = 0; a < 3; ++a) buf[m++] = s[AppliedSum + a];
+  buf[m++] = r[StepGain];
+  buf[m++] = r[StepHold];
 }
 
 void FixCfdCoupling::unpack_atom(int i, const double *buf)
 {
-  double *s = step_[i], *t = interval_[i];
+  double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) s[Force + a] = buf[m++];
   for (int a = 0; a < kIntervalColumns; ++a) t[a] = buf[m++];
-  for (int a = Target; a < kStepColumns; ++a) s[a] = buf[m++];
+  for (int a = 0; a < 3; ++a) r[Target + a] = buf[m++];
+  for (int a = 0; a < 3; ++a) s[LastV + a] = buf[m++];
+  for (int a = 0; a < 3; ++a) s[AppliedSum + a] = buf[m++];
+  r[StepGain] = buf[m++];
+  r[StepHold] = buf[m++];
 }
 
 int FixCfdCoupling::pack_exchange(int i, double *buf)

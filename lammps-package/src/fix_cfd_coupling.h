@@ -128,23 +128,28 @@ class FixCfdCoupling : public Fix {
   std::string vtk_prefix_;
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
-  // Per atom, two arrays (they move with the atoms; pack_atom/unpack_atom give the record of
-  // exchange and restart). step_ holds what drag_response reads and writes at every DEM step,
-  // kept apart from the rest so that the per-step loop streams 112 bytes per atom:
-  //   Force (3) the fluid force applied at the last DEM step (N; the per-atom output array,
-  //   columns 0-2); Target (3) the velocity w = u + (non-drag fluid force)/beta the drag pulls
-  //   the particle to (m/s); LastV (3) the velocity at this fix's last post_force (m/s);
-  //   AppliedSum (3) the fluid force applied over this interval (N, weighted as the kicks);
-  //   StepGain beta_dt (kg/s) and StepHold 1 - beta_dt/beta of one DEM step (drag_response).
-  // interval_ holds what is read and written at fluid steps only: StartV (3) the velocity at
-  //   the last fluid step (m/s); InGroup 1 if the atom was in the group then (0: created
-  //   since, no interval to measure); Base (3) the coupler's interval-mean fluid force (N).
-  enum StepColumn { Force = 0, Target = 3, LastV = 6, AppliedSum = 9, StepGain = 12, StepHold = 13, kStepColumns = 14 };
+  // Per atom, three arrays (they move with the atoms; pack_atom/unpack_atom give the record of
+  // exchange and restart), apart so that the loop of drag_response at every DEM step streams
+  // only what it needs and writes back only what it changes (it is memory-bound: 45000 atoms
+  // of state do not stay in cache beside the pair style's data).
+  // step_, read and written at every DEM step: Force (3) the fluid force applied at the last
+  //   DEM step (N; the per-atom output array, columns 0-2); LastV (3) the velocity at this
+  //   fix's last post_force (m/s); AppliedSum (3) the fluid force applied over this interval
+  //   (N, weighted as the kicks).
+  // response_, read at every DEM step, written at fluid steps: StepGain beta_dt (kg/s) and
+  //   StepHold 1 - beta_dt/beta of one DEM step; Target (3) the velocity
+  //   w = u + (non-drag fluid force)/beta the drag pulls the particle to (m/s).
+  // interval_, used at fluid steps only: StartV (3) the velocity at the last fluid step (m/s);
+  //   InGroup 1 if the atom was in the group then (0: created since, no interval to measure);
+  //   Base (3) the coupler's interval-mean fluid force (N).
+  enum StepColumn { Force = 0, LastV = 3, AppliedSum = 6, kStepColumns = 9 };
+  enum ResponseColumn { StepGain = 0, StepHold = 1, Target = 2, kResponseColumns = 5 };
   enum IntervalColumn { StartV = 0, InGroup = 3, Base = 4, kIntervalColumns = 7 };
-  static constexpr int kAtomValues = kStepColumns + kIntervalColumns;    // per atom in exchange/restart
+  static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns;    // exchange/restart
   void pack_atom(int i, double *buf) const;
   void unpack_atom(int i, const double *buf);
   double **step_ = nullptr;
+  double **response_ = nullptr;
   double **interval_ = nullptr;
   bool last_call_in_setup_ = false;    // LastV is a full-step velocity: half a kick since
   void drag_response(bool kick);    // adds the fluid force of this step to f (see the .cpp)
