@@ -1095,7 +1095,7 @@ void FixCfdCoupling::scatter_forces()
   const int n = static_cast<int>(radius_.size());
   const size_t nown = local_index_.size();
   const bool respond = measure_other_force();
-  const double dt = update->dt, span = every_ * dt;
+  const double dt = update->dt;
   for (int i = 0; i < nlocal; ++i) {
     double *s = step_[i], *r = response_[i], *t = interval_[i];
     for (int a = 0; a < 3; ++a) {
@@ -1104,12 +1104,14 @@ void FixCfdCoupling::scatter_forces()
     }
     r[StepGain] = r[StepHold] = 0.0;
   }
-  // beta of this rank's particles and their beta_eff over the interval and over one DEM step,
-  // in vectorised loops (bit-identical to effective_drag_coefficient).
+  // beta of this rank's particles, their beta_eff over the interval (the coupler's K, the same
+  // bits as effective_drag_coefficient with the span) and over one DEM step (a vectorised
+  // loop, bit-identical to effective_drag_coefficient).
   double *beta = nullptr, *gain_span = nullptr, *gain_step = nullptr;
   if (respond) {
-    beta_.assign(n, 0.0);
+    beta_.resize(2 * static_cast<size_t>(n));
     coupler_->particle_drag_coefficients(beta_.data());
+    coupler_->particle_effective_drag_coefficients(beta_.data() + n);
     scatter_scratch_.resize(4 * nown);
     beta = scatter_scratch_.data();
     double *mass = beta + nown;
@@ -1119,8 +1121,8 @@ void FixCfdCoupling::scatter_forces()
       const size_t k = static_cast<size_t>(sorted_index_[j]);
       beta[j] = beta_[k];
       mass[j] = mass_[k];
+      gain_span[j] = beta_[n + k];
     }
-    cfddem::effective_drag_coefficients(nown, beta, mass, span, gain_span);
     cfddem::effective_drag_coefficients(nown, beta, mass, dt, gain_step);
   }
   for (size_t j = 0; j < nown; ++j) {

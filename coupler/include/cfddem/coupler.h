@@ -198,6 +198,11 @@ class Coupler {
   // can let the drag respond within the interval to changes of the non-fluid force
   // (fix cfd/coupling does: coupler/README.md, "Drag over the interval").
   void particle_drag_coefficients(double *beta) const;
+  // Their exact-exponential interval coefficients beta_eff = (m/dt)(1 - exp(-beta dt/m)) of
+  // the last advance(dt) (n values, kg/s; beta itself for immobile particles, mass nullptr;
+  // 0 where particle_drag_coefficients gives 0): the K of the fluid's momentum, bit-identical
+  // to effective_drag_coefficient(beta, m, dt) (particle_forces.h).
+  void particle_effective_drag_coefficients(double *beta_eff) const;
 
   // ---- probes and diagnostics (after advance()) ----
   // Mean pressure on the first inlet face (Pa), 0 if there is none. A velocity inlet: the

@@ -414,6 +414,15 @@ void Coupler::particle_drag_coefficients(double *beta) const
   for (std::size_t i = 0; i < n; ++i) beta[i] = have ? m.scratch_beta[i] : 0.0;
 }
 
+void Coupler::particle_effective_drag_coefficients(double *beta_eff) const
+{
+  const Impl &m = *impl_;
+  const std::size_t n = static_cast<std::size_t>(m.np);
+  const bool have = m.cfg.force_drag && m.w.particles() == m.np && !m.need_map &&
+                    m.beta_eff.size() == n && m.scratch_beta.size() == n;
+  for (std::size_t i = 0; i < n; ++i) beta_eff[i] = have ? m.beta_eff[i] : 0.0;
+}
+
 double Coupler::face_flow(Face f) const
 {
   const Impl &m = *impl_;

@@ -20,26 +20,6 @@ ViscousStencil::ViscousStencil(const Grid &g, const std::vector<char> (*tangenti
   }
 }
 
-double ViscousStencil::tangential_sign(Face bface, int a, const int fc[3]) const
-{
-  int c[3] = {fc[0], fc[1], fc[2]};
-  if (c[a] >= g_.n[a]) c[a] = g_.n[a] - 1;
-  return (*noslip_)[static_cast<int>(bface)][face_cell_index(g_, bface, c)] ? -1.0 : 1.0;
-}
-
-double ViscousStencil::edge_derivative(const std::vector<double> &ua, int a, int b, const int fc[3]) const
-{
-  int c[3] = {fc[0], fc[1], fc[2]};
-  const int e = fc[b], nb = g_.n[b];
-  auto at = [&](int jb) {
-    c[b] = jb;
-    return ua[layout_[a].index(c[0], c[1], c[2])];
-  };
-  const double lower = e > 0 ? at(e - 1) : tangential_sign(lo_face(b), a, fc) * at(0);
-  const double upper = e < nb ? at(e) : tangential_sign(hi_face(b), a, fc) * at(nb - 1);
-  return (upper - lower) / h_[b];
-}
-
 void ViscousStencil::add_laplacian(int a, const double *mu, const std::vector<double> &muf_a,
                                    const std::vector<char> &fixed_a, std::vector<double> &diag,
                                    std::vector<double> (&coef)[3]) const

@@ -95,6 +95,27 @@ class ViscousStencil {
   const std::vector<char> (*noslip_)[kNumFaces] = nullptr;
 };
 
+// Inline: called per cell edge by the shear rate (flow_step.cpp) and the transposed part.
+inline double ViscousStencil::tangential_sign(Face bface, int a, const int fc[3]) const
+{
+  int c[3] = {fc[0], fc[1], fc[2]};
+  if (c[a] >= g_.n[a]) c[a] = g_.n[a] - 1;
+  return (*noslip_)[static_cast<int>(bface)][face_cell_index(g_, bface, c)] ? -1.0 : 1.0;
+}
+
+inline double ViscousStencil::edge_derivative(const std::vector<double> &ua, int a, int b, const int fc[3]) const
+{
+  int c[3] = {fc[0], fc[1], fc[2]};
+  const int e = fc[b], nb = g_.n[b];
+  auto at = [&](int jb) {
+    c[b] = jb;
+    return ua[layout_[a].index(c[0], c[1], c[2])];
+  };
+  const double lower = e > 0 ? at(e - 1) : tangential_sign(static_cast<Face>(2 * b), a, fc) * at(0);
+  const double upper = e < nb ? at(e) : tangential_sign(static_cast<Face>(2 * b + 1), a, fc) * at(nb - 1);
+  return (upper - lower) / h_[b];
+}
+
 }    // namespace flow
 }    // namespace cfddem
 
