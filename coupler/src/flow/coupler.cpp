@@ -160,6 +160,7 @@ Coupler::Impl::Impl(const CouplerConfig &c) : cfg(c), g(c.grid)
   drag->check(*rheology);
   vfmodel = make_void_fraction(cfg.void_fraction);
   solver = make_pressure_solver(cfg.solver, cfg.solver_options);
+  implicit = cfg.continuity == "implicit";
 
   dims = g.is2d() ? 2 : 3;
   for (int a = 0; a < 3; ++a) h[a] = g.h(a);

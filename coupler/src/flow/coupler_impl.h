@@ -157,7 +157,8 @@ struct Coupler::Impl {
   // Continuity (solid_flux.cpp): cfg.continuity "implicit" (mixture flux with the predicted
   // solid velocity) or "lagged" (d(alpha)/dt of the last mapping).
   flow::SolidFlux solid;
-  bool implicit_continuity() const;
+  bool implicit = true;    // cfg.continuity == "implicit", set once (per face and cell below)
+  bool implicit_continuity() const { return implicit; }
   // The flow::kSolidComponents per-particle terms of particle i (volume V) spread to cells;
   // uses beta_eff[i] and drag_offset of this pass.
   void solid_particle_terms(std::size_t i, double V, double dt, double *q) const;

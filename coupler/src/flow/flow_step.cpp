@@ -526,6 +526,10 @@ void Coupler::Impl::shear_rate_and_viscosity()
                            h[a];
           two_dd += 2 * d * d;
         }
+        // A cell whose edges are all inside the box: the edge differences without the wall
+        // ghosts of edge_derivative (the same values).
+        bool interior = true;
+        for (int a = 0; a < dims; ++a) interior = interior && c[a] > 0 && c[a] + 2 <= g.n[a];
         for (int a = 0; a < dims; ++a)
           for (int b = a + 1; b < dims; ++b) {
             // Mean of D_ab^2 over the four cell edges parallel to the third axis.
@@ -535,8 +539,15 @@ void Coupler::Impl::shear_rate_and_viscosity()
                 int fa[3] = {c[0], c[1], c[2]};
                 fa[a] += ea;
                 fa[b] += eb;
-                const double dab =
-                    0.5 * (viscous.edge_derivative(u[a], a, b, fa) + viscous.edge_derivative(u[b], b, a, fa));
+                double dab;
+                if (interior) {
+                  const std::size_t fa_a = layout[a].index(fa[0], fa[1], fa[2]);
+                  const std::size_t fa_b = layout[b].index(fa[0], fa[1], fa[2]);
+                  dab = 0.5 * ((u[a][fa_a] - u[a][fa_a - layout[a].stride(b)]) / h[b] +
+                               (u[b][fa_b] - u[b][fa_b - layout[b].stride(a)]) / h[a]);
+                } else {
+                  dab = 0.5 * (viscous.edge_derivative(u[a], a, b, fa) + viscous.edge_derivative(u[b], b, a, fa));
+                }
                 s2 += 0.25 * dab * dab;
               }
             two_dd += 4 * s2;

@@ -10,8 +10,6 @@
 
 namespace cfddem {
 
-bool Coupler::Impl::implicit_continuity() const { return cfg.continuity == "implicit"; }
-
 void Coupler::Impl::solid_particle_terms(std::size_t i, double V, double dt, double *q) const
 {
   const flow::SolidFlux &s = solid;

@@ -67,9 +67,37 @@ void ViscousStencil::add_transposed(int a, const double *mu, const std::vector<d
   const int na = g_.n[a];
   const std::size_t st = L.stride(a);
   const std::vector<double> &ua = u[a];
+  // Strides of the cells and of each layout, for the interior faces: faces whose stencil
+  // touches no box face take the same sums in the same order without the boundary cases.
+  const std::size_t cst = g_.index(a == 0, a == 1, a == 2);
   for_each_face(L, [&](int i, int j, int k, std::size_t f) {
     if (fixed_a[f]) return;
     const int idx[3] = {i, j, k};
+    bool interior = idx[a] > 0 && idx[a] < na;
+    for (int b = 0; b < dims_ && interior; ++b)
+      if (b != a) interior = idx[b] > 0 && idx[b] + 2 <= g_.n[b];
+    if (interior) {
+      const std::size_t c = g_.index(i, j, k);
+      const double upper = mu[c] * (ua[f + st] - ua[f]) / h_[a];
+      const double lower = mu[c - cst] * (ua[f] - ua[f - st]) / h_[a];
+      double sum = (upper - lower) / (1.0 * h_[a]);
+      for (int b = 0; b < dims_; ++b) {
+        if (b == a) continue;
+        const std::size_t sb = L.stride(b);
+        const FaceLayout &Lb = layout_[b];
+        const std::vector<double> &ub = u[b];
+        // u_b faces at the edges e = idx[b] + 1 (hi) and idx[b] (lo), either side along a.
+        const std::size_t bhi = Lb.index(i + (b == 0), j + (b == 1), k + (b == 2)), blo = Lb.index(i, j, k);
+        const std::size_t sba = Lb.stride(a);
+        const double mu_hi = 0.5 * (muf_a[f] + muf_a[f + sb]);
+        const double mu_lo = 0.5 * (muf_a[f - sb] + muf_a[f]);
+        const double hi = mu_hi * ((ub[bhi] - ub[bhi - sba]) / h_[a]);
+        const double lo = mu_lo * ((ub[blo] - ub[blo - sba]) / h_[a]);
+        sum += (hi - lo) / h_[b];
+      }
+      src[f] += sum;
+      return;
+    }
     // Normal direction: d/dx_a (mu du_a/dx_a), the fluxes at the cell centres on either side
     // (none beyond an open box face), over the face's control volume s h_a.
     int c[3] = {i, j, k};
