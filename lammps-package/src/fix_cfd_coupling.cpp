@@ -813,21 +813,33 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
   for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * applied[a];
 }
 
-// A new interval starts at this fluid step: remember every particle's velocity and restart
-// the sum of the applied fluid force.
+// A new interval starts at this fluid step: the gather remembered every member's velocity and
+// restarted its sum of the applied fluid force (restart_interval, in the same pass as the
+// measurement of the last interval); atoms outside the group have no interval.
+void FixCfdCoupling::restart_interval(int i)
+{
+  double *t = interval_[i], *s = step_[i];
+  const double *vi = atom->v[i];
+  for (int a = 0; a < 3; ++a) {
+    t[StartV + a] = vi[a];
+    s[AppliedSum + a] = 0.0;
+  }
+  t[InGroup] = 1.0;
+}
+
 void FixCfdCoupling::interval_start()
 {
-  const double *const *v = atom->v;
   const int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    double *s = interval_[i];
-    const bool member = mask[i] & groupbit;
-    for (int a = 0; a < 3; ++a) {
-      s[StartV + a] = member ? v[i][a] : 0.0;
-      step_[i][AppliedSum + a] = 0.0;
+  if (igroup != 0)    // group "all" has no atoms outside it
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (mask[i] & groupbit) continue;
+      double *t = interval_[i], *s = step_[i];
+      for (int a = 0; a < 3; ++a) {
+        t[StartV + a] = 0.0;
+        s[AppliedSum + a] = 0.0;
+      }
+      t[InGroup] = 0.0;
     }
-    s[InGroup] = member ? 1.0 : 0.0;
-  }
   interval_from_setup_ = in_setup_;
 }
 
@@ -969,6 +981,7 @@ void FixCfdCoupling::gather_particles()
     rec[8] = rmass[i];
     if (measure) non_fluid_force(i, inv_span, &rec[9]);
     else rec[9] = rec[10] = rec[11] = 0.0;
+    restart_interval(i);
   }
   const int nprocs = comm->nprocs;
   counts_.assign(nprocs, 0);
@@ -1073,6 +1086,7 @@ bool FixCfdCoupling::gather_local_directly()
     tags_[s] = tag[i];
     double other[3] = {0, 0, 0};
     if (measure) non_fluid_force(i, inv_span, other);
+    restart_interval(i);
     for (int a = 0; a < 3; ++a) {
       x_[3 * s + a] = x[i][a];
       v_[3 * s + a] = v[i][a];
@@ -1096,14 +1110,19 @@ void FixCfdCoupling::scatter_forces()
   const size_t nown = local_index_.size();
   const bool respond = measure_other_force();
   const double dt = update->dt;
-  for (int i = 0; i < nlocal; ++i) {
-    double *s = step_[i], *r = response_[i], *t = interval_[i];
-    for (int a = 0; a < 3; ++a) {
-      t[Base + a] = r[Target + a] = 0.0;
-      if (!respond) s[Force + a] = 0.0;
+  // Atoms outside the group get no fluid force (members are all set below; group "all" has
+  // no others).
+  const int *mask = atom->mask;
+  if (igroup != 0)
+    for (int i = 0; i < nlocal; ++i) {
+      if (mask[i] & groupbit) continue;
+      double *s = step_[i], *r = response_[i], *t = interval_[i];
+      for (int a = 0; a < 3; ++a) {
+        t[Base + a] = r[Target + a] = 0.0;
+        if (!respond) s[Force + a] = 0.0;
+      }
+      r[StepGain] = r[StepHold] = 0.0;
     }
-    r[StepGain] = r[StepHold] = 0.0;
-  }
   // beta of this rank's particles, their beta_eff over the interval (the coupler's K, the same
   // bits as effective_drag_coefficient with the span) and over one DEM step (a vectorised
   // loop, bit-identical to effective_drag_coefficient).
@@ -1131,7 +1150,11 @@ void FixCfdCoupling::scatter_forces()
     double *s = step_[local_index_[j]];
     double *r = response_[local_index_[j]];
     double *t = interval_[local_index_[j]];
-    for (int a = 0; a < 3; ++a) t[Base + a] = fs[a];
+    for (int a = 0; a < 3; ++a) {
+      t[Base + a] = fs[a];
+      r[Target + a] = 0.0;
+    }
+    r[StepGain] = r[StepHold] = 0.0;
     // Held over the interval where nothing responds (drag_response adds Force); else Force
     // keeps the last step's force until drag_response has measured with it.
     if (!respond) {

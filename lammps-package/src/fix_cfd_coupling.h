@@ -113,7 +113,8 @@ class FixCfdCoupling : public Fix {
   bool measure_other_force() const;
   double interval_inverse_span() const;    // 1/T of the interval ending now (0: none)
   void non_fluid_force(int i, double inv_span, double out[3]) const;
-  void interval_start();
+  void restart_interval(int i);    // member i: its velocity now, the applied sum back to 0
+  void interval_start();           // the same for atoms outside the group (no interval)
   bool interval_from_setup_ = false;             // that fluid step ran in setup (full-step v)
   bool in_setup_ = false;
   bool frozen_warned_ = false;

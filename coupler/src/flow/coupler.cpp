@@ -263,7 +263,19 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
   CFDDEM_CHECK(n == 0 || (x && v && radius), ConfigError, "coupler: set_particles needs x, v and radius arrays");
   double hmin = m.h[0];
   for (int a = 1; a < 3; ++a) hmin = std::min(hmin, m.h[a]);
+  // The same conditions as the checks below, in a branch-free pass (x - x is 0 only for finite
+  // x); the checks, which name the first bad particle, run only if one fails.
+  bool all_valid = true;
   for (int i = 0; i < n; ++i) {
+    bool ok = std::isfinite(radius[i]) && radius[i] > 0 && 2 * radius[i] <= hmin * (1 + 1e-9);
+    if (mass) ok = ok && std::isfinite(mass[i]) && mass[i] > 0;
+    double finite = 0;
+    for (int a = 0; a < 3; ++a) finite += (x[3 * i + a] - x[3 * i + a]) + (v[3 * i + a] - v[3 * i + a]);
+    if (other_force)
+      for (int a = 0; a < 3; ++a) finite += other_force[3 * i + a] - other_force[3 * i + a];
+    all_valid = all_valid && ok && finite == 0;
+  }
+  for (int i = 0; i < n && !all_valid; ++i) {
     CFDDEM_CHECK_PARTICLE(std::isfinite(radius[i]) && radius[i] > 0, i, "radius must be > 0 m, got " << radius[i]);
     // A cell must hold at least one particle: unresolved coupling (cells of about 3 d or more).
     CFDDEM_CHECK_PARTICLE(2 * radius[i] <= hmin * (1 + 1e-9), i,

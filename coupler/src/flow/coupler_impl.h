@@ -9,6 +9,8 @@
 #include "flow/solid_flux.h"
 #include "flow/viscous_stress.h"
 
+#include <algorithm>
+
 #include <memory>
 #include <vector>
 
@@ -184,6 +186,42 @@ struct Coupler::Impl {
   }
   double divergence(int i, int j, int k) const;    // div(alpha u) of a cell (1/s)
 };
+
+// Inline: called per particle in the loop of drag_coefficients (flow_step.cpp), where the
+// tests of what is present are loop-invariant.
+inline void Coupler::Impl::solid_particle_terms(std::size_t i, double V, double dt, double *q) const
+{
+  const flow::SolidFlux &s = solid;
+  const bool history = s.accel.size() == 3 * static_cast<std::size_t>(np);
+  // Immobile particles (no mass given) keep their velocity: E = 1, no response.
+  double relax = 0, mobility = 0;
+  if (have_mass) {
+    relax = std::min(1.0, beta_eff[i] * dt / pm[i]);    // 1 - E_i exactly (particle_forces.h)
+    // The drag takes up hold_frac of the held pressure-gradient force; the particle moves
+    // with the rest, r = beta_eff/beta of it (v(dt) in particle_forces.h).
+    if (cfg.force_gradp) mobility = (hold_frac.size() == beta_eff.size() ? 1 - hold_frac[i] : 1.0) * dt * V / pm[i];
+  }
+  q[0] = V;
+  q[1] = V * relax;
+  // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets; its
+  // start-of-step gradp part is replaced by the implicit one (mob).
+  const bool gold = have_mass && gpart_old.size() == 3 * static_cast<std::size_t>(np) && hold_frac.size() == beta_eff.size();
+  // The response to u and grad p at the particle, (1 - E) u(x_i) - mob grad p(x_i), is taken at
+  // the faces (g u_f - mob grad p_f) so the pressure equation keeps its 5-point form. Its value
+  // at the start of the step is added here in particle form and subtracted in face form
+  // (solid_flux_coefficients): only the change over the step is in face form, so a bed held at
+  // rest is predicted at rest cell by cell, whatever E.
+  const bool ustart = up_start.size() == 3 * static_cast<std::size_t>(np);
+  for (int k = 0; k < 3; ++k) {
+    const double off = have_mass ? drag_offset[3 * i + k] + (gold ? hold_frac[i] * V * gpart_old[3 * i + k] : 0.0) : 0.0;
+    double start = 0;
+    if (ustart) start += relax * up_start[3 * i + k];
+    if (gold) start -= mobility * gpart_old[3 * i + k];
+    q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
+                    (have_mass ? dt * off / pm[i] : 0.0) + start);
+  }
+  q[5] = V * mobility;
+}
 
 }    // namespace cfddem
 
