@@ -880,7 +880,7 @@ void FixCfdCoupling::fluid_step()
     previous_x_ = x_;
     previous_radius_ = radius_;
   }
-  force_.assign(3 * static_cast<size_t>(n), 0.0);
+  force_.resize(3 * static_cast<size_t>(n));    // particle_forces writes every entry
   try {
     // Only a bed the DEM holds fixed may use the plain beta (mass = nullptr): a mobile
     // particle given it overshoots once beta dt/m > 1, even if it did not move last interval.
