@@ -1165,8 +1165,9 @@ void FixCfdCoupling::scatter_forces()
     const double beta_eff = gain_span[j];
     if (!(beta_eff > 0)) continue;
     const double hold = cfddem::held_fraction(beta[j], beta_eff);
+    const double inv_beta_eff = 1.0 / beta_eff;
     for (int a = 0; a < 3; ++a)
-      r[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) / beta_eff;
+      r[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) * inv_beta_eff;
     r[StepGain] = gain_step[j];
     r[StepHold] = cfddem::held_fraction(beta[j], r[StepGain]);
   }

@@ -194,12 +194,14 @@ inline void Coupler::Impl::solid_particle_terms(std::size_t i, double V, double 
   const flow::SolidFlux &s = solid;
   const bool history = s.accel.size() == 3 * static_cast<std::size_t>(np);
   // Immobile particles (no mass given) keep their velocity: E = 1, no response.
+  // dt/m once per particle: one division instead of five (they bounded this loop).
+  const double dt_m = have_mass ? dt / pm[i] : 0.0;
   double relax = 0, mobility = 0;
   if (have_mass) {
-    relax = std::min(1.0, beta_eff[i] * dt / pm[i]);    // 1 - E_i exactly (particle_forces.h)
+    relax = std::min(1.0, beta_eff[i] * dt_m);    // 1 - E_i (particle_forces.h), to round-off
     // The drag takes up hold_frac of the held pressure-gradient force; the particle moves
     // with the rest, r = beta_eff/beta of it (v(dt) in particle_forces.h).
-    if (cfg.force_gradp) mobility = (hold_frac.size() == beta_eff.size() ? 1 - hold_frac[i] : 1.0) * dt * V / pm[i];
+    if (cfg.force_gradp) mobility = (hold_frac.size() == beta_eff.size() ? 1 - hold_frac[i] : 1.0) * V * dt_m;
   }
   q[0] = V;
   q[1] = V * relax;
@@ -218,7 +220,7 @@ inline void Coupler::Impl::solid_particle_terms(std::size_t i, double V, double 
     if (ustart) start += relax * up_start[3 * i + k];
     if (gold) start -= mobility * gpart_old[3 * i + k];
     q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
-                    (have_mass ? dt * off / pm[i] : 0.0) + start);
+                    (have_mass ? off * dt_m : 0.0) + start);
   }
   q[5] = V * mobility;
 }

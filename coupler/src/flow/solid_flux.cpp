@@ -105,11 +105,14 @@ void Coupler::Impl::record_particle_history()
   }
   // F_other/m = (v - v_held)/dt - F_held/m: what the DEM added besides the drag and gradp.
   s.accel.resize(3 * n);
-  for (std::size_t i = 0; i < n; ++i)
+  const double inv_dt = 1.0 / s.dt_last;    // reciprocals: one division per particle, not six
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv_m = 1.0 / pm[i];
     for (int k = 0; k < 3; ++k) {
       const std::size_t e = 3 * i + k;
-      s.accel[e] = (s.v_given[e] - s.held_v[e]) / s.dt_last - s.held_force[e] / pm[i];
+      s.accel[e] = (s.v_given[e] - s.held_v[e]) * inv_dt - s.held_force[e] * inv_m;
     }
+  }
 }
 
 double *Coupler::Impl::hold_forces_begin() const
