@@ -313,10 +313,14 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
     double *be = beta_eff.data();
     if (have_mass) {
       effective_drag_coefficients(n, beta, pm.data(), dt, be);
+      // held_drag_offset and hold_frac from one held_fraction per particle (one division).
       const double *fnd = scratch_fnd.data();
-      for (std::size_t i = 0; i < n; ++i) held_drag_offset(beta[i], be[i], &fnd[3 * i], &drag_offset[3 * i]);
-      if (hold_gradp)
-        for (std::size_t i = 0; i < n; ++i) hold_frac[i] = held_fraction(beta[i], be[i]);
+      double *off = drag_offset.data(), *hf = hold_frac.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double hold = held_fraction(beta[i], be[i]);
+        for (int k = 0; k < 3; ++k) off[3 * i + k] = hold * fnd[3 * i + k];
+        if (hold_gradp) hf[i] = hold;
+      }
     } else {
       std::copy(beta, beta + n, be);
       std::fill(drag_offset.begin(), drag_offset.end(), 0.0);
