@@ -24,7 +24,8 @@ invocation ("x DEM", the goal's measure), and relative to the DEM part of the sa
 and the fix's own breakdown for the coupled scene.
 Each run also gives its CPU time per step (LAMMPS's "% CPU use" of the loop times the loop
 time): on a machine shared with other jobs the wall time counts the time they held the cores,
-the CPU time much less so; both ratios are printed, per round and for the fastest runs.
+the CPU time much less so (with several ranks it includes the MPI library's busy waiting);
+both ratios are printed, per round and for the fastest runs.
 Goal: full coupled scene <= 1.10 x DEM only.
 
   tools/bench_coupling.py [--lmp build/lmp_cfddem] [--scale 1] [--warmup 200] [--steps 400]
