@@ -313,10 +313,14 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
     double *be = beta_eff.data();
     if (have_mass) {
       effective_drag_coefficients(n, beta, pm.data(), dt, be);
+      // held_drag_offset and hold_frac from one held_fraction per particle (one division).
       const double *fnd = scratch_fnd.data();
-      for (std::size_t i = 0; i < n; ++i) held_drag_offset(beta[i], be[i], &fnd[3 * i], &drag_offset[3 * i]);
-      if (hold_gradp)
-        for (std::size_t i = 0; i < n; ++i) hold_frac[i] = held_fraction(beta[i], be[i]);
+      double *off = drag_offset.data(), *hf = hold_frac.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double hold = held_fraction(beta[i], be[i]);
+        for (int k = 0; k < 3; ++k) off[3 * i + k] = hold * fnd[3 * i + k];
+        if (hold_gradp) hf[i] = hold;
+      }
     } else {
       std::copy(beta, beta + n, be);
       std::fill(drag_offset.begin(), drag_offset.end(), 0.0);
@@ -526,6 +530,10 @@ void Coupler::Impl::shear_rate_and_viscosity()
                            h[a];
           two_dd += 2 * d * d;
         }
+        // A cell whose edges are all inside the box: the edge differences without the wall
+        // ghosts of edge_derivative (the same values).
+        bool interior = true;
+        for (int a = 0; a < dims; ++a) interior = interior && c[a] > 0 && c[a] + 2 <= g.n[a];
         for (int a = 0; a < dims; ++a)
           for (int b = a + 1; b < dims; ++b) {
             // Mean of D_ab^2 over the four cell edges parallel to the third axis.
@@ -535,8 +543,15 @@ void Coupler::Impl::shear_rate_and_viscosity()
                 int fa[3] = {c[0], c[1], c[2]};
                 fa[a] += ea;
                 fa[b] += eb;
-                const double dab =
-                    0.5 * (viscous.edge_derivative(u[a], a, b, fa) + viscous.edge_derivative(u[b], b, a, fa));
+                double dab;
+                if (interior) {
+                  const std::size_t fa_a = layout[a].index(fa[0], fa[1], fa[2]);
+                  const std::size_t fa_b = layout[b].index(fa[0], fa[1], fa[2]);
+                  dab = 0.5 * ((u[a][fa_a] - u[a][fa_a - layout[a].stride(b)]) / h[b] +
+                               (u[b][fa_b] - u[b][fa_b - layout[b].stride(a)]) / h[a]);
+                } else {
+                  dab = 0.5 * (viscous.edge_derivative(u[a], a, b, fa) + viscous.edge_derivative(u[b], b, a, fa));
+                }
                 s2 += 0.25 * dab * dab;
               }
             two_dd += 4 * s2;
