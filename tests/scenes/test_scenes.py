@@ -47,7 +47,8 @@ def run(lmp, scene, tmp, extra, log_name="log.lammps"):
 def fluid_rows(log, cols):
     """Keep the rows with fluid columns (earlier thermo blocks, compaction, lack them)."""
     rows = [i for i, t in enumerate(log.columns["v_q_inlet"]) if not math.isnan(t)]
-    for c in cols:
+    # Step too: the log's times are counted in steps from the injection's start
+    for c in list(cols) + [c for c in ("Step", "Time") if c in log.columns and c not in cols]:
         log.columns[c] = [log.columns[c][i] for i in rows]
     return len(rows)
 
@@ -122,7 +123,8 @@ def injection(lmp):
 # The same bonded sample injected on a finer fluid grid (cells 4.5 mm instead of 6 mm) for
 # 0.1 s. The inlet pressure is not grid-converged at this size (the wellbore mouth spans
 # about one cell, and the pressure near a line source grows as the cells shrink); measured
-# here, from t = 0.03 s on the 6 mm run gives 0.85..0.88 of the 4.5 mm run (and a 9 mm run
+# here, from t = 0.03 s on the 6 mm run gives 0.967..0.977 of the 4.5 mm run (2026-12-17, Tsuji
+# damping; 0.85..0.88 with the earlier viscoelastic damping; and a 9 mm run
 # 0.73..0.83). The band [0.75, 1.0] holds that with margin and fails when either run's
 # pressure changes by a factor the grid cannot explain.
 BAND = (0.75, 1.0)

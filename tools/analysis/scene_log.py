@@ -88,11 +88,13 @@ def parse_columns(lines):
     """Concatenate all thermo blocks into {column: list of floats}.
 
     A column missing from some block is padded with NaN so rows stay aligned. A block that
-    starts at an earlier Step than the rows before it (a run continued from a restart file,
-    its log appended to the first) replaces those rows from its first Step on."""
+    starts at an earlier Step than the last row before it (a run continued from a restart
+    file, its log appended to the first) replaces the rows from its first Step on; a block
+    that starts at the last row's Step (the next run of a script) is appended as it is."""
     columns, nrows = {}, 0
     for header, rows in thermo_blocks(lines):
-        if "Step" in header and "Step" in columns and rows:
+        if "Step" in header and "Step" in columns and rows and nrows and \
+                rows[0][header.index("Step")] < columns["Step"][nrows - 1]:
             first = rows[0][header.index("Step")]
             keep = nrows
             while keep > 0 and columns["Step"][keep - 1] >= first:
