@@ -17,6 +17,11 @@ target_link_libraries(cfddem_lammps
   PUBLIC  $<BUILD_INTERFACE:cfddem::lammps_internal> LAMMPS::lammps
   PRIVATE cfddem::coupler)
 target_compile_options(cfddem_lammps PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# The batch loops of pair gran/jkr/bond (gran_jkr_bond_batch.h) vectorise only when sqrt need
+# not set errno and the compiler may evaluate both sides of a choice (no floating-point traps
+# are enabled; neither option changes a result).
+set_source_files_properties(src/pair_gran_jkr_bond.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math")
 set_target_properties(cfddem_lammps PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(lmp_cfddem main/lmp_cfddem.cpp)

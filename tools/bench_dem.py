@@ -3,7 +3,7 @@
 
 Runs inputs/bench/in.bench (the paper's 0.6 x 0.3 m cell, one layer of about 52000 bonded
 2 mm spheres) once with each pair style and the same pair_coeff line, in this one
-invocation, on one core. It checks that both styles give the same forces right after setup
+invocation, on one core (or --np MPI ranks). It checks that both styles give the same forces right after setup
 (every contact bonded, so gran/jkr/bond must equal pair granular jkr) and prints the ratio
 of LAMMPS's "Pair" timing rows (the speed of the pair styles; neighbour lists,
 communication and integration are shared) and of the whole loop.
@@ -60,13 +60,15 @@ def printed(path, tag):
     return float(values[-1]) if values else float("nan")
 
 
-def run_style(lmp, workdir, tag, pair, scale, steps, attempt):
+def run_style(lmp, workdir, tag, pair, scale, steps, attempt, np):
     log = os.path.join(workdir, f"log.{tag}.{attempt}")
-    cmd = [lmp, "-in", os.path.join(ROOT, "inputs", "bench", "in.bench"),
+    launch = ["mpirun", "-np", str(np)] if np > 1 else []
+    cmd = launch + [lmp, "-in", os.path.join(ROOT, "inputs", "bench", "in.bench"),
            "-var", "inputdir", os.path.join(ROOT, "inputs", "bench"),
            "-var", "pair", pair, "-var", "tag", tag, "-var", "scale", str(scale),
            "-var", "nsteps", str(steps), "-log", log, "-screen", "none"]
-    result = subprocess.run(cmd, cwd=workdir)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    result = subprocess.run(cmd, cwd=workdir, env=env)
     if result.returncode != 0:
         sys.exit(f"bench_dem: the {pair} run failed (exit {result.returncode}); see {log}")
     return log
@@ -83,12 +85,15 @@ def main():
     parser.add_argument("--lmp", default=os.path.join(build, "lmp_cfddem"),
                         help="lmp_cfddem to run (default: build/lmp_cfddem)")
     parser.add_argument("--workdir", default=os.path.join(build, "bench_dem"))
+    parser.add_argument("--np", type=int, default=1,
+                        help="MPI ranks per run (default 1: no mpirun)")
     parser.add_argument("--tol", type=float, default=1e-9,
                         help="max force difference relative to the largest force")
     args = parser.parse_args()
     args.lmp = os.path.abspath(args.lmp)
-    if not (args.scale > 0.0) or args.steps < 1 or args.repeat < 1:
-        parser.error("need --scale > 0, --steps >= 1 and --repeat >= 1")
+    args.workdir = os.path.abspath(args.workdir)    # the runs start in it
+    if not (args.scale > 0.0) or args.steps < 1 or args.repeat < 1 or args.np < 1:
+        parser.error("need --scale > 0, --steps >= 1, --repeat >= 1 and --np >= 1")
     if not os.access(args.lmp, os.X_OK):
         sys.exit(f"bench_dem: {args.lmp} not found (build it, or pass --lmp)")
     os.makedirs(args.workdir, exist_ok=True)
@@ -96,13 +101,21 @@ def main():
 
     best = {}
     for attempt in range(args.repeat):
+        this = {}
         for tag, pair in STYLES:
-            log = run_style(args.lmp, args.workdir, tag, pair, args.scale, args.steps, attempt)
+            log = run_style(args.lmp, args.workdir, tag, pair, args.scale, args.steps, attempt,
+                            args.np)
             timing = parse_log(log)
+            this[tag] = timing
             timing["fsum_end"] = printed(log, "BENCH_FSUM_END")
             key = lambda t: t["pair_cpu"] or t["pair"]
             if tag not in best or key(timing) < key(best[tag]):
                 best[tag] = timing
+        o, l = this["ours"], this["lammps"]
+        cpu = (f", CPU time {l['pair_cpu'] / o['pair_cpu']:.2f}x"
+               if o["pair_cpu"] and l["pair_cpu"] else "")
+        print(f"bench_dem: run {attempt + 1}: Pair ratio {l['pair'] / o['pair']:.2f}x wall-clock"
+              f"{cpu} (Pair {o['pair']:.4f} s vs {l['pair']:.4f} s)")
 
     ours = read_forces(os.path.join(args.workdir, "forces.ours.dump"))
     ref = read_forces(os.path.join(args.workdir, "forces.lammps.dump"))
@@ -112,7 +125,8 @@ def main():
     total = lambda rows: sum((r[1] ** 2 + r[2] ** 2 + r[3] ** 2) ** 0.5 for r in rows)
 
     o, l = best["ours"], best["lammps"]
-    print(f"bench_dem: {o['atoms']} particles, {o['steps']} steps, 1 core, "
+    cores = "1 core" if args.np == 1 else f"{args.np} MPI ranks"
+    print(f"bench_dem: {o['atoms']} particles, {o['steps']} steps, {cores}, "
           f"fastest of {args.repeat} run(s) per style (work folder {args.workdir})")
     print(f"bench_dem: {'style':<16} {'Pair (s)':>10} {'loop (s)':>10} {'us/particle-step':>17}"
           f" {'CPU use':>8}")

@@ -64,7 +64,7 @@ inline double jkr_sqrt_contact_radius(double r_delta, double kr)
 }
 
 // The same root by Newton's method from a nearby root x0 (the previous time step's value):
-// usually two steps instead of a cube root, three square roots and three divisions. Returns
+// two or three steps instead of a cube root, three square roots and three divisions. Returns
 // 0 when x0 is not on the stable branch or the iteration has not settled within four
 // steps; the caller then takes the closed form. Accepting |dx| < 1e-9 x leaves a relative
 // error below about 2.25 (dx/x)^2 < 3e-18 (quadratic convergence, f''/(2f') <= 2.25/x on

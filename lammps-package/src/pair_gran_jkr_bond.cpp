@@ -11,6 +11,7 @@
 #include "pair_gran_jkr_bond.h"
 
 #include "fix_gran_jkr_bond_history.h"
+#include "gran_jkr_bond_batch.h"
 #include "gran_jkr_bond_kernels.h"
 #include "style_registry.h"
 
@@ -393,6 +394,21 @@ void PairGranJKRBond::setup_contacts()
   damping_model = first.damping;
   rolling = first.rolling == ROLL_SDS;
   twisting = first.twisting == TWIST_MARSHALL;
+
+  // one set of coefficients for every type pair in use: the kernel needs no per-pair lookup
+  auto same = [](const Contact &p, const Contact &q) {
+    return p.e_eff == q.e_eff && p.e43 == q.e43 && p.eta == q.eta && p.gamma == q.gamma &&
+        p.kr_unit == q.kr_unit && p.kr4_e == q.kr4_e && p.shift_unit == q.shift_unit &&
+        p.pulloff_unit == q.pulloff_unit && p.kt == q.kt && p.xgammat == q.xgammat &&
+        p.mu == q.mu && p.kroll == q.kroll && p.gammaroll == q.gammaroll &&
+        p.muroll == q.muroll && p.crit_damp == q.crit_damp && p.bondable == q.bondable;
+  };
+  uniform_contact = fi * ntypes1 + fj;
+  for (int i = 1; i <= n; i++)
+    for (int j = 1; j <= n; j++)
+      if (!have[std::min(i, j) * ntypes1 + std::max(i, j)] ||
+          !same(contact[i * ntypes1 + j], contact[uniform_contact]))
+        uniform_contact = -1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -422,7 +438,19 @@ void PairGranJKRBond::init_style()
   for (int k = 0; k < 3; ++k) transfer_factor[k] = -1.0;
 
   static const auto table = kernel_table(std::make_index_sequence<32>{});
-  kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + (force->newton_pair ? 1 : 0)];
+  static const auto batched = batched_table(std::make_index_sequence<16>{});
+  const int newton = force->newton_pair ? 1 : 0;
+  if (uniform_contact >= 0 && !rolling && !twisting) {
+    if (!batch) batch = std::make_unique<cfddem::gran::Batch>();
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    const int avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 1 : 0;
+#else
+    const int avx2 = 0;
+#endif
+    kernel = batched[avx2 * 8 + damping_model * 2 + newton];
+  } else
+    kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + newton];
 
   int irequest = neighbor->request(this, instance_me);
   neighbor->requests[irequest]->size = 1;
@@ -949,6 +977,225 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
       if (tally) ev_tally_xyz(i, j, nlocal, NEWTON, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   The paper's case. The walk over the neighbor list handles pairs apart (and bonds breaking)
+   as compute_kernel does and copies each touching pair into the batch; flush_batch computes
+   the batch and adds its forces in the order of the list, so the sums on each atom are
+   formed as in compute_kernel.
+------------------------------------------------------------------------- */
+
+namespace {
+
+using cfddem::gran::Batch;
+using cfddem::gran::BatchCoeffs;
+
+}    // namespace
+
+// The kernel for CPUs with AVX2 and FMA (the batch loops take 4 pairs per instruction) and
+// for any x86-64 (SSE2, 2 pairs); init_style picks one. The same source, inlined into both.
+// Other architectures build the second one only.
+#if defined(__x86_64__) || defined(__i386__)
+#define CFDDEM_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#else
+#define CFDDEM_TARGET_AVX2
+#endif
+template <int DAMPING, bool NEWTON>
+CFDDEM_TARGET_AVX2 void PairGranJKRBond::compute_batched_avx2(int, int)
+{
+  if (freeze_group_bit) batched_walk<DAMPING, NEWTON, true>();
+  else batched_walk<DAMPING, NEWTON, false>();
+}
+
+template <int DAMPING, bool NEWTON> void PairGranJKRBond::compute_batched(int, int)
+{
+  if (freeze_group_bit) batched_walk<DAMPING, NEWTON, true>();
+  else batched_walk<DAMPING, NEWTON, false>();
+}
+
+template <int DAMPING, bool NEWTON, bool FREEZE>
+__attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
+{
+  if (list->inum == 0) return;    // the per-atom arrays may not exist yet
+  const double *__restrict x = atom->x[0];
+  const double *__restrict v = atom->v[0];
+  const double *__restrict omega = atom->omega[0];
+  const double *__restrict radius = atom->radius;
+  const double *__restrict rmass = atom->rmass;
+  const int *__restrict mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nh = size_history;
+  const int ib = bond_index;
+  const int ig = guess_index;
+  const int freeze_bit = freeze_group_bit;
+  const double pulloff_unit = contact[uniform_contact].pulloff_unit;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const bool tally = evflag != 0;
+  Batch &b = *batch;
+  int n = 0;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double vi1 = v[3 * i], vi2 = v[3 * i + 1], vi3 = v[3 * i + 2];
+    const double wi1 = omega[3 * i], wi2 = omega[3 * i + 1], wi3 = omega[3 * i + 2];
+    const double radi = radius[i];
+    const double mi = rmass[i];
+    const bool frozen_i = FREEZE && (mask[i] & freeze_bit) != 0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    int *touch = firsttouch[i];
+    double *hist_all = firsthistory[i];
+
+    // the batch is flushed between runs of neighbors, so that no call in the loop over them
+    // forces the values of atom i out of registers
+    for (int jj = 0; jj < jnum;) {
+      if (n == cfddem::gran::kBatchSize) {
+        flush_batch<DAMPING, NEWTON>(n, tally);
+        n = 0;
+      }
+      const int jend = std::min(jnum, jj + cfddem::gran::kBatchSize - n);
+      for (; jj < jend; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(j);
+        const double delx = xi - x[j3], dely = yi - x[j3 + 1], delz = zi - x[j3 + 2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const double radj = radius[j];
+        const double radsum = radi + radj;
+        double *hist = hist_all + nh * jj;
+
+        if (rsq >= radsum * radsum) {
+          if (!touch[jj]) continue;
+          // a bonded pair beyond contact holds until the JKR pull-off separation
+          bool holds = false;
+          if (hist[ib] != 0.0) {
+            const double dist_po = radsum + pulloff_unit * std::cbrt(radi * radj / radsum);
+            holds = rsq < dist_po * dist_po;
+            if (!holds) fresh_local.push_back(pair_key(tag[i], tag[j]));
+          }
+          if (!holds) {
+            touch[jj] = 0;
+            for (int k = 0; k < nh; k++) hist[k] = 0.0;
+            continue;
+          }
+        }
+        touch[jj] = 1;
+
+        b.dx[n] = delx;
+        b.dy[n] = dely;
+        b.dz[n] = delz;
+        b.rsq[n] = rsq;
+        b.radi[n] = radi;
+        b.radj[n] = radj;
+        b.vr1[n] = vi1 - v[j3];
+        b.vr2[n] = vi2 - v[j3 + 1];
+        b.vr3[n] = vi3 - v[j3 + 2];
+        b.wr1[n] = radi * wi1 + radj * omega[j3];
+        b.wr2[n] = radi * wi2 + radj * omega[j3 + 1];
+        b.wr3[n] = radi * wi3 + radj * omega[j3 + 2];
+        if (DAMPING != DAMP_VELOCITY) {
+          // m* = mi mj/(mi + mj), or the other mass if one particle is frozen
+          const double mj = rmass[j];
+          double num = mi * mj, den = mi + mj;
+          if (FREEZE) {
+            if (frozen_i) num = mj, den = 1.0;
+            if (mask[j] & freeze_bit) num = mi, den = 1.0;
+          }
+          b.mnum[n] = num;
+          b.mden[n] = den;
+        }
+        b.bonded[n] = hist[ib];
+        b.guess[n] = hist[ig];
+        b.h1[n] = hist[0];
+        b.h2[n] = hist[1];
+        b.h3[n] = hist[2];
+        b.i[n] = i;
+        b.j[n] = j;
+        b.hist[n] = hist;
+        n++;
+      }
+    }
+  }
+  if (n) flush_batch<DAMPING, NEWTON>(n, tally);
+}
+
+template <int DAMPING, bool NEWTON>
+__attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int n, bool tally)
+{
+  Batch &b = *batch;
+  const Contact &c = contact[uniform_contact];
+  const BatchCoeffs coeffs{c.e43,   c.eta, c.kr_unit,     c.kr4_e,           c.shift_unit,
+                           c.kt,    c.xgammat, c.mu,      c.crit_damp,       dt,
+                           kFrameEpsilon};
+  const bool history_update = !update->setupflag;
+  // pairs whose warm start did not settle, or that have none: as compute_kernel
+  const bool unsettled = cfddem::gran::batch_contact_radius(b, n, coeffs) > 0;
+  for (int k = 0; unsettled && k < n; k++) {
+    if (b.unsettled[k] == 0.0) continue;
+    // Two centres at one point have no contact normal (the forces would be NaN).
+    if (b.rsq[k] == 0.0) {
+      const double *xi = atom->x[b.i[k]];
+      error->one(FLERR, "pair gran/jkr/bond: atoms {} and {} are at the same position ({} {} {}): no "
+                        "contact normal; check the input for duplicate atoms",
+                 atom->tag[b.i[k]], atom->tag[b.j[k]], xi[0], xi[1], xi[2]);
+    }
+    const double rd = b.delta[k] * b.reff[k];
+    const double kr = c.kr_unit * b.reff[k];
+    double xs = b.guess[k] > 0.0 ? cfddem::gran::jkr_sqrt_contact_radius_newton(rd, kr, b.guess[k])
+                                 : 0.0;
+    if (xs == 0.0) xs = cfddem::gran::jkr_sqrt_contact_radius(rd, kr);
+    b.xs[k] = xs;
+  }
+  if (history_update) cfddem::gran::batch_forces<DAMPING, true>(b, n, coeffs);
+  else cfddem::gran::batch_forces<DAMPING, false>(b, n, coeffs);
+
+  double *__restrict f = atom->f[0];
+  double *__restrict torque = atom->torque[0];
+  const int nlocal = atom->nlocal;
+  const int ig = guess_index;
+  for (int k = 0; k < n; k++) {
+    double *fi = f + 3 * static_cast<std::ptrdiff_t>(b.i[k]);
+    double *ti = torque + 3 * static_cast<std::ptrdiff_t>(b.i[k]);
+    fi[0] += b.fx[k];
+    fi[1] += b.fy[k];
+    fi[2] += b.fz[k];
+    ti[0] += b.ti1[k];
+    ti[1] += b.ti2[k];
+    ti[2] += b.ti3[k];
+    if (NEWTON || b.j[k] < nlocal) {
+      double *fj = f + 3 * static_cast<std::ptrdiff_t>(b.j[k]);
+      double *tj = torque + 3 * static_cast<std::ptrdiff_t>(b.j[k]);
+      fj[0] -= b.fx[k];
+      fj[1] -= b.fy[k];
+      fj[2] -= b.fz[k];
+      tj[0] += b.tj1[k];
+      tj[1] += b.tj2[k];
+      tj[2] += b.tj3[k];
+    }
+    double *hist = b.hist[k];
+    hist[0] = b.h1[k];
+    hist[1] = b.h2[k];
+    hist[2] = b.h3[k];
+    hist[ig] = b.xs[k];
+  }
+  if (tally)
+    for (int k = 0; k < n; k++)
+      ev_tally_xyz(b.i[k], b.j[k], nlocal, NEWTON, 0.0, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k],
+                   b.dy[k], b.dz[k]);
+}
+
+template <std::size_t... I>
+std::array<PairGranJKRBond::Kernel, sizeof...(I)>
+PairGranJKRBond::batched_table(std::index_sequence<I...>)
+{
+  return {{(I < 8 ? &PairGranJKRBond::compute_batched<int(I % 8 / 2), bool(I % 2)>
+                  : &PairGranJKRBond::compute_batched_avx2<int(I % 8 / 2), bool(I % 2)>)...}};
 }
 
 /* ---------------------------------------------------------------------- */

@@ -9,8 +9,15 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
+
+namespace cfddem {
+namespace gran {
+struct Batch;
+}
+}    // namespace cfddem
 
 namespace LAMMPS_NS {
 
@@ -81,6 +88,16 @@ class PairGranJKRBond : public Pair {
 
   template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
   void compute_kernel(int eflag, int vflag);
+  // The paper's case (one set of contact coefficients, no rolling, no twisting): touching
+  // pairs are gathered into batches whose contact loops vectorise (gran_jkr_bond_batch.h).
+  template <int DAMPING, bool NEWTON>
+  void compute_batched(int eflag, int vflag);
+  template <int DAMPING, bool NEWTON>
+  void compute_batched_avx2(int eflag, int vflag);
+  template <int DAMPING, bool NEWTON, bool FREEZE>
+  void batched_walk();
+  template <int DAMPING, bool NEWTON>
+  void flush_batch(int n, bool tally);
   void form_bonds();
   void sync_broken(std::vector<uint64_t> &fresh);
   void allocate();
@@ -113,6 +130,10 @@ class PairGranJKRBond : public Pair {
   Kernel kernel = nullptr;    // chosen once in init_style from the sub-models
   template <std::size_t... I>
   static std::array<Kernel, sizeof...(I)> kernel_table(std::index_sequence<I...>);
+  template <std::size_t... I>
+  static std::array<Kernel, sizeof...(I)> batched_table(std::index_sequence<I...>);
+  int uniform_contact = -1;    // index into contact when all type pairs in use share one
+  std::unique_ptr<cfddem::gran::Batch> batch;
   int history_size_created = 0;
   bool cutoff_warned = false;    // the short-cutoff warning is printed once
 

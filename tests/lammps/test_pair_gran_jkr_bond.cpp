@@ -2,8 +2,10 @@
 // (helpers/jkr_closed_forms.h, not the style's kernel): the JKR force-overlap relation
 // across compression and tension, breakage exactly at the JKR pull-off distance with the
 // pull-off force just before, Hertz without cohesion after breakage and for pairs that were
-// never bonded. The kernel functions of gran_jkr_bond_kernels.h are checked against the same
-// closed forms.
+// never bonded. The kernel functions of gran_jkr_bond_kernels.h and the batch loops of
+// gran_jkr_bond_batch.h (here in the build of the test: SSE2, which the pair style uses on CPUs
+// without AVX2) are checked against the same closed forms.
+#include "gran_jkr_bond_batch.h"
 #include "gran_jkr_bond_kernels.h"
 #include "helpers/gran_pair_helpers.h"
 #include "helpers/jkr_closed_forms.h"
@@ -114,6 +116,51 @@ TEST(JkrKernels, WarmStartedNewtonGivesTheClosedFormRoot)
   }
   // a start on the unstable branch (below the minimum of the overlap) is refused
   EXPECT_EQ(jkr_sqrt_contact_radius_newton(0.0, kr, 0.3 * std::cbrt(0.5 * kr)), 0.0);
+}
+
+// Pairs along x at rest: the batch gives the JKR force (bonded, warm-started or not settled),
+// the Hertz force (unbonded), and a sliding contact held at mu F_crit with its history reset.
+TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
+{
+  using namespace cfddem::gran;
+  const double mu = 0.5;
+  const BatchCoeffs c{4.0 / 3.0 * kEeff, 0.0, std::sqrt(kPi * kGamma / kEeff),
+                      4.0 * std::sqrt(kPi * kGamma / kEeff) * kEeff, 6.0 * kPi * kGamma,
+                      8.0 * kEeff, 1.0, mu, 0.0, 1e-5, 1e-10};
+  const double ratios[] = {-0.9, -0.3, 0.0, 0.5, 2.0, 10.0, 40.0, 3.0, 1.0};
+  const int n = 9;
+  Batch b{};
+  for (int k = 0; k < n; k++) {
+    const double delta = ratios[k] * pulloff();
+    const double r = 2.0 * kRadius - delta;
+    b.dx[k] = r;
+    b.rsq[k] = r * r;
+    b.radi[k] = b.radj[k] = kRadius;
+    b.mnum[k] = 1.0;
+    b.mden[k] = 2.0;
+    b.bonded[k] = k < 7 ? 1.0 : 0.0;
+    // warm start 1e-4 off for most, none for pair 1 (left to the caller)
+    const double exact = std::sqrt(jkr_test::contact_radius(delta, kReff, kEeff, kGamma));
+    b.guess[k] = k == 1 ? 0.0 : exact * (1.0 + 1e-4);
+  }
+  b.h2[6] = 1.0;    // far beyond the Coulomb limit: slides
+  batch_contact_radius(b, n, c);
+  EXPECT_EQ(b.unsettled[1], 1.0);
+  b.xs[1] = std::sqrt(jkr_test::contact_radius(ratios[1] * pulloff(), kReff, kEeff, kGamma));
+  batch_forces<2, true>(b, n, c);
+  for (int k = 0; k < n; k++) {
+    const double delta = ratios[k] * pulloff();
+    const double f_ref = k < 7 ? jkr_force(delta) : hertz_of(delta);
+    if (k != 1) EXPECT_EQ(b.unsettled[k], 0.0) << k;
+    EXPECT_NEAR(b.fx[k], f_ref, 1e-12 * std::fabs(f_ref) + 1e-15) << k;
+    EXPECT_NEAR(b.reff[k], kReff, 1e-15) << k;
+  }
+  // sliding: |F_t| = mu |F_ne + 2 F_pulloff| and k_t xi = -F_t (no tangential velocity)
+  const double fcrit = mu * std::fabs(jkr_force(ratios[6] * pulloff()) + 2.0 * pulloff_force());
+  EXPECT_NEAR(std::fabs(b.fy[6]), fcrit, 1e-12 * fcrit);
+  const double kt = c.kt * b.xs[6] * b.xs[6];
+  EXPECT_NEAR(b.h2[6], -b.fy[6] / kt, 1e-12 * std::fabs(b.h2[6]));
+  EXPECT_NEAR(b.tj3[6], b.ti3[6], 1e-15 * std::fabs(b.ti3[6]));
 }
 
 TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)
