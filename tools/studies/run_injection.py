@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""One injection case that survives interruptions: prepare the bonded sample once, inject
+with restart files at intervals, and on a rerun of the same command continue from the newer
+restart file; at the end, the analysis of the run and all its continuations.
+
+    tools/studies/run_injection.py --out DIR [--np 2] [--restart-every 20000]
+        [--var NAME VALUE ...]          (both stages: scale, sigma3, E, fluid, U, ...)
+        [--inject-var NAME VALUE ...]   (injection only: dt, every, t_inject, stop_drop, ...)
+
+In DIR: bonded.restart and log.prepare (the sample), log.inject.1, log.inject.2, ... (the
+injection and its continuations), inject.a/b.restart, inject.state, inject.pmax (the scene's
+continuation files, inputs/README.md), the dumps and fluid snapshots. A case is finished when
+its last log ends with LAMMPS's "Total wall time" line after the injection's result lines;
+then a rerun only prints the analysis. Example, the paper's base case at the recommended
+setting (docs/accuracy.md), stopped once its peak is past:
+
+    tools/studies/run_injection.py --out out/paper_guar_1.4e-3 --np 2 \\
+        --var scale 1 --var U 1.4e-3 \\
+        --inject-var dt 5e-5 --inject-var every 10 --inject-var t_inject 90 \\
+        --inject-var stop_drop 0.1 --inject-var stop_hold 1 --inject-var dump_every 20000
+"""
+import argparse
+import glob
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+import groups  # noqa: E402
+from scene_log import SceneLog  # noqa: E402
+
+
+def finished(log):
+    if not os.path.exists(log):
+        return False
+    with open(log, errors="replace") as f:
+        text = f.read()
+    return "cfddem: result bonds intact" in text and "Total wall time" in text
+
+
+def lammps(args, log, pairs):
+    inputdir = os.path.join(ROOT, "inputs", "injection")
+    cmd = ([] if args.np <= 1 else ["mpirun", "-np", str(args.np)]) + [
+        args.lmp, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
+        "-var", "out", args.out, "-log", log, "-screen", "none"]
+    for name, value in pairs:
+        cmd += ["-var", name, value]
+    print("run_injection: " + " ".join(cmd), flush=True)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    rc = subprocess.run(cmd, env=env).returncode
+    if rc:
+        sys.exit(f"run_injection: lmp_cfddem failed (exit {rc}); see {log}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp_cfddem"))
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--restart-every", type=int, default=20000,
+                    help="DEM steps between restart files of the injection (default 20000)")
+    ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    ap.add_argument("--inject-var", nargs=2, action="append", default=[],
+                    metavar=("NAME", "VALUE"))
+    args = ap.parse_args(argv)
+    if args.restart_every < 1:
+        ap.error("--restart-every must be >= 1")
+    args.out = os.path.abspath(args.out)
+    os.makedirs(args.out, exist_ok=True)
+    both = [tuple(p) for p in args.var]
+    sample = os.path.join(args.out, "bonded.restart")
+    if not os.path.exists(sample):
+        lammps(args, os.path.join(args.out, "log.prepare"),
+               both + [("stage", "prepare"), ("sample", sample)])
+    logs = sorted(glob.glob(os.path.join(args.out, "log.inject.*")),
+                  key=lambda p: int(p.rsplit(".", 1)[1]))
+    inject = both + [tuple(p) for p in args.inject_var] + [
+        ("stage", "inject"), ("sample", sample), ("restart_every", str(args.restart_every))]
+    if not logs or not finished(logs[-1]):
+        restarts = [p for p in (os.path.join(args.out, f"inject.{x}.restart") for x in "ab")
+                    if os.path.exists(p)]
+        log = os.path.join(args.out, f"log.inject.{len(logs) + 1}")
+        if logs and restarts and os.path.exists(os.path.join(args.out, "inject.state")):
+            newer = max(restarts, key=os.path.getmtime)
+            lammps(args, log, inject + [("continue", "yes"), ("resume", newer)])
+        else:
+            for old in logs:          # an injection that never wrote a restart file: anew
+                os.remove(old)
+            log = os.path.join(args.out, "log.inject.1")
+            lammps(args, log, inject)
+        logs = sorted(glob.glob(os.path.join(args.out, "log.inject.*")),
+                      key=lambda p: int(p.rsplit(".", 1)[1]))
+    print(groups.report(groups.analyse(SceneLog(*logs))))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
