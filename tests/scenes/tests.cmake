@@ -52,3 +52,11 @@ if(TARGET lmp_cfddem)
                    $<TARGET_FILE:lmp_cfddem> stiff_long)
   set_tests_properties(scenes_hardcases_stiff_long PROPERTIES TIMEOUT 400 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
+
+# in.injection's run-control variables: bad values refused by name before any work.
+if(TARGET lmp_cfddem)
+  add_test(NAME scenes_injection_errors
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_errors.py
+                   $<TARGET_FILE:lmp_cfddem>)
+  set_tests_properties(scenes_injection_errors PROPERTIES TIMEOUT 300 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+endif()

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""in.injection refuses bad values of its run-control variables before any work, with a
+message that names the variable and what it accepts; good values pass the checks.
+
+Usage: test_injection_errors.py LMP_CFDDEM
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+INPUTS = os.path.join(ROOT, "inputs", "injection")
+LMP = None
+
+# (variable, bad value, what the message must say it accepts)
+BAD = [
+    ("t_inject", "0", "must be > 0 s"),
+    ("t_ramp", "-1", "must be >= 0 s"),
+    ("stop_drop", "1", "must be in [0, 1)"),
+    ("stop_drop", "-0.1", "must be in [0, 1)"),
+    ("stop_hold", "0", "must be > 0 s"),
+    ("stop_bonds", "-1", "must be an integer >= 0"),
+    ("stop_bonds", "1.5", "must be an integer >= 0"),
+    ("stop_skip", "-2", "must be >= 0 s or -1"),
+    ("restart_every", "-5", "must be an integer >= 0"),
+    ("restart_every", "100.5", "must be an integer >= 0"),
+    ("every", "0", "must be an integer >= 1"),
+    ("every", "2.5", "must be an integer >= 1"),
+    ("dt", "-1e-5", "must be > 0 s"),
+    ("fluid", "honey", "unknown fluid honey"),
+    ("stage", "both", "unknown stage both"),
+]
+
+
+def run(pairs, tmp):
+    cmd = [LMP, "-in", os.path.join(INPUTS, "in.injection"), "-var", "inputdir", INPUTS,
+           "-var", "out", tmp, "-log", os.path.join(tmp, "log.lammps")]
+    for name, value in pairs:
+        cmd += ["-var", name, value]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+
+class BadValues(unittest.TestCase):
+    def test_each_bad_value_is_refused_by_name(self):
+        for name, value, accepted in BAD:
+            with self.subTest(variable=name, value=value), tempfile.TemporaryDirectory() as tmp:
+                # stage none stops a run whose value slipped through at the stage check
+                # (after the value checks) instead of starting the preparation
+                pairs = [(name, value)] + ([] if name == "stage" else [("stage", "none")])
+                r = run(pairs, tmp)
+                self.assertNotEqual(r.returncode, 0, f"{name} {value} was accepted")
+                text = r.stdout + r.stderr
+                self.assertIn(f"ERROR: in.injection: ", text)
+                self.assertIn(name, text)
+                self.assertIn(accepted, text)
+                self.assertNotIn("Created orthogonal box", text, "work started before the check")
+
+    def test_good_values_pass_the_checks(self):
+        # an unknown stage, checked after the values, stops the run before any work
+        good = [("t_inject", "2"), ("t_ramp", "0.1"), ("stop_drop", "0.1"), ("stop_hold", "0.5"),
+                ("stop_bonds", "3"), ("stop_skip", "0"), ("restart_every", "20000"),
+                ("every", "5"), ("dt", "5e-5"), ("stage", "none")]
+        with tempfile.TemporaryDirectory() as tmp:
+            r = run(good, tmp)
+            text = r.stdout + r.stderr
+            self.assertIn("unknown stage none", text)
+            self.assertEqual(text.count("ERROR: in.injection"), 1, text[-2000:])
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    LMP = sys.argv.pop(1)
+    unittest.main()
