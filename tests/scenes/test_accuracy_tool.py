@@ -10,6 +10,7 @@ import unittest
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "studies"))
 import accuracy as acc  # noqa: E402
+import fracture  # noqa: E402   (tools/analysis, on the path through accuracy)
 
 
 class RayleighStep(unittest.TestCase):
@@ -87,9 +88,23 @@ class Reach(unittest.TestCase):
         # 1 loses a bond at 0.05 m from the mouth (0.15, 0.05); 2 keeps its count; 4 is far
         # but loses none; 3 loses two
         last = {1: (0.10, 0.05, 1), 2: (0.0, 0.05, 1), 3: (0.14, 0.08, 2), 4: (0.0, 0.05, 0)}
-        r = acc.broken_reach(first, last, 0.15, 0.05, 0.01)
+        r = fracture.broken_reach(first, last, 0.15, 0.05, 0.01)
         self.assertAlmostEqual(r, 0.05 - 0.01, places=12)
-        self.assertEqual(acc.broken_reach(first, first, 0.15, 0.05, 0.01), 0.0)
+        self.assertEqual(fracture.broken_reach(first, first, 0.15, 0.05, 0.01), 0.0)
+
+    def test_direction_and_elongation_of_the_broken_zone(self):
+        # points on a line from the mouth (0, 0) at 30 deg: angle 30, elongation infinite
+        line = [(-t * math.cos(math.radians(30)), t * math.sin(math.radians(30)))
+                for t in (0.01, 0.02, 0.04)]
+        angle, el = fracture.shape(line, 0.0, 0.0)
+        self.assertAlmostEqual(angle, 30.0, places=9)
+        self.assertEqual(el, float("inf"))
+        # a rectangle of points 3 long along y, 1 along x, centred on the mouth: 90 deg, 3
+        box = [(sx * 0.01, sy * 0.03) for sx in (-1, 1) for sy in (-1, 1)]
+        angle, el = fracture.shape(box, 0.0, 0.0)
+        self.assertAlmostEqual(angle, 90.0, places=9)
+        self.assertAlmostEqual(el, 3.0, places=9)
+        self.assertEqual(fracture.shape(box[:2], 0.0, 0.0), (None, None))
 
 
 if __name__ == "__main__":

@@ -60,3 +60,14 @@ if(TARGET lmp_cfddem)
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_injection_errors PROPERTIES TIMEOUT 300 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
+
+# The studies' runner: its bookkeeping on hand-made data, then two cases end to end.
+add_test(NAME scenes_study_tool
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_study_tool.py)
+set_tests_properties(scenes_study_tool PROPERTIES TIMEOUT 60)
+if(TARGET lmp_cfddem)
+  add_test(NAME scenes_study_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_study_tool.py
+                   $<TARGET_FILE:lmp_cfddem> EndToEnd)
+  set_tests_properties(scenes_study_run PROPERTIES TIMEOUT 900 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+endif()

@@ -46,6 +46,7 @@ from concurrent.futures import ThreadPoolExecutor
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+import fracture  # noqa: E402
 import groups  # noqa: E402
 from scene_log import SceneLog  # noqa: E402
 
@@ -171,37 +172,6 @@ def loop_cpu(path):
     return loop * (cpu if cpu else 100.0) / 100.0, loop, steps
 
 
-def read_dump(path):
-    """id -> (x, y, broken bonds) of a custom dump with columns id ... x y ... c_bonds."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    ix, iy, ib, iid = cols.index("x"), cols.index("y"), cols.index("c_bonds"), cols.index("id")
-    out = {}
-    for l in lines[head + 1:]:
-        w = l.split()
-        if w:
-            out[int(w[iid])] = (float(w[ix]), float(w[iy]), float(w[ib]))
-    return out
-
-
-def broken_reach(first, last, x_mouth, y_mouth, radius):
-    """Largest distance from the wellbore mouth (x_mouth, y_mouth), minus the wellbore
-    radius, of a particle whose broken-bond count grew from `first` to `last`; 0 if none."""
-    reach = 0.0
-    for aid, (x, y, nb) in last.items():
-        if aid in first and nb > first[aid][2]:
-            d = math.hypot(x - x_mouth, y - y_mouth) - radius
-            reach = max(reach, d)
-    return reach
-
-
-def dumps_of(folder):
-    files = [f for f in os.listdir(folder) if f.startswith("atoms.") and f.endswith(".dump")]
-    return [os.path.join(folder, f) for f in sorted(files, key=lambda f: int(f.split(".")[1]))]
-
-
 def complete(log_path):
     if not os.path.exists(log_path):
         return False
@@ -238,13 +208,8 @@ def measure(log_path):
     r = groups.analyse(log)
     cpu, wall, steps = loop_cpu(log_path)
     folder = os.path.dirname(log_path)
-    dumps = dumps_of(folder)
-    reach = None
-    if len(dumps) >= 2:
-        scale = log.param("scale")
-        y_mouth = 0.5 * (log.param("y_in_lo") + log.param("y_in_hi"))
-        reach = broken_reach(read_dump(dumps[0]), read_dump(dumps[-1]), 0.6 * scale, y_mouth,
-                             0.5 * log.param("l"))
+    frac = fracture.diagnose(folder, *fracture.mouth_of(log))
+    reach = frac["reach"] if frac else None
     return {"P_peak": r["P_peak"], "t_peak": r["t_peak"], "confirmed": r["peak_confirmed"],
             "t_first_break": r["t_first_break"], "bonds": r.get("bonds_broken"),
             "reach": reach, "cpu": cpu, "wall": wall, "steps": steps,

@@ -1,0 +1,186 @@
+#!/usr/bin/python3
+"""tools/studies/study.py: its bookkeeping on hand-made data, and with LMP_CFDDEM given, a
+two-case study end to end (both cases at once, k measured on each case's own sample, a
+rerun that reuses what is finished).
+
+Usage: test_study_tool.py [LMP_CFDDEM]
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools", "studies"))
+import study  # noqa: E402
+import groups  # noqa: E402   (tools/analysis, on the path through study)
+import permeability  # noqa: E402
+from scene_log import SceneLog  # noqa: E402
+
+LMP = None
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+class Args:
+    out, scale, accuracy, similar, t_inject = "/o", 0.25, "recommended", False, None
+    lmp, np, restart_every, stop_drop, stop_hold = "lmp", 1, 20000, 0.1, 1.0
+    inject_var, perm_var = [], []
+
+
+class Settings(unittest.TestCase):
+    def test_dem_step(self):
+        # Rayleigh step of the paper's sphere (r 1 mm, 2650 kg/m^3, nu 0.3), written out here
+        def rayleigh(E):
+            return math.pi * 1e-3 * math.sqrt(2650 * 2 * 1.3 / E) / (0.1631 * 0.3 + 0.8766)
+        self.assertAlmostEqual(study.rayleigh_step(1e6), rayleigh(1e6), delta=1e-18)
+        guar = study.case("guar", 5e-4, 1000, 1e6)
+        self.assertEqual(study.dem_step(guar, "recommended"), 5e-5)
+        self.assertEqual(study.dem_step(guar, "paper"), 1e-5)
+        stiff = study.case("newtonian", 3e-3, 1e4, 1e7)
+        self.assertEqual(study.dem_step(stiff, "recommended"),
+                         float(f"{0.177 * rayleigh(1e7):.2g}"))
+        self.assertEqual(study.dem_step(stiff, "paper"), 1e-6)
+        # xanthan keeps the paper's step whatever is asked
+        self.assertEqual(study.dem_step(study.case("xanthan", 5e-4, 1000, 1e6), "recommended"),
+                         1e-5)
+
+    def test_similar_keeps_L_U_to_the_n(self):
+        for fluid, n in (("guar", 0.41), ("xanthan", 0.1547), ("newtonian", 1.0)):
+            c = study.case(fluid, 5e-4, 1000, 1e6)
+            self.assertEqual(study.similar(c, 1.0, 90.0), (5e-4, 90.0))
+            U, T = study.similar(c, 0.25, 90.0)
+            self.assertAlmostEqual(0.25 * U ** n, 1.0 * 5e-4 ** n, delta=1e-12 * 5e-4 ** n)
+            # the flow time L/U scales the same way as T
+            self.assertAlmostEqual(T / 90.0, (0.25 / U) / (1.0 / 5e-4), delta=1e-12)
+
+    def test_injection_job_carries_the_case(self):
+        args = Args()
+        c = study.case("guar", 1.4e-3, 1000, 1e6)
+        folder, cmd, t_end = study.injection_job(args, c, 90.0)
+        self.assertEqual(folder, "/o/scale_0.25_recommended/guar_U0.0014_s1000_E1e6")
+        self.assertEqual(t_end, 90.0)
+        words = " ".join(cmd)
+        for piece in ("--var U 0.0014", "--var sigma3 1000", "--var E 1e+06",
+                      "--inject-var dt 5e-05", "--inject-var every 10",
+                      "--inject-var t_inject 90", "--inject-var stop_drop 0.1"):
+            self.assertIn(piece, words)
+        args.similar = True
+        _, cmd, t_end = study.injection_job(args, c, 90.0)
+        U = 1.4e-3 * 0.25 ** (-1 / 0.41)
+        self.assertIn(f"--var U {U:.6g}", " ".join(cmd))
+        self.assertAlmostEqual(t_end, 90.0 * 0.25 ** (1 + 1 / 0.41), delta=1e-9)
+
+
+class Cases(unittest.TestCase):
+    def test_studies_hold_the_papers_cases(self):
+        v = study.STUDIES["validation"]["cases"]
+        self.assertEqual(sorted(c["sigma3"] for c in v), [500, 750, 1000, 1250, 1500])
+        self.assertTrue(all(c["U"] == 5e-4 and c["E"] == 1e6 and c["fluid"] == "guar" for c in v))
+        rates = {(c["fluid"], c["U"]) for c in study.STUDIES["rate"]["cases"]}
+        self.assertEqual(rates, {(f, U) for f in ("guar", "xanthan") for U in (5e-4, 1.4e-3, 3e-3)})
+        mod = {(c["E"], c["sigma3"]) for c in study.STUDIES["modulus"]["cases"]}
+        self.assertEqual(mod, {(1e6, 1000), (1e7, 1e4), (1e9, 1e6)})
+        self.assertEqual(study.STUDIES["modulus"]["T"], 45.0)
+        self.assertEqual(len(study.STUDIES["fluids"]["cases"]), 6)
+
+    def test_a_shared_case_has_one_folder_and_one_permeability_sample(self):
+        args = Args()
+        shared = study.case("guar", 5e-4, 1000, 1e6)
+        folders = {study.injection_job(args, c, 90.0)[0] for s in ("validation", "fluids", "rate")
+                   for c in study.STUDIES[s]["cases"] if c == shared}
+        self.assertEqual(len(folders), 1)
+        everything, _, _ = study.study_cases("map")
+        names = [study.case_name(c) for c, _ in everything]
+        self.assertEqual(len(names), len(set(names)))
+        self.assertIn(study.case_name(shared), names)
+        # the permeability sample depends on sigma3 and E only
+        a = study.perm_folder(args, study.case("guar", 5e-4, 1000, 1e6))
+        b = study.perm_folder(args, study.case("xanthan", 3e-3, 1000, 1e6))
+        self.assertEqual(a, b)
+        self.assertNotEqual(a, study.perm_folder(args, study.case("guar", 5e-4, 1e4, 1e7)))
+
+
+LOG = """cfddem: param fluid guar K 11 n 0.41 U 1.4e-3 l 0.05 b 0.002 sigma3 1000 E 1e6
+cfddem: param k 2.23e-8 phi_i 0.58 scale 1 dt 5e-05 every 10 t0 0 step0 1000
+Step Time v_p_inlet v_bonds_broken
+1000 0.05 0 0
+1100 0.055 120.5 0
+1200 0.06 130.25 3
+"""
+
+
+class Progress(unittest.TestCase):
+    def test_progress_reads_the_last_row_and_the_injection_clock(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "log.inject.1")
+            with open(path, "w") as f:
+                f.write(LOG)
+            t, p, broken = study.progress_of(path)
+            self.assertAlmostEqual(t, 200 * 5e-5, delta=1e-15)   # (1200 - step0) dt
+            self.assertEqual((p, broken), (130.25, 3))
+            with open(path, "w") as f:
+                f.write(LOG.split("Step")[0])
+            self.assertIsNone(study.progress_of(path))
+
+    def test_table_marks_no_peak_and_running(self):
+        row = {"case": "c", "U": 1e-3, "t_end": 5.0, "P_peak": 1234.5, "confirmed": False,
+               "t_peak": 5.0, "t_first_break": None, "bonds": 0, "regime": "no fracture",
+               "reach": 0.0, "angle": None, "ratio": 1.2345, "k": None, "k_steady": None,
+               "k_paper": 2.23e-8, "inv_Pi1": None, "Pi2": None, "tau2": 1e-7,
+               "paper": "x", "finished": False}
+        line = study.table_rows([row])[0]
+        self.assertEqual(line[3], "1234.5 >")
+        self.assertEqual(line[7], "no fracture (running)")
+        self.assertEqual(line[13], "-")          # no 1/Pi1 without a measured k
+        row.update(confirmed=True, finished=True)
+        line = study.table_rows([row])[0]
+        self.assertEqual((line[3], line[7]), ("1234.5", "no fracture"))
+
+
+class EndToEnd(unittest.TestCase):
+    def test_two_cases_at_once_with_their_own_permeability(self):
+        if LMP is None:
+            self.skipTest("no lmp_cfddem given")
+        with tempfile.TemporaryDirectory() as tmp:
+            cmd = [sys.executable, os.path.join(ROOT, "tools", "studies", "study.py"),
+                   "validation", "--lmp", LMP, "--out", tmp, "--scale", "0.15",
+                   "--sigma3", "1000", "1500", "--U", "0.07", "--t-inject", "0.03",
+                   "--jobs", "2", "--progress", "5"]
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
+            self.assertEqual(r.stdout.count("study: start"), 4)     # 2 samples k, 2 injections
+            md = os.path.join(tmp, "validation_scale0.15.md")
+            for suffix in (".md", ".csv", "_pressure.png", "_map.png"):
+                self.assertTrue(os.path.exists(md[:-3] + suffix), suffix)
+            for s3 in (1000, 1500):
+                perm = permeability.analyse(SceneLog(os.path.join(
+                    tmp, "scale_0.15", f"perm_s{s3}_E1e6", "log.lammps")))
+                inj = os.path.join(tmp, "scale_0.15_recommended", f"guar_U0.07_s{s3}_E1e6")
+                log = SceneLog(*study.injection_logs(inj))
+                g = groups.analyse(log, k=perm["k"])
+                # the table's 1/Pi1 is the one of the measured k, not of Table 2's
+                row = [line for line in read(md).splitlines() if line.startswith(f"| guar_U0.07_s{s3}_")][0]
+                cells = [c.strip() for c in row.strip().strip("|").split("|")]
+                self.assertEqual(cells[11], f"{perm['k']:.4g}")
+                self.assertEqual(cells[13], f"{g['inv_Pi1']:.4g}")
+                self.assertNotEqual(cells[13], f"{groups.analyse(log, k=2.23e-8)['inv_Pi1']:.4g}")
+                self.assertEqual(cells[2], "0.03")
+            # a rerun runs nothing and writes the same table
+            before = read(md)
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+            self.assertEqual(r.returncode, 0, r.stdout[-2000:])
+            self.assertNotIn("study: start", r.stdout)
+            after = read(md)
+            self.assertEqual(before.split("\n", 3)[3], after.split("\n", 3)[3])
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
+        LMP = sys.argv.pop(1)
+    unittest.main()
