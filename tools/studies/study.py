@@ -522,6 +522,13 @@ def main(argv=None):
     if not cases:
         ap.error("no case left after --sigma3/--fluid")
     pairs = [(c, T) if T is not None else c for c in cases]
+    if args.similar and args.scale != 1:
+        for fluid in sorted({c["fluid"] for c, _ in pairs}):
+            factor = args.scale ** (-1.0 / FLUID_N[fluid])
+            if factor > 1000:
+                print(f"study: warning: --similar raises U of {fluid} (n {FLUID_N[fluid]:g}) "
+                      f"{factor:.3g} times at scale {args.scale:g}: the grains then see drag far "
+                      "from the paper's; a larger --scale keeps them closer", flush=True)
     jobs, perm_seen = [], set()
     if not args.no_permeability:
         for c, _ in pairs:
