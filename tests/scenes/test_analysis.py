@@ -229,6 +229,21 @@ class Logs(unittest.TestCase):
         self.assertIn("regime (from the run): fracture, 50 bonds broken by the injection",
                       groups.report(r))
 
+    def test_no_peak_within_the_run_gives_no_peak_based_groups(self):
+        # the last row rises to 6000 Pa: the maximum is at the end, a lower bound only
+        rising = INJECTION_LOG.replace("     400        0.004         4000 ",
+                                       "     400        0.004         6000 ")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.rise", rising)))
+        self.assertFalse(r["peak_confirmed"])
+        self.assertEqual((r["P_peak"], r["P_max"]), (6000.0, 6000.0))
+        for key in ("ratio", "Pi1", "inv_Pi1", "paper_criterion_fracture"):
+            self.assertIsNone(r[key], key)
+        self.assertAlmostEqual(r["Pi2"], 1.0, places=12)        # sigma3-based: still given
+        text = groups.report(r)
+        self.assertIn("no peak within the run", text)
+        self.assertIn("Pi1: -  1/Pi1: - (no peak)  Pi2 = 1", text)
+        self.assertNotIn("P_peak/sigma3 =", text)
+
     def test_k_and_mu_overrides(self):
         log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
         r = groups.analyse(log, k=4e-8, mu=2.0)

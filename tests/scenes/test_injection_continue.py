@@ -8,7 +8,7 @@ same end. Asserted: the continued log says where it resumed; the two logs read t
 (tools/analysis/scene_log.py: the continuation replaces the rows from its restart step) have
 the straight run's steps and injection times exactly, its bond counts exactly and its inlet
 pressure within 1e-3 relative; the running maximum carried through the restart (the scene's
-printed P_peak) equals the straight run's within 1e-3. (Not to round-off: a run's setup
+printed P_max) equals the straight run's within 1e-3. (Not to round-off: a run's setup
 computes the velocity-dependent forces, contact damping and drag, with full-step instead of
 half-step velocities, so even the same run split in two at that step moves the pressure by
 5.7e-5 relative 100 steps later; the restart adds 4e-6 to that. The restart itself is
@@ -94,8 +94,8 @@ def main():
             va, vm = a.column(col), m.column(col)
             dev = max((abs(x - y) / max(abs(x), 1.0) for x, y in zip(va, vm) if x == x), default=1.0)
             check(len(va) == len(vm) and dev <= tol, f"{col} within {tol:g} relative (max {dev:.2g})")
-        pa, pm = a.result("P_peak"), b2.result("P_peak")
-        check(abs(pa / pm - 1) < 1e-3, f"the running maximum carried: P_peak {pm} = {pa} Pa")
+        pa, pm = a.result("P_max"), b2.result("P_max")
+        check(abs(pa / pm - 1) < 1e-3, f"the running maximum carried: P_max {pm} = {pa} Pa")
     print(f"{len(FAILURES)} failure(s)")
     return 1 if FAILURES else 0
 

@@ -110,8 +110,11 @@ def injection(lmp):
               f"({int(log.param('bonds_broken_opening'))} broken before it, while the wellbore "
               f"opened, reported apart)")
         r = groups.analyse(log)
-        check(all(math.isfinite(r[k]) and r[k] > 0 for k in ("P_peak", "Pi1", "Pi2", "tau2")),
-              "injection: groups.py gives finite positive P_peak, Pi1, Pi2, tau2")
+        check(all(math.isfinite(r[k]) and r[k] > 0 for k in ("P_peak", "Pi2", "tau2")),
+              "injection: groups.py gives finite positive P_peak (or maximum), Pi2, tau2")
+        check((r["Pi1"] is not None) == r["peak_confirmed"]
+              and (r["Pi1"] is None or (math.isfinite(r["Pi1"]) and r["Pi1"] > 0)),
+              "injection: Pi1 finite and positive with a peak within the run, absent without")
         print(groups.report(r))
         check(os.path.exists(os.path.join(tmp, "bonded.restart")), "injection: bonded sample restart written")
         check(os.path.exists(os.path.join(tmp, "fluid.pvd")), "injection: fluid VTK series index written")

@@ -164,12 +164,15 @@ class EndToEnd(unittest.TestCase):
                 inj = os.path.join(tmp, "scale_0.15_recommended", f"guar_U0.07_s{s3}_E1e6")
                 log = SceneLog(*study.injection_logs(inj))
                 g = groups.analyse(log, k=perm["k"])
-                # the table's 1/Pi1 is the one of the measured k, not of Table 2's
+                # the table's Pi2 is the one of the measured k, not of Table 2's (the runs are
+                # too short for a peak, so 1/Pi1 is not given)
                 row = [line for line in read(md).splitlines() if line.startswith(f"| guar_U0.07_s{s3}_")][0]
                 cells = [c.strip() for c in row.strip().strip("|").split("|")]
                 self.assertEqual(cells[11], f"{perm['k']:.4g}")
-                self.assertEqual(cells[13], f"{g['inv_Pi1']:.4g}")
-                self.assertNotEqual(cells[13], f"{groups.analyse(log, k=2.23e-8)['inv_Pi1']:.4g}")
+                self.assertEqual(cells[14], f"{g['Pi2']:.4g}")
+                self.assertNotEqual(cells[14], f"{groups.analyse(log, k=2.23e-8)['Pi2']:.4g}")
+                self.assertFalse(g["peak_confirmed"])
+                self.assertEqual((cells[3][-1], cells[10], cells[13]), (">", "-", "-"))
                 self.assertEqual(cells[2], "0.03")
             # a rerun runs nothing and writes the same table
             before = read(md)

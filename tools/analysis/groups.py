@@ -15,7 +15,8 @@ The peak is reported honestly (peak_analysis): the start-up spike of the first f
 (the pressure falling from its first row to a first minimum: the fluid's inertia against
 the bed at rest) is reported apart and never taken as the peak, and the largest pressure
 after it is the peak only once the run shows the pressure fall 5 % below it; otherwise the
-report says "no peak within the run" and the groups use the maximum as a lower bound.
+report says "no peak within the run", gives the maximum as a lower bound and no group built
+on P_peak (P_peak/sigma3, Pi1, 1/Pi1; Pi2 and tau2 do not use it).
 
 The run's regime comes from the run itself: "fracture" when the injection broke bonds
 (column v_bonds_broken counted from the start of injection, the first injection row;
@@ -207,8 +208,15 @@ def analyse(log, k=None, mu=None):
     result["peak_confirmed"] = pk["confirmed"]
     result["t_confirmed"] = pk["t_confirmed"]
     result["startup"] = pk["startup"]
-    result["inv_Pi1"] = 1.0 / result["Pi1"] if result["Pi1"] > 0 else float("inf")
-    result["paper_criterion_fracture"] = paper_criterion(result["inv_Pi1"], result["tau2"])
+    if pk["confirmed"]:
+        result["inv_Pi1"] = 1.0 / result["Pi1"] if result["Pi1"] > 0 else float("inf")
+        result["paper_criterion_fracture"] = paper_criterion(result["inv_Pi1"], result["tau2"])
+    else:
+        # no peak within the run: the maximum is only a lower bound of P_peak, so the groups
+        # built on P_peak are not given (Pi2 and tau2 do not use it)
+        result["P_max"] = p_peak
+        result["ratio"] = result["Pi1"] = result["inv_Pi1"] = None
+        result["paper_criterion_fracture"] = None
     # the injection's rows: those with an inlet pressure (earlier blocks have no such column)
     rows = [i for i, v in enumerate(p) if not math.isnan(v)]
     intact, broken, opening = injection_bonds(log, rows)
@@ -230,8 +238,9 @@ def report(r):
                    if r.get("t_confirmed") is not None else ""))
     else:
         head = (f"no peak within the run: the pressure is highest at t = {r['t_peak']:.6g} s "
-                f"({r['P_peak']:.6g} Pa) and has not fallen {100 * PEAK_DROP:g} % below it since; "
-                "P_peak and the groups below use that maximum, a lower bound of the peak")
+                f"({r['P_peak']:.6g} Pa, a lower bound of the peak) and has not fallen "
+                f"{100 * PEAK_DROP:g} % below it since; no P_peak-based groups (P_peak/sigma3, "
+                "Pi1, 1/Pi1)")
     lines = [head]
     if r.get("startup"):
         t0 = r["startup"][1] if abs(r["startup"][1]) > 1e-12 else 0.0    # round-off of t - t0
@@ -242,10 +251,13 @@ def report(r):
         lines.append("first bond broken by the injection: "
                      + (f"t = {tb:.6g} s" if tb is not None else "none"))
     lines += [
-        f"P_peak/sigma3 = {r['ratio']:.4g} (sigma3 = {r['sigma3']:.6g} Pa)",
+        (f"P_peak/sigma3 = {r['ratio']:.4g} (sigma3 = {r['sigma3']:.6g} Pa)" if r["ratio"] is not None
+         else f"P_peak/sigma3: - (no peak; sigma3 = {r['sigma3']:.6g} Pa)"),
         f"Q = {r['Q']:.6g} m^3/s, k = {r['k']:.6g} m^2, K = {r['K']:.6g} Pa s^n, n = {r['n']:.4g}",
         f"mu at inlet = {r['mu']:.6g} Pa s ({r['mu_source']}), phi_i = {r['phi_i']:.4g}",
-        f"Pi1 = {r['Pi1']:.6g}  1/Pi1 = {r['inv_Pi1']:.6g}  Pi2 = {r['Pi2']:.6g}  tau2 = {r['tau2']:.6g}",
+        (f"Pi1 = {r['Pi1']:.6g}  1/Pi1 = {r['inv_Pi1']:.6g}" if r["Pi1"] is not None
+         else "Pi1: -  1/Pi1: - (no peak)")
+        + f"  Pi2 = {r['Pi2']:.6g}  tau2 = {r['tau2']:.6g}",
     ]
     if r.get("regime"):
         lines.append(f"regime (from the run): {r['regime']}, {int(r['bonds_broken'])} bonds broken "
@@ -257,9 +269,11 @@ def report(r):
         lines.append(f"bonds intact {int(r.get('bonds_intact', 0))}, broken by the injection "
                      f"{int(r['bonds_broken'])}, broken before it while the wellbore opened "
                      + (f"{int(opening)}" if opening is not None else "not reported"))
+    side = r["paper_criterion_fracture"]
     lines.append(f"paper's criterion (fracture above 1/Pi1 = {THRESHOLD_INV_PI1} and tau2 = "
                  f"{THRESHOLD_TAU2:g}), for comparison only: "
-                 + ("fracture" if r["paper_criterion_fracture"] else "no fracture"))
+                 + ("- (no 1/Pi1 without a peak)" if side is None
+                    else "fracture" if side else "no fracture"))
     return "\n".join("groups: " + s for s in lines)
 
 

@@ -6,7 +6,8 @@ One point per injection run (groups.py computes its numbers). A point's fill is 
 own regime: filled when the injection broke bonds (counted from its start), hollow when
 it broke none, grey when the log has no bond counts. The paper's criterion, fracture
 initiation above 1/Pi1 = 0.06 and tau2 = 2e-7, is only drawn: its two threshold lines and
-the region above both, shaded.
+the region above both, shaded. A run without a peak within it has no 1/Pi1 and is left out
+(named on the output line).
 """
 import argparse
 import os
@@ -44,6 +45,8 @@ def main(argv=None):
         print(f"plot_map: error: {e}", file=sys.stderr)
         return 1
     key = "inv_Pi1" if args.y == "inv_pi1" else "Pi2"
+    left_out = [p for p, r in zip(args.logs, results) if r[key] is None]
+    results = [r for r in results if r[key] is not None]
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for r in results:
         ax.plot(r["tau2"], r[key], "o", mfc=point_fill(r), mec="C0")
@@ -65,7 +68,8 @@ def main(argv=None):
         ax.legend(loc="upper left")
     fig.tight_layout()
     fig.savefig(args.output, dpi=120)
-    print(f"plot_map: wrote {args.output} ({len(results)} runs)")
+    print(f"plot_map: wrote {args.output} ({len(results)} runs)"
+          + (f"; left out without a peak within the run: {', '.join(left_out)}" if left_out else ""))
     return 0
 
 

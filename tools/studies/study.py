@@ -386,8 +386,8 @@ def write_table(path_md, path_csv, title, rows, note):
         for line in body:
             f.write("| " + " | ".join(line) + " |\n")
         f.write("\nP_peak ending in '>': no peak within the run (the pressure has not fallen "
-                f"{100 * groups.PEAK_DROP:g} % below its maximum), a lower bound; the groups then "
-                "use it too. broken: bonds broken by the injection, from its start (the wellbore "
+                f"{100 * groups.PEAK_DROP:g} % below its maximum), a lower bound; no P/sigma3, "
+                "1/Pi1 then, and the case is not on the map. broken: bonds broken by the injection, from its start (the wellbore "
                 "opening's are left out). regime: from the run's bonds. reach, dir: the broken "
                 "zone (tools/analysis/fracture.py): its largest distance from the wellbore wall "
                 "and its direction from the x axis (0: along the injection axis). k: measured "
@@ -428,7 +428,7 @@ def plot_map(path, title, rows):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    pts = [r for r in rows if r["inv_Pi1"] is not None]
+    pts = [r for r in rows if r["inv_Pi1"] is not None]     # no peak or no k: no 1/Pi1
     fig, ax = plt.subplots(figsize=(6, 4.5))
     markers = {"guar": "o", "xanthan": "s", "newtonian": "^"}
     for r in pts:
