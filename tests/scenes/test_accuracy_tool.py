@@ -7,6 +7,8 @@ import os
 import sys
 import unittest
 
+import numpy as np
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "studies"))
 import accuracy as acc  # noqa: E402
@@ -91,6 +93,32 @@ class Reach(unittest.TestCase):
         r = fracture.broken_reach(first, last, 0.15, 0.05, 0.01)
         self.assertAlmostEqual(r, 0.05 - 0.01, places=12)
         self.assertEqual(fracture.broken_reach(first, first, 0.15, 0.05, 0.01), 0.0)
+
+    def test_cavity_of_removed_grains_and_the_mechanism(self):
+        # touching grains (r 1 mm) on a square lattice in a 0.1 x 0.06 m box; the wellbore
+        # mouth at (0.1, 0.03) with half-width 5 mm. The grains within R0 = 6 mm of the mouth
+        # removed, then those within R1 = 20 mm: the nearest grains left lie between R and
+        # R + 2 sqrt(2) r from the mouth, and each closes 1.2 r around its centre, so the
+        # grain-free region lies between the half-discs of radius R - 1.2 r and R + 1.7 r.
+        r = 1e-3
+        gx, gy = np.meshgrid(np.arange(r, 0.1, 2 * r), np.arange(r, 0.06, 2 * r))
+        gx, gy = gx.ravel(), gy.ravel()
+        box = (0.0, 0.1, 0.0, 0.06)
+
+        def cleared(R):
+            keep = np.hypot(gx - 0.1, gy - 0.03) > R
+            return fracture.cavity_area(gx[keep], gy[keep], np.full(keep.sum(), r), box,
+                                        0.1, 0.03, 0.005, 0.05)
+        a0, a1 = cleared(0.006), cleared(0.02)
+        for area, R in ((a0, 0.006), (a1, 0.02)):
+            self.assertLess(area, 0.5 * math.pi * (R + 1.7 * r) ** 2)
+            self.assertGreater(area, 0.5 * math.pi * (R - 1.2 * r) ** 2)
+        # a packing without a hole at the mouth has no cavity (the interstices stay closed)
+        self.assertEqual(fracture.cavity_area(gx, gy, np.full(len(gx), r), box, 0.1, 0.03,
+                                              0.005, 0.05), 0.0)
+        self.assertEqual(fracture.mechanism_of(0.3), "grain displacement")
+        self.assertEqual(fracture.mechanism_of(0.2), "infiltration")
+        self.assertIsNone(fracture.mechanism_of(None))
 
     def test_direction_and_elongation_of_the_broken_zone(self):
         # points on a line from the mouth (0, 0) at 30 deg: angle 30, elongation infinite

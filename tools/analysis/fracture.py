@@ -11,13 +11,33 @@ wellbore mouth at (x_mouth, y_mouth) on the front face and the wellbore radius r
                offsets from the mouth (second moments): 0 deg along x (the injection axis,
                perpendicular to the least stress sigma3 on the y faces), 90 deg along y;
   elongation   the square root of the ratio of the two principal moments (1: round, large:
-               a linear fracture); None with fewer than 3 particles.
+               a linear fracture); None with fewer than 3 particles;
+  cavity_growth  the growth of the grain-free region open to the wellbore (m^2 in the plane):
+               the pixels (half a grain radius wide) farther than 1.2 grain radii from every
+               grain centre, connected to the wellbore mouth, last dump minus first;
+  opened       the cavity growth over the area of the broken zone (its particles times the
+               area per particle of the packing): how much of the broken zone the fluid has
+               cleared of grains;
+  mechanism    the run's mechanism: "grain displacement" when the fluid cleared more than a
+               quarter of the broken zone (opened > 0.25: the grains were pushed aside, the
+               wellbore expands), "infiltration" when less (bonds broke with the grains left
+               in place, the fluid flowing between them); None without a broken zone.
 
 Usage: fracture.py DIR     (the run folder: atoms.STEP.dump files and log.* with the params)
 """
 import math
 import os
 import sys
+
+import numpy as np
+
+# Share of the broken zone the fluid must clear of grains for the mechanism to count as
+# grain displacement rather than infiltration.
+OPENED_DISPLACEMENT = 0.25
+# A pixel is grain-free when every grain centre is farther than this many radii from it:
+# the interstices of touching grains (1.15 radii from their centres in a triangle, 1.41 in a
+# square) stay closed off, holes of a grain's size are open.
+CAVITY_INFLATE = 1.2
 
 
 def read_dump(path):
@@ -39,6 +59,69 @@ def dumps_of(folder):
     """The folder's atoms.STEP.dump files in step order."""
     files = [f for f in os.listdir(folder) if f.startswith("atoms.") and f.endswith(".dump")]
     return [os.path.join(folder, f) for f in sorted(files, key=lambda f: int(f.split(".")[1]))]
+
+
+def read_positions(path):
+    """(x, y, radius) arrays and the box (xlo, xhi, ylo, yhi) of a custom dump with columns
+    x y radius."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    b = next(i for i, line in enumerate(lines) if line.startswith("ITEM: BOX BOUNDS"))
+    xlo, xhi = (float(v) for v in lines[b + 1].split()[:2])
+    ylo, yhi = (float(v) for v in lines[b + 2].split()[:2])
+    head = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    cols = lines[head].split()[2:]
+    data = np.array([line.split() for line in lines[head + 1:] if line.strip()], dtype=float)
+    if data.size == 0:
+        return np.zeros(0), np.zeros(0), np.zeros(0), (xlo, xhi, ylo, yhi)
+    return (data[:, cols.index("x")], data[:, cols.index("y")], data[:, cols.index("radius")],
+            (xlo, xhi, ylo, yhi))
+
+
+def cavity_area(x, y, r, box, x_mouth, y_mouth, half_width, window):
+    """Area (m^2) of the grain-free region connected to the wellbore mouth: pixels of half the
+    smallest grain radius within `window` of the mouth, free when no grain centre lies within
+    CAVITY_INFLATE radii; the region is grown from the free pixels next to the mouth (on the
+    face x = x_mouth, |y - y_mouth| < half_width) through free pixels (4-neighbours)."""
+    if len(r) == 0:
+        return 0.0
+    h = 0.5 * float(r.min())
+    x0 = max(box[0], x_mouth - window)
+    y0, y1 = max(box[2], y_mouth - window), min(box[3], y_mouth + window)
+    nx, ny = int(math.ceil((x_mouth - x0) / h)), int(math.ceil((y1 - y0) / h))
+    free = np.ones((ny, nx), dtype=bool)
+    reach = CAVITY_INFLATE * r
+    span = int(math.ceil(float(reach.max()) / h)) + 1
+    offs = np.arange(-span, span + 1)
+    ci, cj = np.floor((x - x0) / h).astype(int), np.floor((y - y0) / h).astype(int)
+    for di in offs:
+        for dj in offs:
+            i, j = ci + di, cj + dj
+            ok = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+            px, py = x0 + (i[ok] + 0.5) * h, y0 + (j[ok] + 0.5) * h
+            hit = (px - x[ok]) ** 2 + (py - y[ok]) ** 2 < reach[ok] ** 2
+            free[j[ok][hit], i[ok][hit]] = False
+    yc = y0 + (np.arange(ny) + 0.5) * h
+    region = np.zeros_like(free)
+    region[:, -1] = free[:, -1] & (np.abs(yc - y_mouth) < half_width)
+    while True:
+        grown = region.copy()
+        grown[1:, :] |= region[:-1, :]
+        grown[:-1, :] |= region[1:, :]
+        grown[:, 1:] |= region[:, :-1]
+        grown[:, :-1] |= region[:, 1:]
+        grown &= free
+        if (grown == region).all():
+            break
+        region = grown
+    return float(region.sum()) * h * h
+
+
+def mechanism_of(opened):
+    """The run's mechanism from the share of the broken zone cleared of grains."""
+    if opened is None:
+        return None
+    return "grain displacement" if opened > OPENED_DISPLACEMENT else "infiltration"
 
 
 def broken_particles(first, last):
@@ -83,8 +166,21 @@ def diagnose(folder, x_mouth, y_mouth, radius):
     first, last = read_dump(dumps[0]), read_dump(dumps[-1])
     points = broken_particles(first, last)
     angle, elongation = shape(points, x_mouth, y_mouth)
-    return {"reach": broken_reach(first, last, x_mouth, y_mouth, radius), "count": len(points),
-            "angle": angle, "elongation": elongation, "first": dumps[0], "last": dumps[-1]}
+    reach = broken_reach(first, last, x_mouth, y_mouth, radius)
+    # the cavity within reach of the broken zone (at least four wellbore sizes)
+    window = max(reach + 2.0 * radius, 8.0 * radius) + 0.01
+    areas = []
+    for path in (dumps[0], dumps[-1]):
+        x, y, r, box = read_positions(path)
+        areas.append(cavity_area(x, y, r, box, x_mouth, y_mouth, radius, window))
+    x, y, r, box = read_positions(dumps[0])
+    per_particle = (box[1] - box[0]) * (box[3] - box[2]) / max(len(r), 1)
+    growth = areas[1] - areas[0]
+    opened = growth / (len(points) * per_particle) if points else None
+    return {"reach": reach, "count": len(points), "angle": angle, "elongation": elongation,
+            "cavity_first": areas[0], "cavity_last": areas[1], "cavity_growth": growth,
+            "opened": opened, "mechanism": mechanism_of(opened),
+            "first": dumps[0], "last": dumps[-1]}
 
 
 def mouth_of(log):
@@ -111,9 +207,13 @@ def main(argv=None):
         return 1
     ang = "-" if d["angle"] is None else f"{d['angle']:.3g} deg"
     el = "-" if d["elongation"] is None else f"{d['elongation']:.3g}"
+    op = "-" if d["opened"] is None else f"{d['opened']:.3g}"
     print(f"fracture: {d['count']} particles lost bonds between {os.path.basename(d['first'])} "
           f"and {os.path.basename(d['last'])}; reach {d['reach']:.4g} m from the wellbore wall, "
           f"direction {ang} from x, elongation {el}")
+    print(f"fracture: grain-free cavity at the wellbore {d['cavity_first']:.4g} -> "
+          f"{d['cavity_last']:.4g} m^2 (growth {d['cavity_growth']:.4g} m^2), {op} of the broken "
+          f"zone cleared: mechanism {d['mechanism'] or '-'}")
     return 0
 
 

@@ -344,6 +344,7 @@ def analyse_case(args, c, folder):
            "Pi2": r["Pi2"] if k is not None else None, "tau2": r["tau2"],
            "reach": frac["reach"] if frac else None, "angle": frac["angle"] if frac else None,
            "elongation": frac["elongation"] if frac else None,
+           "mechanism": frac["mechanism"] if frac else None,
            "paper": PAPER.get((c["fluid"], c["U"], c["sigma3"], c["E"]), "-"),
            "logs": logs}
     return row
@@ -368,6 +369,8 @@ def table_rows(rows):
     out = []
     for r in rows:
         regime = r["regime"] or "-"
+        if r["regime"] == "fracture" and r.get("mechanism"):
+            regime += f", {r['mechanism']}"
         if not r["finished"]:
             regime += " (running)"
         k = g(r["k"]) + ("" if r["k_steady"] in (None, True) else " (not steady)")
@@ -388,9 +391,11 @@ def write_table(path_md, path_csv, title, rows, note):
         f.write("\nP_peak ending in '>': no peak within the run (the pressure has not fallen "
                 f"{100 * groups.PEAK_DROP:g} % below its maximum), a lower bound; no P/sigma3, "
                 "1/Pi1 then, and the case is not on the map. broken: bonds broken by the injection, from its start (the wellbore "
-                "opening's are left out). regime: from the run's bonds. reach, dir: the broken "
-                "zone (tools/analysis/fracture.py): its largest distance from the wellbore wall "
-                "and its direction from the x axis (0: along the injection axis). k: measured "
+                "opening's are left out). regime: from the run's bonds, with the mechanism from "
+                "its grains (tools/analysis/fracture.py: grain displacement when the fluid "
+                "cleared more than a quarter of the broken zone of grains, else infiltration). "
+                "reach, dir: the broken zone's largest distance from the wellbore wall and its "
+                "direction from the x axis (0: along the injection axis). k: measured "
                 "on the same sample (inputs/permeability); 1/Pi1 and Pi2 use it, '-' before it "
                 "is measured. paper: what the paper states for the case.\n")
     with open(path_csv, "w", newline="") as f:
