@@ -38,6 +38,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "analysis"))
+from scene_log import run_timings  # noqa: E402
+
 DIAMETER = 0.002    # m
 CELL_DIAMETERS = 3
 
@@ -119,22 +122,19 @@ def run(lmp, nprocs, text, workdir, name):
     if out.returncode != 0:
         sys.exit(f"bench_coupling: {name} failed:\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
     # The last run is the timed one (the first is the warm-up).
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out.stdout)
-    if not loops:
+    runs = run_timings(out.stdout.splitlines())
+    if not runs:
         sys.exit(f"bench_coupling: no loop time in the output of {name}")
-    loop = loops[-1]
-    cpu = re.findall(r"([0-9.]+)% CPU use with", out.stdout)
+    last = runs[-1]
     timing = re.findall(r"(fix cfd/coupling \w+ timing.*\n.*\n)", out.stdout)
-    modify = re.findall(r"^Modify\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
-    builds = re.findall(r"^Neighbor list builds = (\d+)", out.stdout, re.M)
-    pair = re.findall(r"^Pair\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out.stdout, re.M)
-    steps = int(loop[1])
+    steps = last["steps"]
+    modify = last["sections"].get("Modify", (0.0, None))[0]
+    pair = last["sections"].get("Pair", (0.0, None))[0]
     # CPU time of the loop (LAMMPS's "% CPU use" of the timed run times its loop time): on a
     # shared machine the wall time also counts the time other jobs held the cores.
-    cpu_per_step = float(loop[0]) * float(cpu[-1]) / 100 / steps if cpu else float("nan")
-    return (float(loop[0]) / steps, int(loop[2]),
-            timing[-1] if timing else "", float(modify[-1]) / steps if modify else 0.0,
-            int(builds[-1]) if builds else 0, float(pair[-1]) / steps if pair else 0.0, cpu_per_step)
+    cpu_per_step = last["loop"] * last["cpu"] / 100 / steps if last["cpu"] else float("nan")
+    return (last["loop"] / steps, last["atoms"], timing[-1] if timing else "",
+            modify / steps, last["builds"] or 0, pair / steps, cpu_per_step)
 
 
 def main():

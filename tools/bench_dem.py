@@ -23,27 +23,25 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+from scene_log import run_timings  # noqa: E402
+
 STYLES = (("ours", "gran/jkr/bond"), ("lammps", "granular"))
 
 
 def parse_log(path):
     """Loop time, Pair row (avg) and step count of the last run in a LAMMPS log."""
-    loop = pair = steps = atoms = cpu = pair_cpu = None
     with open(path, errors="replace") as f:
-        for line in f:
-            m = re.match(r"([0-9.]+)% CPU use", line)
-            if m:
-                cpu = float(m.group(1))
-            m = re.match(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms", line)
-            if m:
-                loop, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3))
-            elif line.startswith("Pair ") and "|" in line:
-                cols = line.split("|")
-                pair = float(cols[2])
-                # With 'timer full' the row also has the section's %CPU (CPU over wall time).
-                pair_cpu = pair * float(cols[5]) / 100.0 if len(cols) >= 7 else None
-    return {"loop": loop, "pair": pair, "steps": steps, "atoms": atoms, "cpu": cpu,
-            "pair_cpu": pair_cpu, "loop_cpu": loop * cpu / 100.0 if loop and cpu else None}
+        runs = run_timings(f.readlines())
+    if not runs:
+        return {"loop": None, "pair": None, "steps": None, "atoms": None, "cpu": None,
+                "pair_cpu": None, "loop_cpu": None}
+    r = runs[-1]
+    pair, pair_pct = r["sections"].get("Pair", (None, None))
+    # With 'timer full' the row also has the section's %CPU (CPU over wall time).
+    return {"loop": r["loop"], "pair": pair, "steps": r["steps"], "atoms": r["atoms"],
+            "cpu": r["cpu"], "pair_cpu": pair * pair_pct / 100.0 if pair_pct is not None else None,
+            "loop_cpu": r["loop"] * r["cpu"] / 100.0 if r["cpu"] else None}
 
 
 def read_forces(path):

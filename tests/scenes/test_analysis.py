@@ -23,7 +23,7 @@ sys.path.insert(0, ANALYSIS)
 import groups  # noqa: E402
 import permeability  # noqa: E402
 import plot_map  # noqa: E402
-from scene_log import LogError, SceneLog  # noqa: E402
+from scene_log import LogError, SceneLog, run_timings  # noqa: E402
 
 # Two thermo blocks as LAMMPS writes them: compaction (no fluid columns) then injection.
 # The peak (5000 Pa) is in the middle of the second block where v_gdot_inlet = 4.
@@ -88,6 +88,47 @@ def write(tmp, name, text):
     with open(path, "w") as f:
         f.write(text)
     return path
+
+
+TIMINGS = """Loop time of 2.5 on 2 procs for 1000 steps with 500 atoms
+
+80.0% CPU use with 2 MPI tasks x 1 OpenMP threads
+
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 1.0        | 1.2        | 1.4        |   0.0 | 48.00
+Modify  | 0.5        | 0.6        | 0.7        |   0.0 | 24.00
+Other   |            | 0.1        |            |       |  4.00
+
+Neighbor list builds = 12
+Loop time of 4 on 1 procs for 200 steps with 500 atoms
+
+50.0% CPU use with 1 MPI tasks x 1 OpenMP threads
+
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg|  %CPU | %total
+-----------------------------------------------------------------------
+Pair    | 3          | 3          | 3          |   0.0 |  40.0 | 75.00
+Other   |            | 1          |            |       |       | 25.00
+"""
+
+
+class Timings(unittest.TestCase):
+    def test_each_run_summary_with_and_without_timer_full(self):
+        runs = run_timings(TIMINGS.splitlines())
+        self.assertEqual(len(runs), 2)
+        a, b = runs
+        self.assertEqual((a["loop"], a["procs"], a["steps"], a["atoms"], a["cpu"]),
+                         (2.5, 2, 1000, 500, 80.0))
+        self.assertEqual(a["sections"], {"Pair": (1.2, None), "Modify": (0.6, None),
+                                         "Other": (0.1, None)})
+        self.assertEqual(a["builds"], 12)
+        self.assertAlmostEqual(a["loop_cpu"], 2.0, places=12)
+        self.assertEqual(b["sections"]["Pair"], (3.0, 40.0))      # timer full: its %CPU
+        self.assertEqual(b["sections"]["Other"], (1.0, None))
+        self.assertIsNone(b["builds"])
+        self.assertAlmostEqual(b["loop_cpu"], 2.0, places=12)
 
 
 class Formulas(unittest.TestCase):

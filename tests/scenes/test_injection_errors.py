@@ -52,7 +52,7 @@ class BadValues(unittest.TestCase):
                 r = run(pairs, tmp)
                 self.assertNotEqual(r.returncode, 0, f"{name} {value} was accepted")
                 text = r.stdout + r.stderr
-                self.assertIn(f"ERROR: in.injection: ", text)
+                self.assertIn("ERROR: in.injection: ", text)
                 self.assertIn(name, text)
                 self.assertIn(accepted, text)
                 self.assertNotIn("Created orthogonal box", text, "work started before the check")

@@ -115,6 +115,46 @@ def parse_columns(lines):
     return columns
 
 
+def run_timings(lines):
+    """The timing summary LAMMPS prints after each run, one dict per run in order:
+      loop, procs, steps, atoms   from "Loop time of L on P procs for S steps with A atoms";
+      cpu                         the "% CPU use" that follows (None if absent);
+      sections                    {name: (avg time in s, %CPU or None)} of the task timing
+                                  breakdown (Pair, Neigh, Comm, Output, Modify, Other; %CPU
+                                  only with `timer full`);
+      builds                      "Neighbor list builds" (None if absent);
+      loop_cpu                    loop * cpu / 100 (CPU seconds; loop when cpu is absent).
+    The one reader of these lines for the benchmarks and the studies."""
+    runs, header = [], None
+    for line in lines:
+        if line.startswith("Loop time of "):
+            w = line.split()
+            runs.append({"loop": float(w[3]), "procs": int(w[5]), "steps": int(w[8]),
+                         "atoms": int(w[11]), "cpu": None, "sections": {}, "builds": None})
+            header = None
+            continue
+        if not runs:
+            continue
+        run = runs[-1]
+        if "% CPU use" in line and run["cpu"] is None:
+            run["cpu"] = float(line.split("%")[0])
+        elif line.startswith("Section |"):
+            header = [c.strip() for c in line.split("|")]
+        elif header and "|" in line and not line.startswith("-"):
+            cols = [c.strip() for c in line.split("|")]
+            if len(cols) == len(header) and cols[0]:
+                avg = float(cols[header.index("avg time")])
+                pct = float(cols[header.index("%CPU")]) if "%CPU" in header and cols[
+                    header.index("%CPU")] else None
+                run["sections"][cols[0]] = (avg, pct)
+        elif line.startswith("Neighbor list builds ="):
+            run["builds"] = int(line.split("=")[1])
+            header = None
+    for run in runs:
+        run["loop_cpu"] = run["loop"] * (run["cpu"] if run["cpu"] else 100.0) / 100.0
+    return runs
+
+
 class SceneLog:
     """Thermo columns, parameters and result lines of one run."""
 

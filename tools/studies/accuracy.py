@@ -48,7 +48,7 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 import fracture  # noqa: E402
 import groups  # noqa: E402
-from scene_log import SceneLog  # noqa: E402
+from scene_log import SceneLog, run_timings  # noqa: E402
 
 # The paper's settings (the scene's defaults): the baseline of every knob.
 BASELINE = {"dt": 1e-5, "interval": 1e-4, "cell": 0.006, "tol": 1e-8, "mtol": 1e-10,
@@ -159,17 +159,11 @@ def cheapest_within(rows, target):
 def loop_cpu(path):
     """CPU seconds of the last run of a LAMMPS log (loop time x CPU use), its wall time and
     its DEM steps."""
-    loop = cpu = steps = None
     with open(path, errors="replace") as f:
-        for line in f:
-            if line.startswith("Loop time of "):
-                w = line.split()
-                loop, steps = float(w[3]), int(w[8])
-            elif "% CPU use" in line:
-                cpu = float(line.split("%")[0])
-    if loop is None:
+        runs = run_timings(f.readlines())
+    if not runs:
         return None, None, None
-    return loop * (cpu if cpu else 100.0) / 100.0, loop, steps
+    return runs[-1]["loop_cpu"], runs[-1]["loop"], runs[-1]["steps"]
 
 
 def complete(log_path):
