@@ -57,6 +57,15 @@ class BadValues(unittest.TestCase):
                 self.assertIn(accepted, text)
                 self.assertNotIn("Created orthogonal box", text, "work started before the check")
 
+    def test_bad_settle_to_rest_value_is_refused(self):
+        # a zero check interval of the settle-to-rest loop (in.rest) looped for ever once
+        with tempfile.TemporaryDirectory() as tmp:
+            r = run([("scale", "0.15"), ("n_compact", "100"), ("rest_chunk", "0"),
+                     ("stage", "prepare")], tmp)
+            self.assertNotEqual(r.returncode, 0)
+            with open(os.path.join(tmp, "log.lammps")) as f:
+                self.assertIn("ERROR: in.rest: rest_chunk must be >= 1", f.read())
+
     def test_good_values_pass_the_checks(self):
         # an unknown stage, checked after the values, stops the run before any work
         good = [("t_inject", "2"), ("t_ramp", "0.1"), ("stop_drop", "0.1"), ("stop_hold", "0.5"),
