@@ -12,12 +12,15 @@ agrees with the analysis, which reads the thermo rows); the injection broke bond
 before the run stopped; the last pressure lies at least 10 % below the peak; broken bonds
 never decrease.
 
-Usage: test_injection_peak.py LMP_CFDDEM [-var NAME VALUE ...]   (extra pairs: mutation checks)
+Usage: test_injection_peak.py LMP_CFDDEM [-var NAME VALUE ...]   (extra pairs for variables the
+test does not set itself: mutation checks)
+(unittest options after the pairs)
 """
 import os
 import subprocess
 import sys
 import tempfile
+import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
@@ -25,57 +28,67 @@ sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 import groups  # noqa: E402
 from scene_log import SceneLog  # noqa: E402
 
-FAILURES = []
 T_INJECT = 1.0
+LMP, EXTRA = None, []
 
 
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        FAILURES.append(what)
-    return cond
-
-
-def main():
-    lmp, extra = sys.argv[1], sys.argv[2:]
-    inputdir = os.path.join(ROOT, "inputs", "injection")
-    with tempfile.TemporaryDirectory() as tmp:
+class InjectionPeak(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        inputdir = os.path.join(ROOT, "inputs", "injection")
+        cls.tmp = tempfile.TemporaryDirectory()
+        tmp = cls.tmp.name
         log_path = os.path.join(tmp, "log.lammps")
-        cmd = [lmp, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
+        cmd = [LMP, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
                "-var", "out", tmp, "-log", log_path, "-screen", "none",
                "-var", "scale", "0.15", "-var", "U", "0.07", "-var", "t_inject", str(T_INJECT),
                "-var", "stop_drop", "0.1", "-var", "stop_hold", "0.03",
-               "-var", "dump_every", "1000000000"] + extra
+               "-var", "dump_every", "1000000000"] + EXTRA
         proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=900)
-        if not check(proc.returncode == 0, f"lmp_cfddem exit status 0 (got {proc.returncode})"):
-            print(proc.stdout[-2000:], proc.stderr[-2000:])
-            return 1
-        log = SceneLog(log_path)
-        stopped = log.param("stopped_at")
-        check(stopped is not None and stopped < 0.9 * T_INJECT,
-              f"the stop criterion ended the injection before t_inject {T_INJECT} s (at {stopped} s)")
-        r = groups.analyse(log)
-        check(r["peak_confirmed"], f"a confirmed peak: P_peak {r['P_peak']:.1f} Pa at {r['t_peak']:.4g} s, "
-              f"5 % below it by {r['t_confirmed']} s")
-        spike = r["startup"]
-        check(spike is not None and spike[0] > r["P_peak"],
-              f"the step start's spike ({spike}) is reported apart and is larger than the peak")
-        printed = log.result("P_peak")
-        check(abs(printed / r["P_peak"] - 1) < 2e-3,
-              f"the scene's printed P_peak {printed:.1f} Pa leaves the spike out and agrees with the "
-              f"analysis {r['P_peak']:.1f} Pa within 0.2 %")
-        broken = r.get("bonds_broken", 0)
-        check(broken >= 1, f"the injection broke bonds ({broken})")
-        tb = r["t_first_break"]
-        check(tb is not None and tb < stopped,
-              f"the first bond broke before the run stopped (at {tb} s after the start)")
-        p = [v for v in log.column("v_p_inlet")]
-        check(p[-1] <= 0.9 * r["P_peak"], f"the last pressure {p[-1]:.1f} Pa lies 10 % below the peak")
-        b = [v for v in log.column("v_bonds_broken") if v == v]
-        check(all(b2 >= b1 for b1, b2 in zip(b, b[1:])), "broken bonds never decrease")
-    print(f"{len(FAILURES)} failure(s)")
-    return 1 if FAILURES else 0
+        if proc.returncode != 0:
+            raise AssertionError(f"lmp_cfddem exit status {proc.returncode}:\n"
+                                 f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+        cls.log = SceneLog(log_path)
+        cls.r = groups.analyse(cls.log)
+        cls.stopped = cls.log.param("stopped_at")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_the_stop_criterion_ended_the_injection_early(self):
+        self.assertIsNotNone(self.stopped)
+        self.assertLess(self.stopped, 0.9 * T_INJECT)
+
+    def test_a_confirmed_peak_apart_from_the_larger_startup_spike(self):
+        r = self.r
+        self.assertTrue(r["peak_confirmed"], f"P_peak {r['P_peak']:.1f} Pa at {r['t_peak']:.4g} s")
+        self.assertIsNotNone(r["startup"])
+        self.assertGreater(r["startup"][0], r["P_peak"])
+
+    def test_printed_peak_leaves_the_spike_out(self):
+        printed = self.log.result("P_peak")
+        self.assertLess(abs(printed / self.r["P_peak"] - 1), 2e-3,
+                        f"printed {printed:.1f} Pa, analysis {self.r['P_peak']:.1f} Pa")
+
+    def test_bonds_broke_before_the_stop_and_never_heal(self):
+        self.assertGreaterEqual(self.r.get("bonds_broken", 0), 1)
+        tb = self.r["t_first_break"]
+        self.assertIsNotNone(tb)
+        self.assertLess(tb, self.stopped)
+        b = [v for v in self.log.column("v_bonds_broken") if v == v]
+        self.assertTrue(all(b2 >= b1 for b1, b2 in zip(b, b[1:])))
+
+    def test_the_last_pressure_lies_10_percent_below_the_peak(self):
+        p = self.log.column("v_p_inlet")
+        self.assertLessEqual(p[-1], 0.9 * self.r["P_peak"])
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    LMP = os.path.abspath(sys.argv.pop(1))
+    while len(sys.argv) > 3 and sys.argv[1] == "-var":
+        EXTRA += sys.argv[1:4]
+        del sys.argv[1:4]
+    unittest.main()
