@@ -59,6 +59,22 @@ class Settings(unittest.TestCase):
             # the flow time L/U scales the same way as T
             self.assertAlmostEqual(T / 90.0, (0.25 / U) / (1.0 / 5e-4), delta=1e-12)
 
+    def test_paper_scale_groups_of_a_similar_scene(self):
+        # P_peak 4000 Pa, guar K 11, n 0.41, k 1e-8, phi_i 0.55 at the paper's U 5e-4, l 0.05,
+        # b 0.002, sigma3 1000, E 1e6, written out here
+        c = study.case("guar", 5e-4, 1000, 1e6)
+        r = {"K": 11.0, "n": 0.41, "phi_i": 0.55, "P_peak": 4000.0, "peak_confirmed": True}
+        g = study.paper_scale_groups(r, c, 1e-8)
+        Q = 5e-4 * 0.05 * 0.002
+        scale = ((1e-8) ** 1.5 / Q) ** 0.41
+        self.assertAlmostEqual(g["inv_Pi1"], 1.0 / (4000.0 / 11.0 * scale), delta=1e-12)
+        self.assertAlmostEqual(g["Pi2"], 1000.0 / 11.0 * scale, delta=1e-12)
+        gdot = 0.78 * 5e-4 / math.sqrt(1e-8 * 0.45)
+        mu = 11.0 * gdot ** (0.41 - 1.0)
+        self.assertAlmostEqual(g["tau2"], mu * 0.55 * 5e-4 / (0.05 * 1e6), delta=1e-20)
+        r["peak_confirmed"] = False
+        self.assertIsNone(study.paper_scale_groups(r, c, 1e-8)["inv_Pi1"])
+
     def test_injection_job_carries_the_case(self):
         args = Args()
         c = study.case("guar", 1.4e-3, 1000, 1e6)

@@ -35,8 +35,10 @@ every 10.
 
 --similar raises U at a reduced scale s to keep the inlet pressure of radial power-law flow,
 which grows as L U^n: U_s = U s^(-1/n), and shortens the duration with the flow's time scale
-L/U: T_s = T s^(1 + 1/n). It keeps P (and P/sigma3) but not the grain-scale groups (the
-grains keep their size), so it is an approximation whose quality docs/results.md shows.
+L/U: T_s = T s^(1 + 1/n). It keeps P (and P/sigma3) but not the grain-scale load (the grains
+keep their size), so it is an approximation whose quality docs/results.md shows. The table
+and map then give 1/Pi1, Pi2 and tau2 of the paper-scale case the scene stands for (its
+P_peak, sigma3 and k with the paper's U and wellbore size).
 
 Outputs in --out: one folder per case (scale_<s>_<accuracy>[_similar]/<case>/) and per
 permeability sample; <study>.md and <study>.csv (the table), <study>_pressure.png (the
@@ -347,7 +349,32 @@ def analyse_case(args, c, folder):
            "mechanism": frac["mechanism"] if frac else None,
            "paper": PAPER.get((c["fluid"], c["U"], c["sigma3"], c["E"]), "-"),
            "logs": logs}
+    if args.similar and args.scale != 1 and k is not None:
+        row.update(paper_scale_groups(r, c, k))
     return row
+
+
+# The paper's cell: wellbore size l (m) and gap b (m) at scale 1.
+PAPER_L, PAPER_B = 0.05, 0.002
+
+
+def paper_scale_groups(r, c, k):
+    """The groups of the paper-scale case that a similar reduced scene stands for: the
+    reduced scene keeps P_peak and sigma3 (and the packing, so k), while Q = U l b and tau2 =
+    mu phi_i U/(l E) take the paper's U and l. mu is the power law at the Christopher-Middleman
+    shear rate 0.78 U/sqrt(k (1 - phi_i)) of the paper's U (an estimate: the reduced scene's
+    own inlet shear rate belongs to its raised speed). Keys inv_Pi1, Pi2, tau2 (replacing the
+    reduced scene's own) and groups_at ("paper scale")."""
+    Q = groups.flow_rate(c["U"], PAPER_L, PAPER_B)
+    K, n, phi_i = r["K"], r["n"], r["phi_i"]
+    gdot = 0.78 * c["U"] / math.sqrt(k * (1.0 - phi_i))
+    mu = groups.powerlaw_viscosity(K, n, gdot)
+    out = {"Pi2": groups.pi_group(c["sigma3"], K, n, k, Q),
+           "tau2": groups.tau2(mu, phi_i, c["U"], PAPER_L, c["E"]), "groups_at": "paper scale",
+           "inv_Pi1": None}
+    if r["peak_confirmed"]:
+        out["inv_Pi1"] = 1.0 / groups.pi_group(r["P_peak"], K, n, k, Q)
+    return out
 
 
 def g(v, fmt=".4g"):
@@ -390,14 +417,17 @@ def write_table(path_md, path_csv, title, rows, note):
             f.write("| " + " | ".join(line) + " |\n")
         f.write("\nP_peak ending in '>': no peak within the run (the pressure has not fallen "
                 f"{100 * groups.PEAK_DROP:g} % below its maximum), a lower bound; no P/sigma3, "
-                "1/Pi1 then, and the case is not on the map. broken: bonds broken by the injection, from its start (the wellbore "
-                "opening's are left out). regime: from the run's bonds, with the mechanism from "
+                "1/Pi1 then, and the case is not on the map. broken: bonds broken by the "
+                "injection, from its start (the wellbore opening's are left out). regime: from the run's bonds, with the mechanism from "
                 "its grains (tools/analysis/fracture.py: grain displacement when the fluid "
                 "cleared more than a quarter of the broken zone of grains, else infiltration). "
                 "reach, dir: the broken zone's largest distance from the wellbore wall and its "
                 "direction from the x axis (0: along the injection axis). k: measured "
                 "on the same sample (inputs/permeability); 1/Pi1 and Pi2 use it, '-' before it "
-                "is measured. paper: what the paper states for the case.\n")
+                "is measured. With --similar, 1/Pi1, Pi2 and tau2 are those of the paper-scale "
+                "case the scene stands for (its P_peak, sigma3 and k with the paper's U and "
+                "wellbore; mu at the Christopher-Middleman shear rate of the paper's U). paper: "
+                "what the paper states for the case.\n")
     with open(path_csv, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
@@ -594,7 +624,8 @@ def main(argv=None):
             + " ".join(sys.argv[1:] if argv is None else argv) + "`.")
     write_table(stem + ".md", stem + ".csv", title, rows, note)
     plot_pressure(stem + "_pressure.png", title, rows)
-    plot_map(stem + "_map.png", title, rows)
+    plot_map(stem + "_map.png", title + (" (groups at the paper's scale)" if args.similar else ""),
+             rows)
     with open(stem + ".md") as f:
         print(f.read())
     print(f"study: wrote {stem}.md, .csv, _pressure.png, _map.png")
