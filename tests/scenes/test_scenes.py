@@ -7,7 +7,7 @@ constant (no bond forms or heals during the injection, every bond lost is counte
 broken); the permeability matches the Di Felice closed form; the injection pressure lies
 in the band a finer fluid grid of the same scene gives.
 
-Usage: test_scenes.py LMP_CFDDEM [injection|permeability]
+Usage: test_scenes.py LMP_CFDDEM [injection|permeability ...] [unittest options]
 Reduced sizes (scale 0.15, about 1000 particles, 15 x 7 fluid cells); each well under
 a minute on 2 cores.
 """
@@ -16,6 +16,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
@@ -24,23 +25,17 @@ import groups  # noqa: E402
 import permeability  # noqa: E402
 from scene_log import SceneLog  # noqa: E402
 
-FAILURES = []
+LMP = None
 
 
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        FAILURES.append(what)
-
-
-def run(lmp, scene, tmp, extra, log_name="log.lammps"):
+def run(scene, tmp, extra, log_name="log.lammps"):
     inputdir = os.path.join(ROOT, "inputs", scene)
-    cmd = [lmp, "-in", os.path.join(inputdir, "in." + scene), "-var", "inputdir", inputdir,
+    cmd = [LMP, "-in", os.path.join(inputdir, "in." + scene), "-var", "inputdir", inputdir,
            "-var", "out", tmp, "-log", os.path.join(tmp, log_name)] + extra
     proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=600)
-    check(proc.returncode == 0, f"{scene}: lmp_cfddem exit status 0 (got {proc.returncode})")
     if proc.returncode:
-        print("\n".join((proc.stdout + proc.stderr).splitlines()[-15:]))
+        raise AssertionError(f"{scene}: lmp_cfddem exit status {proc.returncode}:\n"
+                             + "\n".join((proc.stdout + proc.stderr).splitlines()[-15:]))
     return SceneLog(os.path.join(tmp, log_name))
 
 
@@ -53,76 +48,19 @@ def fluid_rows(log, cols):
     return len(rows)
 
 
-def flows_balance(log, scene, rel=1e-6):
-    """Outlet flow = inlet flow on every row (thermo prints 8 digits: 1e-6 relative)."""
+def worst_flow_imbalance(log):
+    """Largest |outlet - inlet flow| over the rows, relative to the largest inlet flow."""
     qi, qo = log.columns["v_q_inlet"], log.columns["v_q_outlet"]
-    worst = max(abs(b - a) for a, b in zip(qi, qo)) / max(abs(a) for a in qi)
-    check(worst <= rel, f"{scene}: outlet flow = inlet flow on every row (worst {worst:.2g}, "
-                        f"{len(qi)} rows)")
+    return max(abs(b - a) for a, b in zip(qi, qo)) / max(abs(a) for a in qi)
 
 
 def all_finite(log, names):
     return all(math.isfinite(v) for name in names for v in log.columns.get(name, [float("nan")]))
 
 
-def injection(lmp):
-    U, scale, sigma3 = 3e-3, 0.15, 1000.0
-    with tempfile.TemporaryDirectory() as tmp:
-        log = run(lmp, "injection", tmp,
-                  ["-var", "scale", str(scale), "-var", "n_compact", "8000",
-                   "-var", "U", str(U), "-var", "t_inject", "0.2", "-var", "fluid", "guar"])
-        cols = ["v_p_inlet", "v_q_inlet", "v_q_outlet", "v_mu_max", "v_alpha_min",
-                "v_bonds_intact", "v_bonds_broken"]
-        check(all(c in log.columns for c in cols), "injection: thermo has the fluid and bond columns")
-        if FAILURES:
-            return
-        # The sample comes to rest before bonding and again around the opened wellbore
-        # (in.rest): a bed whose servo walls still move pumps fluid in or out of the cell.
-        with open(log.path, errors="replace") as f:
-            text = f.read()
-        for stage in ("settle", "relax"):
-            check(f"cfddem: rest {stage} after" in text and f"WARNING: {stage}: not at rest" not in text,
-                  f"injection: the sample is at rest after the {stage} stage")
-        nrows = fluid_rows(log, cols + ["Time"])
-        check(nrows > 10, f"injection: {nrows} thermo rows of injection")
-        check(all_finite(log, cols), "injection: every thermo value finite")
-        Q = U * 0.05 * scale * 0.002
-        q = log.columns["v_q_inlet"][1:]
-        check(all(abs(v - Q) <= 1e-6 * Q for v in q), f"injection: inlet flow = U l b = {Q:.4g} m^3/s")
-        flows_balance(log, "injection")
-        p = log.columns["v_p_inlet"]
-        check(max(abs(v) for v in p) < 1e3 * sigma3, "injection: |p_inlet| < 1000 sigma3")
-        # Fluid pushed into a bed with p = 0 outlets: the mean inlet pressure is positive
-        # (it is on a frozen bed); sign flips mean the coupling oscillates.
-        negative = sum(1 for v in p[1:] if v < 0) / max(1, len(p) - 1)
-        check(negative <= 0.05, f"injection: p_inlet >= 0 on 95 % of the rows ({100 * negative:.0f} % negative)")
-        alpha = log.columns["v_alpha_min"]
-        check(all(0 < a <= 1 for a in alpha), "injection: void fraction in (0, 1]")
-        intact, broken = log.columns["v_bonds_intact"], log.columns["v_bonds_broken"]
-        total = [a + b for a, b in zip(intact, broken)]
-        check(total[0] > 0 and all(t == total[0] for t in total),
-              f"injection: intact + broken bonds constant ({int(total[0])} -> {int(total[-1])}): "
-              "none forms or heals during the injection, every one lost is counted broken")
-        check(all(b >= a for a, b in zip(broken, broken[1:])),
-              f"injection: broken bonds never decrease ({int(broken[0])} -> {int(broken[-1])})")
-        check(broken[0] == 0 and total[0] == log.param("bonds_at_start"),
-              f"injection: the broken count starts at 0 with the injection "
-              f"({int(log.param('bonds_broken_opening'))} broken before it, while the wellbore "
-              f"opened, reported apart)")
-        r = groups.analyse(log)
-        check(all(math.isfinite(r[k]) and r[k] > 0 for k in ("P_peak", "Pi2", "tau2")),
-              "injection: groups.py gives finite positive P_peak (or maximum), Pi2, tau2")
-        check((r["Pi1"] is not None) == r["peak_confirmed"]
-              and (r["Pi1"] is None or (math.isfinite(r["Pi1"]) and r["Pi1"] > 0)),
-              "injection: Pi1 finite and positive with a peak within the run, absent without")
-        print(groups.report(r))
-        check(os.path.exists(os.path.join(tmp, "bonded.restart")), "injection: bonded sample restart written")
-        check(os.path.exists(os.path.join(tmp, "fluid.pvd")), "injection: fluid VTK series index written")
-        if os.path.exists(os.path.join(tmp, "bonded.restart")):
-            finer_grid_band(lmp, tmp, log, ["-var", "U", str(U), "-var", "scale", str(scale),
-                                            "-var", "fluid", "guar"])
-
-
+U, SCALE, SIGMA3 = 3e-3, 0.15, 1000.0
+COLS = ["v_p_inlet", "v_q_inlet", "v_q_outlet", "v_mu_max", "v_alpha_min", "v_bonds_intact",
+        "v_bonds_broken"]
 # The same bonded sample injected on a finer fluid grid (cells 4.5 mm instead of 6 mm) for
 # 0.1 s. The inlet pressure is not grid-converged at this size (the wellbore mouth spans
 # about one cell, and the pressure near a line source grows as the cells shrink); measured
@@ -133,23 +71,101 @@ def injection(lmp):
 BAND = (0.75, 1.0)
 
 
-def finer_grid_band(lmp, tmp, log, extra_inject):
-    failures = len(FAILURES)
-    fine = run(lmp, "injection", tmp, ["-var", "stage", "inject", "-var", "sample",
-                                       os.path.join(tmp, "bonded.restart"), "-var", "t_inject", "0.1",
-                                       "-var", "cell", "0.0045"] + extra_inject,
-               log_name="log.fine")
-    if len(FAILURES) > failures:
-        return
-    fluid_rows(fine, ["v_q_inlet", "v_q_outlet", "v_p_inlet", "Time"])
-    flows_balance(fine, "injection, finer grid")
-    coarse = dict(zip((round(t, 6) for t in log.time()), log.columns["v_p_inlet"]))
-    ratios = [coarse[round(t, 6)] / p for t, p in zip(fine.time(), fine.columns["v_p_inlet"])
-              if t >= 0.03 and round(t, 6) in coarse]
-    check(len(ratios) > 20 and all(BAND[0] <= x <= BAND[1] for x in ratios),
-          f"injection: p_inlet (6 mm cells) / p_inlet (4.5 mm cells) in {BAND} from t = 0.03 s "
-          f"on ({min(ratios, default=float('nan')):.3f}..{max(ratios, default=float('nan')):.3f}, "
-          f"{len(ratios)} rows)")
+
+
+class Injection(unittest.TestCase):
+    """The reduced injection scene (guar, U 3e-3 m/s, 0.2 s) and the same bonded sample on a
+    finer fluid grid for 0.1 s."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        tmp = cls.tmp.name
+        extra = ["-var", "U", str(U), "-var", "scale", str(SCALE), "-var", "fluid", "guar"]
+        cls.log = run("injection", tmp, extra + ["-var", "n_compact", "8000",
+                                                 "-var", "t_inject", "0.2"])
+        with open(cls.log.path, errors="replace") as f:
+            cls.text = f.read()
+        cls.has_columns = all(c in cls.log.columns for c in COLS)
+        if cls.has_columns:
+            cls.nrows = fluid_rows(cls.log, COLS + ["Time"])
+            cls.r = groups.analyse(cls.log)
+            print(groups.report(cls.r))
+        cls.files = {f: os.path.exists(os.path.join(tmp, f)) for f in ("bonded.restart", "fluid.pvd")}
+        cls.fine = None
+        if cls.files["bonded.restart"]:
+            cls.fine = run("injection", tmp, ["-var", "stage", "inject", "-var", "sample",
+                                              os.path.join(tmp, "bonded.restart"),
+                                              "-var", "t_inject", "0.1", "-var", "cell", "0.0045"]
+                           + extra, log_name="log.fine")
+            fluid_rows(cls.fine, ["v_q_inlet", "v_q_outlet", "v_p_inlet", "Time"])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertTrue(self.has_columns, "thermo has the fluid and bond columns")
+
+    def test_sample_at_rest_before_bonding_and_after_opening(self):
+        # a bed whose servo walls still move pumps fluid in or out of the cell (in.rest)
+        for stage in ("settle", "relax"):
+            self.assertIn(f"cfddem: rest {stage} after", self.text)
+            self.assertNotIn(f"WARNING: {stage}: not at rest", self.text)
+
+    def test_rows_finite_and_bounded(self):
+        self.assertGreater(self.nrows, 10)
+        self.assertTrue(all_finite(self.log, COLS))
+        p = self.log.columns["v_p_inlet"]
+        self.assertLess(max(abs(v) for v in p), 1e3 * SIGMA3)
+        alpha = self.log.columns["v_alpha_min"]
+        self.assertTrue(all(0 < a <= 1 for a in alpha), "void fraction in (0, 1]")
+
+    def test_inlet_flow_is_U_l_b_and_the_outlets_take_it_all(self):
+        Q = U * 0.05 * SCALE * 0.002
+        self.assertTrue(all(abs(v - Q) <= 1e-6 * Q for v in self.log.columns["v_q_inlet"][1:]))
+        # no particle leaves the box: the fluid volume is conserved (8 printed digits)
+        self.assertLessEqual(worst_flow_imbalance(self.log), 1e-6)
+
+    def test_inlet_pressure_positive(self):
+        # fluid pushed into a bed with p = 0 outlets: sign flips mean the coupling oscillates
+        p = self.log.columns["v_p_inlet"]
+        negative = sum(1 for v in p[1:] if v < 0) / max(1, len(p) - 1)
+        self.assertLessEqual(negative, 0.05, f"{100 * negative:.0f} % of the rows negative")
+
+    def test_bonds_never_form_heal_or_go_uncounted(self):
+        intact, broken = self.log.columns["v_bonds_intact"], self.log.columns["v_bonds_broken"]
+        total = [a + b for a, b in zip(intact, broken)]
+        self.assertGreater(total[0], 0)
+        self.assertTrue(all(t == total[0] for t in total), "intact + broken constant")
+        self.assertTrue(all(b >= a for a, b in zip(broken, broken[1:])), "broken never decreases")
+        # counted from the injection's start; those broken while the wellbore opened apart
+        self.assertEqual(broken[0], 0)
+        self.assertEqual(total[0], self.log.param("bonds_at_start"))
+
+    def test_groups_finite_and_pi1_only_with_a_peak(self):
+        r = self.r
+        for key in ("P_peak", "Pi2", "tau2"):
+            self.assertTrue(math.isfinite(r[key]) and r[key] > 0, key)
+        self.assertEqual(r["Pi1"] is not None, r["peak_confirmed"])
+        if r["Pi1"] is not None:
+            self.assertTrue(math.isfinite(r["Pi1"]) and r["Pi1"] > 0)
+
+    def test_outputs_written(self):
+        self.assertTrue(self.files["bonded.restart"], "bonded sample restart")
+        self.assertTrue(self.files["fluid.pvd"], "fluid VTK series index")
+
+    def test_finer_grid_pressure_in_band(self):
+        self.assertIsNotNone(self.fine)
+        self.assertLessEqual(worst_flow_imbalance(self.fine), 1e-6)
+        coarse = dict(zip((round(t, 6) for t in self.log.time()), self.log.columns["v_p_inlet"]))
+        ratios = [coarse[round(t, 6)] / p for t, p in zip(self.fine.time(),
+                                                          self.fine.columns["v_p_inlet"])
+                  if t >= 0.03 and round(t, 6) in coarse]
+        self.assertGreater(len(ratios), 20)
+        self.assertTrue(all(BAND[0] <= x <= BAND[1] for x in ratios),
+                        f"p_inlet (6 mm) / p_inlet (4.5 mm) from t = 0.03 s: "
+                        f"{min(ratios):.3f}..{max(ratios):.3f}, band {BAND}")
 
 
 def difelice_permeability(alpha, d=0.002, mu=1e-3, rho=1000.0, U=1e-3):
@@ -165,40 +181,41 @@ def difelice_permeability(alpha, d=0.002, mu=1e-3, rho=1000.0, U=1e-3):
     return mu * alpha ** 2 / (n_p * beta)
 
 
-def permeability_scene(lmp):
-    with tempfile.TemporaryDirectory() as tmp:
-        log = run(lmp, "permeability", tmp,
-                  ["-var", "scale", "0.15", "-var", "n_compact", "8000", "-var", "n_settle", "2000",
-                   "-var", "n_fluid", "50"])
-        if FAILURES:
-            return
-        nrows = fluid_rows(log, ["v_q_inlet", "v_q_outlet", "v_p_inlet"])
-        check(nrows > 5, f"permeability: {nrows} thermo rows of the fluid stage")
-        flows_balance(log, "permeability")
-        r = permeability.analyse(log)
-        print(permeability.report(r))
-        check(math.isfinite(r["k"]) and r["k"] > 0, "permeability: k finite and > 0")
-        check(r["steady"], "permeability: inlet pressure steady over the last quarter")
+
+class Permeability(unittest.TestCase):
+    """The permeability scene (water through the frozen bed, scale 0.15)."""
+
+    @classmethod
+    def setUpClass(cls):
+        with tempfile.TemporaryDirectory() as tmp:
+            cls.log = run("permeability", tmp,
+                          ["-var", "scale", "0.15", "-var", "n_compact", "8000",
+                           "-var", "n_settle", "2000", "-var", "n_fluid", "50"])
+        cls.nrows = fluid_rows(cls.log, ["v_q_inlet", "v_q_outlet", "v_p_inlet"])
+        cls.r = permeability.analyse(cls.log)
+        print(permeability.report(cls.r))
+
+    def test_flow_balance_and_steady_state(self):
+        self.assertGreater(self.nrows, 5)
+        self.assertLessEqual(worst_flow_imbalance(self.log), 1e-6)
+        self.assertTrue(self.r["steady"], "inlet pressure steady over the last quarter")
+
+    def test_k_against_the_di_felice_closed_form(self):
+        k = self.r["k"]
+        self.assertTrue(math.isfinite(k) and k > 0)
         # 2 mm spheres at 3D solid fraction about 0.55: Kozeny-Carman gives ~1e-8 m^2 and the
         # paper ~2e-8; a factor 10 either way would mean a broken set-up, not a model choice.
-        check(1e-9 < r["k"] < 2e-7, "permeability: k within a factor 10 of the paper's 2e-8 m^2")
+        self.assertTrue(1e-9 < k < 2e-7, k)
         # The bed's mean void fraction in the closed form; the mapped alpha varies from cell
         # to cell (walls, packing), which the mean does not see: 10 % allowed.
-        k_cf = difelice_permeability(1.0 - log.param("phi"))
-        check(abs(r["k"] / k_cf - 1) < 0.1,
-              f"permeability: k / Di Felice closed form at the mean alpha = {r['k'] / k_cf:.4f} (within 10 %)")
-
-
-def main():
-    lmp = sys.argv[1]
-    which = sys.argv[2:] or ["injection", "permeability"]
-    if "injection" in which:
-        injection(lmp)
-    if "permeability" in which:
-        permeability_scene(lmp)
-    print(f"{len(FAILURES)} failure(s)")
-    return 1 if FAILURES else 0
+        k_cf = difelice_permeability(1.0 - self.log.param("phi"))
+        self.assertLess(abs(k / k_cf - 1), 0.1, f"k / closed form = {k / k_cf:.4f}")
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    LMP = os.path.abspath(sys.argv.pop(1))
+    names = {"injection": "Injection", "permeability": "Permeability"}
+    sys.argv[1:] = [names.get(a, a) for a in sys.argv[1:]]
+    unittest.main()
