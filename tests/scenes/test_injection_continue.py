@@ -21,84 +21,90 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 from scene_log import SceneLog  # noqa: E402
 
-FAILURES = []
+LMP = None
 
 
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        FAILURES.append(what)
-    return cond
-
-
-def run(lmp, out, log, extra):
+def run(out, log, extra, what):
     inputdir = os.path.join(ROOT, "inputs", "injection")
-    cmd = [lmp, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
+    cmd = [LMP, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
            "-var", "out", out, "-log", log, "-screen", "none", "-var", "scale", "0.15",
            "-var", "U", "0.07", "-var", "dump_every", "1000000000"] + extra
     proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
     if proc.returncode:
-        print(proc.stdout[-2000:], proc.stderr[-2000:])
-    return proc.returncode
+        raise AssertionError(f"{what}: lmp_cfddem exit status {proc.returncode}\n"
+                             f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
 
 
-def main():
-    lmp = sys.argv[1]
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = os.environ.get("KEEP_DIR", tmp)
+class Continuation(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmpdir = tempfile.TemporaryDirectory()
+        tmp = os.environ.get("KEEP_DIR", cls.tmpdir.name)
         sample = os.path.join(tmp, "bonded.restart")
-        if not check(run(lmp, tmp, os.path.join(tmp, "log.prep"), ["-var", "stage", "prepare",
-                                                                    "-var", "sample", sample]) == 0,
-                     "the sample is prepared"):
-            return 1
+        run(tmp, os.path.join(tmp, "log.prep"), ["-var", "stage", "prepare", "-var", "sample", sample],
+            "the sample")
         base = ["-var", "stage", "inject", "-var", "sample", sample, "-var", "restart_every", "1000"]
         common = base + ["-var", "t_inject", "0.1"]
         straight = os.path.join(tmp, "straight")
         os.mkdir(straight)
-        check(run(lmp, straight, os.path.join(straight, "log.lammps"), common) == 0, "the straight run")
+        run(straight, os.path.join(straight, "log.lammps"), common, "the straight run")
         # an interrupted run: the same command stopped 400 steps after the restart file of
         # the seventh multiple of 1000 steps (as if killed there; its log has those rows)
-        state = open(os.path.join(straight, "inject.state")).read()
+        with open(os.path.join(straight, "inject.state")) as f:
+            state = f.read()
         step0 = int(float(state.split("variable step0 equal")[1].split()[0]))
         mid = (step0 // 1000 + 7) * 1000    # past the peak (about 0.05 s)
         restart = os.path.join(tmp, f"mid.{mid}.restart")
         cut = os.path.join(tmp, "cut")
         os.mkdir(cut)
-        check(run(lmp, cut, os.path.join(cut, "log.lammps"),
-                  base + ["-var", "t_inject", f"{(mid - step0 + 400) * 1e-5:.6g}"]) == 0,
-              "the interrupted run")
+        run(cut, os.path.join(cut, "log.lammps"),
+            base + ["-var", "t_inject", f"{(mid - step0 + 400) * 1e-5:.6g}"], "the interrupted run")
         newer = max((os.path.join(cut, f) for f in ("inject.a.restart", "inject.b.restart")),
                     key=os.path.getmtime)
         shutil.copy(newer, restart)
-        check(run(lmp, cut, os.path.join(cut, "log.2"),
-                  common + ["-var", "continue", "yes", "-var", "resume", restart]) == 0,
-              "the continued run")
-        a = SceneLog(os.path.join(straight, "log.lammps"))
-        b2 = SceneLog(os.path.join(cut, "log.2"))
-        resumed = b2.param("resumed_at")
-        check(resumed is not None and abs(resumed - (mid - step0) * 1e-5) < 1e-9,
-              f"the continuation resumed at {resumed} s of injection (step {mid})")
-        m = SceneLog(os.path.join(cut, "log.lammps"), os.path.join(cut, "log.2"))
-        sa, sm = a.column("Step"), m.column("Step")
-        check(sa == sm, f"the same steps ({len(sa)} rows straight, {len(sm)} merged)")
-        ta, tm = a.time(), m.time()
-        check(len(ta) == len(tm) and max(abs(x - y) for x, y in zip(ta, tm)) < 1e-12,
-              "the same injection times")
+        run(cut, os.path.join(cut, "log.2"),
+            common + ["-var", "continue", "yes", "-var", "resume", restart], "the continued run")
+        cls.step0, cls.mid = step0, mid
+        cls.a = SceneLog(os.path.join(straight, "log.lammps"))
+        cls.b2 = SceneLog(os.path.join(cut, "log.2"))
+        cls.m = SceneLog(os.path.join(cut, "log.lammps"), os.path.join(cut, "log.2"))
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmpdir.cleanup()
+
+    def test_the_continuation_says_where_it_resumed(self):
+        resumed = self.b2.param("resumed_at")
+        self.assertLess(abs(resumed - (self.mid - self.step0) * 1e-5), 1e-9,
+                        f"resumed at {resumed} s of injection (step {self.mid})")
+
+    def test_merged_logs_have_the_straight_runs_steps_and_times(self):
+        self.assertEqual(self.a.column("Step"), self.m.column("Step"))
+        ta, tm = self.a.time(), self.m.time()
+        self.assertEqual(len(ta), len(tm))
+        self.assertLess(max(abs(x - y) for x, y in zip(ta, tm)), 1e-12)
+
+    def test_pressure_and_bond_counts_follow_the_straight_run(self):
         for col, tol in (("v_p_inlet", 1e-3), ("v_bonds_broken", 0.0), ("v_bonds_intact", 0.0)):
-            va, vm = a.column(col), m.column(col)
+            va, vm = self.a.column(col), self.m.column(col)
+            self.assertEqual(len(va), len(vm), col)
             dev = max((abs(x - y) / max(abs(x), 1.0) for x, y in zip(va, vm) if x == x), default=1.0)
-            check(len(va) == len(vm) and dev <= tol, f"{col} within {tol:g} relative (max {dev:.2g})")
-        pa, pm = a.result("P_max"), b2.result("P_max")
-        check(abs(pa / pm - 1) < 1e-3, f"the running maximum carried: P_max {pm} = {pa} Pa")
-    print(f"{len(FAILURES)} failure(s)")
-    return 1 if FAILURES else 0
+            self.assertLessEqual(dev, tol, f"{col}: max relative deviation {dev:.2g}")
+
+    def test_the_running_maximum_is_carried(self):
+        pa, pm = self.a.result("P_max"), self.b2.result("P_max")
+        self.assertLess(abs(pa / pm - 1), 1e-3, f"P_max {pm} continued, {pa} Pa straight")
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    LMP = os.path.abspath(sys.argv.pop(1))
+    unittest.main()
