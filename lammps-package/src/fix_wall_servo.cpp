@@ -16,7 +16,6 @@
 #include <mpi.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -28,7 +27,10 @@ CFDDEM_FIX_STYLE("wall/servo", FixWallServo,
 namespace {
 
 constexpr const char *kFaces = "xlo, xhi, ylo, yhi, zlo or zhi";
-constexpr double kDefaultVmaxFraction = 0.002;    // of the smallest radius per time step
+// vmax auto: this fraction of the smallest radius per critical time step of the wall contact,
+// a speed of the material (about 1.6 % of its Rayleigh wave speed), not of the time step. At the
+// warned-about time step 0.3 dt_c the wall then steps 0.015 r, below kMaxStepFraction.
+constexpr double kAutoVmaxPerCriticalStep = 0.05;
 // Time step against the Rayleigh-type estimate of the wall contact: warn above this fraction
 // (as pair gran/jkr/bond does for particle contacts), stop above the estimate itself.
 constexpr double kSafeRayleighFraction = 0.3;
@@ -297,16 +299,22 @@ void FixWallServo::init()
 
   // The warnings of init() come once per time step value, not at every run.
   const bool warn_now = update->dt != dt_warned_ && comm->me == 0;
+  dt_contact_ = contact_time_step();
   vmax_used_ = vmax_;
   if (vmax_used_ <= 0.0) {
-    if (!(rmin_ > 0.0))
-      error->all(FLERR, "fix wall/servo: vmax auto needs particles with radius > 0 in the "
-                        "group (or give vmax in m/s)");
-    vmax_used_ = kDefaultVmaxFraction * rmin_ / update->dt;
+    if (!(rmin_ > 0.0) || !(dt_contact_ > 0.0))
+      error->all(FLERR, "fix wall/servo: vmax auto needs particles with radius > 0 and mass > 0 "
+                        "in the group (or give vmax in m/s)");
+    // A speed of the material, the same at every time step: a limit per step (a fraction of r
+    // per dt) made a wall without contacts, or one chasing a yielding sample, arrive later in
+    // physical time at a larger dt, and the sample's history with it.
+    vmax_used_ = kAutoVmaxPerCriticalStep * rmin_ / dt_contact_;
     // Said once per value: a tiny particle in the group slows the wall down to a crawl.
     if (vmax_used_ != vmax_logged_ && comm->me == 0)
-      utils::logmesg(lmp, "fix wall/servo {}: vmax auto = {:.4g} m/s (smallest radius {:.4g} m)\n",
-                     id, vmax_used_, rmin_);
+      utils::logmesg(lmp,
+                     "fix wall/servo {}: vmax auto = {:.4g} m/s ({} x smallest radius {:.4g} m / "
+                     "critical time step {:.4g} s of the wall contact)\n",
+                     id, vmax_used_, kAutoVmaxPerCriticalStep, rmin_, dt_contact_);
     vmax_logged_ = vmax_used_;
   } else if (rmin_ > 0.0 && vmax_used_ * update->dt > kMaxStepFraction * rmin_ && warn_now) {
     error->warning(FLERR,
@@ -316,7 +324,7 @@ void FixWallServo::init()
                    "auto = {:.4g} m/s)",
                    id, vmax_used_, vmax_used_ * update->dt, vmax_used_ * update->dt / rmin_,
                    rmin_, round_down(kMaxStepFraction * rmin_ / update->dt),
-                   kDefaultVmaxFraction * rmin_ / update->dt);
+                   dt_contact_ > 0.0 ? kAutoVmaxPerCriticalStep * rmin_ / dt_contact_ : 0.0);
   }
 
   // Viscoelastic damping: c/m = eta_n0 a; at an overlap of 1 % of the radius, a = 0.1 r.
@@ -400,7 +408,7 @@ void FixWallServo::check_opposite_gap(bool at_setup)
 // material (as for pair gran/jkr/bond), shortened by sqrt(E*_pp / E*) when the wall is
 // stiffer than a particle (E*_pp = E/(2(1 - nu^2)) is the particle-particle modulus and the
 // Hertz stiffness grows with E*).
-void FixWallServo::check_time_step()
+double FixWallServo::contact_time_step()
 {
   const double shear = particle_E_ / (2.0 * (1.0 + particle_nu_));
   const double estar_pp = particle_E_ / (2.0 * (1.0 - particle_nu_ * particle_nu_));
@@ -415,7 +423,13 @@ void FixWallServo::check_time_step()
   }
   double dt_wall = dt_min;
   MPI_Allreduce(&dt_min, &dt_wall, 1, MPI_DOUBLE, MPI_MIN, world);
-  if (dt_wall == std::numeric_limits<double>::max()) return;
+  return dt_wall == std::numeric_limits<double>::max() ? 0.0 : dt_wall;
+}
+
+void FixWallServo::check_time_step()
+{
+  const double dt_wall = dt_contact_;
+  if (!(dt_wall > 0.0)) return;
   const double dt = update->dt, safe = kSafeRayleighFraction * dt_wall;
   const std::string moduli = particle_text_ + (wall_text_.empty() ? "" : " and " + wall_text_);
   if (dt > dt_wall)
@@ -590,8 +604,9 @@ void FixWallServo::compute_wall_forces()
   const double normal = -side_;    // unit normal from the wall into the sample, along axis_
   const double wall_speed = hold_ ? 0.0 : velocity_;    // along the normal
 
-  // force, stiffness, damping, contacts, centres behind the wall, contacts damped past the step
-  double local[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // force, stiffness, damping, contacts, centres behind the wall, contacts damped past the step,
+  // the stiffness-weighted speed of the contacts
+  double local[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double dt = update->dt;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
@@ -612,15 +627,17 @@ void FixWallServo::compute_wall_forces()
     local[3] += 1.0;
     if (gap < 0.0) local[4] += 1.0;
     if (c * dt > rmass[i]) local[5] += 1.0;
+    local[6] += 2.0 * estar_ * a * v[i][axis_] * normal;    // N/s: sum k_i v_i (into the sample)
   }
-  double global[6];
-  MPI_Allreduce(local, global, 6, MPI_DOUBLE, MPI_SUM, world);
+  double global[7];
+  MPI_Allreduce(local, global, 7, MPI_DOUBLE, MPI_SUM, world);
   force_ = global[0];
   stiffness_ = global[1];
   damping_sum_ = global[2];
   ncontact_ = global[3];
   nbehind_ = global[4];
   noverdamped_ = global[5];
+  stiff_speed_ = global[6];
   area_ = current_area();
   stress_ = force_ / area_;
   target_ = current_target();
@@ -637,12 +654,15 @@ void FixWallServo::update_velocity()
   if (gain_ > 0.0)
     speed = gain_ * error_stress;
   else if (stiffness_ > 0.0)
-    // Linearised wall force at the next step: F + k v dt + c (v - v_old), with k the
-    // contact stiffness and c the damping coefficient summed over the wall contacts.
-    // Choosing v so that this removes the fraction alpha of the error keeps the loop gain
-    // below one whatever E, the damping or the number of contacts (c alone, ignored,
-    // drives a period-2 oscillation once c > k dt).
-    speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_) /
+    // Linearised wall force at the next step: F + sum k_i (v - v_i) dt + c (v - v_old), with
+    // k_i the stiffness of contact i, v_i its particle's speed along the normal and c the
+    // damping coefficient summed over the wall contacts. Choosing v so that this removes the
+    // fraction alpha of the error keeps the loop gain below one whatever E, the damping or
+    // the number of contacts (c alone, ignored, drives a period-2 oscillation once c > k dt).
+    // The particles' own motion (sum k_i v_i) matters when the sample moves: without it the
+    // wall trails a sample moving at V by a stress error of about V (k dt + c)/(alpha A), which
+    // grows with dt (11 % of sigma1 at dt 2e-5 s for a bed compacting at 0.17 m/s).
+    speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_ + stiff_speed_ * update->dt) /
         (stiffness_ * update->dt + damping_sum_);
   else
     speed = error_stress > 0.0 ? vmax_used_ : (error_stress < 0.0 ? -vmax_used_ : 0.0);

@@ -85,6 +85,7 @@ class FixWallServo : public Fix {
   double force_;        // N, total normal force on the particles (>= 0)
   double stiffness_;    // N/m, sum of the contact tangent stiffnesses
   double damping_sum_;  // kg/s, sum of the contact damping coefficients
+  double stiff_speed_ = 0.0;    // N/s, sum of k_i v_i over the contacts (v_i along the normal)
   double ncontact_;
   double nbehind_;    // particles of the group whose centre is on the outer side of the wall
   double noverdamped_;    // contacts whose damping coefficient c has c dt > m
@@ -97,7 +98,11 @@ class FixWallServo : public Fix {
   void compute_wall_forces();
   void find_other_walls();
   void check_opposite_gap(bool at_setup);
+  // Critical time step of the wall contact (Rayleigh estimate, smallest particle; 0: no
+  // particle with radius and mass > 0); check_time_step warns or stops against dt_contact_.
+  double contact_time_step();
   void check_time_step();
+  double dt_contact_ = 0.0;    // s
   void check_fixed_gain();
   void check_nothing_behind(bool at_setup);
   void check_damping_step();

@@ -1,6 +1,7 @@
 // fix wall/servo: the Hertz wall force against its closed form, the servo on a packing
 // (settles within 2 % of SIGMA, no growing oscillation for E = 1 MPa and 1000 MPa, stress
-// transmitted to the opposite held wall), restart of the wall state, and 1 vs 2 MPI ranks.
+// transmitted to the opposite held wall), a wall following a moving sample at its target,
+// vmax auto independent of the time step, restart of the wall state, and 1 vs 2 MPI ranks.
 #include "helpers/lammps_runner.h"
 
 #include "atom.h"
@@ -172,6 +173,44 @@ void check_fixed_gain(const FixedGainCase &c)
 
 TEST(FixWallServo, FixedGainFollowsItsLawToTheTarget) { check_fixed_gain({0.0}); }
 TEST(FixWallServo, FixedGainApproachIsCappedAtVmax) { check_fixed_gain({0.05}); }
+
+// A sphere pulled away from the wall by a constant force equal to the target load, starting at
+// 0.05 m/s: a constant-stress wall follows it and it keeps its speed (the wall's stress and speed
+// do not depend on the time step). A servo that took its contacts as being at rest trailed it
+// by a stress error of about V k dt/(alpha A) and so acted as a damper of k dt/alpha on the
+// sample: the sphere stopped within 0.02 s (vx 1e-4, 3e-7, 1e-12 m/s at dt 5e-6, 1e-5, 2e-5 s).
+TEST(FixWallServo, GainAutoFollowsAMovingSample)
+{
+  for (const double dt : {5e-6, 2e-5}) {
+    LammpsInstance lmp;
+    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+                 "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
+                 "create_atoms 1 single 0.003 0.005 0.001\n"
+                 "set atom * diameter 0.002\nset atom * density 2650\n"
+                 "timestep " + std::to_string(dt) + "\n"
+                 "fix w all wall/servo xlo 1000 particle 1e6 0.3 position 0.00209\n"
+                 "fix pull all addforce -0.02 0 0\nfix nve all nve/sphere\n"
+                 "velocity all set 0.05 0 0\n"
+                 "run " + std::to_string(static_cast<int>(std::lround(0.02 / dt))));
+    const double vx = lmp.lmp()->atom->v[lmp.local_index(1)][0];
+    // seen 0.04985 (dt 5e-6), 0.04942 (2e-5)
+    EXPECT_NEAR(vx, 0.05, 0.0015) << "dt " << dt;
+    EXPECT_NEAR(lmp.fix_vector("w", 6), vx, 1e-3 * vx) << "dt " << dt;
+    EXPECT_NEAR(lmp.fix_vector("w", 2), 1000.0, 1.0) << "dt " << dt;
+  }
+}
+
+// vmax auto is a speed of the material: the same at any time step (a wall without contacts
+// approaches at it), 0.05 r / dt_c = 0.1775 m/s for 2 mm grains at 1 MPa (dt_c = 2.818e-4 s).
+TEST(FixWallServo, VmaxAutoDoesNotDependOnTheTimeStep)
+{
+  for (const double dt : {2.5e-6, 1e-5, 5e-5}) {
+    LammpsInstance lmp;
+    lmp.commands(std::string(kTwoParticleBox) + "timestep " + std::to_string(dt) +
+                 "\nfix w all wall/servo ylo 1000 particle 1e6 0.3\nrun 1 post no");
+    EXPECT_NEAR(lmp.fix_vector("w", 6), 0.1775, 1e-4) << "dt " << dt;
+  }
+}
 
 // A one-layer packing of about 240 particles of 2 mm (loose hexagonal lattice, jittered)
 // compressed by servo walls: sigma1 = 2 sigma3 on xlo, sigma3 on ylo and yhi, xhi held fixed.

@@ -158,7 +158,7 @@ TEST(FixWallServoGuards, VmaxSteppingDeepIntoTheParticlesWarns)
                                  " m/s moves the wall by") != std::string::npos;
     EXPECT_EQ(warned, std::string(vmax) == "10") << out;
     if (warned)
-      EXPECT_NE(out.find("(use vmax <= 2 m/s, or vmax auto = 0.2 m/s)"), std::string::npos) << out;
+      EXPECT_NE(out.find("(use vmax <= 2 m/s, or vmax auto = 0.1775 m/s)"), std::string::npos) << out;
   }
 }
 
@@ -187,7 +187,9 @@ TEST(FixWallServoGuards, WallWithNothingInFrontAndIgnoredAlphaWarn)
                           "fixed gain"),
             1)
       << out;
-  EXPECT_NE(out.find("fix wall/servo b: vmax auto = 0.2 m/s (smallest radius 0.001 m)"),
+  // A speed of the material (0.05 r_min/dt_c), whatever the time step.
+  EXPECT_NE(out.find("fix wall/servo b: vmax auto = 0.1775 m/s (0.05 x smallest radius 0.001 m / "
+                     "critical time step 0.0002818 s of the wall contact)"),
             std::string::npos)
       << out;
 }

@@ -8,7 +8,7 @@ volume only), broken bonds never decreasing and intact + broken never increasing
 runs case 2 with `continuity lagged` and requires the sign-change counter to flag it.
 
 Usage: test_hardcases.py LMP_CFDDEM [case ...] [-var NAME VALUE ...]
-(cases: stiff xanthan_rest high_rate alpha_bounds crossing crossing_mpi mutation; default
+(cases: stiff xanthan_rest xanthan_dt high_rate alpha_bounds crossing crossing_mpi mutation; default
 all of these; stiff_long only when named; crossing_mpi runs mpiexec -np 2, from MPIEXEC or PATH). The -var
 pairs go to every run (for manual mutation checks, inputs/hardcases/README.md). About 380
 particles each, a few s per case.
@@ -250,6 +250,43 @@ def xanthan_rest(lmp, extra=(), mutation=False):
                   f" closed form {bound:.4g} Pa (0.3..{SAFETY}x)")
 
 
+# xanthan_dt: one bed (prepared at the input's dt), its fluid stage at two DEM steps with the
+# same coupling interval T, compared at equal fluid times. DT_PAIR holds (dt_fluid, every).
+DT_PAIR = ((5e-6, 20), (2e-5, 5))     # T = 1e-4 s
+DT_FLUID_STEPS = 20                   # 2 ms of fluid time
+DT_TOLERANCE = 0.02                   # relative, second half (seen 0.6 %; 13-47 % with the defect)
+
+
+def xanthan_dt(lmp):
+    """The xanthan bed from rest is converged in the DEM step at a fixed coupling interval:
+    p_inlet at dt 2e-5 s equals dt 5e-6 s within DT_TOLERANCE over the second half of 2 ms.
+    The bed is moving there (its side walls have not reached it yet and it compacts at up to
+    0.2 m/s), so the servo walls' motion sets the pressure: with a wall speed limit per DEM
+    step (vmax auto = 0.002 r/dt) and a servo that ignored its contacts' motion, dt 2e-5 gave
+    13 % less at 1 ms and 47 % less at 2 ms."""
+    runs = {}
+    for dt, every in DT_PAIR:
+        with tempfile.TemporaryDirectory() as tmp:
+            proc, log = run(lmp, "xanthan_rest", tmp, ["-var", "dt_fluid", str(dt), "-var", "every", str(every),
+                                                       "-var", "n_fluid", str(DT_FLUID_STEPS)])
+            cols, par = fluid_rows(log)
+            if not check(proc.returncode == 0 and bool(par), f"xanthan_dt {dt}: run and param line"):
+                print("\n".join((proc.stdout + proc.stderr).splitlines()[-10:]))
+                return
+            check(abs(par["dt"] / dt - 1) < 1e-9 and abs(par["every"] * par["dt"] / 1e-4 - 1) < 1e-9,
+                  f"xanthan_dt {dt}: fluid stage at dt {par['dt']:.3g} s, interval {par['every'] * par['dt']:.3g} s")
+            runs[dt] = {int(float(k)): float(p) for k, p in zip(cols["f_cfd[19]"], cols["f_cfd[1]"])}
+    (fine, _), (coarse, _) = DT_PAIR
+    steps = [k for k in sorted(runs[fine]) if k in runs[coarse] and k > DT_FLUID_STEPS // 2]
+    if not check(len(steps) >= DT_FLUID_STEPS // 2 - 1, f"xanthan_dt: {len(steps)} common fluid steps"):
+        return
+    dev = [(runs[coarse][k] / runs[fine][k] - 1, k) for k in steps]
+    worst, at = max(dev, key=lambda d: abs(d[0]))
+    check(abs(worst) <= DT_TOLERANCE,
+          f"xanthan_dt: p_inlet at dt {coarse:g} s = dt {fine:g} s within {DT_TOLERANCE:.0%} over fluid steps "
+          f"{steps[0]}..{steps[-1]} (worst {worst:+.2%} at step {at}: {runs[coarse][at]:.5g} vs {runs[fine][at]:.5g} Pa)")
+
+
 def high_rate(lmp):
     with tempfile.TemporaryDirectory() as tmp:
         proc, log = run(lmp, "high_rate", tmp)
@@ -325,7 +362,7 @@ def crossing_mpi(lmp):
                   f"crossing_mpi: p_inlet on 2 ranks = 1 rank at every fluid step (max rel. diff {dev:.2g})")
 
 
-CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "high_rate": high_rate,
+CASES = {"stiff": stiff, "xanthan_rest": xanthan_rest, "xanthan_dt": xanthan_dt, "high_rate": high_rate,
          "alpha_bounds": alpha_bounds, "crossing": crossing, "crossing_mpi": crossing_mpi,
          "mutation": lambda lmp: xanthan_rest(lmp, ["-var", "cont", "lagged", "-var", "n_fluid", "30"],
                                               mutation=True)}
