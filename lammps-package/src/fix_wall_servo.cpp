@@ -185,10 +185,19 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       else
         bad_value(keyword, arg[iarg + 1], "yes or no");
       iarg += 2;
+    } else if (keyword == "follow") {
+      need(arg[iarg], 1, "yes or no");
+      if (std::strcmp(arg[iarg + 1], "yes") == 0)
+        follow_ = true;
+      else if (std::strcmp(arg[iarg + 1], "no") == 0)
+        follow_ = false;
+      else
+        bad_value(keyword, arg[iarg + 1], "yes or no");
+      iarg += 2;
     } else {
       error->all(FLERR,
                  "fix wall/servo: unknown keyword '{}' (use particle, wall, damping, alpha, "
-                 "gain, vmax, position, area or hold)",
+                 "gain, vmax, position, area, hold or follow)",
                  keyword);
     }
   }
@@ -627,7 +636,7 @@ void FixWallServo::compute_wall_forces()
     local[3] += 1.0;
     if (gap < 0.0) local[4] += 1.0;
     if (c * dt > rmass[i]) local[5] += 1.0;
-    local[6] += 2.0 * estar_ * a * v[i][axis_] * normal;    // N/s: sum k_i v_i (into the sample)
+    if (follow_) local[6] += 2.0 * estar_ * a * v[i][axis_] * normal;    // N/s: sum k_i v_i (into the sample)
   }
   double global[7];
   MPI_Allreduce(local, global, 7, MPI_DOUBLE, MPI_SUM, world);
@@ -659,9 +668,10 @@ void FixWallServo::update_velocity()
     // damping coefficient summed over the wall contacts. Choosing v so that this removes the
     // fraction alpha of the error keeps the loop gain below one whatever E, the damping or
     // the number of contacts (c alone, ignored, drives a period-2 oscillation once c > k dt).
-    // The particles' own motion (sum k_i v_i) matters when the sample moves: without it the
-    // wall trails a sample moving at V by a stress error of about V (k dt + c)/(alpha A), which
-    // grows with dt (11 % of sigma1 at dt 2e-5 s for a bed compacting at 0.17 m/s).
+    // follow no takes the particles at rest (v_i = 0): the wall then trails a sample moving at
+    // V by a stress error V k dt/(alpha A), first order in dt (11 % of sigma1 at dt 2e-5 s for a
+    // bed compacting at 0.17 m/s), and damps the sample's motion as a dashpot of k dt/alpha,
+    // which settles prepared samples; follow yes is its dt -> 0 limit at every dt.
     speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_ + stiff_speed_ * update->dt) /
         (stiffness_ * update->dt + damping_sum_);
   else

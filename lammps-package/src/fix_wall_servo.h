@@ -59,6 +59,7 @@ class FixWallServo : public Fix {
   double vmax_used_;
   double vmax_logged_ = 0.0;    // vmax auto last written to the log
   bool hold_;
+  bool follow_ = false;    // follow yes: gain auto takes its contacts' motion into account
 
   AreaMode area_mode_;
   double area_fixed_;    // m^2
@@ -85,7 +86,7 @@ class FixWallServo : public Fix {
   double force_;        // N, total normal force on the particles (>= 0)
   double stiffness_;    // N/m, sum of the contact tangent stiffnesses
   double damping_sum_;  // kg/s, sum of the contact damping coefficients
-  double stiff_speed_ = 0.0;    // N/s, sum of k_i v_i over the contacts (v_i along the normal)
+  double stiff_speed_ = 0.0;    // N/s, sum of k_i v_i over the contacts (v_i along the normal; follow yes)
   double ncontact_;
   double nbehind_;    // particles of the group whose centre is on the outer side of the wall
   double noverdamped_;    // contacts whose damping coefficient c has c dt > m

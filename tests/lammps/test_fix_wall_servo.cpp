@@ -175,12 +175,13 @@ TEST(FixWallServo, FixedGainFollowsItsLawToTheTarget) { check_fixed_gain({0.0});
 TEST(FixWallServo, FixedGainApproachIsCappedAtVmax) { check_fixed_gain({0.05}); }
 
 // A sphere pulled away from the wall by a constant force equal to the target load, starting at
-// 0.05 m/s: a constant-stress wall follows it and it keeps its speed (the wall's stress and speed
-// do not depend on the time step). A servo that took its contacts as being at rest trailed it
-// by a stress error of about V k dt/(alpha A) and so acted as a damper of k dt/alpha on the
-// sample: the sphere stopped within 0.02 s (vx 1e-4, 3e-7, 1e-12 m/s at dt 5e-6, 1e-5, 2e-5 s).
+// 0.05 m/s: with follow yes the wall follows it at the target stress and it keeps its speed,
+// at any time step. The default servo takes its contacts as being at rest: it trails the
+// sphere by a stress error of about V k dt/(alpha A) and so damps it as a dashpot of k dt/alpha
+// (vx after 0.02 s: 1e-4, 3e-7, 1e-12 m/s at dt 5e-6, 1e-5, 2e-5 s).
 TEST(FixWallServo, GainAutoFollowsAMovingSample)
 {
+  for (const bool follow : {true, false})
   for (const double dt : {5e-6, 2e-5}) {
     LammpsInstance lmp;
     lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
@@ -188,11 +189,16 @@ TEST(FixWallServo, GainAutoFollowsAMovingSample)
                  "create_atoms 1 single 0.003 0.005 0.001\n"
                  "set atom * diameter 0.002\nset atom * density 2650\n"
                  "timestep " + std::to_string(dt) + "\n"
-                 "fix w all wall/servo xlo 1000 particle 1e6 0.3 position 0.00209\n"
+                 "fix w all wall/servo xlo 1000 particle 1e6 0.3 position 0.00209 follow " +
+                 (follow ? "yes" : "no") + "\n"
                  "fix pull all addforce -0.02 0 0\nfix nve all nve/sphere\n"
                  "velocity all set 0.05 0 0\n"
                  "run " + std::to_string(static_cast<int>(std::lround(0.02 / dt))));
     const double vx = lmp.lmp()->atom->v[lmp.local_index(1)][0];
+    if (!follow) {
+      EXPECT_LT(std::abs(vx), 1e-3) << "dt " << dt;
+      continue;
+    }
     // seen 0.04985 (dt 5e-6), 0.04942 (2e-5)
     EXPECT_NEAR(vx, 0.05, 0.0015) << "dt " << dt;
     EXPECT_NEAR(lmp.fix_vector("w", 6), vx, 1e-3 * vx) << "dt " << dt;

@@ -117,14 +117,14 @@ TEST(FixWallServoGuards, TimestepNearTheWallContactLimitWarns)
 // gain G on a sphere held in front of the wall, face area (2 r)^2: the stress error changes by
 // 1 - G k dt/A per step, k = 900 N/m at SIGMA = 1000 Pa. G = 2e-3 m/(s Pa) gives
 // G k dt/A = 0.45 and settles; G = 5e-2 gives 11: the wall rings between the vmax limits
-// instead of settling, which must be reported, once.
+// (+-2 m/s) instead of settling, which must be reported, once.
 TEST(FixWallServoGuards, UnstableFixedGainIsReported)
 {
   for (double gain : {2e-3, 5e-2}) {
     const std::string input = std::string(kOneSphere) +
                               "timestep 1e-6\n"
                               "fix w all wall/servo xlo 1000 particle 1e7 0.3 area 4e-6 "
-                              "position 0.00199 gain " + std::to_string(gain) + "\n"
+                              "position 0.00199 vmax 2 gain " + std::to_string(gain) + "\n"
                               "thermo_style custom step f_w[1] f_w[2]\nthermo 100\n"
                               "run 3000\nprint \"STRESS $(f_w[2]:%.10g)\"\n";
     const auto result = cfddem_test::run_lmp(input, {}, 1, 60);

@@ -263,7 +263,7 @@ def xanthan_dt(lmp):
     The bed is moving there (its side walls have not reached it yet and it compacts at up to
     0.2 m/s), so the servo walls' motion sets the pressure: with a wall speed limit per DEM
     step (vmax auto = 0.002 r/dt) and a servo that ignored its contacts' motion, dt 2e-5 gave
-    13 % less at 1 ms and 47 % less at 2 ms."""
+    13 % less at 1 ms and 47 % less at 2 ms; with `follow no` (the input sets yes) 7-15 % less."""
     runs = {}
     for dt, every in DT_PAIR:
         with tempfile.TemporaryDirectory() as tmp:
