@@ -5,7 +5,8 @@
 // current face area) follows SIGMA (Pa, > 0 compressive). The servo is a per-step
 // proportional controller whose gain is tied to the current contact stiffness of the wall,
 // so the stress error shrinks by the factor (1 - alpha) per step as seen by the wall
-// contacts, whatever the particles' Young's modulus. See doc/fix_wall_servo.md.
+// contacts, whatever the particles' Young's modulus (with follow yes also while the contacts
+// move: no lag behind a moving sample). See doc/fix_wall_servo.md.
 #ifndef CFDDEM_FIX_WALL_SERVO_H
 #define CFDDEM_FIX_WALL_SERVO_H
 

@@ -102,8 +102,11 @@ INSTANTIATE_TEST_SUITE_P(WallServo, FixWallServoErrors, ::testing::Values(
             "invalid area 'wide'"},
   ErrorCase{"HoldMaybe", "fix w all wall/servo xlo 1000 particle 1e6 0.3 hold maybe",
             "invalid hold 'maybe' (use yes or no)"},
+  ErrorCase{"FollowMaybe", "fix w all wall/servo xlo 1000 particle 1e6 0.3 follow maybe",
+            "invalid follow 'maybe' (use yes or no)"},
   ErrorCase{"UnknownKeyword", "fix w all wall/servo xlo 1000 particle 1e6 0.3 frobnicate 3",
-            "unknown keyword 'frobnicate'"},
+            "unknown keyword 'frobnicate' (use particle, wall, damping, alpha, gain, vmax, position, "
+            "area, hold or follow)"},
   ErrorCase{"PeriodicFace",
             "change_box all boundary p f f\nfix w all wall/servo xlo 1000 particle 1e6 0.3",
             "FACE xlo lies on a periodic dimension"},
