@@ -125,7 +125,7 @@ def paper_dt(E):
 def dem_step(c, accuracy):
     """DEM step (s) of a case: the paper's, or the recommended fraction of the Rayleigh step
     (two significant digits) for guar and the Newtonian fluid; xanthan keeps the paper's
-    (docs/accuracy.md: not converged in dt beyond it)."""
+    (docs/accuracy.md: xanthan injections have not been priced there)."""
     if accuracy == "paper" or c["fluid"] == "xanthan":
         return paper_dt(c["E"])
     return float(f"{RECOMMENDED_DT_FRACTION * rayleigh_step(c['E']):.2g}")
