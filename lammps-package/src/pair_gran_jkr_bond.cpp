@@ -162,13 +162,6 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
     }
     return v;
   };
-  auto positive = [&](double v, const char *name) {
-    if (!(v > 0.0)) error->all(FLERR, "pair_coeff gran/jkr/bond: {} must be > 0, got {}", name, v);
-  };
-  auto nonnegative = [&](double v, const char *name) {
-    if (!(v >= 0.0))
-      error->all(FLERR, "pair_coeff gran/jkr/bond: {} must be >= 0, got {}", name, v);
-  };
 
   int iarg = 2;
   while (iarg < narg) {
@@ -182,12 +175,6 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
       in.eta = number(arg[iarg], names, iarg + 1, 2);
       in.nu = number(arg[iarg], names, iarg + 1, 3);
       in.gamma = jkr ? number(arg[iarg], names, iarg + 1, 4) : 0.0;
-      positive(in.e, "Young's modulus E (Pa)");
-      nonnegative(in.eta, "damping eta_n0");
-      if (!(in.nu > -1.0 && in.nu < 0.5))
-        error->all(FLERR, "pair_coeff gran/jkr/bond: Poisson ratio nu must be in (-1, 0.5), "
-                          "got {}", in.nu);
-      nonnegative(in.gamma, "surface energy gamma (J/m^2)");
       iarg += jkr ? 5 : 4;
     } else if (word == "hooke" || word == "hertz" || word == "dmt") {
       error->all(FLERR, "pair_coeff gran/jkr/bond: normal model '{}' is not supported (use jkr "
@@ -215,12 +202,12 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
       if (strcmp(arg[iarg + 2], "NULL") == 0) in.kt = -1.0;
       else {
         in.kt = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 1);
-        positive(in.kt, "tangential stiffness kt (Pa)");
+        if (!(in.kt > 0.0))
+          error->all(FLERR, "pair_coeff gran/jkr/bond: tangential stiffness kt (Pa) must be > 0 "
+                            "(or NULL for 8 G*), got {}", in.kt);
       }
       in.xgammat = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 2);
       in.mu = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 3);
-      nonnegative(in.xgammat, "tangential damping xgammat");
-      nonnegative(in.mu, "friction coefficient mu");
       iarg += 5;
     } else if (word == "rolling") {
       need(iarg, 1, "none or sds kR gammaR muR");
@@ -234,9 +221,6 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
         in.kroll = number("rolling sds", "kR gammaR muR", iarg + 2, 1);
         in.gammaroll = number("rolling sds", "kR gammaR muR", iarg + 2, 2);
         in.muroll = number("rolling sds", "kR gammaR muR", iarg + 2, 3);
-        positive(in.kroll, "rolling stiffness kR");
-        nonnegative(in.gammaroll, "rolling damping gammaR");
-        nonnegative(in.muroll, "rolling friction muR");
         iarg += 5;
       } else
         error->all(FLERR, "pair_coeff gran/jkr/bond: unknown rolling model '{}' (use none or "
@@ -253,7 +237,8 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
     } else if (word == "cutoff") {
       need(iarg, 1, "a cutoff in m");
       in.cutoff = number("cutoff", "VALUE", iarg + 1, 1);
-      positive(in.cutoff, "cutoff (m)");
+      if (!(in.cutoff > 0.0))
+        error->all(FLERR, "pair_coeff gran/jkr/bond: cutoff (m) must be > 0, got {}", in.cutoff);
       iarg += 2;
     } else if (word == "limit_damping") {
       error->all(FLERR, "pair_coeff gran/jkr/bond: limit_damping is not supported (as in pair "
@@ -269,9 +254,36 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
   if (in.tangential < 0)
     error->all(FLERR, "pair_coeff gran/jkr/bond: a tangential model is required (tangential "
                       "mindlin kt|NULL xgammat mu)");
+  validate_coeffs(in, "pair_coeff gran/jkr/bond");
+}
+
+// The ranges of the coefficients, for pair_coeff and for restart files (who: the prefix of
+// the messages).
+void PairGranJKRBond::validate_coeffs(const CoeffInput &in, const std::string &who)
+{
+  auto positive = [&](double v, const char *name) {
+    if (!(v > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", who, name, v);
+  };
+  auto nonnegative = [&](double v, const char *name) {
+    if (!(v >= 0.0)) error->all(FLERR, "{}: {} must be >= 0, got {}", who, name, v);
+  };
+  positive(in.e, "Young's modulus E (Pa)");
+  nonnegative(in.eta, "damping eta_n0");
+  if (!(in.nu > -1.0 && in.nu < 0.5))
+    error->all(FLERR, "{}: Poisson ratio nu must be in (-1, 0.5), got {}", who, in.nu);
+  nonnegative(in.gamma, "surface energy gamma (J/m^2)");
+  if (in.kt != -1.0) positive(in.kt, "tangential stiffness kt (Pa)");
+  nonnegative(in.xgammat, "tangential damping xgammat");
+  nonnegative(in.mu, "friction coefficient mu");
+  if (in.rolling == ROLL_SDS) {
+    positive(in.kroll, "rolling stiffness kR");
+    nonnegative(in.gammaroll, "rolling damping gammaR");
+    nonnegative(in.muroll, "rolling friction muR");
+  }
+  if (in.cutoff != -1.0) positive(in.cutoff, "cutoff (m)");
   if (in.damping == DAMP_TSUJI && !(in.eta > 0.0 && in.eta <= 1.0))
-    error->all(FLERR, "pair_coeff gran/jkr/bond: with damping tsuji eta_n0 is the coefficient "
-                      "of restitution and must be in (0, 1], got {}", in.eta);
+    error->all(FLERR, "{}: with damping tsuji eta_n0 is the coefficient of restitution and must "
+                      "be in (0, 1], got {}", who, in.eta);
 }
 
 void PairGranJKRBond::coeff(int narg, char **arg)
@@ -1222,17 +1234,149 @@ double PairGranJKRBond::memory_usage()
 }
 
 /* ----------------------------------------------------------------------
-   restart: coefficients as given, global cutoff, pending bond/form and the broken pairs;
-   the per-pair history is saved per atom by the history fix (fix_gran_jkr_bond_history.h)
+   Restart. The pair section of a restart file holds, in this order:
+     the tag kRestartTag (8 bytes) and the format version (int),
+     the global cutoff (double, < 0: from the radii), a pending bond/form (int), the number of
+     broken pairs (bigint) and their keys (uint64 each);
+   then (write_restart only; pair_style hybrid keeps just the part above)
+     the number of atom types (int) and for each type pair i <= j its setflag (int) and, when
+     set, the six laws of its pair_coeff line: normal, damping, tangential, rolling, twisting
+     and cutoff, each as its slot word, its law name (strings: int length, then the
+     characters) and its coefficient count (int) followed by the coefficients (doubles).
+   The law names are the words of pair_coeff; the coefficients are those pair_coeff takes,
+   in its order (a NULL Mindlin kt is stored as 0, a cutoff from the radii has none). A file
+   of another format version, or naming a law or a coefficient count this build does not
+   know, is refused with the difference named. The per-pair history is saved per atom by the
+   history fix (fix_gran_jkr_bond_history.h).
 ------------------------------------------------------------------------- */
+
+namespace {
+
+constexpr char kRestartTag[8] = {'G', 'J', 'K', 'R', 'B', 'O', 'N', 'D'};
+constexpr int kRestartVersion = 2;    // 1: coefficients as raw struct bytes, no tag
+constexpr int kMaxRestartWord = 64;   // longest slot or law name accepted on read
+
+// One law of the restart file: its slot, its name, its code in the pair style and the names
+// of its coefficients.
+struct RestartLaw {
+  const char *slot;
+  const char *name;
+  int code;
+  const char *coeffs;
+};
+
+using P = PairGranJKRBond;
+const RestartLaw kRestartLaws[] = {
+    {"normal", "jkr", P::NORMAL_JKR, "E eta_n0 nu gamma"},
+    {"normal", "hertz/material", P::NORMAL_HERTZ_MATERIAL, "E eta_n0 nu"},
+    {"damping", "velocity", P::DAMP_VELOCITY, ""},
+    {"damping", "mass_velocity", P::DAMP_MASS_VELOCITY, ""},
+    {"damping", "viscoelastic", P::DAMP_VISCOELASTIC, ""},
+    {"damping", "tsuji", P::DAMP_TSUJI, ""},
+    {"tangential", "mindlin", P::TANGENTIAL_MINDLIN, "kt xgammat mu"},
+    {"rolling", "none", P::ROLL_NONE, ""},
+    {"rolling", "sds", P::ROLL_SDS, "kR gammaR muR"},
+    {"twisting", "none", P::TWIST_NONE, ""},
+    {"twisting", "marshall", P::TWIST_MARSHALL, ""},
+    {"cutoff", "radii", 0, ""},
+    {"cutoff", "cutoff", 1, "VALUE"},
+};
+const char *const kRestartSlots[] = {"normal", "damping", "tangential", "rolling", "twisting",
+                                     "cutoff"};
+
+int coeff_count(const RestartLaw &law)
+{
+  return static_cast<int>(utils::split_words(law.coeffs).size());
+}
+
+const RestartLaw &restart_law(const char *slot, int code)
+{
+  for (const RestartLaw &law : kRestartLaws)
+    if (strcmp(law.slot, slot) == 0 && law.code == code) return law;
+  return kRestartLaws[0];    // not reached: every code of the style has its entry
+}
+
+std::string law_names(const char *slot)
+{
+  std::string names;
+  for (const RestartLaw &law : kRestartLaws)
+    if (strcmp(law.slot, slot) == 0) names += (names.empty() ? "" : ", ") + std::string(law.name);
+  return names;
+}
+
+void write_word(FILE *fp, const char *word)
+{
+  const int n = static_cast<int>(strlen(word));
+  fwrite(&n, sizeof(int), 1, fp);
+  fwrite(word, 1, n, fp);
+}
+
+void write_law(FILE *fp, const RestartLaw &law, const std::vector<double> &values)
+{
+  write_word(fp, law.slot);
+  write_word(fp, law.name);
+  const int n = static_cast<int>(values.size());
+  fwrite(&n, sizeof(int), 1, fp);
+  if (n) fwrite(values.data(), sizeof(double), n, fp);
+}
+
+// Reads on rank 0 and broadcasts, so that every rank checks the same values.
+class RestartReader {
+ public:
+  RestartReader(LAMMPS *lmp, FILE *fp) : lmp(lmp), fp(fp) {}
+  template <typename T> void read(T *data, int n)
+  {
+    if (n <= 0) return;
+    if (lmp->comm->me == 0) utils::sfread(FLERR, data, sizeof(T), n, fp, nullptr, lmp->error);
+    MPI_Bcast(data, static_cast<int>(n * sizeof(T)), MPI_BYTE, 0, lmp->world);
+  }
+  int integer()
+  {
+    int v = 0;
+    read(&v, 1);
+    return v;
+  }
+  // a slot or law name; what: what it should be, for the message
+  std::string word(const std::string &what)
+  {
+    const int n = integer();
+    if (n < 0 || n > kMaxRestartWord)
+      lmp->error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file is damaged or "
+                             "of another format: {} has length {}", what, n);
+    std::string w(n, '\0');
+    read(&w[0], n);
+    return w;
+  }
+
+ private:
+  LAMMPS *lmp;
+  FILE *fp;
+};
+
+}    // namespace
 
 void PairGranJKRBond::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
+  const int n = atom->ntypes;
+  fwrite(&n, sizeof(int), 1, fp);
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (setflag[i][j]) fwrite(&input[i * ntypes1 + j], sizeof(CoeffInput), 1, fp);
+      if (!setflag[i][j]) continue;
+      const CoeffInput &in = input[i * ntypes1 + j];
+      const RestartLaw &normal = restart_law("normal", in.normal);
+      if (in.normal == NORMAL_JKR) write_law(fp, normal, {in.e, in.eta, in.nu, in.gamma});
+      else write_law(fp, normal, {in.e, in.eta, in.nu});
+      write_law(fp, restart_law("damping", in.damping), {});
+      write_law(fp, restart_law("tangential", in.tangential),
+                {in.kt > 0.0 ? in.kt : 0.0, in.xgammat, in.mu});
+      if (in.rolling == ROLL_SDS)
+        write_law(fp, restart_law("rolling", in.rolling), {in.kroll, in.gammaroll, in.muroll});
+      else write_law(fp, restart_law("rolling", in.rolling), {});
+      write_law(fp, restart_law("twisting", in.twisting), {});
+      if (in.cutoff > 0.0) write_law(fp, restart_law("cutoff", 1), {in.cutoff});
+      else write_law(fp, restart_law("cutoff", 0), {});
     }
 }
 
@@ -1240,22 +1384,75 @@ void PairGranJKRBond::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
   allocate();
-  const int me = comm->me;
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
-      if (setflag[i][j]) {
-        CoeffInput in;
-        if (me == 0) utils::sfread(FLERR, &in, sizeof(CoeffInput), 1, fp, nullptr, error);
-        MPI_Bcast(&in, sizeof(CoeffInput), MPI_BYTE, 0, world);
-        input[i * ntypes1 + j] = input[j * ntypes1 + i] = in;
+  RestartReader file(lmp, fp);
+  const int n = file.integer();
+  if (n != atom->ntypes)
+    error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file has coefficients for "
+                      "{} atom types, the box has {} (damaged file?)", n, atom->ntypes);
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      setflag[i][j] = file.integer();
+      if (setflag[i][j] != 0 && setflag[i][j] != 1)
+        error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file is damaged: the "
+                          "coefficient flag of types {} {} is {} (0 or 1)", i, j, setflag[i][j]);
+      if (!setflag[i][j]) continue;
+      const std::string where = fmt::format("read_restart: pair gran/jkr/bond types {} {}", i, j);
+      CoeffInput in{};
+      for (const char *slot : kRestartSlots) {
+        const std::string found = file.word(fmt::format("the {} law of types {} {}", slot, i, j));
+        if (found != slot)
+          error->all(FLERR, "{}: the restart file has '{}' where this build expects the {} law "
+                            "(written by a build with other laws or damaged)", where, found, slot);
+        const std::string name = file.word(fmt::format("the {} law name of types {} {}", slot, i, j));
+        const RestartLaw *law = nullptr;
+        for (const RestartLaw &l : kRestartLaws)
+          if (strcmp(l.slot, slot) == 0 && name == l.name) law = &l;
+        if (!law)
+          error->all(FLERR, "{}: unknown {} law '{}' in the restart file (this build knows {})",
+                     where, slot, name, law_names(slot));
+        const int count = file.integer();
+        if (count != coeff_count(*law))
+          error->all(FLERR, "{}: the {} law '{}' has {} coefficients in the restart file, this "
+                            "build expects {}{}{}{}", where, slot, name, count, coeff_count(*law),
+                     coeff_count(*law) ? " (" : "", law->coeffs, coeff_count(*law) ? ")" : "");
+        std::vector<double> v(count);
+        file.read(v.data(), count);
+        const std::string s = slot;
+        if (s == "normal") {
+          in.normal = law->code;
+          in.e = v[0];
+          in.eta = v[1];
+          in.nu = v[2];
+          in.gamma = law->code == NORMAL_JKR ? v[3] : 0.0;
+        } else if (s == "damping") {
+          in.damping = law->code;
+        } else if (s == "tangential") {
+          in.tangential = law->code;
+          in.kt = v[0] == 0.0 ? -1.0 : v[0];
+          in.xgammat = v[1];
+          in.mu = v[2];
+        } else if (s == "rolling") {
+          in.rolling = law->code;
+          if (law->code == ROLL_SDS) {
+            in.kroll = v[0];
+            in.gammaroll = v[1];
+            in.muroll = v[2];
+          }
+        } else if (s == "twisting") {
+          in.twisting = law->code;
+        } else {
+          in.cutoff = law->code == 1 ? v[0] : -1.0;
+        }
       }
+      validate_coeffs(in, where);
+      input[i * ntypes1 + j] = input[j * ntypes1 + i] = in;
     }
 }
 
 void PairGranJKRBond::write_restart_settings(FILE *fp)
 {
+  fwrite(kRestartTag, 1, sizeof(kRestartTag), fp);
+  fwrite(&kRestartVersion, sizeof(int), 1, fp);
   fwrite(&cutoff_global, sizeof(double), 1, fp);
   fwrite(&bond_form_pending, sizeof(int), 1, fp);
   const bigint nbroken = static_cast<bigint>(broken_keys.size());
@@ -1265,17 +1462,32 @@ void PairGranJKRBond::write_restart_settings(FILE *fp)
 
 void PairGranJKRBond::read_restart_settings(FILE *fp)
 {
+  RestartReader file(lmp, fp);
+  char tag[sizeof(kRestartTag)];
+  file.read(tag, sizeof(tag));
+  if (memcmp(tag, kRestartTag, sizeof(tag)) != 0)
+    error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file has no format tag: it "
+                      "was written by a build of this style from before versioned restart files "
+                      "(format 1, coefficients as raw bytes) or is damaged; this build reads "
+                      "format {} only: write the restart file again with this build", kRestartVersion);
+  const int version = file.integer();
+  if (version != kRestartVersion)
+    error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file has format version {}, "
+                      "this build reads version {} only: write the restart file again with the "
+                      "build that reads it", version, kRestartVersion);
+  file.read(&cutoff_global, 1);
+  file.read(&bond_form_pending, 1);
   bigint nbroken = 0;
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &cutoff_global, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &bond_form_pending, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &nbroken, sizeof(bigint), 1, fp, nullptr, error);
-  }
-  MPI_Bcast(&cutoff_global, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&bond_form_pending, 1, MPI_INT, 0, world);
-  MPI_Bcast(&nbroken, 1, MPI_LMP_BIGINT, 0, world);
+  file.read(&nbroken, 1);
+  if (nbroken < 0 || nbroken > (static_cast<bigint>(1) << 40))
+    error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file is damaged: {} broken "
+                      "pairs", nbroken);
+  if (!(cutoff_global == -1.0 || cutoff_global > 0.0) || (bond_form_pending & ~1) != 0)
+    error->all(FLERR, "read_restart: pair gran/jkr/bond: the restart file is damaged: global "
+                      "cutoff {}, bond/form flag {}", cutoff_global, bond_form_pending);
   broken_keys.resize(nbroken);
-  if (comm->me == 0 && nbroken > 0)
-    utils::sfread(FLERR, broken_keys.data(), sizeof(uint64_t), nbroken, fp, nullptr, error);
-  if (nbroken > 0) MPI_Bcast(broken_keys.data(), static_cast<int>(nbroken), MPI_UINT64_T, 0, world);
+  // in chunks, as MPI counts are ints
+  constexpr bigint kChunk = 1 << 24;
+  for (bigint k = 0; k < nbroken; k += kChunk)
+    file.read(broken_keys.data() + k, static_cast<int>(std::min(kChunk, nbroken - k)));
 }

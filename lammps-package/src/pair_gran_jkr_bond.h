@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -106,6 +107,7 @@ class PairGranJKRBond : public Pair {
   double pulloff(double ri, double rj, int itype, int jtype) const;
   void check_time_step();
   void parse_coeff_words(int narg, char **arg, CoeffInput &in);
+  void validate_coeffs(const CoeffInput &in, const std::string &who);
 
   std::vector<CoeffInput> input;     // (n+1)^2, as given or mixed
   std::vector<Contact> contact;      // (n+1)^2
