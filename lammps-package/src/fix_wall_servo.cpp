@@ -1,6 +1,6 @@
 // fix wall/servo: stress-controlled frictionless Hertz wall on a box face.
 #include "fix_wall_servo.h"
-#include "gran_jkr_bond_kernels.h"
+#include "gran_contact_laws.h"
 #include "style_registry.h"
 
 #include "atom.h"
@@ -593,21 +593,25 @@ void FixWallServo::compute_wall_forces()
   // force, stiffness, damping, contacts, centres behind the wall, contacts damped past the step
   double local[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double dt = update->dt;
+  // The laws of pair gran/jkr/bond (gran_contact_laws.h) for a sphere against a plane, the limit
+  // of a sphere of infinite radius and mass: R* = R and m* = m of the particle. Damping
+  // viscoelastic (eta_n0 a m) or tsuji (eta(e) sqrt(m 4/3 E* a), restitution e whatever E).
+  namespace law = cfddem::gran;
+  const double e43 = (4.0 / 3.0) * estar_;
+  const int damping_law = tsuji_ ? law::DAMPING_TSUJI : law::DAMPING_VISCOELASTIC;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     const double gap = (x[i][axis_] - position_) * normal;
     const double overlap = radius[i] - gap;
     if (overlap <= 0.0) continue;
-    // Hertz sphere-plane: F = 4/3 E* a delta with contact radius a = sqrt(R delta).
-    const double a = std::sqrt(radius[i] * overlap);
+    const double a = law::hertz_contact_radius(law::effective_radius(radius[i], law::kWall), overlap);
     const double approach = v[i][axis_] * normal - wall_speed;
-    // Damping coefficient (kg/s): viscoelastic eta_n0 a m, or tsuji eta(e) sqrt(m 4/3 E* a), the
-    // one that gives restitution e for a Hertz contact whatever E.
-    const double c = tsuji_ ? damping_ * std::sqrt(rmass[i] * (4.0 / 3.0) * estar_ * a) : damping_ * a * rmass[i];
-    const double fn = (4.0 / 3.0) * estar_ * a * overlap - c * approach;
+    const double c = law::normal_damping(damping_law, damping_,
+                                         law::effective_mass(rmass[i], law::kWall), a, e43);
+    const double fn = law::hertz_force(e43, a, overlap) - c * approach;
     f[i][axis_] += fn * normal;
     local[0] += fn;
-    local[1] += 2.0 * estar_ * a;    // dF/d(delta) of the elastic part
+    local[1] += law::hertz_stiffness(estar_, a);    // dF/d(delta) of the elastic part
     local[2] += c;                   // dF/d(wall speed) of the damping part
     local[3] += 1.0;
     if (gap < 0.0) local[4] += 1.0;

@@ -10,6 +10,8 @@
 #ifndef CFDDEM_GRAN_JKR_BOND_BATCH_H
 #define CFDDEM_GRAN_JKR_BOND_BATCH_H
 
+#include "gran_contact_laws.h"
+
 #include <cmath>
 
 namespace cfddem {
@@ -109,22 +111,17 @@ __attribute__((always_inline)) inline void batch_forces(Batch &b, int n, const B
     const double xs = b.xs[k];
     const double a_jkr = xs * xs;
     const double dr = delta * reff;
-    const double a_hertz = std::sqrt(dr > 0.0 ? dr : 0.0);
+    const double a_hertz = std::sqrt(dr > 0.0 ? dr : 0.0);    // Hertz, clipped: no branch
     const double a = bonded ? a_jkr : a_hertz;
     const double fne_jkr = c.e43 * a_jkr * a_jkr * a_jkr / reff - c.kr4_e * (a_jkr * xs);
-    const double fne_hertz = c.e43 * a_hertz * delta;
+    const double fne_hertz = hertz_force(c.e43, a_hertz, delta);
     const double fne = bonded ? fne_jkr : fne_hertz;
     const double fcrit_shift = bonded ? c.shift_unit * reff : 0.0;
 
     const double vr1 = b.vr1[k], vr2 = b.vr2[k], vr3 = b.vr3[k];
     const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
     const double meff = b.mnum[k] / b.mden[k];
-    double damp_normal;
-    if (DAMPING == 0) damp_normal = 1.0;                              // velocity
-    else if (DAMPING == 1) damp_normal = meff;                        // mass_velocity
-    else if (DAMPING == 2) damp_normal = a * meff;                    // viscoelastic
-    else damp_normal = std::sqrt(meff * c.e43 * a);                   // tsuji
-    const double damp_prefactor = c.eta * damp_normal;
+    const double damp_prefactor = normal_damping<DAMPING>(c.eta, meff, a, c.e43);
     const double fdamp = -damp_prefactor * vnnr;
     const double fntot = fne + fdamp;
     const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);

@@ -11,6 +11,7 @@
 #include "pair_gran_jkr_bond.h"
 
 #include "fix_gran_jkr_bond_history.h"
+#include "gran_contact_laws.h"
 #include "gran_jkr_bond_batch.h"
 #include "gran_jkr_bond_kernels.h"
 #include "style_registry.h"
@@ -41,6 +42,13 @@ using cfddem::gran::kPi;
 
 CFDDEM_PAIR_STYLE("gran/jkr/bond", PairGranJKRBond,
                   "JKR-bonded granular contacts, irreversible breakage, Hertz-Mindlin otherwise");
+
+static_assert(int(PairGranJKRBond::DAMP_VELOCITY) == int(cfddem::gran::DAMPING_VELOCITY) &&
+                  int(PairGranJKRBond::DAMP_MASS_VELOCITY) ==
+                      int(cfddem::gran::DAMPING_MASS_VELOCITY) &&
+                  int(PairGranJKRBond::DAMP_VISCOELASTIC) == int(cfddem::gran::DAMPING_VISCOELASTIC) &&
+                  int(PairGranJKRBond::DAMP_TSUJI) == int(cfddem::gran::DAMPING_TSUJI),
+              "the kernels take the damping law by its number in gran_contact_laws.h");
 
 namespace {
 
@@ -806,8 +814,8 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
         fne = c.e43 * a * a * a / reff - c.kr4_e * xs3;
         fcrit_shift = c.shift_unit * reff;    // 2 x pull-off force
       } else {
-        a = std::sqrt(delta * reff);
-        fne = c.e43 * a * delta;
+        a = cfddem::gran::hertz_contact_radius(reff, delta);
+        fne = cfddem::gran::hertz_force(c.e43, a, delta);
         fcrit_shift = 0.0;
       }
 
@@ -816,21 +824,16 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
       const double vr1 = vi1 - v[j3], vr2 = vi2 - v[j3 + 1], vr3 = vi3 - v[j3 + 2];
       const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
 
-      double damp_normal;
-      if (DAMPING == DAMP_VELOCITY) {
-        damp_normal = 1.0;
-      } else {
+      double meff = 0.0;
+      if (DAMPING != DAMP_VELOCITY) {
         const double mj = rmass[j];
-        double meff = mi * mj / (mi + mj);
+        meff = mi * mj / (mi + mj);
         if (freeze_bit) {
           if (frozen_i) meff = mj;
           if (mask[j] & freeze_bit) meff = mi;
         }
-        if (DAMPING == DAMP_MASS_VELOCITY) damp_normal = meff;
-        else if (DAMPING == DAMP_VISCOELASTIC) damp_normal = a * meff;
-        else damp_normal = std::sqrt(meff * c.e43 * a);
       }
-      const double damp_prefactor = c.eta * damp_normal;
+      const double damp_prefactor = cfddem::gran::normal_damping<DAMPING>(c.eta, meff, a, c.e43);
       const double fdamp = -damp_prefactor * vnnr;
       const double fntot = fne + fdamp;
       const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);
