@@ -24,16 +24,33 @@ std::string num(double v)
 }
 }    // namespace
 
-void RunIndicators::reset(const Coupler &c)
+ParticleFigures ParticleFigures::local(const Coupler &c, int n, const double *v, const double *beta_over_m)
+{
+  ParticleFigures p;
+  const int dims = c.grid().is2d() ? 2 : 3;
+  double v2 = 0;
+  for (int i = 0; i < n; ++i) {
+    double s2 = 0;
+    for (int a = 0; a < dims; ++a) s2 += v[3 * i + a] * v[3 * i + a];
+    v2 = std::max(v2, s2);
+  }
+  p.speed_max = std::sqrt(v2);
+  if (beta_over_m)
+    for (int i = 0; i < n; ++i) p.beta_over_m_max = std::max(p.beta_over_m_max, beta_over_m[i]);
+  p.drag_floor = static_cast<double>(c.drag_slip_floor_hits());
+  p.drag_cap = static_cast<double>(c.drag_cap_hits());
+  return p;
+}
+
+void RunIndicators::reset(const Coupler &c, const ParticleFigures &p)
 {
   *this = RunIndicators();
   start_shear_ = c.rheology_clamped_low() + c.rheology_clamped_high();
-  start_floor_ = c.drag_slip_floor_hits();
-  start_cap_ = c.drag_cap_hits();
+  start_floor_ = static_cast<long>(p.drag_floor);
+  start_cap_ = static_cast<long>(p.drag_cap);
 }
 
-void RunIndicators::record(const Coupler &c, double T, int n, const double *v,
-                           const double *beta_over_m, int picard_limit)
+void RunIndicators::record(const Coupler &c, double T, const ParticleFigures &p, int picard_limit)
 {
   ++steps;
   const SolveStats &s = c.last_solve();
@@ -48,8 +65,8 @@ void RunIndicators::record(const Coupler &c, double T, int n, const double *v,
   clipped_cells_max = std::max(clipped_cells_max, c.void_fraction_clips());
   outside_max = std::max(outside_max, c.particles_outside());
   shear_clamps = c.rheology_clamped_low() + c.rheology_clamped_high() - start_shear_;
-  drag_floor = c.drag_slip_floor_hits() - start_floor_;
-  drag_cap = c.drag_cap_hits() - start_cap_;
+  drag_floor = static_cast<long>(p.drag_floor) - start_floor_;
+  drag_cap = static_cast<long>(p.drag_cap) - start_cap_;
 
   const Grid &g = c.grid();
   const int dims = g.is2d() ? 2 : 3;
@@ -60,15 +77,8 @@ void RunIndicators::record(const Coupler &c, double T, int n, const double *v,
     for (double u : c.face_velocity(a)) umax = std::max(umax, std::abs(u));
     fluid_courant = std::max(fluid_courant, umax * T / g.h(a));
   }
-  double v2 = 0;
-  for (int i = 0; i < n; ++i) {
-    double s2 = 0;
-    for (int a = 0; a < dims; ++a) s2 += v[3 * i + a] * v[3 * i + a];
-    v2 = std::max(v2, s2);
-  }
-  particle_courant = std::max(particle_courant, std::sqrt(v2) * T / hmin);
-  if (beta_over_m)
-    for (int i = 0; i < n; ++i) drag_number = std::max(drag_number, beta_over_m[i] * T);
+  particle_courant = std::max(particle_courant, p.speed_max * T / hmin);
+  drag_number = std::max(drag_number, p.beta_over_m_max * T);
 }
 
 void RunIndicators::note_momentum(int iterations, int maxiter)

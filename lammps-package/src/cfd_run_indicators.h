@@ -11,6 +11,17 @@ namespace cfddem {
 class Coupler;
 struct Grid;
 
+// Per-particle figures of one fluid step. A parallel DEM code computes them per process
+// (local) and combines them over the processes (maxima of the first two, sums of the others)
+// before RunIndicators::reset and record.
+struct ParticleFigures {
+  double speed_max = 0;          // max |v_p| over the grid's axes (m/s)
+  double beta_over_m_max = 0;    // max beta/m over mobile particles (1/s)
+  double drag_floor = 0, drag_cap = 0;    // DragModel bound hits since the coupler was built
+  // This process's: n particles, 3n velocities `v`, beta/m of mobile particles (nullptr: none).
+  static ParticleFigures local(const Coupler &c, int n, const double *v, const double *beta_over_m);
+};
+
 struct RunIndicators {
   long steps = 0;                    // fluid steps recorded
   double pressure_residual_max = 0;  // largest final relative residual of a pressure solve
@@ -28,12 +39,12 @@ struct RunIndicators {
   double particle_courant = 0;       // max |v_p| T / h over particles and steps
   double drag_number = 0;            // max beta T / m over mobile particles and steps
 
-  // Start a run: counters that are totals since the coupler was built count from here.
-  void reset(const Coupler &c);
-  // One fluid step of length T (s); `v` the 3n particle velocities, `beta_over_m` the n
-  // values beta/m of mobile particles (nullptr: none); picard_limit the passes allowed.
-  void record(const Coupler &c, double T, int n, const double *v, const double *beta_over_m,
-              int picard_limit);
+  // Start a run: counters that are totals since the coupler was built count from here (p: the
+  // particle figures now, of all processes).
+  void reset(const Coupler &c, const ParticleFigures &p);
+  // One fluid step of length T (s) with the particle figures p of all processes;
+  // picard_limit the passes allowed.
+  void record(const Coupler &c, double T, const ParticleFigures &p, int picard_limit);
   // The momentum solve's iterations of the step just recorded, against its maxiter.
   void note_momentum(int iterations, int maxiter);
   // One paragraph for the log: what the run's numbers were, and a warning list (empty

@@ -1,11 +1,16 @@
 // fix cfd/coupling: LAMMPS side of the CFD-DEM coupling (doc/fix_cfd_coupling.md).
 //
-// Parallel design: the fluid is replicated. At a fluid step every rank gathers all
-// particles of the group (MPI_Allgatherv), orders them by atom tag and advances the same
-// fluid with the same input, so every rank holds the same fluid state bit for bit and the
-// result does not depend on the number of ranks or the decomposition. Each rank then keeps
-// the forces of its own atoms in a per-atom array that migrates with the atoms and is added
-// at every DEM step.
+// Parallel design: the particles stay divided among the ranks, the fluid grid is replicated.
+// At a fluid step each rank hands only its own atoms of the group to its coupler, which sums
+// every per-cell quantity the particles make (solid volume of the void fraction, the drag
+// and solid-flux sums of every Picard pass, particle counts, the drag impulse) over the ranks
+// with MPI_Allreduce (cfddem::Reduction) before the grid solves. Every rank so holds the same
+// fluid (the ranks' sums give them the same bits), and the result depends on the number of
+// ranks only through the order of those sums (round-off). The forces, drag coefficients and
+// the particle history the next fluid step needs exist for the own atoms only; they live in
+// per-atom arrays that migrate with the atoms and go into restart files. Global outputs (the
+// total fluid force, bound hits, particles outside the grid, the run indicators) are reduced
+// over the ranks. One rank makes no reductions.
 #include "fix_cfd_coupling.h"
 
 #include "style_registry.h"
@@ -49,6 +54,30 @@ CFDDEM_FIX_STYLE("cfd/coupling", FixCfdCoupling,
                  "CFD-DEM coupling to the cfddem porous power-law fluid");
 
 namespace {
+
+// Sums over the ranks of the fix's world for the coupler.
+class MpiReduction : public cfddem::Reduction {
+ public:
+  explicit MpiReduction(MPI_Comm comm) : comm_(comm) {}
+  void sum(double *values, std::size_t n) override
+  {
+    MPI_Allreduce(MPI_IN_PLACE, values, static_cast<int>(n), MPI_DOUBLE, MPI_SUM, comm_);
+  }
+
+ private:
+  MPI_Comm comm_;
+};
+
+// A non-null pointer to a vector's data, also for an empty vector: the coupler takes a null
+// mass or history as "none" for every particle, which a rank without particles must not say.
+template <class T> T *data_of(std::vector<T> &v)
+{
+  static T dummy{};
+  return v.empty() ? &dummy : v.data();
+}
+
+// Slot of the position j in the list of rank `me` (FixCfdCoupling::Slot): exact in a double.
+double slot_of(int me, size_t j) { return static_cast<double>(me) * 4294967296.0 + static_cast<double>(j); }
 
 const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
                                  "inlet",        "outlet",    "wall",     "voidfraction",
@@ -94,9 +123,11 @@ int axis_from_name(const char *name)
 const char *const kAxisNames[] = {"x", "y", "z"};
 
 constexpr double kRestartMagic = 4.0416e7;    // marks a cfd/coupling restart record
+// 7: particles divided among the ranks: per-atom history, last positions and slots; the
+//    member count instead of the gathered tags and positions;
 // 6: the coupling interval, the vtk phase and the physics settings (compare_settings);
-// 5: per-atom interval state with the drag's step response (still read)
-constexpr int kRestartVersion = 6;
+// 5: per-atom interval state with the drag's step response (6 and 5 still read)
+constexpr int kRestartVersion = 7;
 
 // The fluid grid is an orthogonal box fixed when the fix is defined: a triclinic box or a
 // shrink-wrapped boundary (which moves the box with the particles) cannot be followed.
@@ -162,8 +193,9 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
 
   parse(narg, arg);
 
+  if (comm->nprocs > 1) reduction_.reset(new MpiReduction(world));
   try {
-    coupler_.reset(new cfddem::Coupler(*config_));
+    make_coupler();
   } catch (const std::exception &e) {
     error->all(FLERR, "fix cfd/coupling: {}", e.what());
   }
@@ -187,6 +219,17 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; ++i) FixCfdCoupling::set_arrays(i);
 }
+
+// The particles' history travels with the atoms (per-atom History), so the coupler is told
+// at once that it need not keep it.
+void FixCfdCoupling::make_coupler()
+{
+  coupler_.reset(new cfddem::Coupler(*config_));
+  coupler_->set_reduction(reduction_.get());
+  coupler_->set_particle_history(nullptr);
+}
+
+bool FixCfdCoupling::uses_history() const { return config_->continuity == "implicit" && !frozen_; }
 
 FixCfdCoupling::~FixCfdCoupling()
 {
@@ -585,7 +628,7 @@ void FixCfdCoupling::init()
       std::vector<double> state;
       coupler_->save_state(state);
       try {
-        coupler_.reset(new cfddem::Coupler(*config_));
+        make_coupler();
         coupler_->load_state(state);
         momentum_iterations_before_ = 0;
       } catch (const std::exception &e) {
@@ -602,7 +645,12 @@ void FixCfdCoupling::setup(int vflag)
   time_gather_ = time_fluid_ = time_scatter_ = time_apply_ = 0;
   const cfddem::CouplerTimers &t = coupler_->timers();
   coupler_time_at_setup_ = {t.mapping, t.momentum, t.pressure, t.forces};
-  indicators_.reset(*coupler_);
+  cfddem::ParticleFigures fig = cfddem::ParticleFigures::local(*coupler_, 0, nullptr, nullptr);
+  double hits[2] = {fig.drag_floor, fig.drag_cap};
+  MPI_Allreduce(MPI_IN_PLACE, hits, 2, MPI_DOUBLE, MPI_SUM, world);
+  fig.drag_floor = hits[0];
+  fig.drag_cap = hits[1];
+  indicators_.reset(*coupler_, fig);
   // A fluid step at setup records full-step velocities (see interval_start).
   in_setup_ = true;
   post_force(vflag);
@@ -643,7 +691,8 @@ void FixCfdCoupling::print_summary()
     bcs += "\n";
   }
   utils::logmesg(lmp,
-                 "fix cfd/coupling {} (group {}): fluid replicated on each of {} rank(s)\n"
+                 "fix cfd/coupling {} (group {}): fluid grid replicated on each of {} rank(s), "
+                 "particles divided among them\n"
                  "  coupling: fluid every {} steps, dt_CFD = {} s; forces held between fluid steps\n"
                  "  grid: {} x {} x {} cells of {:.6g} x {:.6g} x {:.6g} m{}\n"
                  "  fluid: density {} kg/m^3, {}\n"
@@ -814,8 +863,8 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
   for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * applied[a];
 }
 
-// A new interval starts at this fluid step: the gather remembered every member's velocity and
-// restarted its sum of the applied fluid force (restart_interval, in the same pass as the
+// A new interval starts at this fluid step: compare_with_last_step remembered every member's
+// velocity and restarted its sum of the applied fluid force (restart_interval, after the
 // measurement of the last interval); atoms outside the group have no interval.
 void FixCfdCoupling::restart_interval(int i)
 {
@@ -862,40 +911,49 @@ void FixCfdCoupling::fluid_step()
     coupler_->set_inlet_value(static_cast<cfddem::Face>(f), u);
   }
   check_box();
-  gather_particles();
-  wrap_periodic();
+  bool moved_here = false, list_changed = false, history_complete = true;
+  collect_particles();
+  compare_with_last_step(moved_here, list_changed, history_complete);
   interval_start();
+  const int n = static_cast<int>(radius_.size());
+  // Over the ranks: members that moved or joined, members without a stored history, members.
+  double flags[3] = {moved_here ? 1.0 : 0.0, history_complete ? 0.0 : 1.0, static_cast<double>(n)};
+  MPI_Allreduce(MPI_IN_PLACE, flags, 3, MPI_DOUBLE, MPI_SUM, world);
+  const bigint count = static_cast<bigint>(flags[2]);
+  const bool moved = flags[0] > 0 || count != previous_count_;
+  // The history of the last step is used when every member has one (a changed set of
+  // members starts without, on every rank alike).
+  const bool with_history = uses_history() && flags[1] == 0 && count == previous_count_;
+  previous_count_ = count;
   double t1 = MPI_Wtime();
   time_gather_ += t1 - t0;
 
-  const int n = static_cast<int>(radius_.size());
-  const bool moved = previous_x_ != x_ || previous_radius_ != radius_;
   if (moved && frozen_ && nfluid_steps_ > 0 && !frozen_warned_ && comm->me == 0) {
     error->warning(FLERR, "fix cfd/coupling: 'frozen yes' but particles of the group moved "
                           "(step {}); drag on mobile particles needs 'frozen no'",
                    update->ntimestep);
     frozen_warned_ = true;
   }
-  if (moved) {
-    ++nremap_requests_;
-    previous_x_ = x_;
-    previous_radius_ = radius_;
-  }
+  if (moved) ++nremap_requests_;
   force_.resize(3 * static_cast<size_t>(n));    // particle_forces writes every entry
   try {
     // Only a bed the DEM holds fixed may use the plain beta (mass = nullptr): a mobile
     // particle given it overshoots once beta dt/m > 1, even if it did not move last interval.
     // The mean non-fluid force of the last interval makes the drag the exact interval mean
     // for a bed held by contacts (full beta), as for a free particle (coupler.h).
-    coupler_->set_particles(n, x_.data(), v_.data(), radius_.data(),
-                            frozen_ ? nullptr : mass_.data(), moved, frozen_ ? nullptr : other_.data());
+    // A rank remaps when its own list changed (atoms arrived, left or were sorted) even if
+    // nothing moved; the coupler remaps on every rank when one does.
+    coupler_->set_particles(n, data_of(x_), data_of(v_), data_of(radius_), frozen_ ? nullptr : data_of(mass_),
+                            moved || list_changed, frozen_ ? nullptr : data_of(other_));
+    coupler_->set_particle_history(with_history ? data_of(history_) : nullptr);
     coupler_->advance(every_ * update->dt);
-    coupler_->particle_forces(force_.data());
+    coupler_->particle_forces(data_of(force_));
   } catch (const cfddem::ParticleError &e) {
-    // The coupler's index is the position in tag order.
+    // set_particles checks this rank's particles only: the coupler's index is the position
+    // in local_index_.
     const long k = e.particle();
-    const tagint tag = k >= 0 && k < static_cast<long>(tags_.size()) ? tags_[k] : -1;
-    error->all(FLERR, "fix cfd/coupling: step {}: atom ID {}: {}", update->ntimestep, tag, e.detail());
+    const tagint tag = k >= 0 && k < static_cast<long>(local_index_.size()) ? atom->tag[local_index_[k]] : -1;
+    error->one(FLERR, "fix cfd/coupling: step {}: atom ID {}: {}", update->ntimestep, tag, e.detail());
   } catch (const std::exception &e) {
     error->all(FLERR, "fix cfd/coupling: step {}: {}", update->ntimestep, e.what());
   }
@@ -911,6 +969,7 @@ void FixCfdCoupling::fluid_step()
   t0 = MPI_Wtime();
   time_fluid_ += t0 - t1;
 
+  store_history();
   scatter_forces();
 
   const cfddem::Coupler &c = *coupler_;
@@ -924,17 +983,20 @@ void FixCfdCoupling::fluid_step()
   vector_[ClippedCells] = static_cast<double>(c.void_fraction_clips());
   vector_[ShearRateBoundHits] =
       static_cast<double>(c.rheology_clamped_low() + c.rheology_clamped_high());
-  vector_[DragSlipFloorHits] = static_cast<double>(c.drag_slip_floor_hits());
-  vector_[DragCapHits] = static_cast<double>(c.drag_cap_hits());
-  vector_[PicardPasses] = c.counters().last_picard_passes;
-  vector_[ParticlesOutside] = static_cast<double>(c.particles_outside());
-  if (c.particles_outside() > 0 && !outside_warned_) warn_outside();
-  double total[3] = {0, 0, 0};
+  // Sums over the ranks: the fluid force on the own particles and the drag models' bound
+  // hits (their evaluations are per particle).
+  double sums[5] = {0, 0, 0, static_cast<double>(c.drag_slip_floor_hits()), static_cast<double>(c.drag_cap_hits())};
   for (int i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) total[a] += force_[3 * i + a];
+    for (int a = 0; a < 3; ++a) sums[a] += force_[3 * i + a];
+  MPI_Allreduce(MPI_IN_PLACE, sums, 5, MPI_DOUBLE, MPI_SUM, world);
+  vector_[DragSlipFloorHits] = sums[3];
+  vector_[DragCapHits] = sums[4];
+  vector_[PicardPasses] = c.counters().last_picard_passes;
+  vector_[ParticlesOutside] = static_cast<double>(c.particles_outside());    // over the ranks
+  if (c.particles_outside() > 0 && !outside_warned_) warn_outside();
   const cfddem::MomentumExchange &ex = c.momentum_exchange();
   for (int a = 0; a < 3; ++a) {
-    vector_[FluidForceX + a] = total[a];
+    vector_[FluidForceX + a] = sums[a];
     vector_[ImpulseToParticlesX + a] = ex.to_particles[a];
     vector_[ImpulseFromFluidX + a] = ex.from_fluid[a];
   }
@@ -950,8 +1012,15 @@ void FixCfdCoupling::fluid_step()
     beta_over_m_.resize(n);
     for (int k = 0; k < n; ++k) beta_over_m_[k] = mass_[k] > 0 ? beta_[k] / mass_[k] : 0.0;
   }
-  indicators_.record(c, every_ * update->dt, n, v_.data(), respond ? beta_over_m_.data() : nullptr,
-                     config_->picard_passes);
+  cfddem::ParticleFigures fig =
+      cfddem::ParticleFigures::local(c, n, v_.data(), respond ? beta_over_m_.data() : nullptr);
+  double most[2] = {fig.speed_max, fig.beta_over_m_max};
+  MPI_Allreduce(MPI_IN_PLACE, most, 2, MPI_DOUBLE, MPI_MAX, world);
+  fig.speed_max = most[0];
+  fig.beta_over_m_max = most[1];
+  fig.drag_floor = sums[3];
+  fig.drag_cap = sums[4];
+  indicators_.record(c, every_ * update->dt, fig, config_->picard_passes);
   for (int k = 0; k < NumEntries; ++k)
     if (!std::isfinite(vector_[k]))
       error->all(FLERR, "fix cfd/coupling {}: step {}: the fluid state became non-finite (f_{}[{}] = {}): "
@@ -965,154 +1034,87 @@ void FixCfdCoupling::fluid_step()
   time_scatter_ += MPI_Wtime() - t0;
 }
 
-// All particles of the group on every rank, in atom-tag order: x, v, radius, mass.
-void FixCfdCoupling::gather_particles()
+// This rank's particles of the group, in local order: x (wrapped by periodic image into the
+// box), v, radius, mass, the mean non-fluid force of the interval that ends now and the
+// particle history of the last fluid step; every member's interval restarts.
+void FixCfdCoupling::collect_particles()
 {
-  constexpr int kRecord = 12;    // tag, x[3], v[3], radius, mass, mean non-fluid force[3]
   const double *const *x = atom->x;
   const double *const *v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
-  const tagint *tag = atom->tag;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-
   local_index_.clear();
   for (int i = 0; i < nlocal; ++i)
     if (mask[i] & groupbit) local_index_.push_back(i);
-  if (comm->nprocs == 1 && gather_local_directly()) return;
-  const bool measure = measure_other_force();
-  const double inv_span = measure ? interval_inverse_span() : 0.0;
-  send_.resize(kRecord * local_index_.size());
-  for (size_t j = 0; j < local_index_.size(); ++j) {
-    const int i = local_index_[j];
-    double *rec = &send_[kRecord * j];
-    rec[0] = static_cast<double>(tag[i]);
-    rec[1] = x[i][0];
-    rec[2] = x[i][1];
-    rec[3] = x[i][2];
-    rec[4] = v[i][0];
-    rec[5] = v[i][1];
-    rec[6] = v[i][2];
-    rec[7] = radius[i];
-    rec[8] = rmass[i];
-    if (measure) non_fluid_force(i, inv_span, &rec[9]);
-    else rec[9] = rec[10] = rec[11] = 0.0;
-    restart_interval(i);
-  }
-  const int nprocs = comm->nprocs;
-  counts_.assign(nprocs, 0);
-  displs_.assign(nprocs, 0);
-  const int nsend = static_cast<int>(send_.size());
-  MPI_Allgather(&nsend, 1, MPI_INT, counts_.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; ++p) displs_[p] = displs_[p - 1] + counts_[p - 1];
-  const int ntotal = displs_[nprocs - 1] + counts_[nprocs - 1];
-  if (nprocs == 1) {
-    recv_.swap(send_);    // one rank: the records are already all there (saves a 4 MB copy at 45000 atoms)
-  } else {
-    recv_.resize(ntotal);
-    MPI_Allgatherv(send_.data(), nsend, MPI_DOUBLE, recv_.data(), counts_.data(), displs_.data(),
-                   MPI_DOUBLE, world);
-  }
-
-  // Position of each gathered record in tag order. Atom IDs are unique, so when they span
-  // exactly n consecutive values (the usual case) the position is tag - min, without a sort.
-  const int n = ntotal / kRecord;
-  std::vector<int> &rank_of = rank_of_;
-  rank_of.resize(n);
-  tagint tmin = 0, tmax = -1;
-  for (int r = 0; r < n; ++r) {
-    const auto t = static_cast<tagint>(recv_[kRecord * static_cast<size_t>(r)]);
-    if (r == 0 || t < tmin) tmin = t;
-    if (r == 0 || t > tmax) tmax = t;
-  }
-  if (n > 0 && tmax - tmin + 1 == n) {
-    for (int r = 0; r < n; ++r)
-      rank_of[r] = static_cast<int>(static_cast<tagint>(recv_[kRecord * static_cast<size_t>(r)]) - tmin);
-  } else {
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return recv_[kRecord * a] < recv_[kRecord * b]; });
-    for (int s = 0; s < n; ++s) rank_of[order[s]] = s;
-  }
-  resize_gathered(n);
-  std::vector<tagint> &tags = tags_;
-  for (int r = 0; r < n; ++r) {
-    const double *rec = &recv_[kRecord * static_cast<size_t>(r)];
-    const int s = rank_of[r];
-    tags[s] = static_cast<tagint>(rec[0]);
-    for (int a = 0; a < 3; ++a) {
-      x_[3 * s + a] = rec[1 + a];
-      v_[3 * s + a] = rec[4 + a];
-      other_[3 * s + a] = rec[9 + a];
-    }
-    radius_[s] = rec[7];
-    mass_[s] = rec[8];
-  }
-  const int first = displs_[comm->me] / kRecord;
-  sorted_index_.resize(local_index_.size());
-  for (size_t j = 0; j < local_index_.size(); ++j) sorted_index_[j] = rank_of[first + j];
-  note_particle_set();
-}
-
-void FixCfdCoupling::resize_gathered(int n)
-{
-  x_.resize(3 * static_cast<size_t>(n));
-  v_.resize(3 * static_cast<size_t>(n));
+  const size_t n = local_index_.size();
+  x_.resize(3 * n);
+  v_.resize(3 * n);
   radius_.resize(n);
   mass_.resize(n);
-  other_.resize(3 * static_cast<size_t>(n));
-  tags_.resize(n);
-}
-
-// Tags are part of "moved": a different set of particles needs a new mapping.
-void FixCfdCoupling::note_particle_set()
-{
-  if (tags_ != previous_tags_) {
-    previous_tags_ = tags_;
-    previous_x_.clear();
-  }
-}
-
-// One rank whose atom IDs are n consecutive values (the usual case): the tag-ordered arrays
-// are filled straight from the atom arrays, without packing records. The same values as the
-// general path of gather_particles. Returns false (nothing done) otherwise.
-bool FixCfdCoupling::gather_local_directly()
-{
-  const tagint *tag = atom->tag;
-  const int n = static_cast<int>(local_index_.size());
-  if (n == 0) return false;
-  tagint tmin = tag[local_index_[0]], tmax = tmin;
-  for (int j = 1; j < n; ++j) {
-    tmin = std::min(tmin, tag[local_index_[j]]);
-    tmax = std::max(tmax, tag[local_index_[j]]);
-  }
-  if (tmax - tmin + 1 != n) return false;
-  const double *const *x = atom->x;
-  const double *const *v = atom->v;
-  const double *radius = atom->radius, *rmass = atom->rmass;
+  other_.resize(3 * n);
+  const bool history = uses_history();
+  constexpr int kRow = cfddem::Coupler::kParticleHistoryValues;
+  if (history) history_.resize(kRow * n);
   const bool measure = measure_other_force();
   const double inv_span = measure ? interval_inverse_span() : 0.0;
-  resize_gathered(n);
-  sorted_index_.resize(n);
-  for (int j = 0; j < n; ++j) {
+  for (size_t j = 0; j < n; ++j) {
     const int i = local_index_[j];
-    const int s = static_cast<int>(tag[i] - tmin);
-    sorted_index_[j] = s;
-    tags_[s] = tag[i];
     double other[3] = {0, 0, 0};
     if (measure) non_fluid_force(i, inv_span, other);
-    restart_interval(i);
     for (int a = 0; a < 3; ++a) {
-      x_[3 * s + a] = x[i][a];
-      v_[3 * s + a] = v[i][a];
-      other_[3 * s + a] = other[a];
+      x_[3 * j + a] = x[i][a];
+      v_[3 * j + a] = v[i][a];
+      other_[3 * j + a] = other[a];
     }
-    radius_[s] = radius[i];
-    mass_[s] = rmass[i];
+    radius_[j] = radius[i];
+    mass_[j] = rmass[i];
+    if (history)
+      for (int k = 0; k < kRow; ++k) history_[kRow * j + k] = interval_[i][History + k];
   }
-  note_particle_set();
-  return true;
+  wrap_periodic();
+}
+
+// Per member, before its interval restarts: did it move (or join the group) since the last
+// fluid step, is this rank's list the one the coupler mapped then (the same atoms in the same
+// order: every member at the slot it had), and has every member a stored history. Then
+// remembers this step's positions and slots, and restarts the members' intervals.
+void FixCfdCoupling::compare_with_last_step(bool &moved_here, bool &list_changed, bool &history_complete)
+{
+  const size_t n = local_index_.size();
+  const int me = comm->me;
+  moved_here = false;
+  list_changed = false;
+  history_complete = true;
+  for (size_t j = 0; j < n; ++j) {
+    const int i = local_index_[j];
+    double *t = interval_[i];
+    bool same = t[InGroup] > 0 && t[PrevRadius] == radius_[j];
+    for (int a = 0; a < 3; ++a) same = same && t[PrevX + a] == x_[3 * j + a];
+    moved_here = moved_here || !same;
+    list_changed = list_changed || t[Slot] != slot_of(me, j);
+    history_complete = history_complete && t[HaveHistory] > 0;
+    for (int a = 0; a < 3; ++a) t[PrevX + a] = x_[3 * j + a];
+    t[PrevRadius] = radius_[j];
+    t[Slot] = slot_of(me, j);
+    t[HaveHistory] = 0.0;    // until store_history
+    restart_interval(local_index_[j]);
+  }
+}
+
+// The coupler's particle history of the step just done, kept by each member until the next.
+void FixCfdCoupling::store_history()
+{
+  if (!uses_history()) return;
+  constexpr int kRow = cfddem::Coupler::kParticleHistoryValues;
+  const size_t n = local_index_.size();
+  history_.resize(kRow * n);
+  coupler_->particle_history(data_of(history_));
+  for (size_t j = 0; j < n; ++j) {
+    double *t = interval_[local_index_[j]];
+    for (int k = 0; k < kRow; ++k) t[History + k] = history_[kRow * j + k];
+    t[HaveHistory] = 1.0;
+  }
 }
 
 // The coupler's forces become each atom's Base; with drag on mobile particles also the
@@ -1122,7 +1124,6 @@ bool FixCfdCoupling::gather_local_directly()
 void FixCfdCoupling::scatter_forces()
 {
   const int nlocal = atom->nlocal;
-  const int n = static_cast<int>(radius_.size());
   const size_t nown = local_index_.size();
   const bool respond = measure_other_force();
   const double dt = update->dt;
@@ -1144,25 +1145,17 @@ void FixCfdCoupling::scatter_forces()
   // loop, bit-identical to effective_drag_coefficient).
   double *beta = nullptr, *gain_span = nullptr, *gain_step = nullptr;
   if (respond) {
-    beta_.resize(2 * static_cast<size_t>(n));
-    coupler_->particle_drag_coefficients(beta_.data());
-    coupler_->particle_effective_drag_coefficients(beta_.data() + n);
-    scatter_scratch_.resize(4 * nown);
-    beta = scatter_scratch_.data();
-    double *mass = beta + nown;
-    gain_span = mass + nown;
-    gain_step = gain_span + nown;
-    for (size_t j = 0; j < nown; ++j) {
-      const size_t k = static_cast<size_t>(sorted_index_[j]);
-      beta[j] = beta_[k];
-      mass[j] = mass_[k];
-      gain_span[j] = beta_[n + k];
-    }
-    cfddem::effective_drag_coefficients(nown, beta, mass, dt, gain_step);
+    beta_.resize(2 * nown);
+    beta = data_of(beta_);
+    gain_span = beta + nown;
+    coupler_->particle_drag_coefficients(beta);
+    coupler_->particle_effective_drag_coefficients(gain_span);
+    scatter_scratch_.resize(nown);
+    gain_step = data_of(scatter_scratch_);
+    cfddem::effective_drag_coefficients(nown, beta, data_of(mass_), dt, gain_step);
   }
   for (size_t j = 0; j < nown; ++j) {
-    const size_t k = static_cast<size_t>(sorted_index_[j]);
-    const double *fs = &force_[3 * k];
+    const double *fs = &force_[3 * j];
     double *s = step_[local_index_[j]];
     double *r = response_[local_index_[j]];
     double *t = interval_[local_index_[j]];
@@ -1183,7 +1176,7 @@ void FixCfdCoupling::scatter_forces()
     const double hold = cfddem::held_fraction(beta[j], beta_eff);
     const double inv_beta_eff = 1.0 / beta_eff;
     for (int a = 0; a < 3; ++a)
-      r[Target + a] = v_[3 * k + a] + (fs[a] + hold * other_[3 * k + a]) * inv_beta_eff;
+      r[Target + a] = v_[3 * j + a] + (fs[a] + hold * other_[3 * j + a]) * inv_beta_eff;
     r[StepGain] = gain_step[j];
     r[StepHold] = cfddem::held_fraction(beta[j], r[StepGain]);
   }
@@ -1223,21 +1216,31 @@ void FixCfdCoupling::wrap_periodic()
 void FixCfdCoupling::warn_outside()
 {
   outside_warned_ = true;
-  if (comm->me != 0) return;
+  // The lowest atom ID outside the grid over the ranks, and its position from its owner.
   const cfddem::Grid &g = config_->grid;
-  std::string first;
-  for (size_t k = 0; k < radius_.size() && first.empty(); ++k) {
+  double first = -1;
+  for (size_t k = 0; k < radius_.size(); ++k) {
     const double *p = &x_[3 * k];
-    for (int a = 0; a < 3; ++a)
-      if (p[a] < g.lo[a] || p[a] > g.hi[a]) {
-        first = fmt::format(" (first: atom ID {} at {} {} {} m)", tags_[k], p[0], p[1], p[2]);
-        break;
-      }
+    bool out = false;
+    for (int a = 0; a < 3; ++a) out = out || p[a] < g.lo[a] || p[a] > g.hi[a];
+    const double tag = static_cast<double>(atom->tag[local_index_[k]]);
+    if (out && (first < 0 || tag < first)) first = tag;
   }
+  double lowest = first < 0 ? HUGE_VAL : first;
+  MPI_Allreduce(MPI_IN_PLACE, &lowest, 1, MPI_DOUBLE, MPI_MIN, world);
+  double where[3] = {0, 0, 0};
+  for (size_t k = 0; k < radius_.size(); ++k)
+    if (static_cast<double>(atom->tag[local_index_[k]]) == lowest)
+      for (int a = 0; a < 3; ++a) where[a] = x_[3 * k + a];
+  MPI_Allreduce(MPI_IN_PLACE, where, 3, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
+  const std::string which = lowest < HUGE_VAL
+      ? fmt::format(" (first: atom ID {} at {} {} {} m)", static_cast<tagint>(lowest), where[0], where[1], where[2])
+      : std::string();
   error->warning(FLERR, "fix cfd/coupling {}: step {}: {} particle(s) of the group outside the fluid grid{}; "
                         "they get the fluid of the nearest edge cell; f_{}[{}] counts them at each fluid "
                         "step (warned once)",
-                 id, update->ntimestep, static_cast<long>(vector_[ParticlesOutside]), first, id,
+                 id, update->ntimestep, static_cast<long>(vector_[ParticlesOutside]), which, id,
                  ParticlesOutside + 1);
 }
 
@@ -1311,12 +1314,9 @@ void FixCfdCoupling::write_restart(FILE *fp)
   buf.insert(buf.end(), vector_.begin(), vector_.end());
   buf.push_back(static_cast<double>(state.size()));
   buf.insert(buf.end(), state.begin(), state.end());
-  // The last gathered particles, so "did the bed move" is answered as without a restart.
-  buf.push_back(static_cast<double>(previous_tags_.size()));
-  for (tagint t : previous_tags_) buf.push_back(static_cast<double>(t));
-  buf.push_back(static_cast<double>(previous_x_.size()));
-  buf.insert(buf.end(), previous_x_.begin(), previous_x_.end());
-  buf.insert(buf.end(), previous_radius_.begin(), previous_radius_.end());
+  // The members at the last fluid step (their positions are per atom), so "did the set of
+  // particles change" is answered as without a restart.
+  buf.push_back(static_cast<double>(previous_count_));
   buf.push_back(static_cast<double>(every_));
   buf.push_back(static_cast<double>(vtk_phase_));
   push_text(buf, settings_text(true));
@@ -1332,9 +1332,9 @@ void FixCfdCoupling::restart(char *raw)
 {
   const auto *buf = reinterpret_cast<const double *>(raw);
   const int version = buf[0] == kRestartMagic ? static_cast<int>(buf[1]) : 0;
-  if (version != kRestartVersion && version != 5)
+  if (version < 5 || version > kRestartVersion)
     error->all(FLERR, "fix cfd/coupling: restart record is not from this version of the fix (record "
-                      "version {}, this fix reads 5 and {})",
+                      "version {}, this fix reads 5 to {})",
                version, kRestartVersion);
   last_fluid_step_ = static_cast<bigint>(buf[2]);
   nfluid_steps_ = static_cast<long>(buf[3]);
@@ -1347,14 +1347,17 @@ void FixCfdCoupling::restart(char *raw)
   const size_t nstate = static_cast<size_t>(buf[m++]);
   std::vector<double> state(buf + m, buf + m + nstate);
   m += nstate;
-  const size_t ntags = static_cast<size_t>(buf[m++]);
-  previous_tags_.resize(ntags);
-  for (size_t i = 0; i < ntags; ++i) previous_tags_[i] = static_cast<tagint>(buf[m++]);
-  const size_t nx = static_cast<size_t>(buf[m++]);
-  previous_x_.assign(buf + m, buf + m + nx);
-  m += nx;
-  previous_radius_.assign(buf + m, buf + m + (nx > 0 ? ntags : 0));
-  m += previous_radius_.size();
+  if (version >= 7) {
+    previous_count_ = static_cast<bigint>(buf[m++]);
+  } else {
+    // The gathered tags and positions of the last fluid step: their count is the members'
+    // (the per-atom records of these versions hold no positions: the next step remaps).
+    const size_t ntags = static_cast<size_t>(buf[m++]);
+    previous_count_ = static_cast<bigint>(ntags);
+    m += ntags;
+    const size_t nx = static_cast<size_t>(buf[m++]);
+    m += nx + (nx > 0 ? ntags : 0);
+  }
   try {
     coupler_->load_state(state);
   } catch (const std::exception &e) {
@@ -1480,10 +1483,11 @@ void FixCfdCoupling::compare_settings(const std::string &kinds, const std::strin
 double FixCfdCoupling::memory_usage()
 {
   double bytes = static_cast<double>(kAtomValues) * atom->nmax * sizeof(double);
-  bytes += (x_.capacity() + v_.capacity() + radius_.capacity() + mass_.capacity() +
-            force_.capacity() + other_.capacity() + previous_x_.capacity() + previous_radius_.capacity() +
-            send_.capacity() + recv_.capacity() + beta_.capacity()) *
+  bytes += (x_.capacity() + v_.capacity() + radius_.capacity() + mass_.capacity() + force_.capacity() +
+            other_.capacity() + beta_.capacity() + history_.capacity() + scatter_scratch_.capacity() +
+            beta_over_m_.capacity()) *
       sizeof(double);
+  bytes += local_index_.capacity() * sizeof(int);
   return bytes;
 }
 
@@ -1507,35 +1511,52 @@ void FixCfdCoupling::set_arrays(int i)
   for (int a = 0; a < kStepColumns; ++a) step_[i][a] = 0;
   for (int a = 0; a < kResponseColumns; ++a) response_[i][a] = 0;
   for (int a = 0; a < kIntervalColumns; ++a) interval_[i][a] = 0;
+  // No position, slot or history yet: the next fluid step sees it as moved, new and without
+  // history.
+  for (int a = 0; a < 3; ++a) interval_[i][PrevX + a] = std::nan("");
+  interval_[i][PrevRadius] = std::nan("");
+  interval_[i][Slot] = -1;
 }
 
 // The record of one atom in exchange and restart buffers: the fluid force, then StartV,
 // InGroup, Base, Target, LastV, AppliedSum, StepGain, StepHold (the order restart files of
-// earlier versions hold).
+// versions 5 and 6 hold, kAtomValuesV6 values), then History, HaveHistory, PrevX, PrevRadius
+// and Slot.
 void FixCfdCoupling::pack_atom(int i, double *buf) const
 {
   const double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) buf[m++] = s[Force + a];
-  for (int a = 0; a < kIntervalColumns; ++a) buf[m++] = t[a];
+  for (int a = 0; a < History; ++a) buf[m++] = t[a];
   for (int a = 0; a < 3; ++a) buf[m++] = r[Target + a];
   for (int a = 0; a < 3; ++a) buf[m++] = s[LastV + a];
   for (int a = 0; a < 3; ++a) buf[m++] = s[AppliedSum + a];
   buf[m++] = r[StepGain];
   buf[m++] = r[StepHold];
+  for (int a = History; a < kIntervalColumns; ++a) buf[m++] = t[a];
 }
 
-void FixCfdCoupling::unpack_atom(int i, const double *buf)
+// count: kAtomValues, or kAtomValuesV6 for a record of an earlier restart file (the rest then
+// as for a new atom).
+void FixCfdCoupling::unpack_atom(int i, const double *buf, int count)
 {
   double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) s[Force + a] = buf[m++];
-  for (int a = 0; a < kIntervalColumns; ++a) t[a] = buf[m++];
+  for (int a = 0; a < History; ++a) t[a] = buf[m++];
   for (int a = 0; a < 3; ++a) r[Target + a] = buf[m++];
   for (int a = 0; a < 3; ++a) s[LastV + a] = buf[m++];
   for (int a = 0; a < 3; ++a) s[AppliedSum + a] = buf[m++];
   r[StepGain] = buf[m++];
   r[StepHold] = buf[m++];
+  if (count >= kAtomValues) {
+    for (int a = History; a < kIntervalColumns; ++a) t[a] = buf[m++];
+    return;
+  }
+  for (int a = History; a < kIntervalColumns; ++a) t[a] = 0.0;
+  for (int a = 0; a < 3; ++a) t[PrevX + a] = std::nan("");
+  t[PrevRadius] = std::nan("");
+  t[Slot] = -1;
 }
 
 int FixCfdCoupling::pack_exchange(int i, double *buf)
@@ -1546,7 +1567,7 @@ int FixCfdCoupling::pack_exchange(int i, double *buf)
 
 int FixCfdCoupling::unpack_exchange(int nlocal, double *buf)
 {
-  unpack_atom(nlocal, buf);
+  unpack_atom(nlocal, buf, kAtomValues);
   return kAtomValues;
 }
 
@@ -1562,7 +1583,11 @@ void FixCfdCoupling::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
-  unpack_atom(nlocal, &extra[nlocal][m + 1]);
+  const int count = static_cast<int>(extra[nlocal][m]) - 1;
+  if (count != kAtomValues && count != kAtomValuesV6)
+    error->one(FLERR, "fix cfd/coupling: per-atom restart record of {} values (this fix reads {} and {})", count,
+               kAtomValues, kAtomValuesV6);
+  unpack_atom(nlocal, &extra[nlocal][m + 1], count);
 }
 
 int FixCfdCoupling::size_restart(int)

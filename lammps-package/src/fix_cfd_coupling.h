@@ -1,8 +1,8 @@
 // fix cfd/coupling: couples the particles of a group to the cfddem porous-media fluid
-// (cfddem::Coupler). Every N DEM steps the particles of the group are gathered on every
-// rank (sorted by atom tag, so the fluid input does not depend on the domain
-// decomposition), the replicated fluid advances by N dt, and the fluid force on each
-// particle is stored; that force is added to the particles at every DEM step.
+// (cfddem::Coupler). Every N DEM steps each rank hands its own particles of the group to its
+// copy of the fluid, the ranks sum the particles' cell contributions (MPI_Allreduce), the
+// replicated fluid advances by N dt, and each rank stores the fluid force on its own
+// particles; that force is added to the particles at every DEM step.
 // Doc page: lammps-package/doc/fix_cfd_coupling.md.
 #ifndef CFDDEM_FIX_CFD_COUPLING_H
 #define CFDDEM_FIX_CFD_COUPLING_H
@@ -20,6 +20,7 @@ namespace cfddem {
 class Coupler;
 struct CouplerConfig;
 class PvdWriter;
+class Reduction;
 }    // namespace cfddem
 
 namespace LAMMPS_NS {
@@ -90,11 +91,13 @@ class FixCfdCoupling : public Fix {
   void parse(int narg, char **arg);
   void print_summary();
   void fluid_step();
-  void gather_particles();
-  bool gather_local_directly();
-  void resize_gathered(int n);    // the tag-ordered arrays for n particles
-  void note_particle_set();       // a changed set of tags forces a new mapping
+  void collect_particles();       // this rank's members into the coupler's arrays
+  // Per member: moved since the last fluid step, and whether this rank's list changed; the
+  // ranks' sums decide a remap and whether the particle history may be used.
+  void compare_with_last_step(bool &moved_here, bool &list_changed, bool &history_complete);
+  void store_history();           // the coupler's particle history into the per-atom arrays
   void scatter_forces();
+  void make_coupler();            // coupler_ from config_, with the ranks' reduction
   void write_vtk_snapshot();
   void check_box() const;                    // the box is still the one the grid was built on
   void wrap_periodic();                      // x_ by periodic image into the box
@@ -144,13 +147,29 @@ class FixCfdCoupling : public Fix {
   //   w = u + (non-drag fluid force)/beta the drag pulls the particle to (m/s).
   // interval_, used at fluid steps only: StartV (3) the velocity at the last fluid step (m/s);
   //   InGroup 1 if the atom was in the group then (0: created since, no interval to measure);
-  //   Base (3) the coupler's interval-mean fluid force (N).
+  //   Base (3) the coupler's interval-mean fluid force (N); History (6) the coupler's particle
+  //   history of that step (cfddem::Coupler::particle_history) and HaveHistory 1 if it was
+  //   stored; PrevX (3) and PrevRadius the wrapped position (m) and radius (m) given to the
+  //   coupler then (NaN: unknown); Slot the atom's place then, rank * 2^32 + position in the
+  //   rank's list (-1: none), so a rank sees whether its list is still the one it mapped.
   enum StepColumn { Force = 0, LastV = 3, AppliedSum = 6, kStepColumns = 9 };
   enum ResponseColumn { StepGain = 0, StepHold = 1, Target = 2, kResponseColumns = 5 };
-  enum IntervalColumn { StartV = 0, InGroup = 3, Base = 4, kIntervalColumns = 7 };
+  enum IntervalColumn {
+    StartV = 0,
+    InGroup = 3,
+    Base = 4,
+    History = 7,
+    HaveHistory = 13,
+    PrevX = 14,
+    PrevRadius = 17,
+    Slot = 18,
+    kIntervalColumns = 19
+  };
   static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns;    // exchange/restart
+  // The per-atom record of restart files of versions 5 and 6 (its first part).
+  static constexpr int kAtomValuesV6 = kStepColumns + kResponseColumns + History;
   void pack_atom(int i, double *buf) const;
-  void unpack_atom(int i, const double *buf);
+  void unpack_atom(int i, const double *buf, int count);
   double **step_ = nullptr;
   double **response_ = nullptr;
   double **interval_ = nullptr;
@@ -161,18 +180,18 @@ class FixCfdCoupling : public Fix {
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
   long momentum_iterations_before_ = 0;          // coupler counter before the last fluid step
 
-  // Gathered particles of the group in atom-tag order (identical on every rank).
-  std::vector<double> x_, v_, radius_, mass_, force_, other_, beta_;
+  // This rank's particles of the group at the last fluid step, in local_index_ order (kept
+  // between steps: no page faults per step).
+  std::vector<double> x_, v_, radius_, mass_, force_, other_, beta_, history_;
+  std::vector<int> local_index_;
   // The run's numerical health, printed at its end (cfd_run_indicators.h).
   cfddem::RunIndicators indicators_;
   std::vector<double> beta_over_m_;
-  std::vector<double> previous_x_, previous_radius_;
-  std::vector<tagint> previous_tags_, tags_;
-  // This rank's group atoms at the last gather: local index and position in tag order.
-  std::vector<int> local_index_, sorted_index_, rank_of_;    // kept: no page faults per step
-  std::vector<double> send_, recv_;
   std::vector<double> scatter_scratch_;    // beta, mass and beta_eff of this rank's particles
-  std::vector<int> counts_, displs_;
+  bigint previous_count_ = -1;             // members over all ranks at the last fluid step
+  // Sums over the ranks for the coupler (MPI_Allreduce on world); none on one rank.
+  std::unique_ptr<cfddem::Reduction> reduction_;
+  bool uses_history() const;               // the coupler's particle history matters
 
   std::array<double, NumEntries> vector_{};
   double time_gather_ = 0, time_fluid_ = 0, time_scatter_ = 0, time_apply_ = 0;

@@ -33,13 +33,16 @@ TEST(RunIndicators, CourantNumbersOfTheIntervalMatchClosedForms)
   const double U = 0.02, T = 1e-3, h = 4e-3;
   Coupler c(channel(U));
   RunIndicators ind;
-  ind.reset(c);
+  ind.reset(c, ParticleFigures::local(c, 0, nullptr, nullptr));
   c.set_particles(0, nullptr, nullptr, nullptr, nullptr);
   c.advance(T);
   // two particles, the faster at (3, 4, 0) m/s; beta/m 50 and 200 1/s
   const std::vector<double> v = {0.1, 0, 0, 3.0, 4.0, 0};
   const std::vector<double> bm = {50.0, 200.0};
-  ind.record(c, T, 2, v.data(), bm.data(), 2);
+  const ParticleFigures fig = ParticleFigures::local(c, 2, v.data(), bm.data());
+  EXPECT_NEAR(fig.speed_max, 5.0, 1e-12);
+  EXPECT_EQ(fig.beta_over_m_max, 200.0);
+  ind.record(c, T, fig, 2);
   ind.note_momentum(7, 2000);
   EXPECT_EQ(ind.steps, 1);
   EXPECT_NEAR(ind.fluid_courant, U * T / h, 1e-9 * U * T / h);
@@ -61,12 +64,12 @@ TEST(RunIndicators, CourantNumbersOfTheIntervalMatchClosedForms)
 
   // the maxima hold over steps: a slower second step changes nothing
   const std::vector<double> slow = {0.0, 0, 0, 0.0, 0.0, 0};
-  ind.record(c, T, 2, slow.data(), nullptr, 2);
+  ind.record(c, T, ParticleFigures::local(c, 2, slow.data(), nullptr), 2);
   EXPECT_EQ(ind.steps, 2);
   EXPECT_NEAR(ind.particle_courant, 5.0 * T / h, 1e-12);
   EXPECT_NEAR(ind.drag_number, 200.0 * T, 1e-12);
   // and reset starts the next run afresh
-  ind.reset(c);
+  ind.reset(c, ParticleFigures());
   EXPECT_EQ(ind.steps, 0);
   EXPECT_EQ(ind.particle_courant, 0.0);
 }
@@ -76,10 +79,10 @@ TEST(RunIndicators, FluidFasterThanACellPerIntervalIsWarned)
   const double U = 10.0, T = 1e-3, h = 4e-3;    // U T / h = 2.5 cells
   Coupler c(channel(U));
   RunIndicators ind;
-  ind.reset(c);
+  ind.reset(c, ParticleFigures());
   c.set_particles(0, nullptr, nullptr, nullptr, nullptr);
   c.advance(T);
-  ind.record(c, T, 0, nullptr, nullptr, 2);
+  ind.record(c, T, ParticleFigures::local(c, 0, nullptr, nullptr), 2);
   EXPECT_NEAR(ind.fluid_courant, U * T / h, 1e-9 * U * T / h);
   const std::string w = ind.warnings(1e-8);
   EXPECT_NE(w.find("fluid moved up to 2.5 cells per coupling interval"), std::string::npos) << w;

@@ -16,6 +16,13 @@
 //   rho d(alpha u)/dt = -alpha grad p + alpha div(tau) + F_pf,   tau = mu (grad u + grad u^T)
 // on a staggered (MAC) grid: p, alpha, mu at cell centres, u normal to each cell face.
 // u is the interstitial velocity; alpha u the superficial velocity (flux per area).
+//
+// A parallel DEM code whose particles are divided among processes gives each process's
+// Coupler only that process's particles and a Reduction (set_reduction): every process then
+// holds the whole grid, the particles' contributions to the cells are summed over the
+// processes before each solve, and the per-particle outputs exist for the own particles only.
+// Between steps the particles may change process or order; the per-particle history the next
+// step needs then travels with them (particle_history / set_particle_history).
 #ifndef CFDDEM_COUPLER_H
 #define CFDDEM_COUPLER_H
 
@@ -24,12 +31,29 @@
 #include "cfddem/rheology.h"
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace cfddem {
+
+// Version of this header's API, raised at every change a library user has to know of.
+//   2: Reduction, Coupler::set_reduction, particle_history / set_particle_history
+//      (particles divided among processes); version 1 programs compile unchanged.
+constexpr int kCouplerApiVersion = 2;
+
+// Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
+// MPI_Allreduce). sum() replaces values[0, n) on every process by their sum over all processes
+// and must give every process the same bits (MPI_Allreduce with MPI_SUM does in Open MPI and
+// MPICH): the replicated fluid steps, and the number of reductions each makes, follow from
+// them. Every process calls it at the same points with the same n.
+class Reduction {
+ public:
+  virtual ~Reduction() = default;
+  virtual void sum(double *values, std::size_t n) = 0;
+};
 
 // Fluid boundary condition of one box face.
 struct BoundaryCondition {
@@ -175,6 +199,32 @@ class Coupler {
   void set_particles(int n, const double *x, const double *v, const double *radius,
                      const double *mass, bool positions_changed = true,
                      const double *other_force = nullptr);
+
+  // Particles divided among processes: this process's Coupler is given only its own
+  // particles (set_particles), and r sums over the processes (not owned; it must outlive the
+  // Coupler or be replaced). advance() then sums, before the grid uses them, the solid volume
+  // of the mapping, the drag and solid-flux cell sums of each Picard pass, the particle count,
+  // the particles outside the grid and the momentum given to particles, so every process
+  // holds the same fluid; a step remaps when any process's particles moved or changed.
+  // Per-particle outputs (particle_forces, the drag coefficients, particle_history) are for the
+  // own particles; the counters() of per-particle work and drag_slip_floor_hits/drag_cap_hits
+  // count this process's evaluations. All processes call advance() together. nullptr (the
+  // default): one process, no reductions.
+  void set_reduction(Reduction *r);
+
+  // Per-particle history: what the next advance() needs of each particle from the last one,
+  // for a DEM code whose particles change order or process between steps (a parallel one),
+  // which keeps these values with each particle. particle_history(h) after particle_forces():
+  // kParticleHistoryValues per particle (n rows in set_particles order; zeros when there is no
+  // history). set_particle_history(h) after set_particles(), before advance(): the rows of the
+  // particles in the new order, or nullptr when some particle has none (new particles; every
+  // process must then pass nullptr, and no particle uses a history in that step). Once it has
+  // been called, the coupler no longer keeps the history itself: save_state() then stores no
+  // per-particle values (the DEM code's restart holds them) and every later step needs a call.
+  // A DEM code that keeps its particles in one fixed order needs neither.
+  static constexpr int kParticleHistoryValues = 6;
+  void particle_history(double *h) const;
+  void set_particle_history(const double *h);
 
   // One fluid step of dt (s): void fraction (if positions changed), drag exchange
   // coefficients, viscosity (non-Newtonian only), implicit momentum predictor, pressure

@@ -302,7 +302,8 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
     for (int a = 0; a < 3; ++a) in = in && x[3 * i + a] >= m.g.lo[a] && x[3 * i + a] <= m.g.hi[a];
     if (!in) ++outside;
   }
-  m.outside = outside;
+  m.outside_local = outside;
+  if (!m.reduction) m.outside = outside;
   if (n != m.np) {
     positions_changed = true;
     m.beta_eff.clear();
@@ -325,6 +326,8 @@ void Coupler::set_particles(int n, const double *x, const double *v, const doubl
   m.drag_current = false;
   m.record_particle_history();
 }
+
+void Coupler::set_reduction(Reduction *r) { impl_->reduction = r; }
 
 void Coupler::set_inlet_value(Face f, double value)
 {
@@ -595,17 +598,20 @@ void Coupler::save_state(std::vector<double> &state) const
   for (int a = 0; a < 3; ++a) state.push_back(m.g.n[a]);
   state.push_back(m.t);
   state.push_back(m.mapped_once ? 1.0 : 0.0);
-  state.push_back(static_cast<double>(m.beta_eff.size()));
+  // Per-particle values only while the coupler keeps its particles' history (a DEM code that
+  // calls set_particle_history keeps them in its own restart).
+  const std::size_t nbeta = m.external_history ? 0 : m.beta_eff.size();
+  state.push_back(static_cast<double>(nbeta));
   auto put = [&state](const std::vector<double> &v) { state.insert(state.end(), v.begin(), v.end()); };
   for (int a = 0; a < 3; ++a) put(m.u[a]);
   put(m.p);
   put(m.alpha);
   put(m.mu);
   put(m.gamma);
-  put(m.beta_eff);
+  state.insert(state.end(), m.beta_eff.begin(), m.beta_eff.begin() + nbeta);
   // The held-drag offsets of the same particles (3 per beta_eff, zeros if never computed).
   std::vector<double> offset = m.drag_offset;
-  offset.resize(3 * m.beta_eff.size(), 0.0);
+  offset.resize(3 * nbeta, 0.0);
   put(offset);
   // The inlet faces' pressures of the last step (vector element 1 right after a restart).
   for (int fi = 0; fi < kNumFaces; ++fi) {

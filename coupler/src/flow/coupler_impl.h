@@ -51,9 +51,19 @@ struct Coupler::Impl {
   // The lagged transposed part of div(tau) per face (layout[a]), per volume (N/m^3).
   std::vector<double> viscous_transposed[3];
 
-  // Particles.
+  // Particles (this process's own when a Reduction divides them among processes).
   int np = 0;
-  long outside = 0;    // centres outside the grid box at the last set_particles
+  long np_total = 0;         // over all processes, at the last advance()
+  long outside_local = 0;    // centres outside the grid box at the last set_particles
+  long outside = 0;          // ... over all processes (advance())
+  // Sums over processes (set_reduction); nullptr: one process.
+  Reduction *reduction = nullptr;
+  void reduce(double *values, std::size_t n) const
+  {
+    if (reduction) reduction->sum(values, n);
+  }
+  // set_particle_history has been called: the DEM code keeps the per-particle history.
+  bool external_history = false;
   std::vector<double> px, pv, pr, pm;
   bool have_mass = false;
   bool need_map = true;
@@ -169,6 +179,9 @@ struct Coupler::Impl {
   double pressure_conductance(int a, std::size_t f) const;
   double continuity_defect(int i, int j, int k, double dt) const;    // 1/s, at the current u, p
   void record_particle_history();               // set_particles: F_other from the last interval
+  // F_other/m of particle i from its history: velocity held_v and drag + gradp held_f handed
+  // out at the last particle_forces (solid.accel, 3 values).
+  void particle_accel(std::size_t i, const double *held_v, const double *held_f, double inv_dt);
   // particle_forces: where to store the drag + gradp handed out (3n), nullptr if not needed.
   double *hold_forces_begin() const;
   void save_solid_history(std::vector<double> &state) const;

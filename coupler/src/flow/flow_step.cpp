@@ -63,6 +63,17 @@ void Coupler::advance(double dt)
   Impl &m = *impl_;
   CFDDEM_CHECK(std::isfinite(dt) && dt > 0, ConfigError, "coupler: time step must be > 0 s, got " << dt);
   auto t0 = Clock::now();
+  if (m.reduction) {
+    // What every process must agree on before the step: whether any particle moved (all remap
+    // together), the particle count and those outside the grid.
+    double shared[3] = {m.need_map ? 1.0 : 0.0, static_cast<double>(m.np), static_cast<double>(m.outside_local)};
+    m.reduction->sum(shared, 3);
+    m.need_map = shared[0] > 0;
+    m.np_total = static_cast<long>(shared[1]);
+    m.outside = static_cast<long>(shared[2]);
+  } else {
+    m.np_total = m.np;
+  }
   m.map_particles();
   m.timers.mapping += seconds_since(t0);
 
@@ -102,9 +113,19 @@ void Coupler::advance(double dt)
     m.timers.pressure += seconds_since(t0);
     // Converged when this pass moved the velocity little from the one beta and mu were
     // evaluated at (the old velocity in pass 0, the previous pass's later).
-    if (pass + 1 < passes && m.picard_converged(pass == 0 ? u_old : m.momentum_guess)) {
-      ++pass;
-      break;
+    if (pass + 1 < passes) {
+      bool converged = m.picard_converged(pass == 0 ? u_old : m.momentum_guess);
+      if (m.reduction) {
+        // The same on every process (the fields are), made certain: the passes decide how
+        // many reductions follow.
+        double open = converged ? 0.0 : 1.0;
+        m.reduction->sum(&open, 1);
+        converged = open == 0;
+      }
+      if (converged) {
+        ++pass;
+        break;
+      }
     }
   }
   m.inlet_face_pressures(dt);
@@ -148,9 +169,14 @@ void Coupler::Impl::map_particles()
     ++counters.remaps_skipped;
     return;
   }
-  std::vector<double> mapped;
-  const VoidFractionResult r = compute_void_fraction(g, *vfmodel, np, px.data(), pr.data(), cfg.smooth_length,
-                                                     cfg.alpha_min, w, mapped);
+  // compute_void_fraction (void_fraction.h) in its parts: the solid volume of the own
+  // particles is summed over the processes before smoothing and clipping.
+  vfmodel->map(g, np, px.data(), pr.data(), w);
+  std::vector<double> solid, mapped;
+  solid_fraction(g, w, pr.data(), solid);
+  reduce(solid.data(), solid.size());
+  smooth_field(g, cfg.smooth_length, solid);
+  const VoidFractionResult r = void_fraction_from_solid(g, solid, cfg.alpha_min, mapped);
   clips = r.clipped;
   // The first mapping has no history: the bed is there from the start, d(alpha)/dt = 0.
   alpha_prev = mapped_once ? alpha : mapped;
@@ -244,8 +270,9 @@ void Coupler::Impl::inlet_face_pressures(double dt)
 void Coupler::Impl::drag_coefficients(double dt, bool new_step)
 {
   const std::size_t nc = g.cells(), n = static_cast<std::size_t>(np);
-  const bool drag_on = cfg.force_drag && np > 0;
-  const bool solid_terms = implicit_continuity() && np > 0;
+  // np_total: every process takes the same branches (its own particles may be none).
+  const bool drag_on = cfg.force_drag && np_total > 0;
+  const bool solid_terms = implicit_continuity() && np_total > 0;
   // Mobile particles under gradp: the drag takes up (1 - beta_eff/beta) of the pressure-gradient
   // force at the new pressure, implicitly (phf).
   const bool hold_gradp = drag_on && have_mass && cfg.force_gradp;
@@ -349,6 +376,7 @@ void Coupler::Impl::drag_coefficients(double dt, bool new_step)
       for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
     }
   }
+  reduce(xc, ncomp * nc);    // the cell sums of every process's particles
   if (drag_on) {
     counters.drag_evaluations += np;
     kcell.resize(4 * nc);
@@ -435,7 +463,7 @@ void Coupler::Impl::non_drag_force()
 
 void Coupler::Impl::start_gradient()
 {
-  const bool hold = cfg.force_gradp && cfg.force_drag && have_mass && np > 0;
+  const bool hold = cfg.force_gradp && cfg.force_drag && have_mass && np_total > 0;
   if (!hold) {
     for (auto &v : gface_old) v.clear();
     return;
@@ -813,12 +841,13 @@ void Coupler::Impl::drag_exchange(double dt)
 {
   exchange = MomentumExchange();
   drag_current = false;
-  if (!cfg.force_drag || np == 0) return;
+  if (!cfg.force_drag || np_total == 0) return;
   std::vector<double> &fd = scratch_f;
   particle_drag(fd);
   drag_current = true;
   for (int i = 0; i < np; ++i)
     for (int k = 0; k < 3; ++k) exchange.to_particles[k] += dt * fd[3 * i + k];
+  reduce(exchange.to_particles.data(), 3);
   for (int a = 0; a < dims; ++a) {
     double sum = 0;
     const bool held_gp = gradp_held();

@@ -18,7 +18,7 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
   s.held_valid = false;
   constexpr int kComp = flow::kSolidComponents;
   const std::size_t nc = g.cells();
-  if (np == 0) s.cq.assign(kComp * nc, 0.0);
+  if (np_total == 0) s.cq.assign(kComp * nc, 0.0);
   if (cfg.smooth_length > 0) {
     // The same smoothing as the solid fraction, so the ratios below are means over the same
     // particles that make up the smoothed alpha.
@@ -36,8 +36,10 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
     const double scale = q[0] > 0 ? (1 - alpha[c]) / q[0] : 0.0;
     for (int k = 1; k < kComp; ++k) q[k] *= scale;
   }
-  const bool start_u = up_start.size() == 3 * static_cast<std::size_t>(np) && np > 0;
-  const bool start_g = gpart_old.size() == 3 * static_cast<std::size_t>(np) && np > 0 && !gface_old[0].empty();
+  // Decided from what every process shares (the particle sets differ): u_start and up_start
+  // exist whenever there is drag, gface_old and gpart_old whenever gradp is held.
+  const bool start_u = cfg.force_drag && np_total > 0;
+  const bool start_g = !gface_old[0].empty();
   for (int a = 0; a < dims; ++a) {
     const flow::FaceLayout &L = layout[a];
     s.g[a].assign(L.size(), 0.0);
@@ -90,12 +92,24 @@ double Coupler::Impl::continuity_defect(int i, int j, int k, double dt) const
   return div;
 }
 
+void Coupler::Impl::particle_accel(std::size_t i, const double *held_v, const double *held_f, double inv_dt)
+{
+  // F_other/m = (v - v_held)/dt - F_held/m: what the DEM added besides the drag and gradp.
+  flow::SolidFlux &s = solid;
+  const double inv_m = 1.0 / pm[i];
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t e = 3 * i + k;
+    s.accel[e] = (s.v_given[e] - held_v[k]) * inv_dt - held_f[k] * inv_m;
+  }
+}
+
 void Coupler::Impl::record_particle_history()
 {
   flow::SolidFlux &s = solid;
   const std::size_t n = static_cast<std::size_t>(np);
   if (!implicit_continuity()) return;
-  const bool valid = have_mass && s.held_valid && s.held_v.size() == 3 * n && s.dt_last > 0;
+  s.history_usable = have_mass && s.held_valid && s.dt_last > 0;
+  const bool valid = s.history_usable && !external_history && s.held_v.size() == 3 * n;
   s.advanced = false;
   s.held_valid = false;
   s.v_given = pv;
@@ -103,16 +117,9 @@ void Coupler::Impl::record_particle_history()
     s.accel.clear();
     return;
   }
-  // F_other/m = (v - v_held)/dt - F_held/m: what the DEM added besides the drag and gradp.
   s.accel.resize(3 * n);
   const double inv_dt = 1.0 / s.dt_last;    // reciprocals: one division per particle, not six
-  for (std::size_t i = 0; i < n; ++i) {
-    const double inv_m = 1.0 / pm[i];
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t e = 3 * i + k;
-      s.accel[e] = (s.v_given[e] - s.held_v[e]) * inv_dt - s.held_force[e] * inv_m;
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) particle_accel(i, &s.held_v[3 * i], &s.held_force[3 * i], inv_dt);
 }
 
 double *Coupler::Impl::hold_forces_begin() const
@@ -131,8 +138,10 @@ void Coupler::Impl::save_solid_history(std::vector<double> &state) const
   state.push_back(s.held_valid ? 1.0 : 0.0);
   state.push_back(s.advanced ? 1.0 : 0.0);
   state.push_back(s.dt_last);
-  state.push_back(static_cast<double>(s.held_valid ? s.held_v.size() : 0));
-  if (!s.held_valid) return;
+  // The per-particle rows only while the coupler keeps them (not set_particle_history).
+  const bool rows = s.held_valid && !external_history;
+  state.push_back(static_cast<double>(rows ? s.held_v.size() : 0));
+  if (!rows) return;
   state.insert(state.end(), s.held_v.begin(), s.held_v.end());
   state.insert(state.end(), s.held_force.begin(), s.held_force.end());
 }
@@ -152,6 +161,37 @@ std::size_t Coupler::Impl::load_solid_history(const std::vector<double> &state, 
   s.held_force.assign(state.begin() + pos + nh, state.begin() + pos + 2 * nh);
   s.accel.clear();
   return pos + 2 * nh;
+}
+
+void Coupler::particle_history(double *h) const
+{
+  const Impl &m = *impl_;
+  const flow::SolidFlux &s = m.solid;
+  const std::size_t n = static_cast<std::size_t>(m.np);
+  const bool have = s.held_valid && s.held_v.size() == 3 * n && s.held_force.size() == 3 * n;
+  constexpr int kRow = kParticleHistoryValues;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      h[kRow * i + k] = have ? s.held_v[3 * i + k] : 0.0;
+      h[kRow * i + 3 + k] = have ? s.held_force[3 * i + k] : 0.0;
+    }
+}
+
+void Coupler::set_particle_history(const double *h)
+{
+  Impl &m = *impl_;
+  flow::SolidFlux &s = m.solid;
+  m.external_history = true;
+  if (!m.implicit_continuity()) return;
+  if (!h || !s.history_usable) {
+    s.accel.clear();
+    return;
+  }
+  const std::size_t n = static_cast<std::size_t>(m.np);
+  s.accel.resize(3 * n);
+  const double inv_dt = 1.0 / s.dt_last;
+  constexpr int kRow = kParticleHistoryValues;
+  for (std::size_t i = 0; i < n; ++i) m.particle_accel(i, &h[kRow * i], &h[kRow * i + 3], inv_dt);
 }
 
 }    // namespace cfddem

@@ -44,6 +44,9 @@ struct SolidFlux {
   mutable std::vector<double> held_v, held_force;
   mutable bool held_valid = false;    // particle_forces() ran after the last advance()
   bool advanced = false;              // advance() ran since the last set_particles()
+  // At the last set_particles: the forces of the interval that ended were handed out
+  // (particle_forces after an advance, mobile particles): a history may be used.
+  bool history_usable = false;
   double dt_last = 0;                 // s
   // Scratch (per particle and per cell).
   std::vector<double> cq, cfield;

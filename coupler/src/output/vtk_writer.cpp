@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 
 namespace cfddem {
 
@@ -15,9 +16,13 @@ void write_array(std::ofstream &os, const char *name, int components, const std:
   os << "        <DataArray type=\"Float64\" Name=\"" << name << "\"";
   if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
   os << " format=\"ascii\">\n";
+  // Every digit of the Float64 values: a file read back holds the solver's values (runs on
+  // different rank counts agree to round-off, which 10 digits would hide).
+  const auto precision = os.precision(std::numeric_limits<double>::max_digits10);
   for (std::size_t i = 0; i < values.size(); ++i) os << (i % 6 == 0 ? "          " : " ") << values[i]
                                                     << (i % 6 == 5 || i + 1 == values.size() ? "\n" : "");
   os << "        </DataArray>\n";
+  os.precision(precision);
 }
 
 // XML attribute-safe file names (ParaView reads them verbatim).
