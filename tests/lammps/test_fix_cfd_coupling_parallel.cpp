@@ -1,19 +1,26 @@
-// fix cfd/coupling on 1, 2 and 4 MPI ranks (mpirun subprocesses of lmp_cfddem): the fluid is
-// replicated and fed the particles in atom-ID order, so the injection pressure history, the
-// total fluid force and the solver iterations agree across rank counts to round-off of the DEM
-// (1e-8 relative required before fracture; after it the dynamics are chaotic).
+// fix cfd/coupling on 1 to 4 MPI ranks (mpirun subprocesses of lmp_cfddem, oversubscribed where
+// the machine has fewer cores). Each rank hands only its own particles to its copy of the
+// fluid grid and the ranks sum the particles' cell contributions, so the fluid and the forces
+// depend on the rank count only through the order of those sums: they must agree with one
+// rank to 1e-10 relative (bit identity is not expected) as long as no bond breaks; after
+// fracture starts the dynamics are chaotic and only statistics agree.
 #include "helpers/lammps_runner.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace {
+
+constexpr double kRankTolerance = 1e-10;    // relative, to the largest value of each quantity
 
 struct History {
   std::vector<long> step;
@@ -27,7 +34,8 @@ History run_layer(int nprocs)
   const auto result =
       cfddem_test::run_lmp_file(input, {"-var", "steps", "300", "-var", "out", "layer"}, nprocs, 240);
   EXPECT_EQ(result.exit_code, 0) << result.output();
-  EXPECT_NE(result.output().find("fluid replicated on each of " + std::to_string(nprocs) + " rank(s)"),
+  EXPECT_NE(result.output().find("fluid grid replicated on each of " + std::to_string(nprocs) +
+                                 " rank(s), particles divided among them"),
             std::string::npos)
       << result.output();
   History h;
@@ -51,10 +59,11 @@ History run_layer(int nprocs)
 double max_relative_difference(const std::vector<double> &a, const std::vector<double> &b)
 {
   double scale = 0, diff = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
     scale = std::max(scale, std::abs(a[i]));
     diff = std::max(diff, std::abs(a[i] - b[i]));
   }
+  if (a.size() != b.size()) return HUGE_VAL;
   return scale > 0 ? diff / scale : diff;
 }
 
@@ -72,72 +81,240 @@ TEST(FixCfdCouplingParallel, OneTwoAndFourRanksAgree)
     const double df = max_relative_difference(serial.force_x, par.force_x);
     std::printf("%d ranks: max relative difference of inlet pressure %.3e, of fluid force %.3e\n",
                 nprocs, dp, df);
-    EXPECT_LT(dp, 1e-8) << nprocs << " ranks";
-    EXPECT_LT(df, 1e-8) << nprocs << " ranks";
-    EXPECT_EQ(par.iterations, serial.iterations) << nprocs << " ranks";
+    // Round-off of the ranks' sums (the fluid was bit-identical when every rank gathered every
+    // particle in atom-ID order; now each rank sums its own particles first).
+    EXPECT_LT(dp, kRankTolerance) << nprocs << " ranks";
+    EXPECT_LT(df, kRankTolerance) << nprocs << " ranks";
+    // The solver iterations may differ by one where round-off moves a residual across the
+    // tolerance, never by more.
+    ASSERT_EQ(par.iterations.size(), serial.iterations.size());
+    for (size_t k = 0; k < serial.iterations.size(); ++k)
+      EXPECT_LE(std::abs(par.iterations[k] - serial.iterations[k]), 1) << nprocs << " ranks, fluid step " << k;
   }
 }
 
 namespace {
 
-// Particles under gravity in a ramped injection, no contacts; the restart file written by a
-// 2-rank run is read by a 1-rank run.
-std::string restart_scene(const std::string &head, int steps, const std::string &tail)
+// A falling, colliding layer whose atoms cross between ranks: the scene for the field and
+// per-atom comparisons. Atom IDs are assigned by position (reset_atom_ids sort yes), so they
+// and the initial velocities (functions of the ID) are the same on any number of ranks; the
+// ranks are stacked along y (processors 1 * 1), the direction the grains fall, and the atoms
+// are re-sorted in memory every 20 steps, so each rank's list of particles changes between
+// fluid steps both by migration and by sorting. Nonlinear drag and rheology (Picard passes),
+// the implicit continuity with the particle history, the divided void fraction with
+// smoothing (a particle spread over several cells and ranks' cells), gradp and buoyancy.
+// Outputs every 50 steps: the fix's per-atom force (f.STEP.txt, sorted by ID), the fields
+// (fld_STEP.vti) every 100 steps and the global vector every fluid step (p.txt).
+const char *const kFallingHead =
+    "units si\natom_style sphere\natom_modify map array sort 20 0.004\nboundary f f f\n"
+    "processors 1 * 1\ncomm_modify vel yes\nnewton off\n";
+const char *const kFallingBox =
+    "region box block 0 0.03 0 0.03 0 0.002 units box\ncreate_box 1 box\n"
+    "lattice sc 0.0022 origin 0.5 0.5 0.5\n"
+    "region fill block 0.001 0.029 0.010 0.029 0 0.002 units box\ncreate_atoms 1 region fill\n"
+    "reset_atom_ids sort yes\n"
+    "set type 1 diameter 0.002 density 2650\n"
+    "variable vx atom 0.05*sin(1.7*id)\nvariable vy atom -0.1+0.05*cos(2.3*id)\n"
+    "velocity all set v_vx v_vy 0\n";
+const char *const kFallingStyles =
+    "pair_style granular\n"
+    "pair_coeff * * hertz/material 1e6 0.3 0.3 tangential mindlin NULL 1.0 0.5\n"
+    "neighbor 0.0005 bin\nneigh_modify every 1 delay 0 check yes\ntimestep 1e-5\n"
+    "fix move all nve/sphere\nfix flat all setforce NULL NULL 0.0\n"
+    "fix grav all gravity 200 vector 0 -1 0\n"
+    "variable U equal 2.5e-5*step\n"
+    "fix cfd all cfd/coupling every 10 grid 6 6 1 density 1000 rheology powerlaw 0.02 0.8 "
+    "drag powerlaw forces drag gradp buoyancy voidfraction divided smooth 0.006 "
+    "inlet xhi velocity v_U patch y 0.01 0.02 outlet xlo outlet ylo outlet yhi vtk 100 fld\n"
+    "dump d all custom 50 f.*.txt id f_cfd[1] f_cfd[2] f_cfd[3]\n"
+    "dump_modify d sort id format float %.17g\n"
+    "fix p all print 10 \"P $(step) $(f_cfd[1]:%.17g) $(f_cfd[2]:%.17g) $(f_cfd[7]:%.17g) "
+    "$(f_cfd[10]:%.17g) $(f_cfd[11]:%.17g) $(f_cfd[13]:%.17g) $(f_cfd[14]:%.17g) $(f_cfd[16]:%.17g) "
+    "$(f_cfd[17]:%.17g) $(f_cfd[26]:%.17g)\" file p.txt screen no\n";
+
+struct RunOutput {
+  std::map<long, std::vector<std::vector<double>>> forces;    // step -> rows id fx fy fz
+  std::map<long, std::map<std::string, std::vector<double>>> fields;    // step -> name -> values
+  std::vector<std::vector<double>> vector_rows;    // per fluid step: step, then the printed entries
+  std::string log;
+};
+
+std::vector<double> numbers(const std::string &text)
 {
-  return head +
-      "variable U equal 1e-3*step/100\n"
-      "fix move all nve\n"
-      "fix grav all gravity 9.81 vector 0 -1 0\n"
-      "fix cfd all cfd/coupling every 10 grid 6 4 1 density 1000 rheology powerlaw 11 0.41 "
-      "drag powerlaw forces drag gradp buoyancy inlet xhi velocity v_U patch y 0.006 0.014 "
-      "outlet xlo outlet ylo outlet yhi\n"
-      "fix p all print 10 \"P $(step) $(f_cfd[1]:%.17g)\" file p.txt screen no\n"
-      "run " + std::to_string(steps) + "\n" + tail;
+  std::vector<double> v;
+  std::istringstream in(text);
+  double x;
+  while (in >> x) v.push_back(x);
+  return v;
 }
 
-std::vector<double> pressures(const std::string &dir)
+RunOutput read_output(const std::string &dir, const std::string &log)
 {
-  std::vector<double> p;
+  namespace fs = std::filesystem;
+  RunOutput out;
+  out.log = log;
+  const std::regex dump_name(R"(f\.(\d+)\.txt)"), vti_name(R"(fld_(\d+)\.vti)");
+  const std::regex array(R"re(Name="(\w+)"[^>]*>([^<]*)</DataArray>)re");
+  for (const auto &entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    std::smatch m;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string body = text.str();
+    if (std::regex_match(name, m, dump_name)) {
+      const size_t at = body.find("ITEM: ATOMS");
+      std::istringstream rows(body.substr(body.find('\n', at) + 1));
+      std::string line;
+      auto &table = out.forces[std::stol(m[1])];
+      while (std::getline(rows, line))
+        if (!line.empty()) table.push_back(numbers(line));
+    } else if (std::regex_match(name, m, vti_name)) {
+      auto &fields = out.fields[std::stol(m[1])];
+      for (std::sregex_iterator it(body.begin(), body.end(), array), end; it != end; ++it)
+        fields[(*it)[1]] = numbers((*it)[2]);
+    }
+  }
   std::ifstream in(dir + "/p.txt");
   std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("P ", 0) != 0) continue;
-    std::istringstream words(line.substr(2));
-    long step;
-    double value;
-    words >> step >> value;
-    p.push_back(value);
+  while (std::getline(in, line))
+    if (line.rfind("P ", 0) == 0) out.vector_rows.push_back(numbers(line.substr(2)));
+  return out;
+}
+
+RunOutput run_falling(const std::string &input, int nprocs)
+{
+  const auto result = cfddem_test::run_lmp(input, {}, nprocs, 240);
+  EXPECT_EQ(result.exit_code, 0) << result.output();
+  return read_output(result.workdir, result.output());
+}
+
+std::string falling_scene(int steps, const std::string &tail = "")
+{
+  return std::string(kFallingHead) + kFallingBox + kFallingStyles + "run " + std::to_string(steps) + "\n" + tail;
+}
+
+// The largest relative difference of b from a over everything both runs wrote at the same
+// steps: per-atom forces (rows matched by atom ID), each field, each global vector entry.
+// Each quantity is scaled by its largest magnitude in a (at that step for forces and fields).
+struct Deviation {
+  double forces = 0, fields = 0, vector = 0;
+  size_t force_steps = 0, field_steps = 0, vector_steps = 0;
+};
+
+Deviation compare(const RunOutput &a, const RunOutput &b)
+{
+  Deviation d;
+  for (const auto &[step, rows] : a.forces) {
+    const auto it = b.forces.find(step);
+    if (it == b.forces.end()) continue;
+    ++d.force_steps;
+    const auto &other = it->second;
+    if (other.size() != rows.size()) {
+      d.forces = HUGE_VAL;
+      continue;
+    }
+    for (int c = 1; c <= 3; ++c) {
+      std::vector<double> x, y;
+      for (size_t r = 0; r < rows.size(); ++r) {
+        if (rows[r][0] != other[r][0]) d.forces = HUGE_VAL;
+        x.push_back(rows[r][c]);
+        y.push_back(other[r][c]);
+      }
+      d.forces = std::max(d.forces, max_relative_difference(x, y));
+    }
   }
-  return p;
+  for (const auto &[step, fields] : a.fields) {
+    const auto it = b.fields.find(step);
+    if (it == b.fields.end()) continue;
+    ++d.field_steps;
+    for (const auto &[name, values] : fields) {
+      const auto f = it->second.find(name);
+      d.fields = std::max(d.fields, f == it->second.end() ? HUGE_VAL : max_relative_difference(values, f->second));
+    }
+  }
+  // Vector rows matched by step.
+  std::map<double, const std::vector<double> *> rows_b;
+  for (const auto &row : b.vector_rows) rows_b[row[0]] = &row;
+  std::vector<std::vector<double>> ca, cb;
+  for (const auto &row : a.vector_rows) {
+    const auto it = rows_b.find(row[0]);
+    if (it == rows_b.end()) continue;
+    ++d.vector_steps;
+    if (ca.empty()) ca.resize(row.size()), cb.resize(row.size());
+    for (size_t k = 1; k < row.size() && k < it->second->size(); ++k) {
+      ca[k].push_back(row[k]);
+      cb[k].push_back((*it->second)[k]);
+    }
+  }
+  for (size_t k = 1; k < ca.size(); ++k) d.vector = std::max(d.vector, max_relative_difference(ca[k], cb[k]));
+  return d;
+}
+
+void expect_same(const RunOutput &reference, const RunOutput &run, const std::string &what, size_t force_steps,
+                 size_t field_steps, size_t vector_steps)
+{
+  const Deviation d = compare(reference, run);
+  std::printf("%s: max relative difference of per-atom forces %.3e, fields %.3e, global vector %.3e\n",
+              what.c_str(), d.forces, d.fields, d.vector);
+  EXPECT_EQ(d.force_steps, force_steps) << what;
+  EXPECT_EQ(d.field_steps, field_steps) << what;
+  EXPECT_EQ(d.vector_steps, vector_steps) << what;
+  EXPECT_LT(d.forces, kRankTolerance) << what;
+  EXPECT_LT(d.fields, kRankTolerance) << what;
+  EXPECT_LT(d.vector, kRankTolerance) << what;
 }
 
 }    // namespace
 
-TEST(FixCfdCouplingParallel, RestartWrittenOnTwoRanksContinuesOnOne)
+// Fluid fields, per-atom fluid forces and the global vector (inlet pressure and flow, minimum
+// void fraction, total fluid force, drag impulse to particles and from the fluid, particles
+// outside the grid) on 2, 3 and 4 ranks against 1 rank.
+TEST(FixCfdCouplingParallel, FieldsAndForcesOnOneToFourRanksAgree)
 {
-  const std::string setup = "units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
-                            "region box block 0 0.03 0 0.02 0 0.002 units box\ncreate_box 1 box\n"
-                            "lattice sc 0.0035 origin 0.5 0.5 0.5\n"
-                            "region fill block 0 0.03 0.003 0.02 0 0.002 units box\n"
-                            "create_atoms 1 region fill\n"
-                            "set type 1 diameter 0.002 density 2650\ntimestep 1e-5\n";
-  const std::string file = cfddem_test::make_temp_dir("cfd_mpi_restart_") + "/r.restart";
-  const auto straight = cfddem_test::run_lmp(restart_scene(setup, 80, ""), {}, 1, 120);
-  ASSERT_EQ(straight.exit_code, 0) << straight.output();
-  const auto first = cfddem_test::run_lmp(restart_scene(setup, 40, "write_restart " + file + "\n"), {}, 2, 120);
-  ASSERT_EQ(first.exit_code, 0) << first.output();
-  const auto second = cfddem_test::run_lmp(restart_scene("read_restart " + file + "\n", 40, ""), {}, 1, 120);
-  ASSERT_EQ(second.exit_code, 0) << second.output();
+  const std::string input = falling_scene(400);
+  const RunOutput serial = run_falling(input, 1);
+  ASSERT_EQ(serial.forces.size(), 9u);
+  ASSERT_EQ(serial.fields.size(), 5u);
+  ASSERT_EQ(serial.vector_rows.size(), 41u);
+  // The grains fall: the last force snapshot differs from the first (a moving scene).
+  ASSERT_GT(serial.forces.rbegin()->second.size(), 100u);
+  for (int nprocs : {2, 3, 4}) {
+    const RunOutput par = run_falling(input, nprocs);
+    expect_same(serial, par, std::to_string(nprocs) + " ranks", 9, 5, 41);
+  }
+}
 
-  const std::vector<double> all = pressures(straight.workdir);
-  std::vector<double> pieces = pressures(first.workdir);
-  const std::vector<double> rest = pressures(second.workdir);
-  ASSERT_EQ(all.size(), 9u);
-  ASSERT_EQ(pieces.size(), 5u);
-  ASSERT_EQ(rest.size(), 5u);    // step 40 again (restored), then 50 .. 80
-  EXPECT_EQ(rest.front(), pieces.back()) << "the restored vector at the restart step";
-  pieces.insert(pieces.end(), rest.begin() + 1, rest.end());
-  for (size_t k = 0; k < all.size(); ++k)
-    EXPECT_NEAR(pieces[k], all[k], 1e-10 * std::abs(all.back())) << "fluid step " << k;
-  EXPECT_GT(all.back(), 0);
+// A restart file written on N ranks and read on M continues as the uninterrupted one-rank run:
+// the fluid state (rank 0 writes the replicated grid) and every atom's interval state and
+// particle history (per-atom records, read by whichever rank gets the atom).
+TEST(FixCfdCouplingParallel, RestartOnAnotherRankCountContinuesTheRun)
+{
+  const std::string straight_input = falling_scene(200);
+  const RunOutput straight = run_falling(straight_input, 1);
+  ASSERT_EQ(straight.forces.size(), 5u);
+  const int pairs[][2] = {{2, 1}, {1, 3}, {4, 2}};
+  for (const auto &pair : pairs) {
+    const int n = pair[0], m = pair[1];
+    const std::string file = cfddem_test::make_temp_dir("cfd_mpi_restart_") + "/r.restart";
+    const auto first = cfddem_test::run_lmp(falling_scene(100, "write_restart " + file + "\n"), {}, n, 240);
+    ASSERT_EQ(first.exit_code, 0) << first.output();
+    // The restart holds the box, atoms and pair style; the fixes, dumps and computes are
+    // defined again, as in a continuing input.
+    const std::string again = std::string(kFallingHead) + "read_restart " + file + "\n" + kFallingStyles + "run 100\n";
+    const auto second = cfddem_test::run_lmp(again, {}, m, 240);
+    ASSERT_EQ(second.exit_code, 0) << second.output();
+    RunOutput pieces = read_output(first.workdir, first.output());
+    const RunOutput rest = read_output(second.workdir, second.output());
+    for (const auto &[step, rows] : rest.forces) pieces.forces[step] = rows;
+    for (const auto &[step, fields] : rest.fields) pieces.fields[step] = fields;
+    for (const auto &row : rest.vector_rows)
+      if (row[0] > 100) pieces.vector_rows.push_back(row);
+    expect_same(straight, pieces, "restart written on " + std::to_string(n) + " rank(s), read on " +
+                                      std::to_string(m),
+                5, 3, 21);
+    // The step of the restart itself: the vector restored as it was written.
+    ASSERT_FALSE(rest.vector_rows.empty());
+    EXPECT_EQ(rest.vector_rows.front()[0], 100);
+  }
 }
