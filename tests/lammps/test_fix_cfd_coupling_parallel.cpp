@@ -114,7 +114,7 @@ const char *const kFallingBox =
     "region fill block 0.001 0.029 0.010 0.029 0 0.002 units box\ncreate_atoms 1 region fill\n"
     "reset_atom_ids sort yes\n"
     "set type 1 diameter 0.002 density 2650\n"
-    "variable vx atom 0.05*sin(1.7*id)\nvariable vy atom -0.1+0.05*cos(2.3*id)\n"
+    "variable vx atom 0.05*sin(1.7*id)\nvariable vy atom -0.3+0.05*cos(2.3*id)\n"
     "velocity all set v_vx v_vy 0\n";
 const char *const kFallingStyles =
     "pair_style granular\n"
@@ -316,5 +316,38 @@ TEST(FixCfdCouplingParallel, RestartOnAnotherRankCountContinuesTheRun)
     // The step of the restart itself: the vector restored as it was written.
     ASSERT_FALSE(rest.vector_rows.empty());
     EXPECT_EQ(rest.vector_rows.front()[0], 100);
+  }
+}
+
+namespace {
+
+// A bed held still (no integrator: the atoms never move) whose atoms LAMMPS sorts in memory by
+// spatial bins; the second run sorts them again with other bins, so the list of particles each
+// rank hands the fluid changes order while no particle moves, and the fluid must remap them.
+// The reference does not sort.
+std::string held_bed(bool sort)
+{
+  return std::string("units si\natom_style sphere\natom_modify map array sort ") + (sort ? "10" : "0") +
+      " 0.004\nboundary f f f\nprocessors * * 1\nnewton off\n" + kFallingBox +
+      "neighbor 0.0005 bin\nneigh_modify every 1 delay 0 check no\ntimestep 1e-5\n"
+      "variable U equal 2.5e-5*step\n"
+      "fix cfd all cfd/coupling every 10 grid 6 6 1 density 1000 rheology powerlaw 0.02 0.8 "
+      "drag powerlaw forces drag gradp frozen yes voidfraction divided "
+      "inlet xhi velocity v_U patch y 0.01 0.02 outlet xlo outlet ylo outlet yhi vtk 50 fld\n"
+      "dump d all custom 50 f.*.txt id f_cfd[1] f_cfd[2] f_cfd[3]\n"
+      "dump_modify d sort id format float %.17g\n"
+      "fix p all print 10 \"P $(step) $(f_cfd[1]:%.17g) $(f_cfd[10]:%.17g) $(f_cfd[11]:%.17g)\" file p.txt screen no\n"
+      "run 50\n" + (sort ? "atom_modify sort 10 0.011\n" : "") + "run 100\n";
+}
+
+}    // namespace
+
+TEST(FixCfdCouplingParallel, ReorderedParticlesThatDidNotMoveAreRemapped)
+{
+  const RunOutput unsorted = run_falling(held_bed(false), 1);
+  ASSERT_EQ(unsorted.forces.size(), 4u);    // steps 0, 50 (twice: end of one run, setup of the next), 100, 150
+  for (int nprocs : {1, 2, 3}) {
+    const RunOutput sorted = run_falling(held_bed(true), nprocs);
+    expect_same(unsorted, sorted, "held bed re-sorted on " + std::to_string(nprocs) + " rank(s)", 4, 4, 17);
   }
 }
