@@ -1298,7 +1298,8 @@ double FixCfdCoupling::compute_vector(int n)
 
 /* ---------------------------------------------------------------------- */
 // Restart: the replicated fluid state (identical on all ranks, rank 0 writes it), the
-// coupling clock and the diagnostics; the per-atom forces go with the atoms.
+// coupling clock, the member count and the diagnostics; the per-atom forces, interval state,
+// particle history and last positions go with the atoms.
 
 void FixCfdCoupling::write_restart(FILE *fp)
 {

@@ -244,7 +244,7 @@ TEST(FixCfdCouplingOutput, SummaryTimingAndVtkSeries)
   const auto result = run_lmp(input, {}, 1, 60);
   ASSERT_EQ(result.exit_code, 0) << result.output();
   const std::string out = result.output();
-  for (const char *line : {"fluid replicated on each of 1 rank(s)", "fluid every 10 steps, dt_CFD = 0.0001 s",
+  for (const char *line : {"fluid grid replicated on each of 1 rank(s), particles divided among them", "fluid every 10 steps, dt_CFD = 0.0001 s",
                            "grid: 4 x 2 x 2 cells", "powerlaw K = 11 Pa s^n, n = 0.41",
                            "forces on particles: drag gradp", "pressure solver: fft",
                            "xhi inlet/velocity 0.001 m/s on y in [0, 0.005] m",

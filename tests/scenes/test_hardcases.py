@@ -304,7 +304,7 @@ def crossing(lmp):
 
 def crossing_mpi(lmp):
     """Particles leave the box on 2 ranks: the same checks, and the same fluid as on 1 rank
-    (the fluid is replicated and the particles ordered by ID, doc Parallel)."""
+    to round-off (each rank sums its own particles into the replicated grid, doc Parallel)."""
     mpiexec = os.environ.get("MPIEXEC") or shutil.which("mpiexec")
     if not check(bool(mpiexec), "crossing_mpi: mpiexec found (MPIEXEC or PATH)"):
         return
