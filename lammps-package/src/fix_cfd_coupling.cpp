@@ -220,7 +220,7 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
   for (int i = 0; i < atom->nlocal; ++i) FixCfdCoupling::set_arrays(i);
 }
 
-// The particles' history travels with the atoms (per-atom History), so the coupler is told
+// The particles' history travels with the atoms (history_atom_), so the coupler is told
 // at once that it need not keep it.
 void FixCfdCoupling::make_coupler()
 {
@@ -238,6 +238,7 @@ FixCfdCoupling::~FixCfdCoupling()
   memory->destroy(step_);
   memory->destroy(response_);
   memory->destroy(interval_);
+  memory->destroy(history_atom_);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -863,7 +864,7 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
   for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * applied[a];
 }
 
-// A new interval starts at this fluid step: compare_with_last_step remembered every member's
+// A new interval starts at this fluid step: collect_particles remembered every member's
 // velocity and restarted its sum of the applied fluid force (restart_interval, after the
 // measurement of the last interval); atoms outside the group have no interval.
 void FixCfdCoupling::restart_interval(int i)
@@ -889,6 +890,7 @@ void FixCfdCoupling::interval_start()
         s[AppliedSum + a] = 0.0;
       }
       t[InGroup] = 0.0;
+      t[HaveHistory] = 0.0;
     }
   interval_from_setup_ = in_setup_;
 }
@@ -912,8 +914,7 @@ void FixCfdCoupling::fluid_step()
   }
   check_box();
   bool moved_here = false, list_changed = false, history_complete = true;
-  collect_particles();
-  compare_with_last_step(moved_here, list_changed, history_complete);
+  collect_particles(moved_here, list_changed, history_complete);
   interval_start();
   const int n = static_cast<int>(radius_.size());
   // Over the ranks: members that moved or joined, members without a stored history, members.
@@ -945,7 +946,8 @@ void FixCfdCoupling::fluid_step()
     // nothing moved; the coupler remaps on every rank when one does.
     coupler_->set_particles(n, data_of(x_), data_of(v_), data_of(radius_), frozen_ ? nullptr : data_of(mass_),
                             moved || list_changed, frozen_ ? nullptr : data_of(other_));
-    coupler_->set_particle_history(with_history ? data_of(history_) : nullptr);
+    double *history = history_in_place() && n > 0 ? &history_atom_[0][0] : data_of(history_);
+    coupler_->set_particle_history(with_history ? history : nullptr);
     coupler_->advance(every_ * update->dt);
     coupler_->particle_forces(data_of(force_));
   } catch (const cfddem::ParticleError &e) {
@@ -1036,14 +1038,19 @@ void FixCfdCoupling::fluid_step()
 
 // This rank's particles of the group, in local order: x (wrapped by periodic image into the
 // box), v, radius, mass, the mean non-fluid force of the interval that ends now and the
-// particle history of the last fluid step; every member's interval restarts.
-void FixCfdCoupling::collect_particles()
+// particle history of the last fluid step. Per member, before its interval restarts: did it
+// move (or join the group) since the last fluid step, is this rank's list the one the coupler
+// mapped then (the same atoms in the same order: every member at the slot it had), and has
+// every member a stored history. Then remembers this step's positions and slots, and restarts
+// the members' intervals. One pass over the atoms (their state does not stay in cache).
+void FixCfdCoupling::collect_particles(bool &moved_here, bool &list_changed, bool &history_complete)
 {
   const double *const *x = atom->x;
   const double *const *v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  const int me = comm->me;
   local_index_.clear();
   for (int i = 0; i < nlocal; ++i)
     if (mask[i] & groupbit) local_index_.push_back(i);
@@ -1054,67 +1061,67 @@ void FixCfdCoupling::collect_particles()
   mass_.resize(n);
   other_.resize(3 * n);
   const bool history = uses_history();
-  constexpr int kRow = cfddem::Coupler::kParticleHistoryValues;
-  if (history) history_.resize(kRow * n);
+  const bool copy_history = history && !history_in_place();
+  constexpr int kRow = kHistoryColumns;
+  if (copy_history) history_.resize(kRow * n);
   const bool measure = measure_other_force();
   const double inv_span = measure ? interval_inverse_span() : 0.0;
-  for (size_t j = 0; j < n; ++j) {
-    const int i = local_index_[j];
-    double other[3] = {0, 0, 0};
-    if (measure) non_fluid_force(i, inv_span, other);
-    for (int a = 0; a < 3; ++a) {
-      x_[3 * j + a] = x[i][a];
-      v_[3 * j + a] = v[i][a];
-      other_[3 * j + a] = other[a];
-    }
-    radius_[j] = radius[i];
-    mass_[j] = rmass[i];
-    if (history)
-      for (int k = 0; k < kRow; ++k) history_[kRow * j + k] = interval_[i][History + k];
-  }
-  wrap_periodic();
-}
-
-// Per member, before its interval restarts: did it move (or join the group) since the last
-// fluid step, is this rank's list the one the coupler mapped then (the same atoms in the same
-// order: every member at the slot it had), and has every member a stored history. Then
-// remembers this step's positions and slots, and restarts the members' intervals.
-void FixCfdCoupling::compare_with_last_step(bool &moved_here, bool &list_changed, bool &history_complete)
-{
-  const size_t n = local_index_.size();
-  const int me = comm->me;
   moved_here = false;
   list_changed = false;
   history_complete = true;
   for (size_t j = 0; j < n; ++j) {
     const int i = local_index_[j];
+    double other[3] = {0, 0, 0};
+    if (measure) non_fluid_force(i, inv_span, other);
+    double xi[3] = {x[i][0], x[i][1], x[i][2]};
+    wrap_periodic(xi);
+    for (int a = 0; a < 3; ++a) {
+      x_[3 * j + a] = xi[a];
+      v_[3 * j + a] = v[i][a];
+      other_[3 * j + a] = other[a];
+    }
+    radius_[j] = radius[i];
+    mass_[j] = rmass[i];
+    if (copy_history)
+      for (int k = 0; k < kRow; ++k) history_[kRow * j + k] = history_atom_[i][k];
     double *t = interval_[i];
-    bool same = t[InGroup] > 0 && t[PrevRadius] == radius_[j];
-    for (int a = 0; a < 3; ++a) same = same && t[PrevX + a] == x_[3 * j + a];
+    const double slot = slot_of(me, j);
+    const bool same = t[InGroup] > 0 && t[PrevRadius] == radius[i] && t[PrevX] == xi[0] && t[PrevX + 1] == xi[1] &&
+                      t[PrevX + 2] == xi[2];
     moved_here = moved_here || !same;
-    list_changed = list_changed || t[Slot] != slot_of(me, j);
+    list_changed = list_changed || t[Slot] != slot;
     history_complete = history_complete && t[HaveHistory] > 0;
-    for (int a = 0; a < 3; ++a) t[PrevX + a] = x_[3 * j + a];
-    t[PrevRadius] = radius_[j];
-    t[Slot] = slot_of(me, j);
-    t[HaveHistory] = 0.0;    // until store_history
-    restart_interval(local_index_[j]);
+    for (int a = 0; a < 3; ++a) t[PrevX + a] = xi[a];
+    t[PrevRadius] = radius[i];
+    t[Slot] = slot;
+    // store_history fills it after this step's advance (a failed step stops the run).
+    t[HaveHistory] = history ? 1.0 : 0.0;
+    restart_interval(i);
   }
+}
+
+// Group all: every local atom is a member, in local order, so the coupler's rows are the
+// per-atom array's (contiguous: memory->grow).
+bool FixCfdCoupling::history_in_place() const
+{
+  static_assert(kHistoryColumns == cfddem::Coupler::kParticleHistoryValues, "per-atom history rows must be the coupler's");
+  return igroup == 0;
 }
 
 // The coupler's particle history of the step just done, kept by each member until the next.
 void FixCfdCoupling::store_history()
 {
   if (!uses_history()) return;
-  constexpr int kRow = cfddem::Coupler::kParticleHistoryValues;
+  constexpr int kRow = kHistoryColumns;
   const size_t n = local_index_.size();
+  if (history_in_place()) {
+    if (n > 0) coupler_->particle_history(&history_atom_[0][0]);
+    return;
+  }
   history_.resize(kRow * n);
   coupler_->particle_history(data_of(history_));
-  for (size_t j = 0; j < n; ++j) {
-    double *t = interval_[local_index_[j]];
-    for (int k = 0; k < kRow; ++k) t[History + k] = history_[kRow * j + k];
-    t[HaveHistory] = 1.0;
-  }
+  for (size_t j = 0; j < n; ++j)
+    for (int k = 0; k < kRow; ++k) history_atom_[local_index_[j]][k] = history_[kRow * j + k];
 }
 
 // The coupler's forces become each atom's Base; with drag on mobile particles also the
@@ -1199,17 +1206,13 @@ void FixCfdCoupling::check_box() const
 
 // Between reneighborings an atom of a periodic axis may have crossed the box face without
 // being wrapped back yet: it belongs to the cell of its periodic image, not to the edge cell.
-void FixCfdCoupling::wrap_periodic()
+void FixCfdCoupling::wrap_periodic(double x[3]) const
 {
   const cfddem::Grid &g = config_->grid;
-  const size_t n = radius_.size();
   for (int a = 0; a < 3; ++a) {
     if (!domain->periodicity[a]) continue;
     const double lo = g.lo[a], span = g.hi[a] - g.lo[a];
-    for (size_t k = 0; k < n; ++k) {
-      double &x = x_[3 * k + a];
-      if (x < lo || x >= lo + span) x -= span * std::floor((x - lo) / span);
-    }
+    if (x[a] < lo || x[a] >= lo + span) x[a] -= span * std::floor((x[a] - lo) / span);
   }
 }
 
@@ -1497,6 +1500,7 @@ void FixCfdCoupling::grow_arrays(int nmax)
   memory->grow(step_, nmax, kStepColumns, "cfd/coupling:step");
   memory->grow(response_, nmax, kResponseColumns, "cfd/coupling:response");
   memory->grow(interval_, nmax, kIntervalColumns, "cfd/coupling:interval");
+  memory->grow(history_atom_, nmax, kHistoryColumns, "cfd/coupling:history");
   array_atom = step_;    // columns 0-2: the fluid force (size_peratom_cols = 3)
 }
 
@@ -1505,6 +1509,7 @@ void FixCfdCoupling::copy_arrays(int i, int j, int)
   for (int a = 0; a < kStepColumns; ++a) step_[j][a] = step_[i][a];
   for (int a = 0; a < kResponseColumns; ++a) response_[j][a] = response_[i][a];
   for (int a = 0; a < kIntervalColumns; ++a) interval_[j][a] = interval_[i][a];
+  for (int a = 0; a < kHistoryColumns; ++a) history_atom_[j][a] = history_atom_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
@@ -1512,6 +1517,7 @@ void FixCfdCoupling::set_arrays(int i)
   for (int a = 0; a < kStepColumns; ++a) step_[i][a] = 0;
   for (int a = 0; a < kResponseColumns; ++a) response_[i][a] = 0;
   for (int a = 0; a < kIntervalColumns; ++a) interval_[i][a] = 0;
+  for (int a = 0; a < kHistoryColumns; ++a) history_atom_[i][a] = 0;
   // No position, slot or history yet: the next fluid step sees it as moved, new and without
   // history.
   for (int a = 0; a < 3; ++a) interval_[i][PrevX + a] = std::nan("");
@@ -1521,20 +1527,21 @@ void FixCfdCoupling::set_arrays(int i)
 
 // The record of one atom in exchange and restart buffers: the fluid force, then StartV,
 // InGroup, Base, Target, LastV, AppliedSum, StepGain, StepHold (the order restart files of
-// versions 5 and 6 hold, kAtomValuesV6 values), then History, HaveHistory, PrevX, PrevRadius
-// and Slot.
+// versions 5 and 6 hold, kAtomValuesV6 values), then HaveHistory, PrevX, PrevRadius, Slot and
+// the particle history.
 void FixCfdCoupling::pack_atom(int i, double *buf) const
 {
   const double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) buf[m++] = s[Force + a];
-  for (int a = 0; a < History; ++a) buf[m++] = t[a];
+  for (int a = 0; a < HaveHistory; ++a) buf[m++] = t[a];
   for (int a = 0; a < 3; ++a) buf[m++] = r[Target + a];
   for (int a = 0; a < 3; ++a) buf[m++] = s[LastV + a];
   for (int a = 0; a < 3; ++a) buf[m++] = s[AppliedSum + a];
   buf[m++] = r[StepGain];
   buf[m++] = r[StepHold];
-  for (int a = History; a < kIntervalColumns; ++a) buf[m++] = t[a];
+  for (int a = HaveHistory; a < kIntervalColumns; ++a) buf[m++] = t[a];
+  for (int a = 0; a < kHistoryColumns; ++a) buf[m++] = history_atom_[i][a];
 }
 
 // count: kAtomValues, or kAtomValuesV6 for a record of an earlier restart file (the rest then
@@ -1544,17 +1551,20 @@ void FixCfdCoupling::unpack_atom(int i, const double *buf, int count)
   double *s = step_[i], *r = response_[i], *t = interval_[i];
   int m = 0;
   for (int a = 0; a < 3; ++a) s[Force + a] = buf[m++];
-  for (int a = 0; a < History; ++a) t[a] = buf[m++];
+  for (int a = 0; a < HaveHistory; ++a) t[a] = buf[m++];
   for (int a = 0; a < 3; ++a) r[Target + a] = buf[m++];
   for (int a = 0; a < 3; ++a) s[LastV + a] = buf[m++];
   for (int a = 0; a < 3; ++a) s[AppliedSum + a] = buf[m++];
   r[StepGain] = buf[m++];
   r[StepHold] = buf[m++];
+  double *h = history_atom_[i];
   if (count >= kAtomValues) {
-    for (int a = History; a < kIntervalColumns; ++a) t[a] = buf[m++];
+    for (int a = HaveHistory; a < kIntervalColumns; ++a) t[a] = buf[m++];
+    for (int a = 0; a < kHistoryColumns; ++a) h[a] = buf[m++];
     return;
   }
-  for (int a = History; a < kIntervalColumns; ++a) t[a] = 0.0;
+  for (int a = HaveHistory; a < kIntervalColumns; ++a) t[a] = 0.0;
+  for (int a = 0; a < kHistoryColumns; ++a) h[a] = 0.0;
   for (int a = 0; a < 3; ++a) t[PrevX + a] = std::nan("");
   t[PrevRadius] = std::nan("");
   t[Slot] = -1;

@@ -91,16 +91,17 @@ class FixCfdCoupling : public Fix {
   void parse(int narg, char **arg);
   void print_summary();
   void fluid_step();
-  void collect_particles();       // this rank's members into the coupler's arrays
-  // Per member: moved since the last fluid step, and whether this rank's list changed; the
-  // ranks' sums decide a remap and whether the particle history may be used.
-  void compare_with_last_step(bool &moved_here, bool &list_changed, bool &history_complete);
-  void store_history();           // the coupler's particle history into the per-atom arrays
+  // This rank's members into the coupler's arrays, in one pass: also whether a member moved
+  // (or joined) since the last fluid step, whether this rank's list changed and whether every
+  // member has a history (the ranks' sums decide a remap and the use of the history).
+  void collect_particles(bool &moved_here, bool &list_changed, bool &history_complete);
+  void wrap_periodic(double x[3]) const;    // by periodic image into the box
+  bool history_in_place() const;  // the per-atom history array is the coupler's (group all)
+  void store_history();           // the coupler's particle history into the per-atom array
   void scatter_forces();
   void make_coupler();            // coupler_ from config_, with the ranks' reduction
   void write_vtk_snapshot();
   void check_box() const;                    // the box is still the one the grid was built on
-  void wrap_periodic();                      // x_ by periodic image into the box
   void warn_outside();
   // The physics settings compared at a restart: kinds (an error if changed) and values (a
   // warning), as "name value" lines.
@@ -147,32 +148,36 @@ class FixCfdCoupling : public Fix {
   //   w = u + (non-drag fluid force)/beta the drag pulls the particle to (m/s).
   // interval_, used at fluid steps only: StartV (3) the velocity at the last fluid step (m/s);
   //   InGroup 1 if the atom was in the group then (0: created since, no interval to measure);
-  //   Base (3) the coupler's interval-mean fluid force (N); History (6) the coupler's particle
-  //   history of that step (cfddem::Coupler::particle_history) and HaveHistory 1 if it was
-  //   stored; PrevX (3) and PrevRadius the wrapped position (m) and radius (m) given to the
-  //   coupler then (NaN: unknown); Slot the atom's place then, rank * 2^32 + position in the
-  //   rank's list (-1: none), so a rank sees whether its list is still the one it mapped.
+  //   Base (3) the coupler's interval-mean fluid force (N); HaveHistory 1 if history_ holds
+  //   the atom's particle history of that step; PrevX (3) and PrevRadius the wrapped position
+  //   (m) and radius (m) given to the coupler then (NaN: unknown); Slot the atom's place then,
+  //   rank * 2^32 + position in the rank's list (-1: none), so a rank sees whether its list is
+  //   still the one it mapped.
+  // history_atom_ (kHistoryColumns): the coupler's particle history of the last fluid step
+  //   (cfddem::Coupler::particle_history), rows in the coupler's layout so that with group all
+  //   the coupler reads and writes the array itself.
   enum StepColumn { Force = 0, LastV = 3, AppliedSum = 6, kStepColumns = 9 };
   enum ResponseColumn { StepGain = 0, StepHold = 1, Target = 2, kResponseColumns = 5 };
   enum IntervalColumn {
     StartV = 0,
     InGroup = 3,
     Base = 4,
-    History = 7,
-    HaveHistory = 13,
-    PrevX = 14,
-    PrevRadius = 17,
-    Slot = 18,
-    kIntervalColumns = 19
+    HaveHistory = 7,
+    PrevX = 8,
+    PrevRadius = 11,
+    Slot = 12,
+    kIntervalColumns = 13
   };
-  static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns;    // exchange/restart
+  static constexpr int kHistoryColumns = 6;    // cfddem::Coupler::kParticleHistoryValues
+  static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns + kHistoryColumns;
   // The per-atom record of restart files of versions 5 and 6 (its first part).
-  static constexpr int kAtomValuesV6 = kStepColumns + kResponseColumns + History;
+  static constexpr int kAtomValuesV6 = kStepColumns + kResponseColumns + HaveHistory;
   void pack_atom(int i, double *buf) const;
   void unpack_atom(int i, const double *buf, int count);
   double **step_ = nullptr;
   double **response_ = nullptr;
   double **interval_ = nullptr;
+  double **history_atom_ = nullptr;
   bool last_call_in_setup_ = false;    // LastV is a full-step velocity: half a kick since
   void drag_response(bool kick);    // adds the fluid force of this step to f (see the .cpp)
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance

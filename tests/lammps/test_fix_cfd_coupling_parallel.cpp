@@ -285,23 +285,39 @@ TEST(FixCfdCouplingParallel, FieldsAndForcesOnOneToFourRanksAgree)
   }
 }
 
+namespace {
+
+// The same scene with the fix on a group that is not "all" (every atom all the same): the fix
+// then copies the particle history between the per-atom array and the coupler's rows (with
+// group all the coupler uses the per-atom array itself).
+std::string on_group(std::string text)
+{
+  const std::string all = "fix cfd all cfd/coupling";
+  const size_t at = text.find(all);
+  if (at != std::string::npos) text.replace(at, all.size(), "group grains type 1\nfix cfd grains cfd/coupling");
+  return text;
+}
+
+}    // namespace
+
 // A restart file written on N ranks and read on M continues as the uninterrupted one-rank run:
 // the fluid state (rank 0 writes the replicated grid) and every atom's interval state and
 // particle history (per-atom records, read by whichever rank gets the atom).
 TEST(FixCfdCouplingParallel, RestartOnAnotherRankCountContinuesTheRun)
 {
-  const std::string straight_input = falling_scene(200);
+  const std::string straight_input = on_group(falling_scene(200));
   const RunOutput straight = run_falling(straight_input, 1);
   ASSERT_EQ(straight.forces.size(), 5u);
   const int pairs[][2] = {{2, 1}, {1, 3}, {4, 2}};
   for (const auto &pair : pairs) {
     const int n = pair[0], m = pair[1];
     const std::string file = cfddem_test::make_temp_dir("cfd_mpi_restart_") + "/r.restart";
-    const auto first = cfddem_test::run_lmp(falling_scene(100, "write_restart " + file + "\n"), {}, n, 240);
+    const auto first = cfddem_test::run_lmp(on_group(falling_scene(100, "write_restart " + file + "\n")), {}, n, 240);
     ASSERT_EQ(first.exit_code, 0) << first.output();
     // The restart holds the box, atoms and pair style; the fixes, dumps and computes are
     // defined again, as in a continuing input.
-    const std::string again = std::string(kFallingHead) + "read_restart " + file + "\n" + kFallingStyles + "run 100\n";
+    const std::string again =
+        on_group(std::string(kFallingHead) + "read_restart " + file + "\n" + kFallingStyles + "run 100\n");
     const auto second = cfddem_test::run_lmp(again, {}, m, 240);
     ASSERT_EQ(second.exit_code, 0) << second.output();
     RunOutput pieces = read_output(first.workdir, first.output());
