@@ -46,9 +46,10 @@ constexpr int kCouplerApiVersion = 2;
 
 // Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
 // MPI_Allreduce). sum() replaces values[0, n) on every process by their sum over all processes
-// and must give every process the same bits (MPI_Allreduce with MPI_SUM does in Open MPI and
-// MPICH): the replicated fluid steps, and the number of reductions each makes, follow from
-// them. Every process calls it at the same points with the same n.
+// and must give every process the same bits (MPI_Allreduce with MPI_SUM on doubles does with
+// Open MPI, as used by fix cfd/coupling): the replicated fluid steps follow from them. The
+// coupler also sums its Picard stop decision, so the processes make the same number of
+// reductions even if not. Every process calls it at the same points with the same n.
 class Reduction {
  public:
   virtual ~Reduction() = default;
