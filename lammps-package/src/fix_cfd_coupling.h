@@ -1,8 +1,8 @@
 // fix cfd/coupling: couples the particles of a group to the cfddem porous-media fluid
-// (cfddem::Coupler). Every N DEM steps the particles of the group are gathered on every
-// rank (sorted by atom tag, so the fluid input does not depend on the domain
-// decomposition), the replicated fluid advances by N dt, and the fluid force on each
-// particle is stored; that force is added to the particles at every DEM step.
+// (cfddem::Coupler). Every N DEM steps each rank hands its own particles of the group to its
+// copy of the fluid, the ranks sum the particles' cell contributions (MPI_Allreduce), the
+// replicated fluid advances by N dt, and each rank stores the fluid force on its own
+// particles; that force is added to the particles at every DEM step.
 // Doc page: lammps-package/doc/fix_cfd_coupling.md.
 #ifndef CFDDEM_FIX_CFD_COUPLING_H
 #define CFDDEM_FIX_CFD_COUPLING_H
@@ -20,6 +20,7 @@ namespace cfddem {
 class Coupler;
 struct CouplerConfig;
 class PvdWriter;
+class Reduction;
 }    // namespace cfddem
 
 namespace LAMMPS_NS {
@@ -90,14 +91,17 @@ class FixCfdCoupling : public Fix {
   void parse(int narg, char **arg);
   void print_summary();
   void fluid_step();
-  void gather_particles();
-  bool gather_local_directly();
-  void resize_gathered(int n);    // the tag-ordered arrays for n particles
-  void note_particle_set();       // a changed set of tags forces a new mapping
+  // This rank's members into the coupler's arrays, in one pass: also whether a member moved
+  // (or joined) since the last fluid step, whether this rank's list changed and whether every
+  // member has a history (the ranks' sums decide a remap and the use of the history).
+  void collect_particles(bool &moved_here, bool &list_changed, bool &history_complete);
+  void wrap_periodic(double x[3]) const;    // by periodic image into the box
+  bool history_in_place() const;  // the per-atom history array is the coupler's (group all)
+  void store_history();           // the coupler's particle history into the per-atom array
   void scatter_forces();
+  void make_coupler();            // coupler_ from config_, with the ranks' reduction
   void write_vtk_snapshot();
   void check_box() const;                    // the box is still the one the grid was built on
-  void wrap_periodic();                      // x_ by periodic image into the box
   void warn_outside();
   // The physics settings compared at a restart: kinds (an error if changed) and values (a
   // warning), as "name value" lines.
@@ -144,16 +148,36 @@ class FixCfdCoupling : public Fix {
   //   w = u + (non-drag fluid force)/beta the drag pulls the particle to (m/s).
   // interval_, used at fluid steps only: StartV (3) the velocity at the last fluid step (m/s);
   //   InGroup 1 if the atom was in the group then (0: created since, no interval to measure);
-  //   Base (3) the coupler's interval-mean fluid force (N).
+  //   Base (3) the coupler's interval-mean fluid force (N); HaveHistory 1 if history_ holds
+  //   the atom's particle history of that step; PrevX (3) and PrevRadius the wrapped position
+  //   (m) and radius (m) given to the coupler then (NaN: unknown); Slot the atom's place then,
+  //   rank * 2^32 + position in the rank's list (-1: none), so a rank sees whether its list is
+  //   still the one it mapped.
+  // history_atom_ (kHistoryColumns): the coupler's particle history of the last fluid step
+  //   (cfddem::Coupler::particle_history), rows in the coupler's layout so that with group all
+  //   the coupler reads and writes the array itself.
   enum StepColumn { Force = 0, LastV = 3, AppliedSum = 6, kStepColumns = 9 };
   enum ResponseColumn { StepGain = 0, StepHold = 1, Target = 2, kResponseColumns = 5 };
-  enum IntervalColumn { StartV = 0, InGroup = 3, Base = 4, kIntervalColumns = 7 };
-  static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns;    // exchange/restart
+  enum IntervalColumn {
+    StartV = 0,
+    InGroup = 3,
+    Base = 4,
+    HaveHistory = 7,
+    PrevX = 8,
+    PrevRadius = 11,
+    Slot = 12,
+    kIntervalColumns = 13
+  };
+  static constexpr int kHistoryColumns = 6;    // cfddem::Coupler::kParticleHistoryValues
+  static constexpr int kAtomValues = kStepColumns + kResponseColumns + kIntervalColumns + kHistoryColumns;
+  // The per-atom record of restart files of versions 5 and 6 (its first part).
+  static constexpr int kAtomValuesV6 = kStepColumns + kResponseColumns + HaveHistory;
   void pack_atom(int i, double *buf) const;
-  void unpack_atom(int i, const double *buf);
+  void unpack_atom(int i, const double *buf, int count);
   double **step_ = nullptr;
   double **response_ = nullptr;
   double **interval_ = nullptr;
+  double **history_atom_ = nullptr;
   bool last_call_in_setup_ = false;    // LastV is a full-step velocity: half a kick since
   void drag_response(bool kick);    // adds the fluid force of this step to f (see the .cpp)
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
@@ -161,18 +185,18 @@ class FixCfdCoupling : public Fix {
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
   long momentum_iterations_before_ = 0;          // coupler counter before the last fluid step
 
-  // Gathered particles of the group in atom-tag order (identical on every rank).
-  std::vector<double> x_, v_, radius_, mass_, force_, other_, beta_;
+  // This rank's particles of the group at the last fluid step, in local_index_ order (kept
+  // between steps: no page faults per step).
+  std::vector<double> x_, v_, radius_, mass_, force_, other_, beta_, history_;
+  std::vector<int> local_index_;
   // The run's numerical health, printed at its end (cfd_run_indicators.h).
   cfddem::RunIndicators indicators_;
   std::vector<double> beta_over_m_;
-  std::vector<double> previous_x_, previous_radius_;
-  std::vector<tagint> previous_tags_, tags_;
-  // This rank's group atoms at the last gather: local index and position in tag order.
-  std::vector<int> local_index_, sorted_index_, rank_of_;    // kept: no page faults per step
-  std::vector<double> send_, recv_;
   std::vector<double> scatter_scratch_;    // beta, mass and beta_eff of this rank's particles
-  std::vector<int> counts_, displs_;
+  bigint previous_count_ = -1;             // members over all ranks at the last fluid step
+  // Sums over the ranks for the coupler (MPI_Allreduce on world); none on one rank.
+  std::unique_ptr<cfddem::Reduction> reduction_;
+  bool uses_history() const;               // the coupler's particle history matters
 
   std::array<double, NumEntries> vector_{};
   double time_gather_ = 0, time_fluid_ = 0, time_scatter_ = 0, time_apply_ = 0;
