@@ -67,25 +67,25 @@ class Restart2data(unittest.TestCase):
             self.assertFalse(os.path.exists(os.path.join(tmp, "noinit")))
 
 
+def demo_summary(test, script, extra):
+    """Run inputs/demo/SCRIPT with -var pairs `extra` in a fresh folder; its log's summary."""
+    folder = os.path.join(INPUTS, "demo")
+    with tempfile.TemporaryDirectory() as tmp:
+        r = lmp(["-in", os.path.join(folder, script), "-var", "inputdir", folder, "-screen", "none"]
+                + extra, tmp)
+        test.assertEqual(r.returncode, 0, r.stdout[-2000:])
+        return summary(os.path.join(tmp, "log.lammps"))
+
+
 class BondedShear(unittest.TestCase):
     def test_reduced_scene_breaks_bonds(self):
-        folder = os.path.join(INPUTS, "demo")
-        with tempfile.TemporaryDirectory() as tmp:
-            r = lmp(["-in", os.path.join(folder, "in.bonded_shear"), "-var", "inputdir", folder,
-                     "-var", "scale", "0.5", "-screen", "none"], tmp)
-            self.assertEqual(r.returncode, 0, r.stdout[-2000:])
-            text = summary(os.path.join(tmp, "log.lammps"))
+        text = demo_summary(self, "in.bonded_shear", ["-var", "scale", "0.5"])
         self.assertRegex(text, r"summary: bonds broken [1-9]", text)
 
 
 class DemoShort(unittest.TestCase):
     def test_demo_injection_ends_with_a_pressure(self):
-        folder = os.path.join(INPUTS, "demo")
-        with tempfile.TemporaryDirectory() as tmp:
-            r = lmp(["-in", os.path.join(folder, "in.demo"), "-var", "inputdir", folder,
-                     "-var", "t_inject", "0.1", "-screen", "none"], tmp)
-            self.assertEqual(r.returncode, 0, r.stdout[-2000:])
-            text = summary(os.path.join(tmp, "log.lammps"))
+        text = demo_summary(self, "in.demo", ["-var", "t_inject", "0.1"])
         m = re.search(r"summary: (peak|no peak within the run: highest) injection pressure "
                       r"([0-9.eE+-]+) Pa", text)
         self.assertIsNotNone(m, text)
