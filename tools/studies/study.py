@@ -557,7 +557,7 @@ def main(argv=None):
     if not cases:
         ap.error("no case left after --sigma3/--fluid")
     pairs = [(c, T) if T is not None else c for c in cases]
-    if args.similar and args.scale != 1:
+    if args.similar and args.scale != 1 and args.study not in ("map", "permeability"):
         for fluid in sorted({c["fluid"] for c, _ in pairs}):
             factor = args.scale ** (-1.0 / FLUID_N[fluid])
             if factor > 1000:
