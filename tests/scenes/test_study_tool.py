@@ -111,7 +111,7 @@ class Cases(unittest.TestCase):
         folders = {study.injection_job(args, c, 90.0)[0] for s in ("validation", "fluids", "rate")
                    for c in study.STUDIES[s]["cases"] if c == shared}
         self.assertEqual(len(folders), 1)
-        everything, _, _ = study.study_cases("map")
+        everything, _ = study.study_cases("map")
         names = [study.case_name(c) for c, _ in everything]
         self.assertEqual(len(names), len(set(names)))
         self.assertIn(study.case_name(shared), names)

@@ -169,11 +169,10 @@ def diagnose(folder, x_mouth, y_mouth, radius):
     reach = broken_reach(first, last, x_mouth, y_mouth, radius)
     # the cavity within reach of the broken zone (at least four wellbore sizes)
     window = max(reach + 2.0 * radius, 8.0 * radius) + 0.01
-    areas = []
-    for path in (dumps[0], dumps[-1]):
-        x, y, r, box = read_positions(path)
-        areas.append(cavity_area(x, y, r, box, x_mouth, y_mouth, radius, window))
-    x, y, r, box = read_positions(dumps[0])
+    snaps = [read_positions(path) for path in (dumps[0], dumps[-1])]
+    areas = [cavity_area(x, y, r, box, x_mouth, y_mouth, radius, window)
+             for x, y, r, box in snaps]
+    _, _, r, box = snaps[0]
     per_particle = (box[1] - box[0]) * (box[3] - box[2]) / max(len(r), 1)
     growth = areas[1] - areas[0]
     opened = growth / (len(points) * per_particle) if points else None

@@ -487,25 +487,29 @@ def plot_map(path, title, rows):
 
 
 def study_cases(name):
+    """([(case, duration T in s)], title) of a study; permeability and map: every case of
+    the studies once, each with its own study's T."""
     if name in STUDIES:
-        return STUDIES[name]["cases"], STUDIES[name]["T"], STUDIES[name]["title"]
+        st = STUDIES[name]
+        return [(c, st["T"]) for c in st["cases"]], st["title"]
     everything, seen = [], set()
-    for s in STUDIES.values():
-        for c in s["cases"]:
+    for st in STUDIES.values():
+        for c in st["cases"]:
             if case_name(c) not in seen:
                 seen.add(case_name(c))
-                everything.append((c, s["T"]))
+                everything.append((c, st["T"]))
     title = {"permeability": "Permeability of every sample (paper Table 2)",
              "map": "Every case of the studies"}[name]
-    return everything, None, title
+    return everything, title
 
 
-def select(cases, args):
-    if args.sigma3:
-        cases = [c for c in cases if (c[0] if isinstance(c, tuple) else c)["sigma3"] in args.sigma3]
-    if args.fluid:
-        cases = [c for c in cases if (c[0] if isinstance(c, tuple) else c)["fluid"] in args.fluid]
-    return cases
+def select(pairs, args):
+    """The (case, T) pairs left by --sigma3 and --fluid, with --U applied."""
+    pairs = [(c, T) for c, T in pairs if (not args.sigma3 or c["sigma3"] in args.sigma3)
+             and (not args.fluid or c["fluid"] in args.fluid)]
+    if args.U is not None:
+        pairs = [(dict(c, U=args.U), T) for c, T in pairs]
+    return pairs
 
 
 def main(argv=None):
@@ -547,16 +551,12 @@ def main(argv=None):
         ap.error("--t-inject must be > 0")
     args.out = os.path.abspath(args.out)
 
-    cases, T, title = study_cases(args.study)
-    cases = select(cases, args)
-    if args.U is not None:
-        if args.U <= 0:
-            ap.error("--U must be > 0")
-        cases = [dict(c, U=args.U) if isinstance(c, dict) else (dict(c[0], U=args.U), c[1])
-                 for c in cases]
-    if not cases:
+    if args.U is not None and args.U <= 0:
+        ap.error("--U must be > 0")
+    pairs, title = study_cases(args.study)
+    pairs = select(pairs, args)
+    if not pairs:
         ap.error("no case left after --sigma3/--fluid")
-    pairs = [(c, T) if T is not None else c for c in cases]
     if args.similar and args.scale != 1 and args.study not in ("map", "permeability"):
         for fluid in sorted({c["fluid"] for c, _ in pairs}):
             factor = args.scale ** (-1.0 / FLUID_N[fluid])
