@@ -29,9 +29,11 @@ value is printed beside it and never used in its place. A case's regime is read 
 tools/analysis/fracture.py); the paper's thresholds are only drawn on the map.
 
 Settings (--accuracy): `recommended` (default) is what docs/accuracy.md found within 2 % of
-the paper's settings on P_peak: dt = 0.177 of the Rayleigh step (5e-5 s at E = 1 MPa), every 10, for guar and the
-Newtonian fluid; xanthan keeps the paper's dt. `paper` is dt 1e-5 s (1e-6 s above E = 1 MPa),
-every 10.
+the paper's settings on P_peak: dt = 0.089 of the Rayleigh step (2.5e-5 s at E = 1 MPa) and
+every 20 (a coupling interval of 5e-4 s at 1 MPa), for guar and the Newtonian fluid; xanthan
+keeps the paper's setting (not priced for it). `paper` is dt 1e-5 s (1e-6 s above E = 1 MPa), every 10.
+The case folders carry the setting in their name (scale_<s>_<dt fraction>_every<N> or
+scale_<s>_paper), so a changed recommendation never reuses cases run at another setting.
 
 --similar raises U at a reduced scale s to keep the inlet pressure of radial power-law flow,
 which grows as L U^n: U_s = U s^(-1/n), and shortens the duration with the flow's time scale
@@ -65,10 +67,11 @@ from scene_log import LogError, SceneLog, thermo_blocks  # noqa: E402
 FLUID_N = {"guar": 0.41, "xanthan": 0.1547, "newtonian": 1.0}
 # Sphere of the paper's Table 1 (in.sample): radius (m), density (kg/m^3), Poisson's ratio.
 RADIUS, RHO, NU = 1e-3, 2650.0, 0.3
-# Fraction of the Rayleigh step found within 2 % of the paper's settings (docs/accuracy.md:
-# 5e-5 s at E = 1 MPa).
-RECOMMENDED_DT_FRACTION = 0.177
-EVERY = 10
+# The recommended setting (docs/accuracy.md): the DEM step as a fraction of the Rayleigh step
+# (2.5e-5 s at E = 1 MPa; 0.177 was 3 % low on P_peak) and DEM steps per fluid step.
+RECOMMENDED_DT_FRACTION = 0.089
+RECOMMENDED_EVERY = 20
+PAPER_EVERY = 10
 
 
 def case(fluid, U, sigma3, E):
@@ -147,9 +150,22 @@ def case_name(c):
     return f"{c['fluid']}_U{num(c['U'])}_s{num(c['sigma3'])}_E{num(c['E'])}"
 
 
+def every_of(c, accuracy):
+    """DEM steps per fluid step of a case: the paper's 10, or the recommended for guar and the
+    Newtonian fluid (xanthan keeps the paper's setting, as in dem_step)."""
+    return PAPER_EVERY if accuracy == "paper" or c["fluid"] == "xanthan" else RECOMMENDED_EVERY
+
+
+def setting_name(accuracy):
+    """The setting in a folder name: 'paper', or the recommended DEM step fraction and every."""
+    if accuracy == "paper":
+        return "paper"
+    return f"dtR{RECOMMENDED_DT_FRACTION:g}_every{RECOMMENDED_EVERY}"
+
+
 def tree(args):
     """Folder of one scale/accuracy/similarity setting within --out."""
-    return os.path.join(args.out, f"scale_{args.scale:g}_{args.accuracy}"
+    return os.path.join(args.out, f"scale_{args.scale:g}_{setting_name(args.accuracy)}"
                         + ("_similar" if args.similar else ""))
 
 
@@ -169,7 +185,7 @@ def injection_job(args, c, T):
     for name, value in (("scale", f"{args.scale:g}"), ("fluid", c["fluid"]), ("U", f"{U:.6g}"),
                         ("sigma3", f"{c['sigma3']:g}"), ("E", f"{c['E']:g}")):
         cmd += ["--var", name, value]
-    for name, value in (("dt", f"{dem_step(c, args.accuracy):g}"), ("every", str(EVERY)),
+    for name, value in (("dt", f"{dem_step(c, args.accuracy):g}"), ("every", str(every_of(c, args.accuracy))),
                         ("t_inject", f"{t_end:.6g}"), ("stop_drop", f"{args.stop_drop:g}"),
                         ("stop_hold", f"{args.stop_hold:g}")):
         cmd += ["--inject-var", name, value]
