@@ -167,6 +167,27 @@ class Progress(unittest.TestCase):
         line = study.table_rows([row])[0]
         self.assertEqual((line[3], line[7]), ("1234.5", "no fracture"))
 
+    def test_peaks_figure_data(self):
+        def row(fluid, U_scene, U_case, s3, E, P, ok):
+            return {"fluid": fluid, "U": U_scene, "U_case": U_case, "sigma3": s3, "E": E,
+                    "P_peak": P, "confirmed": ok}
+        rows = [row("guar", 0.05, 5e-4, 1000.0, 1e6, 3750.0, True),
+                row("guar", 0.05, 5e-4, 500.0, 1e6, 2400.0, True),
+                row("guar", 0.30, 3e-3, 1000.0, 1e6, 5800.0, True),
+                row("xanthan", 2.0, 3e-3, 1000.0, 1e6, 2700.0, False)]
+        # validation: P_peak/sigma3 against sigma3, sorted by sigma3
+        self.assertEqual(study.peak_series("validation", rows[:2]),
+                         {"guar": [(500.0, 4.8, True), (1000.0, 3.75, True)]})
+        # rate: P_peak against the paper-scale U of the case, not the similar scene's speed
+        self.assertEqual(study.peak_series("rate", rows),
+                         {"guar": [(5e-4, 2400.0, True), (5e-4, 3750.0, True), (3e-3, 5800.0, True)],
+                          "xanthan": [(3e-3, 2700.0, False)]})
+        self.assertEqual(study.peak_series("modulus", rows[2:3]), {"guar": [(1e6, 5800.0, True)]})
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "p.png")
+            study.plot_peaks(path, "rate", "t", rows)
+            self.assertGreater(os.path.getsize(path), 1000)
+
 
 class EndToEnd(unittest.TestCase):
     def test_two_cases_at_once_with_their_own_permeability(self):

@@ -16,7 +16,7 @@ setting (docs/accuracy.md), stopped once its peak is past:
 
     tools/studies/run_injection.py --out out/paper_guar_1.4e-3 --np 2 \\
         --var scale 1 --var U 1.4e-3 \\
-        --inject-var dt 5e-5 --inject-var every 10 --inject-var t_inject 90 \\
+        --inject-var dt 2.5e-5 --inject-var every 20 --inject-var t_inject 90 \\
         --inject-var stop_drop 0.1 --inject-var stop_hold 1 --inject-var dump_every 20000
 """
 import argparse

@@ -44,7 +44,9 @@ P_peak, sigma3 and k with the paper's U and wellbore size).
 
 Outputs in --out: one folder per case (scale_<s>_<accuracy>[_similar]/<case>/) and per
 permeability sample; <study>.md and <study>.csv (the table), <study>_pressure.png (the
-pressure histories), <study>_map.png. While cases run, a progress line per running case
+pressure histories), <study>_peaks.png (the peaks against the study's variable: P_peak/sigma3
+against sigma3 for validation, P_peak against U or E, the paper's stated peaks beside them),
+<study>_map.png. While cases run, a progress line per running case
 every --progress s: simulated time, pressure, bonds broken by the injection, time left.
 """
 import argparse
@@ -112,6 +114,11 @@ PAPER = {
 }
 for s3 in (500.0, 750.0, 1250.0):
     PAPER[("guar", 5e-4, s3, 1e6)] = "P_peak/sigma3 falls with sigma3 (Fig. 4b)"
+# The paper's peak pressures (Pa) where it states a number (sec. 3.4), drawn beside ours.
+PAPER_PEAK = {("guar", 5e-4, 1000.0, 1e6): 5000.0, ("xanthan", 5e-4, 1000.0, 1e6): 3000.0,
+              ("guar", 3e-3, 1000.0, 1e6): 6100.0, ("xanthan", 3e-3, 1000.0, 1e6): 3600.0}
+# The value P_peak/sigma3 approaches at high sigma3 in the paper's validation (Fig. 4b).
+PAPER_RATIO_HIGH_STRESS = 3.5
 
 
 def rayleigh_step(E, radius=RADIUS, rho=RHO, nu=NU):
@@ -351,7 +358,8 @@ def analyse_case(args, c, folder):
     k, steady = measured_k(args, c)
     r = groups.analyse(log, k=k if k is not None else log.param("k"))
     frac = fracture.diagnose(folder, *fracture.mouth_of(log))
-    row = {"case": case_name(c), "fluid": c["fluid"], "U": log.param("U"), "sigma3": c["sigma3"],
+    row = {"case": case_name(c), "fluid": c["fluid"], "U": log.param("U"), "U_case": c["U"],
+           "sigma3": c["sigma3"],
            "E": c["E"], "finished": injection_finished(folder),
            "t_end": log.time()[-1], "P_peak": r["P_peak"], "confirmed": r["peak_confirmed"],
            "t_peak": r["t_peak"], "t_first_break": r["t_first_break"],
@@ -502,6 +510,70 @@ def plot_map(path, title, rows):
     plt.close(fig)
 
 
+# What the peaks figure puts on its x axis for each study (the variable the study sweeps),
+# and whether it plots P_peak/sigma3 (validation, the paper's Fig. 4b) or P_peak.
+PEAK_AXES = {"validation": ("sigma3", "sigma3 (Pa)", True), "rate": ("U", "U (m/s)", False),
+             "fluids": ("U", "U (m/s)", False), "modulus": ("E", "E (Pa)", False),
+             "map": ("U", "U (m/s)", False)}
+
+
+def peak_series(study, rows):
+    """{fluid: [(x, y, confirmed)]} of the peaks figure, sorted by x: x the study's variable
+    (the paper-scale U of a case, also with --similar), y P_peak or P_peak/sigma3 (with no
+    peak within the run: the maximum, a lower bound, confirmed False)."""
+    key, _, ratio = PEAK_AXES[study]
+    out = {}
+    for r in rows:
+        x = {"U": case_speed(r), "sigma3": r["sigma3"], "E": r["E"]}[key]
+        y = r["P_peak"] / r["sigma3"] if ratio else r["P_peak"]
+        out.setdefault(r["fluid"], []).append((x, y, bool(r["confirmed"])))
+    return {f: sorted(v) for f, v in out.items()}
+
+
+def case_speed(row):
+    """The paper-scale U of a table row: the case's own U (with --similar the scene itself
+    ran faster)."""
+    return row.get("U_case", row["U"])
+
+
+def plot_peaks(path, study, title, rows):
+    """The peaks of a study against its variable, ours beside the paper's stated numbers
+    (validation: P_peak/sigma3 against sigma3, the paper's Fig. 4b; modulus: P_peak per E,
+    Fig. 7b; rate and fluids: P_peak against U)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    key, xlabel, ratio = PEAK_AXES[study]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    markers = {"guar": "o", "xanthan": "s", "newtonian": "^"}
+    for i, (fluid, pts) in enumerate(peak_series(study, rows).items()):
+        colour = f"C{i}"
+        xs = [p[0] for p in pts]
+        ax.plot(xs, [p[1] for p in pts], "-", color=colour, lw=0.8)
+        for x, y, ok in pts:
+            ax.plot([x], [y], markers.get(fluid, "o"), color=colour, mfc=colour if ok else "none")
+        ax.plot([], [], markers.get(fluid, "o"), color=colour, label=f"{fluid} (ours)")
+        paper = [(c[{"U": 1, "sigma3": 2, "E": 3}[key]], v) for c, v in PAPER_PEAK.items()
+                 if c[0] == fluid and not ratio]
+        if paper:
+            ax.plot([p[0] for p in paper], [p[1] for p in paper], "x", color=colour, ms=8,
+                    label=f"{fluid} (paper)")
+    if ratio:
+        ax.axhline(PAPER_RATIO_HIGH_STRESS, color="orange", lw=1,
+                   label="paper: about 3.5 at high stress")
+    if key in ("U", "E"):
+        ax.set_xscale("log")
+    ax.set_xlabel(xlabel + (" (of the paper-scale case)" if key == "U" else ""))
+    ax.set_ylabel("P_peak / sigma3" if ratio else "P_peak (Pa)")
+    ax.set_title(title + "\nfilled: peak past; hollow: no peak within the run (its maximum)",
+                 fontsize=8)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def study_cases(name):
     """([(case, duration T in s)], title) of a study; permeability and map: every case of
     the studies once, each with its own study's T."""
@@ -640,11 +712,14 @@ def main(argv=None):
             + " ".join(sys.argv[1:] if argv is None else argv) + "`.")
     write_table(stem + ".md", stem + ".csv", title, rows, note)
     plot_pressure(stem + "_pressure.png", title, rows)
+    if args.study in PEAK_AXES:
+        plot_peaks(stem + "_peaks.png", args.study, title, rows)
     plot_map(stem + "_map.png", title + (" (groups at the paper's scale)" if args.similar else ""),
              rows)
     with open(stem + ".md") as f:
         print(f.read())
-    print(f"study: wrote {stem}.md, .csv, _pressure.png, _map.png")
+    print(f"study: wrote {stem}.md, .csv, _pressure.png, _map.png"
+          + (", _peaks.png" if args.study in PEAK_AXES else ""))
     return 1 if failed else 0
 
 
