@@ -71,3 +71,16 @@ if(TARGET lmp_cfddem)
                    $<TARGET_FILE:lmp_cfddem> EndToEnd)
   set_tests_properties(scenes_study_run PROPERTIES TIMEOUT 900 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
+
+# Each study's regime on the smallest scene that still peaks: the peak is a fracture peak
+# (a drop after it, most broken bonds after it), its trends with sigma3 and the rate, and no
+# fracture for the stiff grains. One entry per study so that they run side by side.
+if(TARGET lmp_cfddem)
+  foreach(study Validation Rate Stiff)
+    string(TOLOWER ${study} name)
+    add_test(NAME scenes_study_${name}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_study_regimes.py
+                     $<TARGET_FILE:lmp_cfddem> ${study})
+    set_tests_properties(scenes_study_${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+  endforeach()
+endif()

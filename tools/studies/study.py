@@ -42,7 +42,7 @@ keep their size), so it is an approximation whose quality docs/results.md shows.
 and map then give 1/Pi1, Pi2 and tau2 of the paper-scale case the scene stands for (its
 P_peak, sigma3 and k with the paper's U and wellbore size).
 
-Outputs in --out: one folder per case (scale_<s>_<accuracy>[_similar]/<case>/) and per
+Outputs in --out: one folder per case (scale_<s>_<setting>[_similar]/<case>/) and per
 permeability sample; <study>.md and <study>.csv (the table), <study>_pressure.png (the
 pressure histories), <study>_peaks.png (the peaks against the study's variable: P_peak/sigma3
 against sigma3 for validation, P_peak against U or E, the paper's stated peaks beside them),

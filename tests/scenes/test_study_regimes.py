@@ -1,0 +1,172 @@
+#!/usr/bin/python3
+"""What each of the paper's studies implies about the regime, on the injection scene at the
+smallest scale that still reaches a fracture peak within a fraction of a second.
+
+inputs/injection/in.injection at scale 0.15 (about 1800-2200 bonded 2 mm particles), guar, a
+step start, injected fast enough (U 0.07 and 0.14 m/s) that the inlet pressure peaks and
+falls within 0.2 s; the scene's stop criterion ends each run once the pressure has stayed 10 %
+below its maximum for 0.03 s with bonds broken. Asserted from the runs, never from the paper's
+numbers:
+
+  Validation  (sigma3 500 and 1000 Pa): each run has a confirmed peak followed by a drop, and
+              most of the bonds the injection broke broke after the peak (the breakage that
+              follows fracture initiation, not a slow wear before it); the peak grows with
+              sigma3 but less than in proportion (P_peak/sigma3 falls: the bonds' own strength
+              adds a part that does not grow with the confining stress).
+  Rate        (U 0.07 and 0.14 m/s, one prepared sample): the same per run; the faster
+              injection peaks higher (the drag grows with the flux) and sooner.
+  Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.14 m/s): the injection breaks no bond and the
+              pressure stays a few per cent of sigma3 (no fracture), where the 1 MPa sample at
+              the same speed fractures (Rate).
+
+Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...] [unittest options]
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+import groups  # noqa: E402
+from scene_log import SceneLog  # noqa: E402
+
+LMP = None
+INPUTDIR = os.path.join(ROOT, "inputs", "injection")
+SCALE = "0.15"
+
+
+def lmp(out, *pairs):
+    """Runs in.injection with -var pairs into folder out; returns the log path."""
+    os.makedirs(out, exist_ok=True)
+    log = os.path.join(out, "log.lammps")
+    cmd = [LMP, "-in", os.path.join(INPUTDIR, "in.injection"), "-var", "inputdir", INPUTDIR,
+           "-var", "out", out, "-log", log, "-screen", "none", "-var", "scale", SCALE]
+    for name, value in zip(pairs[::2], pairs[1::2]):
+        cmd += ["-var", name, str(value)]
+    proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
+    if proc.returncode != 0:
+        raise AssertionError(f"lmp_cfddem exit status {proc.returncode}: {' '.join(cmd)}\n"
+                             f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    return log
+
+
+def prepare(root, name, *pairs):
+    """A bonded sample (the scene's prepare stage) in root/name; returns its restart file."""
+    folder = os.path.join(root, name)
+    sample = os.path.join(folder, "bonded.restart")
+    lmp(folder, "stage", "prepare", "sample", sample, *pairs)
+    return sample
+
+
+def inject(root, name, sample, U, *pairs, t_inject=0.6):
+    """The injection of a prepared sample at speed U with the stop criterion; returns
+    (analysis of groups.analyse, SceneLog)."""
+    folder = os.path.join(root, name)
+    log = SceneLog(lmp(folder, "stage", "inject", "sample", sample, "U", U,
+                       "t_inject", t_inject, "stop_drop", 0.1, "stop_hold", 0.03,
+                       "dump_every", 1000000000, *pairs))
+    return groups.analyse(log), log
+
+
+def injection_rows(log, name):
+    """[(t since the injection start, value of column name)] of the injection's thermo rows
+    (the rows of earlier stages have no inlet pressure)."""
+    t, p, v = log.time(), log.column("v_p_inlet"), log.column(name)
+    return [(ti, vi) for ti, pi, vi in zip(t, p, v) if not math.isnan(pi)]
+
+
+class RegimeChecks:
+    def assert_fracture_peak(self, r, log, what):
+        self.assertTrue(r["peak_confirmed"], f"{what}: no confirmed peak: {r}")
+        self.assertIsNotNone(log.param("stopped_at"), f"{what}: the stop criterion did not end it")
+        broken = r["bonds_broken"]
+        self.assertGreater(broken, 0, what)
+        # most of the injection's broken bonds broke after the peak
+        hist = injection_rows(log, "v_bonds_broken")
+        self.assertTrue(hist, f"{what}: no thermo rows with the broken-bond count")
+        at_peak = max(b for t, b in hist if t <= r["t_peak"] + 1e-12) - hist[0][1]
+        self.assertLess(at_peak, 0.5 * broken,
+                        f"{what}: {at_peak} of {broken} bonds broke by the peak at {r['t_peak']} s")
+
+
+class Validation(unittest.TestCase, RegimeChecks):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.runs = {}
+        for s3 in (500, 1000):
+            sample = prepare(cls.tmp.name, f"s{s3}", "sigma3", s3)
+            cls.runs[s3] = inject(cls.tmp.name, f"s{s3}_U0.07", sample, 0.07, "sigma3", s3)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_each_peak_is_a_fracture_peak(self):
+        for s3, (r, log) in self.runs.items():
+            self.assert_fracture_peak(r, log, f"sigma3 {s3}")
+
+    def test_peak_grows_with_sigma3_less_than_in_proportion(self):
+        lo, hi = self.runs[500][0], self.runs[1000][0]
+        self.assertGreater(hi["P_peak"], lo["P_peak"])
+        self.assertLess(hi["P_peak"] / 1000.0, lo["P_peak"] / 500.0)
+        self.assertAlmostEqual(hi["ratio"], hi["P_peak"] / 1000.0, delta=1e-9)
+
+
+class Rate(unittest.TestCase, RegimeChecks):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        sample = prepare(cls.tmp.name, "s1000")
+        cls.runs = {U: inject(cls.tmp.name, f"U{U}", sample, U) for U in (0.07, 0.14)}
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_each_peak_is_a_fracture_peak(self):
+        for U, (r, log) in self.runs.items():
+            self.assert_fracture_peak(r, log, f"U {U}")
+
+    def test_the_faster_injection_peaks_higher_and_sooner(self):
+        slow, fast = self.runs[0.07][0], self.runs[0.14][0]
+        self.assertGreater(fast["P_peak"], slow["P_peak"])
+        self.assertLess(fast["t_peak"], slow["t_peak"])
+
+
+class Stiff(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        pairs = ("sigma3", 1e6, "E", 1e9)
+        sample = prepare(cls.tmp.name, "stiff", *pairs)
+        cls.r, cls.log = inject(cls.tmp.name, "stiff_U0.14", sample, 0.14, *pairs,
+                                t_inject=0.03)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_no_bond_broken_by_the_injection(self):
+        self.assertEqual(self.r["bonds_broken"], 0)
+        self.assertGreater(self.r["bonds_intact"], 0)
+        self.assertEqual(self.r["regime"], "no fracture")
+
+    def test_pressure_far_below_sigma3(self):
+        # the scene's largest pressure over every fluid step after the step start's start-up
+        # (the fluid's inertia against a bed at rest, which it leaves out), against sigma3
+        p_max = self.log.result("P_max")
+        self.assertGreater(p_max, 0.0)
+        self.assertLess(p_max / 1e6, 0.05)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
+        LMP = os.path.abspath(sys.argv.pop(1))
+    if LMP is None:
+        sys.exit("usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...]")
+    unittest.main()
