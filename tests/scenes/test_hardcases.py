@@ -373,14 +373,24 @@ LONG_CASES = {"stiff_long": stiff_long}
 
 
 # --coarse: every case at the coarser setting the accuracy study recommends (docs/accuracy.md):
-# the coupling interval COARSE_INTERVAL_FACTOR times the input's (every x that factor, at
-# the input's own DEM step), over the same fluid time (n_fluid divided by the factor). Each
-# case's every and n_fluid are its input's defaults. (A DEM step of 0.18 of the Rayleigh step,
-# which keeps the guar injection's peak within 1 %, fails xanthan_rest and alpha_bounds:
-# docs/accuracy.md.)
+# the DEM step 0.089 of the grains' Rayleigh step where that is coarser than the input's, and
+# a coupling interval COARSE_INTERVAL_FACTOR times the input's, over the same fluid time
+# (n_fluid divided by the factor). CASE_DEFAULTS: each case's input defaults (every, n_fluid,
+# dt in s, E in Pa); the grains are the paper's 2 mm spheres of 2650 kg/m^3, nu 0.3.
 COARSE_INTERVAL_FACTOR = 5
-CASE_DEFAULTS = {"stiff": (10, 150), "xanthan_rest": (10, 60), "high_rate": (10, 100),
-                 "alpha_bounds": (10, 60), "crossing": (10, 60)}
+COARSE_DT_FRACTION = 0.089
+CASE_DEFAULTS = {"stiff": (10, 150, 1e-6, 1e9), "xanthan_rest": (10, 60, 1e-5, 1e6),
+                 "high_rate": (10, 100, 1e-5, 1e6), "alpha_bounds": (10, 60, 1e-5, 1e6),
+                 "crossing": (10, 60, 1e-5, 1e6)}
+
+
+def coarse_setting(every0, n0, dt0, E):
+    """(dt, every, n_fluid) of the recommended setting for a case with these input defaults."""
+    G = E / (2.0 * 1.3)
+    dt_rayleigh = math.pi * 1e-3 * math.sqrt(2650.0 / G) / (0.1631 * 0.3 + 0.8766)
+    dt = max(dt0, float(f"{COARSE_DT_FRACTION * dt_rayleigh:.2g}"))
+    every = max(1, round(every0 * COARSE_INTERVAL_FACTOR * dt0 / dt))
+    return dt, every, max(1, n0 // COARSE_INTERVAL_FACTOR)
 
 
 def main():
@@ -395,11 +405,12 @@ def main():
         if coarse:
             if name not in CASE_DEFAULTS:
                 sys.exit(f"--coarse: no defaults known for case {name}")
-            every0, n0 = CASE_DEFAULTS[name]
-            every, n_fluid = every0 * COARSE_INTERVAL_FACTOR, max(1, n0 // COARSE_INTERVAL_FACTOR)
-            print(f"{name}: coarse setting every {every} ({COARSE_INTERVAL_FACTOR} x the input's "
-                  f"coupling interval), {n_fluid} fluid steps (the same fluid time)")
-            EXTRA[:] = user_extra + ["-var", "every", str(every), "-var", "n_fluid", str(n_fluid)]
+            every0, n0, dt0, E = CASE_DEFAULTS[name]
+            dt, every, n_fluid = coarse_setting(every0, n0, dt0, E)
+            print(f"{name}: coarse setting dt {dt:g} s, every {every} ({COARSE_INTERVAL_FACTOR} x "
+                  f"the input's coupling interval), {n_fluid} fluid steps (the same fluid time)")
+            EXTRA[:] = user_extra + ["-var", "dt", f"{dt:g}", "-var", "every", str(every),
+                                     "-var", "n_fluid", str(n_fluid)]
         {**CASES, **LONG_CASES}[name](lmp)
     print(f"{len(FAILURES)} failure(s)")
     return 1 if FAILURES else 0
