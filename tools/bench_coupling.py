@@ -7,7 +7,8 @@ The scene is the paper's one-layer cell: 45000 spheres of 2 mm on a square latti
 `pair_modify bond/form yes`; --pair granular for LAMMPS's own style, unbonded), z motion
 suppressed, reflecting side walls, a light viscous damping (fix viscous 0.01); the fluid grid
 has cells of about 3 diameters and one cell across the gap, the fluid advances every 10 DEM
-steps (dt 1e-5 s). The inlet is the wellbore mouth (y in [0.125, 0.175] m times scale on
+steps at dt 1e-5 s (the paper's setting; --every 20 --dt 2.5e-5 for the recommended one of
+docs/accuracy.md). The inlet is the wellbore mouth (y in [0.125, 0.175] m times scale on
 xhi), outlets on xlo, ylo, yhi.
 
 Every run, DEM only included, first bonds the lattice and injects the scene's fluid for
@@ -50,14 +51,14 @@ def grid(scale):
             max(1, round(0.3 * scale / (CELL_DIAMETERS * DIAMETER))))
 
 
-def fluid_line(scale, fix_id, fix_args):
+def fluid_line(scale, fix_id, fix_args, every=10):
     nx, ny = grid(scale)
     yc, half = 0.15 * scale, 0.025 * scale
-    return (f"fix {fix_id} all cfd/coupling every 10 grid {nx} {ny} 1 density 1000 {fix_args} "
+    return (f"fix {fix_id} all cfd/coupling every {every} grid {nx} {ny} 1 density 1000 {fix_args} "
             f"inlet xhi velocity 5e-4 patch y {yc - half} {yc + half} outlet xlo outlet ylo outlet yhi")
 
 
-def variant_input(scale, warmup, steps, fix_args, pair):
+def variant_input(scale, warmup, steps, fix_args, pair, every=10, dt=1e-5):
     """One run: the bonded lattice injected with the scene's fluid for `warmup` steps from rest
     (the same in every variant), then the variant's coupling (none for DEM only), a short
     untimed run (first solves, FFT plans) and the timed run."""
@@ -71,7 +72,7 @@ def variant_input(scale, warmup, steps, fix_args, pair):
         f"set type 1 diameter {1.005 * DIAMETER} density 2650",
         f"pair_style {pair}",
         "pair_coeff * * jkr 1e6 1e7 0.3 1.0 damping viscoelastic tangential mindlin NULL 1.0 0.5",
-        "neighbor 0.0002 bin", "neigh_modify delay 0", "timestep 1e-5",
+        "neighbor 0.0002 bin", "neigh_modify delay 0", f"timestep {dt:g}",
         "fix move all nve/sphere", "fix flat all setforce NULL NULL 0.0",
         "fix box all wall/reflect xlo EDGE xhi EDGE ylo EDGE yhi EDGE",
         # Light damping: without it the bonded square lattice drifts when no fluid holds it.
@@ -79,19 +80,19 @@ def variant_input(scale, warmup, steps, fix_args, pair):
     ]
     if pair == "gran/jkr/bond":
         lines.append("pair_modify bond/form yes")
-    lines += [fluid_line(scale, "warm", VARIANTS[1][1]), "thermo 100", f"run {warmup}"]
+    lines += [fluid_line(scale, "warm", VARIANTS[1][1], every), "thermo 100", f"run {warmup}"]
     if fix_args != VARIANTS[1][1]:
         lines.append("unfix warm")
         if fix_args is not None:
-            lines.append(fluid_line(scale, "cfd", fix_args))
+            lines.append(fluid_line(scale, "cfd", fix_args, every))
     fid = "warm" if fix_args == VARIANTS[1][1] else "cfd"
     if fix_args is not None:
         lines.append(f"thermo_style custom step ke f_{fid}[1] f_{fid}[4] f_{fid}[25]")
-    lines += [f"run {SETTLE}", f"run {steps}"]
+    lines += [f"run {SETTLE_FLUID_STEPS * every}", f"run {steps}"]
     return "\n".join(lines) + "\n"
 
 
-SETTLE = 20    # untimed DEM steps before the timed run (two fluid steps)
+SETTLE_FLUID_STEPS = 2    # untimed fluid steps before the timed run
 GOAL = 1.10    # coupled scene / DEM only, per step
 
 
@@ -142,14 +143,23 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--lmp", default=os.path.join(here, "..", "build", "lmp_cfddem"))
     ap.add_argument("--scale", type=float, default=1.0, help="cell size relative to the paper's (1: 45000 particles)")
-    ap.add_argument("--warmup", type=int, default=200, help="untimed DEM steps from rest first (a multiple of 10)")
-    ap.add_argument("--steps", type=int, default=400, help="timed DEM steps per variant (a multiple of 10)")
+    ap.add_argument("--warmup", type=int, default=200, help="untimed DEM steps from rest first (a multiple of --every)")
+    ap.add_argument("--steps", type=int, default=400, help="timed DEM steps per variant (a multiple of --every)")
+    ap.add_argument("--every", type=int, default=10,
+                    help="DEM steps per fluid step (10: the paper's; 20: the recommended setting, docs/accuracy.md)")
+    ap.add_argument("--dt", type=float, default=1e-5,
+                    help="DEM step in s (1e-5: the paper's; 2.5e-5: the recommended setting)")
     ap.add_argument("--pair", default="gran/jkr/bond", choices=["gran/jkr/bond", "granular"],
                     help="pair style of the bed (gran/jkr/bond: bonded at setup)")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks")
     ap.add_argument("--quick", action="store_true", help="only DEM only and the coupled scene")
     ap.add_argument("--repeat", type=int, default=3, help="rounds over all variants, each one's fastest run counts")
     args = ap.parse_args()
+    if args.every < 1 or args.warmup % args.every or args.steps % args.every:
+        ap.error(f"--every must be >= 1 and divide --warmup and --steps, got --every {args.every}, "
+                 f"--warmup {args.warmup}, --steps {args.steps}")
+    if not args.dt > 0:
+        ap.error(f"--dt must be > 0, got {args.dt}")
 
     variants = VARIANTS[:2] if args.quick else VARIANTS
     lmp = os.path.abspath(args.lmp)
@@ -165,7 +175,8 @@ def main():
         # the warm-up (the fluid's load changes the contact state, and with it the cost of the
         # pair style: a fresh lattice costs about 15 % less per step), so the DEM work is the
         # same in all runs; DEM only then removes the fluid.
-        texts = [variant_input(args.scale, args.warmup, args.steps, fix_args, args.pair) for _, fix_args in variants]
+        texts = [variant_input(args.scale, args.warmup, args.steps, fix_args, args.pair,
+                               args.every, args.dt) for _, fix_args in variants]
         for rep in range(args.repeat):
             rounds.append([])
             for k, (label, _) in enumerate(variants):
@@ -186,7 +197,7 @@ def main():
 
     dem = results[0][1]
     print(f"\nfix cfd/coupling benchmark: {natoms} particles, grid {nx} x {ny} x 1 "
-          f"(cells {CELL_DIAMETERS} d), every 10, {args.pair}, {args.warmup} warm-up + {args.steps} timed steps, "
+          f"(cells {CELL_DIAMETERS} d), every {args.every}, dt {args.dt:g} s, {args.pair}, {args.warmup} warm-up + {args.steps} timed steps, "
           f"{args.np} rank(s), fastest of {args.repeat} rounds")
     print("DEM only: %.3f ms/step (runs: %s)" % (dem * 1e3, ", ".join("%.3f" % (t * 1e3) for t in dem_runs)))
     # Within one coupled run, the coupling's own cost is its Modify time above the DEM-only
