@@ -252,17 +252,41 @@ class Logs(unittest.TestCase):
             "500            0\n", "470           30\n").replace(
             "490           10", "470           30").replace("450           50", "470           30")
         above = above.replace("cfddem: param phi_i 0.6", "cfddem: param bonds_broken_opening 30 phi_i 0.6")
+        # The pressure falls 20 % after its maximum but no bond broke: no fracture peak (the
+        # bed's response to the fluid's start), so no 1/Pi1 and no criterion side either.
         r = groups.analyse(SceneLog(write(self.tmp.name, "log.above", above)))
         self.assertAlmostEqual(r["tau2"], 6e-4, delta=1e-15)
-        self.assertTrue(r["paper_criterion_fracture"])
+        self.assertFalse(r["peak_confirmed"])
+        self.assertTrue(r["peak_without_breakage"])
+        self.assertIsNone(r["inv_Pi1"])
+        self.assertIsNone(r["paper_criterion_fracture"])
+        self.assertEqual(r["P_max"], 5000.0)
         self.assertEqual(r["bonds_broken"], 0.0)
         self.assertEqual(r["bonds_broken_opening"], 30.0)
         self.assertEqual(r["regime"], "no fracture")
         text = groups.report(r)
+        self.assertIn("no fracture peak within the run", text)
         self.assertIn("regime (from the run): no fracture", text)
         self.assertIn("broken by the injection 0, broken before it while the wellbore opened 30",
                       text)
-        self.assertIn("for comparison only: fracture", text)
+        self.assertIn("for comparison only: - (no 1/Pi1 without a peak)", text)
+        # bonds that break only after the fall do not make it a fracture peak
+        later = above.replace("Loop time of 1.0 on 1 procs for 300 steps",
+                              "     500        0.005         4500            1          460           40\n"
+                              "Loop time of 1.0 on 1 procs for 400 steps")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.later", later)))
+        self.assertEqual(r["bonds_broken"], 10.0)
+        self.assertFalse(r["peak_confirmed"])
+        self.assertTrue(r["peak_without_breakage"])
+        # the same run without bond counts in the log: the fall alone confirms the peak
+        no_bonds = "\n".join(line.rsplit(None, 2)[0] if len(line.split()) == 6
+                             and line.split()[0].isdigit() else line
+                             for line in above.splitlines()) + "\n"
+        no_bonds = no_bonds.replace(" v_bonds_intact v_bonds_broken", "")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.nob", no_bonds)))
+        self.assertTrue(r["peak_confirmed"])
+        self.assertTrue(r["paper_criterion_fracture"])
+        self.assertIsNone(r["regime"])
 
         r = groups.analyse(SceneLog(write(self.tmp.name, "log.below", INJECTION_LOG)))
         self.assertFalse(r["paper_criterion_fracture"])

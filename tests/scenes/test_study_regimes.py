@@ -15,8 +15,9 @@ numbers:
               adds a part that does not grow with the confining stress).
   Rate        (U 0.07 and 0.14 m/s, one prepared sample): the same per run; the faster
               injection peaks higher (the drag grows with the flux) and sooner.
-  Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.14 m/s): the injection breaks no bond and the
-              pressure stays a few per cent of sigma3 (no fracture), where the 1 MPa sample at
+  Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.14 m/s): the injection breaks no bond, the
+              analysis finds no fracture peak (the bed's overshoot after the fluid's start is
+              none) and the pressure stays a few per cent of sigma3, where the 1 MPa sample at
               the same speed fractures (Rate).
 
 Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...] [unittest options]
@@ -155,6 +156,9 @@ class Stiff(unittest.TestCase):
         self.assertEqual(self.r["bonds_broken"], 0)
         self.assertGreater(self.r["bonds_intact"], 0)
         self.assertEqual(self.r["regime"], "no fracture")
+        # no fracture peak: whatever the pressure does after the fluid's start, it is not a peak
+        self.assertFalse(self.r["peak_confirmed"])
+        self.assertIsNone(self.r["inv_Pi1"])
 
     def test_pressure_far_below_sigma3(self):
         # the scene's largest pressure over every fluid step after the step start's start-up

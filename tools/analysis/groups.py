@@ -14,9 +14,11 @@ l the inlet length.
 The peak is reported honestly (peak_analysis): the start-up spike of the first fluid steps
 (the pressure falling from its first row to a first minimum: the fluid's inertia against
 the bed at rest) is reported apart and never taken as the peak, and the largest pressure
-after it is the peak only once the run shows the pressure fall 5 % below it; otherwise the
-report says "no peak within the run", gives the maximum as a lower bound and no group built
-on P_peak (P_peak/sigma3, Pi1, 1/Pi1; Pi2 and tau2 do not use it).
+after it is the peak only once the run shows the pressure fall 5 % below it, with bonds
+broken by the injection by then when the log counts bonds (a fall with every bond intact is
+the bed's response to the fluid's start, not fracture); otherwise the report says "no peak
+within the run" (or "no fracture peak"), gives the maximum as a lower bound and no group
+built on P_peak (P_peak/sigma3, Pi1, 1/Pi1; Pi2 and tau2 do not use it).
 
 The run's regime comes from the run itself: "fracture" when the injection broke bonds
 (column v_bonds_broken counted from the start of injection, the first injection row;
@@ -205,6 +207,19 @@ def analyse(log, k=None, mu=None):
         "Pi1": pi_group(p_peak, K, n, k, Q), "Pi2": pi_group(sigma3, K, n, k, Q),
         "tau2": tau2(mu, phi_i, U, l, E),
     }
+    # the injection's rows: those with an inlet pressure (earlier blocks have no such column)
+    rows = [i for i, v in enumerate(p) if not math.isnan(v)]
+    # A fracture peak: with bond counts in the log, the fall after the maximum must come with
+    # bonds broken by the injection (by the time the pressure is 5 % below it). A fall with
+    # every bond intact is the bed's response to the fluid's start, not fracture (e.g. the
+    # overshoot of a stiff bed in its first milliseconds): no peak.
+    result["peak_without_breakage"] = False
+    if pk["confirmed"] and log.has("v_bonds_broken") and rows:
+        broken = log.columns["v_bonds_broken"]
+        by_then = [broken[i] for i in rows if times[i] <= pk["t_confirmed"] + 1e-12]
+        if by_then and by_then[-1] <= broken[rows[0]]:
+            pk = dict(pk, confirmed=False, t_confirmed=None)
+            result["peak_without_breakage"] = True
     result["peak_confirmed"] = pk["confirmed"]
     result["t_confirmed"] = pk["t_confirmed"]
     result["startup"] = pk["startup"]
@@ -217,8 +232,6 @@ def analyse(log, k=None, mu=None):
         result["P_max"] = p_peak
         result["ratio"] = result["Pi1"] = result["inv_Pi1"] = None
         result["paper_criterion_fracture"] = None
-    # the injection's rows: those with an inlet pressure (earlier blocks have no such column)
-    rows = [i for i, v in enumerate(p) if not math.isnan(v)]
     intact, broken, opening = injection_bonds(log, rows)
     if intact is not None:
         result["bonds_intact"] = intact
@@ -236,6 +249,11 @@ def report(r):
         head = (f"peak injection pressure P_peak = {r['P_peak']:.6g} Pa at t = {r['t_peak']:.6g} s"
                 + (f" (past: {100 * PEAK_DROP:g} % below it by t = {r['t_confirmed']:.6g} s)"
                    if r.get("t_confirmed") is not None else ""))
+    elif r.get("peak_without_breakage"):
+        head = (f"no fracture peak within the run: the pressure is highest at t = "
+                f"{r['t_peak']:.6g} s ({r['P_peak']:.6g} Pa) and fell {100 * PEAK_DROP:g} % below "
+                "it with no bond broken by the injection (the bed's response to the fluid's "
+                "start, not fracture); no P_peak-based groups (P_peak/sigma3, Pi1, 1/Pi1)")
     else:
         head = (f"no peak within the run: the pressure is highest at t = {r['t_peak']:.6g} s "
                 f"({r['P_peak']:.6g} Pa, a lower bound of the peak) and has not fallen "
