@@ -64,7 +64,12 @@ def main(argv=None):
     ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     ap.add_argument("--inject-var", nargs=2, action="append", default=[],
                     metavar=("NAME", "VALUE"))
+    ap.add_argument("--k", type=float,
+                    help="permeability (m^2) measured on this sample (inputs/permeability) for Pi1 "
+                         "and Pi2; default: the scene's value, the paper's Table 2")
     args = ap.parse_args(argv)
+    if args.k is not None and not args.k > 0:
+        ap.error(f"--k must be > 0 (m^2), got {args.k}")
     if args.restart_every < 1:
         ap.error("--restart-every must be >= 1")
     args.out = os.path.abspath(args.out)
@@ -92,7 +97,12 @@ def main(argv=None):
             lammps(args, log, inject)
         logs = sorted(glob.glob(os.path.join(args.out, "log.inject.*")),
                       key=lambda p: int(p.rsplit(".", 1)[1]))
-    print(groups.report(groups.analyse(SceneLog(*logs))))
+    log = SceneLog(*logs)
+    if args.k is None:
+        print(f"run_injection: Pi1 and Pi2 below use k = {log.param('k'):g} m^2, the scene's value "
+              "(the paper's Table 2); pass --k with the permeability measured on this sample "
+              "(inputs/permeability; tools/studies/study.py does so for its cases)")
+    print(groups.report(groups.analyse(log, k=args.k)))
     return 0
 
 
