@@ -4,6 +4,10 @@
 add_test(NAME scenes_analysis
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_analysis.py)
 set_tests_properties(scenes_analysis PROPERTIES TIMEOUT 120)
+# scenes_snapshot: the particle and viscosity snapshots on a synthetic run folder (no LAMMPS).
+add_test(NAME scenes_snapshot
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_snapshot.py)
+set_tests_properties(scenes_snapshot PROPERTIES TIMEOUT 120)
 # scenes_accuracy_tool: the accuracy study's bookkeeping on hand-made data (no LAMMPS).
 add_test(NAME scenes_accuracy_tool
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_accuracy_tool.py)

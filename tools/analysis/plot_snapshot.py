@@ -254,11 +254,19 @@ def wellbore(ax, mouth):
     ax.plot((xm + rw * np.cos(a)) * MM, (ym + rw * np.sin(a)) * MM, "--", color="0.4", lw=0.8)
 
 
-def plot_particles(path, name, t_label, cur, ref, ref_time, t_dump, view, mouth, dmax, dpi,
-                   frame="box"):
-    """The particles of `cur` coloured by displacement since `ref`, broken ones edged."""
-    disp = displacement(ref, cur, frame) * MM
+def particle_state(ref, cur, frame="box"):
+    """What the particle figure shows of dump `cur` against the reference dump `ref`: a dict
+    of id, disp (m), since and before (broken_flags) over cur's particles."""
     since, before = broken_flags(ref, cur)
+    return {"id": cur["id"], "disp": displacement(ref, cur, frame), "since": since,
+            "before": before}
+
+
+def plot_particles(path, name, t_label, cur, state, ref_time, t_dump, view, mouth, dmax, dpi,
+                   frame="box"):
+    """The particles of `cur` coloured by displacement since the reference, broken ones
+    edged (state: particle_state)."""
+    disp, since, before = state["disp"] * MM, state["since"], state["before"]
     top = dmax if dmax is not None else max(float(np.nanpercentile(disp, 99.5)), 1e-6)
     fig, ax = new_axes(view)
     lw = edge_width(fig, ax, view, float(np.median(cur["radius"])))
@@ -287,15 +295,32 @@ def plot_particles(path, name, t_label, cur, ref, ref_time, t_dump, view, mouth,
     plt.close(fig)
 
 
-def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range, dpi):
-    """The cell field mu of `image` (log scale), the particles of `outline` drawn over it."""
-    mu = image.cells["mu"][0]
+def mu_grid(image):
+    """(x cell edges in mm, y cell edges in mm, mu[j, i] in Pa s) of the one cell layer of a
+    fluid snapshot."""
+    if "mu" not in image.cells:
+        raise SnapshotError(f"fluid snapshot has no cell array mu (arrays: {', '.join(image.cells)})")
     xe = (image.origin[0] + np.arange(image.shape[2] + 1) * image.spacing[0]) * MM
     ye = (image.origin[1] + np.arange(image.shape[1] + 1) * image.spacing[1]) * MM
+    return xe, ye, image.cells["mu"][0]
+
+
+def mu_limits(mu, mu_range=None):
+    """The log colour scale's (low, high) in Pa s: mu_range, else the smallest and largest
+    positive value of the field."""
+    if mu_range:
+        return tuple(mu_range)
     positive = mu[mu > 0]
-    lo, hi = mu_range if mu_range else (float(positive.min()), float(positive.max()))
-    if hi <= lo:
-        hi = lo * 1.01
+    if positive.size == 0:
+        raise SnapshotError("the fluid snapshot has no positive viscosity to draw on a log scale")
+    lo, hi = float(positive.min()), float(positive.max())
+    return lo, hi if hi > lo else lo * 1.01
+
+
+def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range, dpi):
+    """The cell field mu of `image` (log scale), the particles of `outline` drawn over it."""
+    xe, ye, mu = mu_grid(image)
+    lo, hi = mu_limits(mu, mu_range)
     fig, ax = new_axes(view)
     mesh = ax.pcolormesh(xe, ye, np.where(mu > 0, mu, np.nan), cmap="turbo",
                          norm=LogNorm(vmin=lo, vmax=hi), shading="flat")
@@ -317,7 +342,9 @@ def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range,
 
 def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_range=None,
          outlines=False, dpi=110, frame="box", say=print):
-    """Write the figures; returns [(kind, label, requested time, used time, source, png)]."""
+    """Write the figures; returns one dict per figure: kind, label, requested (s), time (s)
+    and source (path) of the dump or fluid snapshot used, png, and for particles the
+    particle_state."""
     run = Run(folder)
     name = name or os.path.basename(os.path.normpath(folder))
     wanted = [run.resolve(spec) for spec in at]
@@ -350,9 +377,11 @@ def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_
             cur = read_atoms(dump)
         if "particles" in what:
             png = os.path.join(out, f"{name}_particles_{label}.png")
-            plot_particles(png, name, label, cur, ref, ref_time, t_dump, view, mouth, dmax, dpi,
-                           frame)
-            made.append(("particles", label, t, t_dump, dump, png))
+            state = particle_state(ref, cur, frame)
+            plot_particles(png, name, label, cur, state, ref_time, t_dump, view, mouth, dmax,
+                           dpi, frame)
+            made.append({"kind": "particles", "label": label, "requested": t, "time": t_dump,
+                         "source": dump, "png": png, **state})
             say(f"plot_snapshot: wrote {png}")
         if "mu" in what:
             t_fluid, vti = nearest(run.fluid, t)
@@ -362,7 +391,8 @@ def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_
             png = os.path.join(out, f"{name}_mu_{label}.png")
             plot_mu(png, name, label, ImageData(vti), t_fluid, cur if outlines else None,
                     view, mouth, mu_range, dpi)
-            made.append(("mu", label, t, t_fluid, vti, png))
+            made.append({"kind": "mu", "label": label, "requested": t, "time": t_fluid,
+                         "source": vti, "png": png})
             say(f"plot_snapshot: wrote {png}")
     return made
 
