@@ -9,7 +9,7 @@ The folder, as tools/studies/run_injection.py leaves it (no LAMMPS needed):
   atoms.900.dump              before the injection (every particle 0.5 mm higher): never the
                               reference;
   atoms.1000/1040/1080.dump   t = 0, 0.04, 0.08 s; a 4 x 3 lattice of 1 mm grains 2 mm apart
-                              (ids 1-12 row by row), rows in reverse order in the later dumps;
+                              (ids 1-12 row by row), rows in other orders than by id;
                               id 5 is moved by (1, 0) mm at 0.04 s and by (3, 4) mm (5 mm)
                               at 0.08 s, id 7 by (0, -2) mm at both; broken-bond counts
                               (c_bonds): ids 2 and 9 have 1 from the start, at 0.08 s id 5 has 2
@@ -54,8 +54,9 @@ def lattice():
     return {1 + i + 4 * j: [(1 + 2 * i) * MM, (1 + 2 * j) * MM] for j in range(3) for i in range(4)}
 
 
-def dump_text(step, pos, bonds, reverse):
-    ids = sorted(pos, reverse=reverse)
+def dump_text(step, pos, bonds, order):
+    """A custom dump of the particles `pos` with rows in the order of ids `order`."""
+    ids = order
     rows = [f"{a} 1 {pos[a][0]:.9g} {pos[a][1]:.9g} 0.001 0.001 0.01 0.02 {0.1 * a + step:g} "
             f"{bonds.get(a, 0)} {3.5 * a:g} 0.25" for a in ids]
     return "\n".join([
@@ -93,17 +94,19 @@ def write_run(folder, dumps=True, fluid=True, pressure=PRESSURE):
     if dumps:
         start = {2: 1, 9: 1}
         early = {a: [x, y + 0.5 * MM] for a, (x, y) in lattice().items()}
-        put("atoms.900.dump", dump_text(900, early, {}, False))
-        put("atoms.1000.dump", dump_text(1000, lattice(), start, False))
+        ids = sorted(lattice())
+        put("atoms.900.dump", dump_text(900, early, {}, ids))
+        put("atoms.1000.dump", dump_text(1000, lattice(), start, ids[::-1]))
+        shuffled = ids[1::2] + ids[::2]
         mid = lattice()
         mid[5][0] += 1 * MM
         mid[7][1] -= 2 * MM
-        put("atoms.1040.dump", dump_text(1040, mid, start, True))
+        put("atoms.1040.dump", dump_text(1040, mid, start, shuffled))
         last = lattice()
         last[5][0] += 3 * MM
         last[5][1] += 4 * MM
         last[7][1] -= 2 * MM
-        put("atoms.1080.dump", dump_text(1080, last, {2: 1, 5: 2, 9: 2}, True))
+        put("atoms.1080.dump", dump_text(1080, last, {2: 1, 5: 2, 9: 2}, shuffled))
     if fluid:
         entries = "".join(f'    <DataSet timestep="{(s - STEP0) * DT + 0.0005:g}" group="" '
                           f'part="0" file="fluid_{s}.vti"/>\n' for s in (1000, 1040, 1080))
