@@ -14,9 +14,10 @@ The folder, as tools/studies/run_injection.py leaves it (no LAMMPS needed):
                               at 0.08 s, id 7 by (0, -2) mm at both; broken-bond counts
                               (c_bonds): ids 2 and 9 have 1 from the start, at 0.08 s id 5 has 2
                               and id 9 has 2. Columns vz and f_cfd[1] carry other numbers;
-  fluid.pvd, fluid_*.vti      snapshots of steps 1000, 1040, 1080 at the fluid's times 0.0005,
-                              0.0405, 0.0805 s (one fluid step ahead, as fix cfd/coupling
-                              writes them), a 4 x 3 cell field mu[j][i] = 10^i 2^j Pa s.
+  fluid.pvd, fluid_*.vti      snapshots of steps 1000, 1040, 1080 (t = 0, 0.04, 0.08 s) listed
+                              at the fluid's times 0.0005, 0.0405, 0.0805 s (one fluid step
+                              ahead, as fix cfd/coupling writes them), a 4 x 3 cell field
+                              mu[j][i] = 10^i 2^j Pa s.
 So at 0.08 s the displacements are 5 mm (id 5), 2 mm (id 7), 0 elsewhere; lost bonds since the
 reference: ids 5 and 9; broken at the reference: ids 2 and 9.
 """
@@ -199,13 +200,25 @@ class Snapshot(unittest.TestCase):
         self.assertEqual(os.path.basename(self.particles("0.015")["source"]), "atoms.1000.dump")
         self.assertEqual(os.path.basename(self.particles("0.07")["source"]), "atoms.1080.dump")
 
-    def test_fluid_snapshot_by_its_own_time(self):
-        # 0.0602 s: the snapshot of step 1040 (fluid time 0.0405 s) is nearer than that of
-        # step 1080 (0.0805 s), though the step 1080 (0.08 s) is nearer by DEM step
+    def test_fluid_snapshot_by_its_step(self):
+        # 0.0602 s: step 1080 (0.08 s) is nearer than step 1040 (0.04 s), though by the
+        # fluid's own time in fluid.pvd (0.0805, 0.0405 s) it would be the other way round
         made, text = make(self.run, ["0.0602"], what=["mu"])
+        self.assertEqual(os.path.basename(made[0]["source"]), "fluid_1080.vti")
+        self.assertAlmostEqual(made[0]["time"], 0.08)
+        self.assertIn("fluid snapshot fluid_1080.vti at t = 0.08 s (fluid time 0.0805 s in "
+                      "fluid.pvd)", text)
+
+    def test_fluid_snapshot_missing_from_the_index(self):
+        # a continued run rewrites fluid.pvd with its own snapshots only
+        pvd = os.path.join(self.run, "fluid.pvd")
+        with open(pvd) as f:
+            lines = [line for line in f if "fluid_1000" not in line and "fluid_1040" not in line]
+        with open(pvd, "w") as f:
+            f.writelines(lines)
+        made, text = make(self.run, ["0.035"], what=["mu"])
         self.assertEqual(os.path.basename(made[0]["source"]), "fluid_1040.vti")
-        self.assertAlmostEqual(made[0]["time"], 0.0405)
-        self.assertIn("fluid snapshot fluid_1040.vti at t = 0.0405 s", text)
+        self.assertIn("fluid_1040.vti at t = 0.04 s (not in fluid.pvd)", text)
 
     def test_mu_field_orientation_and_scale(self):
         xe, ye, mu = plot_snapshot.mu_grid(ImageData(os.path.join(self.run, "fluid_1040.vti")))
@@ -254,7 +267,7 @@ class Snapshot(unittest.TestCase):
         bare = write_run(os.path.join(self.tmp.name, "bare"), dumps=False, fluid=False)
         self.assertError(bare, ["end"], ["no atoms.STEP.dump", "--what particles"],
                          what=["particles"])
-        self.assertError(bare, ["end"], ["no fluid.pvd", "--what mu"], what=["mu"])
+        self.assertError(bare, ["end"], ["no fluid_STEP.vti", "--what mu"], what=["mu"])
         rising = write_run(os.path.join(self.tmp.name, "rising"),
                            pressure=[100 * r for r in range(11)])
         self.assertError(rising, ["peak"], ["--at peak", "no peak within the run", "end"])

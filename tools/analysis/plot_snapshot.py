@@ -20,8 +20,9 @@ its time.
 Usage: plot_snapshot.py DIR [--at peak|end|first-break|T ...] [--what particles mu]
          [--out OUTDIR] [--name NAME] [--window MM] [--dmax MM] [--mu-range LO HI]
          [--outlines] [--frame box|bed] [--dpi 110]
-DIR: a run folder of tools/studies/run_injection.py (atoms.STEP.dump, fluid.pvd with
-fluid_STEP.vti, log.inject.N or log.lammps). Writes OUTDIR/NAME_particles_LABEL.png and
+DIR: a run folder of tools/studies/run_injection.py (atoms.STEP.dump, fluid_STEP.vti and
+fluid.pvd, log.inject.N or log.lammps). A snapshot's time is that of its STEP, for dumps and
+fluid snapshots alike. Writes OUTDIR/NAME_particles_LABEL.png and
 OUTDIR/NAME_mu_LABEL.png (LABEL: peak, end, first-break or t<T>).
 """
 import argparse
@@ -139,8 +140,18 @@ class Run:
         self.dumps = [(self.time_of(int(os.path.basename(p).split(".")[1])), p)
                       for p in dumps_of(folder)]
         self.dumps = [d for d in self.dumps if d[0] >= -0.5 * self.dt]
+        # Every fluid_STEP.vti of the folder, on the dumps' clock (its step): a run continued
+        # from a restart file starts fluid.pvd anew, so the index may list only the latest
+        # part's snapshots. fluid.pvd's time (the fluid's own clock, one fluid step ahead of
+        # the DEM step that wrote the file) is printed beside it when listed.
         pvd = os.path.join(folder, "fluid.pvd")
-        self.fluid = read_pvd(pvd) if os.path.exists(pvd) else []
+        self.pvd_time = ({os.path.basename(p): t for t, p in read_pvd(pvd)}
+                         if os.path.exists(pvd) else {})
+        self.fluid = sorted((self.time_of(int(f[len("fluid_"):-len(".vti")])),
+                             os.path.join(folder, f)) for f in os.listdir(folder)
+                            if f.startswith("fluid_") and f.endswith(".vti")
+                            and f[len("fluid_"):-len(".vti")].isdigit())
+        self.fluid = [f for f in self.fluid if f[0] >= -0.5 * self.dt]
 
     def injection_start(self):
         """step0 of inject.state (the step the injection started at), else of the log."""
@@ -227,11 +238,11 @@ def circles(ax, atoms, **kw):
 
 
 def new_axes(view):
-    """Figure and axes for the view (mm), a colour bar's width beside it."""
+    """Figure and axes for the view (mm): the view's shape within 7 x 6 inches, with room for
+    the labels and a colour bar."""
     w, h = view[1] - view[0], view[3] - view[2]
-    fig_w = 8.0
-    fig_h = min(max(fig_w * 0.85 * h / w + 1.0, 3.0), 9.0)
-    fig, ax = plt.subplots(figsize=(fig_w, fig_h))
+    scale = min(7.0 / w, 6.0 / h)
+    fig, ax = plt.subplots(figsize=(max(w * scale, 3.0) + 2.0, max(h * scale, 2.0) + 1.2))
     ax.set_xlim(view[0] * MM, view[1] * MM)
     ax.set_ylim(view[2] * MM, view[3] * MM)
     ax.set_aspect("equal")
@@ -240,11 +251,20 @@ def new_axes(view):
     return fig, ax
 
 
+def drawn_diameter(fig, ax, view, radius):
+    """The diameter (points) a particle of `radius` (m) is drawn at."""
+    width_in = fig.get_size_inches()[0] * ax.get_position().width
+    return 2.0 * radius / (view[1] - view[0]) * width_in * 72.0
+
+
 def edge_width(fig, ax, view, radius):
     """Edge line width (points) of a particle: a quarter of its drawn diameter, at most 1."""
-    width_in = fig.get_size_inches()[0] * ax.get_position().width
-    diameter_pt = 2.0 * radius / (view[1] - view[0]) * width_in * 72.0
-    return max(0.1, min(1.0, 0.25 * diameter_pt))
+    return max(0.1, min(1.0, 0.25 * drawn_diameter(fig, ax, view, radius)))
+
+
+# Below this drawn diameter (points) a particle's edge is too thin to see: the flagged
+# particles get a ring of this size instead.
+RING_PT = 7.0
 
 
 def wellbore(ax, mouth):
@@ -269,12 +289,20 @@ def plot_particles(path, name, t_label, cur, state, ref_time, t_dump, view, mout
     disp, since, before = state["disp"] * MM, state["since"], state["before"]
     top = dmax if dmax is not None else max(float(np.nanpercentile(disp, 99.5)), 1e-6)
     fig, ax = new_axes(view)
-    lw = edge_width(fig, ax, view, float(np.median(cur["radius"])))
-    coll = circles(ax, cur, cmap="viridis", linewidths=0)
+    radius = float(np.median(cur["radius"]))
+    lw = edge_width(fig, ax, view, radius)
+    rings = drawn_diameter(fig, ax, view, radius) < RING_PT
+    # many small discs: smoothing their edges would triple the file for nothing to see
+    coll = circles(ax, cur, cmap="viridis", linewidths=0, antialiaseds=not rings)
     coll.set_array(np.nan_to_num(disp))
     coll.set_clim(0.0, top)
     for flag, colour in ((before & ~since, "0.55"), (since, "black")):
-        if flag.any():
+        if not flag.any():
+            continue
+        if rings:
+            ax.scatter(cur["x"][flag] * MM, cur["y"][flag] * MM, s=RING_PT ** 2, marker="o",
+                       facecolors="none", edgecolors=colour, linewidths=0.8)
+        else:
             circles(ax, {k: v[flag] for k, v in cur.items() if k != "step"},
                     facecolors="none", edgecolors=colour, linewidths=lw)
     wellbore(ax, mouth)
@@ -287,7 +315,9 @@ def plot_particles(path, name, t_label, cur, state, ref_time, t_dump, view, mout
                label=f"lost bonds since t = {ref_time:.4g} s ({int(since.sum())})"),
         Line2D([], [], marker="o", ls="", mfc="none", mec="0.55",
                label=f"broken bonds at t = {ref_time:.4g} s ({int((before & ~since).sum())})")],
-        loc="lower left", fontsize=8, framealpha=0.8)
+        loc="lower left", fontsize=8, framealpha=0.8,
+        title=f"rings of {RING_PT:g} pt around the particles" if rings else None,
+        title_fontsize=7)
     ax.set_title(f"{name}: particles at t = {t_dump:.4g} s since injection start ({t_label})",
                  fontsize=10)
     fig.tight_layout()
@@ -325,10 +355,16 @@ def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range,
     mesh = ax.pcolormesh(xe, ye, np.where(mu > 0, mu, np.nan), cmap="turbo",
                          norm=LogNorm(vmin=lo, vmax=hi), shading="flat")
     if outline is not None:
-        lw = edge_width(fig, ax, view, float(np.median(outline["radius"])))
-        circles(ax, outline, facecolors="none", edgecolors="white", linewidths=0.5 * lw, alpha=0.7)
+        radius = float(np.median(outline["radius"]))
+        circles(ax, outline, facecolors="none", edgecolors="white", alpha=0.7,
+                linewidths=0.5 * edge_width(fig, ax, view, radius),
+                antialiaseds=drawn_diameter(fig, ax, view, radius) >= RING_PT)
     wellbore(ax, mouth)
-    bar = fig.colorbar(mesh, ax=ax, fraction=0.04, pad=0.02)
+    positive = mu[mu > 0]
+    below, above = bool((positive < lo).any()), bool((positive > hi).any())
+    bar = fig.colorbar(mesh, ax=ax, fraction=0.04, pad=0.02,
+                       extend={(True, True): "both", (True, False): "min",
+                               (False, True): "max"}.get((below, above), "neither"))
     bar.set_label("viscosity mu (Pa s)")
     bar.ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
     bar.ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
@@ -358,7 +394,8 @@ def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_
                 f"(t = {ref_time:.4g} s)")
     if "mu" in what:
         if not run.fluid:
-            raise SnapshotError(f"{folder}: no fluid.pvd with snapshots (--what mu needs it)")
+            raise SnapshotError(f"{folder}: no fluid_STEP.vti snapshots of the injection "
+                                "(--what mu needs them)")
         first = ImageData(run.fluid[0][1])
         if not need_dumps:
             box = (first.origin[0], first.origin[0] + first.shape[2] * first.spacing[0],
@@ -385,8 +422,11 @@ def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_
             say(f"plot_snapshot: wrote {png}")
         if "mu" in what:
             t_fluid, vti = nearest(run.fluid, t)
+            listed = run.pvd_time.get(os.path.basename(vti))
             say(f"plot_snapshot: {label} (t = {t:.4g} s): fluid snapshot {os.path.basename(vti)} "
-                f"at t = {t_fluid:.4g} s"
+                f"at t = {t_fluid:.4g} s ("
+                + (f"fluid time {listed:.6g} s in fluid.pvd)" if listed is not None
+                   else "not in fluid.pvd)")
                 + (f" (outlines from the dump at {t_dump:.4g} s)" if outlines else ""))
             png = os.path.join(out, f"{name}_mu_{label}.png")
             plot_mu(png, name, label, ImageData(vti), t_fluid, cur if outlines else None,
