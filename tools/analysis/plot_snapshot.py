@@ -318,8 +318,8 @@ def plot_particles(path, name, t_label, cur, state, ref_time, t_dump, view, mout
         loc="lower left", fontsize=8, framealpha=0.8,
         title=f"rings of {RING_PT:g} pt around the particles" if rings else None,
         title_fontsize=7)
-    ax.set_title(f"{name}: particles at t = {t_dump:.4g} s since injection start ({t_label})",
-                 fontsize=10)
+    ax.set_title(f"{name}\nparticles at t = {t_dump:.4g} s since injection start ({t_label})",
+                 fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
@@ -356,9 +356,13 @@ def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range,
                          norm=LogNorm(vmin=lo, vmax=hi), shading="flat")
     if outline is not None:
         radius = float(np.median(outline["radius"]))
-        circles(ax, outline, facecolors="none", edgecolors="white", alpha=0.7,
-                linewidths=0.5 * edge_width(fig, ax, view, radius),
-                antialiaseds=drawn_diameter(fig, ax, view, radius) >= RING_PT)
+        if drawn_diameter(fig, ax, view, radius) >= RING_PT:
+            circles(ax, outline, facecolors="none", edgecolors="white", alpha=0.7,
+                    linewidths=0.5 * edge_width(fig, ax, view, radius))
+        else:
+            # too small for outlines: a light veil over the grains, the open channels clear
+            circles(ax, outline, facecolors="white", edgecolors="none", alpha=0.25,
+                    linewidths=0, antialiaseds=False)
     wellbore(ax, mouth)
     positive = mu[mu > 0]
     below, above = bool((positive < lo).any()), bool((positive > hi).any())
@@ -369,8 +373,8 @@ def plot_mu(path, name, t_label, image, t_fluid, outline, view, mouth, mu_range,
     bar.ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
     bar.ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
     bar.ax.yaxis.set_minor_formatter(NullFormatter())
-    ax.set_title(f"{name}: fluid viscosity at t = {t_fluid:.4g} s since injection start ({t_label})",
-                 fontsize=10)
+    ax.set_title(f"{name}\nfluid viscosity at t = {t_fluid:.4g} s since injection start "
+                 f"({t_label})", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
@@ -425,9 +429,9 @@ def make(folder, at, what=KINDS, out=".", name=None, window=None, dmax=None, mu_
             listed = run.pvd_time.get(os.path.basename(vti))
             say(f"plot_snapshot: {label} (t = {t:.4g} s): fluid snapshot {os.path.basename(vti)} "
                 f"at t = {t_fluid:.4g} s ("
-                + (f"fluid time {listed:.6g} s in fluid.pvd)" if listed is not None
-                   else "not in fluid.pvd)")
-                + (f" (outlines from the dump at {t_dump:.4g} s)" if outlines else ""))
+                + (f"fluid time {listed:.6g} s in fluid.pvd" if listed is not None
+                   else "not in fluid.pvd")
+                + (f"; outlines from the dump at {t_dump:.4g} s" if outlines else "") + ")")
             png = os.path.join(out, f"{name}_mu_{label}.png")
             plot_mu(png, name, label, ImageData(vti), t_fluid, cur if outlines else None,
                     view, mouth, mu_range, dpi)
