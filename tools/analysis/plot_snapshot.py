@@ -8,9 +8,11 @@ For each time asked for (--at, several allowed):
              particle broken since bonding, compute gran/bonds) grew since the reference have
              a black edge (bonds the injection broke), those that had broken bonds already at
              the reference a grey one (broken while the wellbore opened, or before the first
-             dump);
-  mu         the fluid viscosity mu (Pa s, log colour scale) of the fluid snapshot, with the
-             outlines of the particles of the nearest dump when --outlines is given.
+             dump); particles drawn smaller than RING_PT get rings of that size instead;
+  mu         the fluid viscosity mu (Pa s, log colour scale) of the fluid snapshot; with
+             --outlines the particles of the nearest dump over it, outlined in white, or as a
+             light veil where they are drawn smaller than RING_PT (grain-free channels then
+             show in full colour).
 Times are seconds since the injection start (step step0 of inject.state, dt of the log):
 `peak` (the confirmed pressure peak of groups.peak_analysis), `first-break` (the first bond
 the injection broke), `end` (the last thermo row) or a number. The dump and the fluid
