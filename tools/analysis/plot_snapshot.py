@@ -45,7 +45,7 @@ from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # n
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fluid_vtk import ImageData, read_pvd  # noqa: E402
 from fracture import dumps_of, mouth_of  # noqa: E402
-from groups import first_break_time, peak_analysis  # noqa: E402
+from groups import PEAK_DROP, first_break_time, peak_analysis  # noqa: E402
 from plot_pressure import run_logs  # noqa: E402
 from scene_log import LogError, SceneLog  # noqa: E402
 
@@ -191,12 +191,13 @@ class Run:
             if not pk["confirmed"]:
                 raise SnapshotError(f"--at peak: no peak within the run (the pressure is highest, "
                                     f"{pk['value']:.4g} Pa, at {pk['time']:.4g} s and has not "
-                                    "fallen 5 % below it since); use end or a time")
+                                    f"fallen {100 * PEAK_DROP:g} % below it since); use end or a "
+                                    "time")
             return spec, pk["time"]
         try:
             t = float(spec)
         except ValueError:
-            raise SnapshotError(f"--at {spec}: use peak, end, first-break or a time in s "
+            raise SnapshotError(f"--at {spec}: use {', '.join(NAMED_TIMES)} or a time in s "
                                 "since the injection start") from None
         if not -1e-12 <= t <= t_end + 1e-12:
             raise SnapshotError(f"--at {spec}: outside the run (0 ... {t_end:.4g} s since the "
