@@ -14,7 +14,7 @@ For each time asked for (--at, several allowed):
              light veil where they are drawn smaller than RING_PT (grain-free channels then
              show in full colour).
 Times are seconds since the injection start (step step0 of inject.state, dt of the log):
-`peak` (the confirmed pressure peak of groups.peak_analysis), `first-break` (the first bond
+`peak` (the confirmed pressure peak of groups.py), `first-break` (the first bond
 the injection broke), `end` (the last thermo row) or a number. The dump and the fluid
 snapshot nearest to each time are used, never an interpolation, and each is printed with
 its time.
@@ -45,7 +45,7 @@ from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # n
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fluid_vtk import ImageData, read_pvd  # noqa: E402
 from fracture import dumps_of, mouth_of  # noqa: E402
-from groups import PEAK_DROP, first_break_time, peak_analysis  # noqa: E402
+from groups import analyse, first_break_time  # noqa: E402
 from plot_pressure import run_logs  # noqa: E402
 from scene_log import LogError, SceneLog  # noqa: E402
 
@@ -187,13 +187,13 @@ class Run:
                     raise SnapshotError("--at first-break: the injection broke no bond within "
                                         f"the run (0 ... {t_end:.4g} s); use end or a time")
                 return spec, t
-            pk = peak_analysis(p, self.times)
-            if not pk["confirmed"]:
+            # the peak exactly as groups.py reports it (the inlet viscosity plays no part)
+            pk = analyse(self.log, mu=float("nan"))
+            if not pk["peak_confirmed"]:
                 raise SnapshotError(f"--at peak: no peak within the run (the pressure is highest, "
-                                    f"{pk['value']:.4g} Pa, at {pk['time']:.4g} s and has not "
-                                    f"fallen {100 * PEAK_DROP:g} % below it since); use end or a "
-                                    "time")
-            return spec, pk["time"]
+                                    f"{pk['P_peak']:.4g} Pa, at {pk['t_peak']:.4g} s; see "
+                                    "groups.py's report); use end or a time")
+            return spec, pk["t_peak"]
         try:
             t = float(spec)
         except ValueError:
