@@ -3,17 +3,18 @@
 
 The folder, as tools/studies/run_injection.py leaves it (no LAMMPS needed):
   inject.state, log.inject.1  step0 1000, dt 1e-3 s: step S is at t = (S - 1000) 1e-3 s;
-                              the inlet pressure peaks at t = 0.05 s (5000 Pa, then falls to
-                              3000 Pa: a confirmed peak), the first bond broken by the
-                              injection at t = 0.07 s, the last row at t = 0.1 s;
+                              the first bond broken by the injection at t = 0.03 s, the
+                              inlet pressure peaks at t = 0.07 s (5000 Pa, then falls to
+                              3000 Pa: a confirmed peak), the last row at t = 0.1 s;
   atoms.900.dump              before the injection (every particle 0.5 mm higher): never the
                               reference;
   atoms.1000/1040/1080.dump   t = 0, 0.04, 0.08 s; a 4 x 3 lattice of 1 mm grains 2 mm apart
                               (ids 1-12 row by row), rows in other orders than by id;
                               id 5 is moved by (1, 0) mm at 0.04 s and by (3, 4) mm (5 mm)
                               at 0.08 s, id 7 by (0, -2) mm at both; broken-bond counts
-                              (c_bonds): ids 2 and 9 have 1 from the start, at 0.08 s id 5 has 2
-                              and id 9 has 2. Columns vz and f_cfd[1] carry other numbers;
+                              (c_bonds): ids 2 and 9 have 1 from the start, id 9 has 2 from
+                              0.04 s on, id 5 has 2 at 0.08 s. Columns vz and f_cfd[1] carry
+                              other numbers;
   fluid.pvd, fluid_*.vti      snapshots of steps 1000, 1040, 1080 (t = 0, 0.04, 0.08 s) listed
                               at the fluid's times 0.0005, 0.0405, 0.0805 s (one fluid step
                               ahead, as fix cfd/coupling writes them), a 4 x 3 cell field
@@ -46,8 +47,8 @@ cfddem: param k 1e-8 phi_i 0.6 scale 0.0133333333333 dt 0.001 every 10 t0 0 step
 cfddem: param y_in_lo 0.002 y_in_hi 0.004 vtk fluid.pvd
 Step Time v_p_inlet v_bonds_intact v_bonds_broken
 """
-PRESSURE = [0, 1000, 2000, 3000, 4000, 5000, 4000, 3000, 3000, 3000, 3000]
-BROKEN = [0, 0, 0, 0, 0, 0, 0, 2, 2, 2, 2]
+PRESSURE = [0, 1000, 2000, 3000, 4000, 4500, 4800, 5000, 4000, 3000, 3000]
+BROKEN = [0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2]
 
 
 def lattice():
@@ -82,14 +83,14 @@ def vti_text():
 """
 
 
-def write_run(folder, dumps=True, fluid=True, pressure=PRESSURE):
+def write_run(folder, dumps=True, fluid=True, pressure=PRESSURE, broken=BROKEN):
     os.makedirs(folder, exist_ok=True)
 
     def put(name, text):
         with open(os.path.join(folder, name), "w") as f:
             f.write(text)
     rows = "".join(f"{STEP0 + 10 * r} {10 * r * DT:g} {p} {100 - b} {b}\n"
-                   for r, (p, b) in enumerate(zip(pressure, BROKEN)))
+                   for r, (p, b) in enumerate(zip(pressure, broken)))
     put("log.inject.1", LOG + rows + "Loop time of 1 on 1 procs for 100 steps with 12 atoms\n")
     put("inject.state", f"variable t_start equal 0\nvariable step0 equal {STEP0}\n")
     if dumps:
@@ -102,7 +103,7 @@ def write_run(folder, dumps=True, fluid=True, pressure=PRESSURE):
         mid = lattice()
         mid[5][0] += 1 * MM
         mid[7][1] -= 2 * MM
-        put("atoms.1040.dump", dump_text(1040, mid, start, shuffled))
+        put("atoms.1040.dump", dump_text(1040, mid, {2: 1, 9: 2}, shuffled))
         last = lattice()
         last[5][0] += 3 * MM
         last[5][1] += 4 * MM
@@ -180,20 +181,20 @@ class Snapshot(unittest.TestCase):
         since, before = by_id(fig, "since"), by_id(fig, "before")
         self.assertEqual({a for a, f in since.items() if f}, {5, 9})
         self.assertEqual({a for a, f in before.items() if f}, {2, 9})
-        mid = self.particles("0.04")
-        self.assertFalse(mid["since"].any())
+        mid = by_id(self.particles("0.04"), "since")
+        self.assertEqual({a for a, f in mid.items() if f}, {9})
 
     def test_named_times_pick_the_nearest_dump(self):
         made, text = make(self.run, ["peak", "first-break", "end"], what=["particles"])
         picks = [(m["label"], m["requested"], os.path.basename(m["source"]), m["time"]) for m in made]
         self.assertEqual([p[0] for p in picks], ["peak", "first-break", "end"])
-        self.assertAlmostEqual(picks[0][1], 0.05)
-        self.assertEqual(picks[0][2], "atoms.1040.dump")
-        self.assertAlmostEqual(picks[1][1], 0.07)
-        self.assertEqual(picks[1][2], "atoms.1080.dump")
+        self.assertAlmostEqual(picks[0][1], 0.07)
+        self.assertEqual(picks[0][2], "atoms.1080.dump")
+        self.assertAlmostEqual(picks[1][1], 0.03)
+        self.assertEqual(picks[1][2], "atoms.1040.dump")
         self.assertAlmostEqual(picks[2][1], 0.1)
         self.assertEqual(picks[2][2], "atoms.1080.dump")
-        self.assertIn("peak (t = 0.05 s): dump atoms.1040.dump at t = 0.04 s", text)
+        self.assertIn("peak (t = 0.07 s): dump atoms.1080.dump at t = 0.08 s", text)
 
     def test_nearest_not_the_last_before(self):
         self.assertEqual(os.path.basename(self.particles("0.025")["source"]), "atoms.1040.dump")
@@ -271,6 +272,9 @@ class Snapshot(unittest.TestCase):
         rising = write_run(os.path.join(self.tmp.name, "rising"),
                            pressure=[100 * r for r in range(11)])
         self.assertError(rising, ["peak"], ["--at peak", "no peak within the run", "end"])
+        # a fall with every bond intact is no fracture peak (groups.py's rule)
+        intact = write_run(os.path.join(self.tmp.name, "intact"), broken=[0] * 11)
+        self.assertError(intact, ["peak"], ["--at peak", "no peak within the run"])
         self.assertError(os.path.join(self.tmp.name, "none"), ["end"], ["not a folder"])
 
 
