@@ -1368,6 +1368,9 @@ void FixCfdCoupling::restart(char *raw)
     error->all(FLERR, "fix cfd/coupling: cannot restore the fluid from the restart file: {}",
                e.what());
   }
+  // A continued run keeps the snapshots its .pvd index already lists up to the restart time,
+  // so that the index covers the whole run (the continuation writes the rest again).
+  if (pvd_ && comm->me == 0) pvd_->keep_earlier(coupler_->time());
   if (version == 5) {
     if (comm->me == 0)
       error->warning(FLERR, "fix cfd/coupling {}: restart record of an earlier version (5): every, the vtk "

@@ -270,6 +270,38 @@ TEST(CouplerApi, WritesParseableVtkAndPvd)
   EXPECT_NE(p.find("file=\"flow_api_0.vti\""), std::string::npos);
 }
 
+// A run continued from a restart file at t = 2 takes over the earlier index up to t (its
+// snapshots after t belong to the part the continuation runs again) and replaces a snapshot
+// written again at the same time.
+TEST(CouplerApi, PvdOfAContinuedRunKeepsTheEarlierSnapshots)
+{
+  const std::string path = CFDDEM_BINARY_DIR "/tests/flow_continued.pvd";
+  {
+    PvdWriter first(path);
+    for (int k = 0; k <= 4; ++k) first.add(0.5 * k, "part1_" + std::to_string(k) + (k == 1 ? "&<a>\".vti" : ".vti"));
+    first.write();
+  }
+  PvdWriter again(path);
+  EXPECT_EQ(again.keep_earlier(1.0), 3u);       // 0, 0.5 and 1.0; not 1.5 and 2.0
+  again.add(1.0, "part2_1.0.vti");              // the restart step written again: replaced
+  again.add(1.5, "part2_1.5.vti");
+  again.write();
+  const std::string p = slurp(path);
+  std::vector<std::pair<double, std::string>> listed;
+  for (std::size_t at = p.find("<DataSet"); at != std::string::npos; at = p.find("<DataSet", at + 1)) {
+    const std::size_t t0 = p.find("timestep=\"", at) + 10, f0 = p.find("file=\"", at) + 6;
+    listed.emplace_back(std::stod(p.substr(t0, p.find('"', t0) - t0)), p.substr(f0, p.find('"', f0) - f0));
+  }
+  const std::vector<std::pair<double, std::string>> expected = {
+      {0.0, "part1_0.vti"}, {0.5, "part1_1&amp;&lt;a&gt;&quot;.vti"}, {1.0, "part2_1.0.vti"},
+      {1.5, "part2_1.5.vti"}};
+  EXPECT_EQ(listed, expected);
+  // a first run (no index yet) keeps nothing
+  std::remove(path.c_str());
+  PvdWriter fresh(path);
+  EXPECT_EQ(fresh.keep_earlier(1.0), 0u);
+}
+
 TEST(CouplerApi, NonConvergenceIsAnErrorWithNumbers)
 {
   CouplerConfig cfg = base();

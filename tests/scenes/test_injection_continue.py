@@ -12,7 +12,8 @@ printed P_max) equals the straight run's within 1e-3. (Not to round-off: a run's
 computes the velocity-dependent forces, contact damping and drag, with full-step instead of
 half-step velocities, so even the same run split in two at that step moves the pressure by
 5.7e-5 relative 100 steps later; the restart adds 4e-6 to that. The restart itself is
-checked bit for bit in the fix's unit tests, where both runs have the same setups.)
+checked bit for bit in the fix's unit tests, where both runs have the same setups.) The fluid
+snapshots' index fluid.pvd of the continued run lists the same series as the straight run's.
 
 Usage: test_injection_continue.py LMP_CFDDEM
 """
@@ -22,6 +23,7 @@ import subprocess
 import sys
 import tempfile
 import unittest
+import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
@@ -35,7 +37,7 @@ def run(out, log, extra, what):
     inputdir = os.path.join(ROOT, "inputs", "injection")
     cmd = [LMP, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
            "-var", "out", out, "-log", log, "-screen", "none", "-var", "scale", "0.15",
-           "-var", "U", "0.07", "-var", "dump_every", "1000000000"] + extra
+           "-var", "U", "0.07", "-var", "dump_every", "1000"] + extra
     proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
     if proc.returncode:
         raise AssertionError(f"{what}: lmp_cfddem exit status {proc.returncode}\n"
@@ -72,6 +74,7 @@ class Continuation(unittest.TestCase):
         run(cut, os.path.join(cut, "log.2"),
             common + ["-var", "continue", "yes", "-var", "resume", restart], "the continued run")
         cls.step0, cls.mid = step0, mid
+        cls.straight, cls.cut = straight, cut
         cls.a = SceneLog(os.path.join(straight, "log.lammps"))
         cls.b2 = SceneLog(os.path.join(cut, "log.2"))
         cls.m = SceneLog(os.path.join(cut, "log.lammps"), os.path.join(cut, "log.2"))
@@ -97,6 +100,19 @@ class Continuation(unittest.TestCase):
             self.assertEqual(len(va), len(vm), col)
             dev = max((abs(x - y) / max(abs(x), 1.0) for x, y in zip(va, vm) if x == x), default=1.0)
             self.assertLessEqual(dev, tol, f"{col}: max relative deviation {dev:.2g}")
+
+    def test_the_fluid_index_covers_the_whole_continued_run(self):
+        # fluid.pvd of the continued run lists the first part's snapshots up to its restart
+        # file and the continuation's after it: the same series as the straight run's
+        def listed(folder):
+            root = ET.parse(os.path.join(folder, "fluid.pvd")).getroot()
+            return [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
+        a, m = listed(self.straight), listed(self.cut)
+        self.assertGreater(len(a), 5)
+        self.assertEqual([f for _, f in a], [f for _, f in m])
+        self.assertLess(max(abs(x - y) for (x, _), (y, _) in zip(a, m)), 1e-9)
+        for _, f in m:
+            self.assertTrue(os.path.exists(os.path.join(self.cut, f)), f)
 
     def test_the_running_maximum_is_carried(self):
         pa, pm = self.a.result("P_max"), self.b2.result("P_max")

@@ -325,9 +325,14 @@ class Coupler {
 class PvdWriter {
  public:
   explicit PvdWriter(std::string pvd_path);
-  // Records one snapshot; file is written relative to the .pvd's folder as given.
+  // Records one snapshot; file is written relative to the .pvd's folder as given. A snapshot
+  // at the time of one already recorded replaces it.
   void add(double time, const std::string &vti_file);
   void write() const;    // (re)writes the .pvd with all snapshots so far
+  // For a run continued from a restart file at time t: takes over the snapshots that the
+  // existing .pvd (if any) lists up to t, and drops those after it (the earlier run went on
+  // past its restart file; the continuation writes that part again). Returns how many it kept.
+  std::size_t keep_earlier(double t);
  private:
   std::string path_;
   std::vector<std::pair<double, std::string>> entries_;

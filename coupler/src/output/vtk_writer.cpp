@@ -2,7 +2,11 @@
 // index (ParaView opens the .pvd as one dataset with a time axis).
 #include "cfddem/coupler.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -70,7 +74,69 @@ void Coupler::write_vtk(const std::string &path) const
 
 PvdWriter::PvdWriter(std::string pvd_path) : path_(std::move(pvd_path)) {}
 
-void PvdWriter::add(double time, const std::string &vti_file) { entries_.emplace_back(time, vti_file); }
+namespace {
+
+bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); }
+
+// The value of attribute name="..." in one XML element line, unescaped; false if absent.
+bool attribute(const std::string &line, const std::string &name, std::string &value)
+{
+  const std::string key = " " + name + "=\"";
+  const std::size_t at = line.find(key);
+  if (at == std::string::npos) return false;
+  const std::size_t begin = at + key.size(), end = line.find('"', begin);
+  if (end == std::string::npos) return false;
+  value.clear();
+  for (std::size_t i = begin; i < end; ++i) {
+    if (line[i] != '&') {
+      value += line[i];
+      continue;
+    }
+    static const std::pair<const char *, char> entities[] = {
+        {"&amp;", '&'}, {"&quot;", '"'}, {"&lt;", '<'}, {"&gt;", '>'}};
+    bool known = false;
+    for (const auto &e : entities)
+      if (line.compare(i, std::strlen(e.first), e.first) == 0) {
+        value += e.second;
+        i += std::strlen(e.first) - 1;
+        known = true;
+        break;
+      }
+    if (!known) value += '&';
+  }
+  return true;
+}
+
+}    // namespace
+
+void PvdWriter::add(double time, const std::string &vti_file)
+{
+  for (auto &e : entries_)
+    if (same_time(e.first, time)) {
+      e.second = vti_file;
+      return;
+    }
+  entries_.emplace_back(time, vti_file);
+}
+
+std::size_t PvdWriter::keep_earlier(double t)
+{
+  std::ifstream is(path_);
+  std::vector<std::pair<double, std::string>> kept;
+  std::string line, stamp, file;
+  while (is && std::getline(is, line)) {
+    if (line.find("<DataSet") == std::string::npos) continue;
+    if (!attribute(line, "timestep", stamp) || !attribute(line, "file", file)) continue;
+    char *end = nullptr;
+    const double time = std::strtod(stamp.c_str(), &end);
+    if (end == stamp.c_str() || !std::isfinite(time)) continue;
+    if (time < t || same_time(time, t)) kept.emplace_back(time, file);
+  }
+  for (const auto &e : entries_) kept.push_back(e);
+  entries_.clear();
+  for (const auto &e : kept) add(e.first, e.second);
+  return entries_.size();
+}
 
 void PvdWriter::write() const
 {
