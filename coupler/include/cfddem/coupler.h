@@ -42,7 +42,10 @@ namespace cfddem {
 // Version of this header's API, raised at every change a library user has to know of.
 //   2: Reduction, Coupler::set_reduction, particle_history / set_particle_history
 //      (particles divided among processes); version 1 programs compile unchanged.
-constexpr int kCouplerApiVersion = 2;
+//   3: PvdWriter::keep_earlier (the index of a run continued from a restart file), and
+//      PvdWriter::add replaces a snapshot of a time already recorded; version 2 programs
+//      compile unchanged.
+constexpr int kCouplerApiVersion = 3;
 
 // Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
 // MPI_Allreduce). sum() replaces values[0, n) on every process by their sum over all processes
