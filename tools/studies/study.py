@@ -440,7 +440,8 @@ def write_table(path_md, path_csv, title, rows, note):
         for line in body:
             f.write("| " + " | ".join(line) + " |\n")
         f.write("\nP_peak ending in '>': no peak within the run (the pressure has not fallen "
-                f"{100 * groups.PEAK_DROP:g} % below its maximum), a lower bound; no P/sigma3, "
+                f"{100 * groups.PEAK_DROP:g} % below its maximum, or fell with every bond intact: "
+                "no fracture peak), its maximum, a lower bound; no P/sigma3, "
                 "1/Pi1 then, and the case is not on the map. broken: bonds broken by the "
                 "injection, from its start (the wellbore opening's are left out). regime: from the run's bonds, with the mechanism from "
                 "its grains (tools/analysis/fracture.py: grain displacement when the fluid "
