@@ -23,6 +23,7 @@ sys.path.insert(0, ANALYSIS)
 import groups  # noqa: E402
 import permeability  # noqa: E402
 import plot_map  # noqa: E402
+import plot_pressure  # noqa: E402
 from scene_log import LogError, SceneLog, run_timings  # noqa: E402
 
 # Two thermo blocks as LAMMPS writes them: compaction (no fluid columns) then injection.
@@ -398,6 +399,17 @@ class Logs(unittest.TestCase):
             self.assertEqual(proc.returncode, 0, proc.stderr)
             with open(png, "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+        # --paper-time: a similar scene's time to the paper-scale case's, 1/s^(1 + 1/n)
+        scaled = INJECTION_LOG.replace("cfddem: param K 10 n 0.5 fluid guar",
+                                       "cfddem: param K 10 n 0.5 fluid guar scale 0.25")
+        log = SceneLog(write(self.tmp.name, "log.scaled", scaled))
+        self.assertAlmostEqual(plot_pressure.paper_time_factor(log), 0.25 ** -3.0, places=9)
+        png = os.path.join(self.tmp.name, "paper_time.png")
+        proc = subprocess.run([sys.executable, os.path.join(ANALYSIS, "plot_pressure.py"), "-o",
+                               png, os.path.join(self.tmp.name, "log.scaled"), "--paper-time"],
+                              capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
 
 
 if __name__ == "__main__":
