@@ -7,7 +7,8 @@ every row (also while particles leave the box: the fluid continuity counts the f
 volume only), broken bonds never decreasing and intact + broken never increasing. A mutation check
 runs case 2 with `continuity lagged` and requires the sign-change counter to flag it.
 
-Usage: test_hardcases.py LMP_CFDDEM [case ...] [-var NAME VALUE ...]
+Usage: test_hardcases.py LMP_CFDDEM [case ...] [--coarse] [-var NAME VALUE ...]
+(a unittest suite, one test per case; each check prints an ok/FAIL line)
 (cases: stiff xanthan_rest xanthan_dt high_rate alpha_bounds crossing crossing_mpi mutation; default
 all of these; stiff_long only when named; crossing_mpi runs mpiexec -np 2, from MPIEXEC or PATH). The -var
 pairs go to every run (for manual mutation checks, inputs/hardcases/README.md). About 380
@@ -19,6 +20,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 INPUTS = os.path.normpath(os.path.join(HERE, "..", "..", "inputs", "hardcases"))
@@ -393,27 +395,54 @@ def coarse_setting(every0, n0, dt0, E):
     return dt, every, max(1, n0 // COARSE_INTERVAL_FACTOR)
 
 
+class HardCases(unittest.TestCase):
+    """One test per case: each case's checks print an ok/FAIL line; the test fails with every
+    FAIL line of its case."""
+    lmp, coarse, user_extra = None, False, []
+
+
+def case_test(name):
+    def test(self):
+        if self.coarse:
+            every0, n0, dt0, E = CASE_DEFAULTS[name]
+            dt, every, n_fluid = coarse_setting(every0, n0, dt0, E)
+            print(f"{name}: coarse setting dt {dt:g} s, every {every} ({COARSE_INTERVAL_FACTOR} x "
+                  f"the input's coupling interval), {n_fluid} fluid steps (the same fluid time)")
+            EXTRA[:] = self.user_extra + ["-var", "dt", f"{dt:g}", "-var", "every", str(every),
+                                          "-var", "n_fluid", str(n_fluid)]
+        else:
+            EXTRA[:] = self.user_extra
+        before = len(FAILURES)
+        {**CASES, **LONG_CASES}[name](self.lmp)
+        failed = FAILURES[before:]
+        self.assertEqual(failed, [], f"{name}: {len(failed)} check(s) failed: " + "; ".join(failed))
+    test.__name__ = f"test_{name}"
+    return test
+
+
 def main():
-    lmp, args = sys.argv[1], sys.argv[2:]
+    if len(sys.argv) < 2 or sys.argv[1].startswith("-"):
+        sys.exit(__doc__)
+    lmp, args = os.path.abspath(sys.argv[1]), sys.argv[2:]
     coarse = "--coarse" in args
     args = [a for a in args if a != "--coarse"]
     if "-var" in args:
         EXTRA.extend(args[args.index("-var"):])
         args = args[:args.index("-var")]
-    user_extra = list(EXTRA)
-    for name in args or list(CASES):
-        if coarse:
-            if name not in CASE_DEFAULTS:
-                sys.exit(f"--coarse: no defaults known for case {name}")
-            every0, n0, dt0, E = CASE_DEFAULTS[name]
-            dt, every, n_fluid = coarse_setting(every0, n0, dt0, E)
-            print(f"{name}: coarse setting dt {dt:g} s, every {every} ({COARSE_INTERVAL_FACTOR} x "
-                  f"the input's coupling interval), {n_fluid} fluid steps (the same fluid time)")
-            EXTRA[:] = user_extra + ["-var", "dt", f"{dt:g}", "-var", "every", str(every),
-                                     "-var", "n_fluid", str(n_fluid)]
-        {**CASES, **LONG_CASES}[name](lmp)
+    names = args or list(CASES)
+    for name in names:
+        if name not in CASES and name not in LONG_CASES:
+            sys.exit(f"unknown case {name}; cases: {' '.join(list(CASES) + list(LONG_CASES))}")
+        if coarse and name not in CASE_DEFAULTS:
+            sys.exit(f"--coarse: no defaults known for case {name}")
+    HardCases.lmp, HardCases.coarse, HardCases.user_extra = lmp, coarse, list(EXTRA)
+    suite = unittest.TestSuite()
+    for name in names:
+        setattr(HardCases, f"test_{name}", case_test(name))
+        suite.addTest(HardCases(f"test_{name}"))
+    result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
     print(f"{len(FAILURES)} failure(s)")
-    return 1 if FAILURES else 0
+    return 0 if result.wasSuccessful() else 1
 
 
 if __name__ == "__main__":
