@@ -13,6 +13,7 @@
 // over the ranks. One rank makes no reductions.
 #include "fix_cfd_coupling.h"
 
+#include "fix_cfd_coupling_options.h"
 #include "style_registry.h"
 
 #include "cfddem/coupler.h"
@@ -37,13 +38,10 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <climits>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
-#include <set>
 #include <sstream>
 #include <utility>
 
@@ -79,46 +77,7 @@ template <class T> T *data_of(std::vector<T> &v)
 // Slot of the position j in the list of rank `me` (FixCfdCoupling::Slot): exact in a double.
 double slot_of(int me, size_t j) { return static_cast<double>(me) * 4294967296.0 + static_cast<double>(j); }
 
-const char *const kKeywords[] = {"grid",         "density",   "rheology", "drag",    "forces",
-                                 "inlet",        "outlet",    "wall",     "voidfraction",
-                                 "solver",       "momentum",  "vtk",      "hele-shaw",
-                                 "alpha_min",    "gravity",   "frozen",    "continuity",
-                                 "smooth",       "picard"};
-
-// An integer in [lo, hi] written in full (no wrap-around: "4294967297" is not 1), into out.
-bool integer_in(const char *text, long long lo, long long hi, int &out)
-{
-  if (!utils::is_integer(text)) return false;
-  errno = 0;
-  char *end = nullptr;
-  const long long v = std::strtoll(text, &end, 10);
-  if (errno == ERANGE || end == text || *end != '\0' || v < lo || v > hi) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
-bool is_keyword(const char *word)
-{
-  for (const char *k : kKeywords)
-    if (std::strcmp(word, k) == 0) return true;
-  return false;
-}
-
-std::string keyword_list()
-{
-  std::vector<std::string> names(std::begin(kKeywords), std::end(kKeywords));
-  return cfddem::join_names(names);
-}
-
 const char *const kForceNames[] = {"drag", "gradp", "viscous", "buoyancy"};
-
-int axis_from_name(const char *name)
-{
-  if (std::strcmp(name, "x") == 0) return 0;
-  if (std::strcmp(name, "y") == 0) return 1;
-  if (std::strcmp(name, "z") == 0) return 2;
-  return -1;
-}
 
 const char *const kAxisNames[] = {"x", "y", "z"};
 
@@ -248,321 +207,28 @@ void FixCfdCoupling::config_error(const std::string &keyword, const std::string 
   error->all(FLERR, fmt::format("fix cfd/coupling {}: {}", keyword, message));
 }
 
-// Parses 'every N keyword values ...' into config_. Every value is checked here, naming its
-// keyword; the Coupler constructor then checks the combination.
+// Parses 'every N keyword values ...' (fix_cfd_coupling_options.h: every value is checked
+// there, naming its keyword) into config_ and the fix's settings; the Coupler constructor then
+// checks the combination.
 void FixCfdCoupling::parse(int narg, char **arg)
 {
-  if (narg < 5 || std::strcmp(arg[3], "every") != 0)
-    error->all(FLERR, "fix cfd/coupling: expected 'fix ID group cfd/coupling every N keyword "
-                      "values ...' (keywords: {})",
-               keyword_list());
-  if (!integer_in(arg[4], 1, INT_MAX, every_))
-    config_error("every", fmt::format("N must be an integer in [1, {}], got '{}'", INT_MAX, arg[4]));
-
-  cfddem::CouplerConfig &cfg = *config_;
-  const double *boxlo = domain->boxlo, *boxhi = domain->boxhi;
-  std::array<int, 3> cells{0, 0, 0};
-  bool have_grid = false;
-  std::array<bool, 6> face_set{};
-  std::set<std::string> drag_names, vf_names;
-  for (const auto &n : cfddem::drag_names()) drag_names.insert(n);
-  for (const auto &n : cfddem::void_fraction_names()) vf_names.insert(n);
-
-  int iarg = 5;
-  // Value k (0-based) of the current keyword, or an error saying what is missing.
-  auto value = [&](const char *keyword, int k, const char *what) -> const char * {
-    if (iarg + 1 + k >= narg) config_error(keyword, fmt::format("missing {}", what));
-    return arg[iarg + 1 + k];
-  };
-  auto number = [&](const char *keyword, const char *text, const char *what) {
-    if (!utils::is_double(text))
-      config_error(keyword, fmt::format("{} must be a number, got '{}'", what, text));
-    const double v = std::atof(text);
-    if (!std::isfinite(v)) config_error(keyword, fmt::format("{} must be finite, got '{}'", what, text));
-    return v;
-  };
-  auto positive = [&](const char *keyword, const char *text, const char *what) {
-    const double v = number(keyword, text, what);
-    if (v <= 0) config_error(keyword, fmt::format("{} must be > 0, got {}", what, text));
-    return v;
-  };
-  // Optional "tol T" and "maxiter M" pairs after word `first` of a keyword (solver, momentum,
-  // picard); returns the words used. tol_zero: T = 0 allowed ([0, 1) instead of (0, 1)).
-  auto tol_maxiter = [&](const char *keyword, int first, bool tol_zero, int maxiter_max, double &tol, int &maxiter) {
-    int used = first;
-    while (iarg + 1 + used < narg) {
-      const std::string opt = arg[iarg + 1 + used];
-      if (opt == "tol") {
-        const char *t = value(keyword, used + 1, "tol T");
-        if (tol_zero) {
-          const double v = utils::is_double(t) ? std::atof(t) : -1;
-          if (!(v >= 0 && v < 1)) config_error(keyword, fmt::format("tol T must be in [0, 1), got '{}'", t));
-          tol = v;
-        } else {
-          const double v = positive(keyword, t, "tol T");
-          if (v >= 1) config_error(keyword, fmt::format("tol T must be in (0, 1), got {}", v));
-          tol = v;
-        }
-      } else if (opt == "maxiter") {
-        const char *t = value(keyword, used + 1, "maxiter M");
-        const bool ok = integer_in(t, 1, maxiter_max, maxiter);
-        if (!ok && maxiter_max == INT_MAX)
-          config_error(keyword, fmt::format("maxiter M must be an integer in [1, {}], got '{}'", INT_MAX, t));
-        if (!ok)
-          config_error(keyword, fmt::format("maxiter M (passes per fluid step) must be an integer in [1, {}], got '{}'",
-                                            maxiter_max, t));
-      } else {
-        break;
-      }
-      used += 2;
-    }
-    return used;
-  };
-  auto face_of = [&](const char *keyword, const char *text) {
-    cfddem::Face f;
-    try {
-      f = cfddem::face_from_name(text);
-    } catch (const cfddem::ConfigError &e) {
-      config_error(keyword, e.what());
-    }
-    if (face_set[static_cast<int>(f)])
-      config_error(keyword, fmt::format("face {} already has a boundary condition (one of inlet, "
-                                        "outlet or wall per face)",
-                                        text));
-    face_set[static_cast<int>(f)] = true;
-    return f;
-  };
-
-  while (iarg < narg) {
-    const char *kw = arg[iarg];
-    if (std::strcmp(kw, "grid") == 0) {
-      for (int a = 0; a < 3; ++a) {
-        const char *t = value(kw, a, "cell counts nx ny nz");
-        if (!integer_in(t, 1, INT_MAX, cells[a]))
-          config_error(kw, fmt::format("n{} must be an integer in [1, {}], got '{}'", kAxisNames[a], INT_MAX, t));
-      }
-      have_grid = true;
-      iarg += 4;
-    } else if (std::strcmp(kw, "density") == 0) {
-      cfg.density = positive(kw, value(kw, 0, "RHO (kg/m^3)"), "RHO (kg/m^3)");
-      iarg += 2;
-    } else if (std::strcmp(kw, "rheology") == 0) {
-      const std::string model = value(kw, 0, "a model (newtonian MU or powerlaw K n)");
-      cfddem::RheologyParams p;
-      p.name = model;
-      int used = 1;
-      if (model == "newtonian") {
-        p.mu = positive(kw, value(kw, 1, "MU (Pa s)"), "newtonian MU (Pa s)");
-        used = 2;
-      } else if (model == "powerlaw") {
-        p.K = positive(kw, value(kw, 1, "K (Pa s^n)"), "powerlaw K (Pa s^n)");
-        p.n = positive(kw, value(kw, 2, "n"), "powerlaw n");
-        if (p.n > 2) config_error(kw, fmt::format("powerlaw n must be in (0, 2], got {}", p.n));
-        used = 3;
-      } else if (model != "guar" && model != "xanthan") {
-        config_error(kw, fmt::format("unknown model '{}' (use newtonian MU, powerlaw K n [gmin G1] "
-                                     "[gmax G2], guar or xanthan)",
-                                     model));
-      }
-      if (model == "newtonian" && iarg + 1 + used < narg &&
-          (std::strcmp(arg[iarg + 1 + used], "gmin") == 0 || std::strcmp(arg[iarg + 1 + used], "gmax") == 0))
-        config_error(kw, fmt::format("'{}' does not apply to a newtonian fluid: its viscosity does not "
-                                     "depend on the shear rate (shear-rate bounds are for powerlaw, "
-                                     "guar and xanthan)",
-                                     arg[iarg + 1 + used]));
-      while (model != "newtonian" && iarg + 1 + used < narg) {
-        const std::string opt = arg[iarg + 1 + used];
-        if (opt == "gmin")
-          p.gamma_min = positive(kw, value(kw, used + 1, "gmin G1 (1/s)"), "gmin (1/s)");
-        else if (opt == "gmax")
-          p.gamma_max = positive(kw, value(kw, used + 1, "gmax G2 (1/s)"), "gmax (1/s)");
-        else
-          break;
-        used += 2;
-      }
-      if (p.gamma_min >= p.gamma_max)
-        config_error(kw, fmt::format("gmin ({}) must be below gmax ({})", p.gamma_min, p.gamma_max));
-      try {
-        cfddem::make_rheology(p);
-      } catch (const cfddem::ConfigError &e) {
-        config_error(kw, e.what());
-      }
-      cfg.rheology = p;
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "drag") == 0) {
-      const std::string model = value(kw, 0, "a drag model");
-      if (!drag_names.count(model))
-        config_error(kw, fmt::format("unknown model '{}' (use {})", model,
-                                     cfddem::join_names(cfddem::drag_names())));
-      cfg.drag = model;
-      iarg += 2;
-    } else if (std::strcmp(kw, "forces") == 0) {
-      cfg.force_drag = cfg.force_gradp = cfg.force_viscous = cfg.force_buoyancy = false;
-      int used = 0;
-      while (iarg + 1 + used < narg) {
-        const std::string f = arg[iarg + 1 + used];
-        // "drag" followed by a model name is the next keyword, not a force.
-        const bool drag_keyword = f == "drag" && iarg + 2 + used < narg &&
-            drag_names.count(arg[iarg + 2 + used]);
-        if (drag_keyword || (f != "drag" && is_keyword(f.c_str()))) break;
-        if (f == "drag") cfg.force_drag = true;
-        else if (f == "gradp") cfg.force_gradp = true;
-        else if (f == "viscous") cfg.force_viscous = true;
-        else if (f == "buoyancy") cfg.force_buoyancy = true;
-        else
-          config_error(kw, fmt::format("unknown force '{}' (use any of drag, gradp, viscous, "
-                                       "buoyancy)",
-                                       f));
-        ++used;
-      }
-      if (used == 0) config_error(kw, "list at least one of drag, gradp, viscous, buoyancy");
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "inlet") == 0) {
-      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
-      const int fi = static_cast<int>(face);
-      cfddem::BoundaryCondition bc;
-      const std::string kind = value(kw, 1, "'velocity U' or 'pressure P'");
-      const char *v = value(kw, 2, kind == "pressure" ? "P (Pa)" : "U (m/s)");
-      if (kind != "velocity" && kind != "pressure")
-        config_error(kw, fmt::format("unknown inlet type '{}' (use velocity U or pressure P)", kind));
-      bc.type = kind == "velocity" ? cfddem::BoundaryCondition::InletVelocity
-                                   : cfddem::BoundaryCondition::InletPressure;
-      if (std::strncmp(v, "v_", 2) == 0 && v[2] != '\0') {
-        inlet_variable_[fi] = v + 2;
-        bc.value = kind == "velocity" ? 1.0 : 0.0;    // placeholder until the first fluid step
-      } else if (kind == "velocity") {
-        bc.value = positive(kw, v, "velocity U (m/s, into the domain)");
-        if (bc.value > cfddem::kMaxInletVelocity)
-          config_error(kw, fmt::format("velocity U must be in (0, {:g}] m/s (an incompressible creeping flow), got {}",
-                                       cfddem::kMaxInletVelocity, v));
-      } else {
-        bc.value = number(kw, v, "pressure P (Pa)");
-        if (std::abs(bc.value) > cfddem::kMaxInletPressure)
-          config_error(kw, fmt::format("pressure P must be within +-{:g} Pa (an incompressible fluid), got {}",
-                                       cfddem::kMaxInletPressure, v));
-      }
-      int used = 3;
-      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "patch") == 0) {
-        if (kind != "velocity") config_error(kw, "patch is only accepted with 'velocity U'");
-        const char *ax = value(kw, used + 1, "patch AXIS lo hi");
-        const int axis = axis_from_name(ax);
-        if (axis < 0) config_error(kw, fmt::format("patch axis '{}' (use x, y or z)", ax));
-        if (axis == cfddem::face_axis(face))
-          config_error(kw, fmt::format("patch axis {} is normal to face {}; use a tangential axis",
-                                       ax, cfddem::face_name(face)));
-        bc.patch_axis = axis;
-        bc.patch_lo = number(kw, value(kw, used + 2, "patch lo (m)"), "patch lo (m)");
-        bc.patch_hi = number(kw, value(kw, used + 3, "patch hi (m)"), "patch hi (m)");
-        if (!(bc.patch_lo < bc.patch_hi) || bc.patch_lo < boxlo[axis] || bc.patch_hi > boxhi[axis])
-          config_error(kw, fmt::format("patch {} {} {} must satisfy {} <= lo < hi <= {} (box "
-                                       "coordinates, m)",
-                                       ax, bc.patch_lo, bc.patch_hi, boxlo[axis], boxhi[axis]));
-        used += 4;
-      }
-      cfg.bc[fi] = bc;
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "outlet") == 0) {
-      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
-      cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::Outlet;
-      iarg += 2;
-    } else if (std::strcmp(kw, "wall") == 0) {
-      const cfddem::Face face = face_of(kw, value(kw, 0, "FACE (xlo, xhi, ylo, yhi, zlo or zhi)"));
-      const std::string kind = value(kw, 1, "noslip or slip");
-      if (kind == "noslip")
-        cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::WallNoSlip;
-      else if (kind == "slip")
-        cfg.bc[static_cast<int>(face)].type = cfddem::BoundaryCondition::WallSlip;
-      else
-        config_error(kw, fmt::format("unknown wall type '{}' (use noslip or slip)", kind));
-      iarg += 3;
-    } else if (std::strcmp(kw, "voidfraction") == 0) {
-      const std::string model = value(kw, 0, "a model");
-      if (!vf_names.count(model))
-        config_error(kw, fmt::format("unknown model '{}' (use {})", model,
-                                     cfddem::join_names(cfddem::void_fraction_names())));
-      cfg.void_fraction = model;
-      int used = 1;
-      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "smooth") == 0) {
-        cfg.smooth_length = number(kw, value(kw, used + 1, "smooth L (m)"), "smooth L (m)");
-        if (cfg.smooth_length < 0)
-          config_error(kw, fmt::format("smooth L must be >= 0 (m), got {}", cfg.smooth_length));
-        used += 2;
-      }
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "smooth") == 0) {
-      // Also accepted on its own, apart from the voidfraction model.
-      cfg.smooth_length = number(kw, value(kw, 0, "L (m)"), "L (m)");
-      if (cfg.smooth_length < 0)
-        config_error(kw, fmt::format("L must be >= 0 (m), got {}", cfg.smooth_length));
-      iarg += 2;
-    } else if (std::strcmp(kw, "solver") == 0) {
-      const std::string name = value(kw, 0, "a solver");
-      const auto names = cfddem::pressure_solver_names();
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        config_error(kw, fmt::format("unknown solver '{}' (use {})", name, cfddem::join_names(names)));
-      cfg.solver = name;
-      iarg += 1 + tol_maxiter(kw, 1, false, INT_MAX, cfg.solver_options.tol, cfg.solver_options.maxiter);
-    } else if (std::strcmp(kw, "momentum") == 0) {
-      const int used = tol_maxiter(kw, 0, false, INT_MAX, cfg.momentum_tol, cfg.momentum_maxiter);
-      if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "picard") == 0) {
-      const int used = tol_maxiter(kw, 0, true, 20, cfg.picard_tol, cfg.picard_passes);
-      if (used == 0) config_error(kw, "expected tol T and/or maxiter M");
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "vtk") == 0) {
-      const char *t = value(kw, 0, "EVERY (DEM steps) and PREFIX");
-      if (!integer_in(t, 1, INT_MAX, vtk_every_))
-        config_error(kw, fmt::format("EVERY must be an integer in [1, {}], got '{}'", INT_MAX, t));
-      if (vtk_every_ % every_ != 0)
-        config_error(kw, fmt::format("EVERY ({}) must be a multiple of the coupling interval "
-                                     "every N ({}): files are written at fluid steps",
-                                     vtk_every_, every_));
-      vtk_prefix_ = value(kw, 1, "PREFIX (file name prefix)");
-      iarg += 3;
-    } else if (std::strcmp(kw, "hele-shaw") == 0) {
-      const std::string yn = value(kw, 0, "yes or no");
-      if (yn != "yes" && yn != "no")
-        config_error(kw, fmt::format("'{}' (use yes or no)", yn));
-      cfg.hele_shaw = yn == "yes";
-      cfg.gap = boxhi[2] - boxlo[2];
-      int used = 1;
-      if (iarg + 1 + used < narg && std::strcmp(arg[iarg + 1 + used], "gap") == 0) {
-        cfg.gap = positive(kw, value(kw, used + 1, "gap B (m)"), "gap B (m)");
-        used += 2;
-      }
-      iarg += 1 + used;
-    } else if (std::strcmp(kw, "alpha_min") == 0) {
-      cfg.alpha_min = number(kw, value(kw, 0, "A"), "A");
-      if (!(cfg.alpha_min > 0 && cfg.alpha_min < 1))
-        config_error(kw, fmt::format("A must be in (0, 1), got {}", cfg.alpha_min));
-      iarg += 2;
-    } else if (std::strcmp(kw, "frozen") == 0) {
-      const std::string yn = value(kw, 0, "yes or no");
-      if (yn != "yes" && yn != "no") config_error(kw, fmt::format("'{}' (use yes or no)", yn));
-      frozen_ = yn == "yes";
-      iarg += 2;
-    } else if (std::strcmp(kw, "continuity") == 0) {
-      const std::string form = value(kw, 0, "implicit or lagged");
-      if (form != "implicit" && form != "lagged")
-        config_error(kw, fmt::format("unknown form '{}' (use implicit or lagged)", form));
-      cfg.continuity = form;
-      iarg += 2;
-    } else if (std::strcmp(kw, "gravity") == 0) {
-      for (int a = 0; a < 3; ++a)
-        cfg.gravity[a] = number(kw, value(kw, a, "GX GY GZ (m/s^2)"), "g component (m/s^2)");
-      gravity_given_ = true;
-      iarg += 4;
-    } else {
-      error->all(FLERR, "fix cfd/coupling: unknown keyword '{}' (use {})", kw, keyword_list());
-    }
+  const std::vector<std::string> words(arg + 3, arg + narg);
+  const CfdCouplingOptions::Box box{{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]},
+                                    {domain->boxhi[0], domain->boxhi[1], domain->boxhi[2]}};
+  CfdCouplingOptions::Settings s;
+  try {
+    s = CfdCouplingOptions::parse(words, box);
+  } catch (const CfdCouplingOptions::OptionError &e) {
+    if (e.keyword().empty()) error->all(FLERR, "fix cfd/coupling: {}", e.what());
+    config_error(e.keyword(), e.what());
   }
-
-  if (!have_grid) error->all(FLERR, "fix cfd/coupling: keyword 'grid nx ny nz' is required");
-  cfg.grid = cfddem::Grid(cells, {boxlo[0], boxlo[1], boxlo[2]}, {boxhi[0], boxhi[1], boxhi[2]});
-  if (cfg.hele_shaw && cells[2] != 1)
-    config_error("hele-shaw", fmt::format("needs one cell across the gap (grid nz = 1), got nz = {}",
-                                          cells[2]));
+  *config_ = s.config;
+  every_ = s.every;
+  gravity_given_ = s.gravity_given;
+  frozen_ = s.frozen;
+  vtk_every_ = s.vtk_every;
+  vtk_prefix_ = s.vtk_prefix;
+  inlet_variable_ = s.inlet_variable;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -663,13 +329,9 @@ void FixCfdCoupling::print_summary()
   if (comm->me != 0) return;
   const cfddem::CouplerConfig &c = *config_;
   const cfddem::Grid &g = c.grid;
-  // K and n of the model built (the guar/xanthan presets fix them; RheologyParams holds
-  // only what the user gave)
-  const auto model = cfddem::make_rheology(c.rheology);
-  std::string rheo = model->newtonian()
-      ? fmt::format("newtonian mu = {} Pa s (no shear rates computed)", model->consistency())
-      : fmt::format("{} K = {} Pa s^n, n = {}, shear rate clamped to [{}, {}] 1/s", model->name(),
-                    model->consistency(), model->index(), model->gamma_min(), model->gamma_max());
+  // The models as the coupler built them (the guar/xanthan presets fix K and n, which the
+  // parsed parameters do not hold), each described by itself.
+  const cfddem::ModelDescriptions models = coupler_->describe_models();
   std::string forces;
   const bool on[4] = {c.force_drag, c.force_gradp, c.force_viscous, c.force_buoyancy};
   for (int k = 0; k < 4; ++k)
@@ -698,20 +360,21 @@ void FixCfdCoupling::print_summary()
                  "  grid: {} x {} x {} cells of {:.6g} x {:.6g} x {:.6g} m{}\n"
                  "  fluid: density {} kg/m^3, {}\n"
                  "  drag model: {}; forces on particles: {}{}\n"
+                 "    {}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}; continuity {}\n"
-                 "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
+                 "  pressure solver: {}; momentum solve tol {}, maxiter {}\n"
                  "  Picard passes per fluid step: {}\n"
                  "  hele-shaw gap friction: {}; particles {}\n"
                  "  boundaries:\n{}"
                  "  vtk: {}\n",
                  id, group->names[igroup], comm->nprocs, every_, every_ * update->dt, g.nx(),
                  g.ny(), g.nz(), g.h(0), g.h(1), g.h(2), g.is2d() ? " (2D solve, nz = 1)" : "",
-                 c.density, rheo, c.drag, forces,
+                 c.density, models.rheology, c.drag, forces,
                  c.force_buoyancy ? fmt::format(" (g = {} {} {} m/s^2)", c.gravity[0], c.gravity[1],
                                                 c.gravity[2])
                                   : std::string(),
-                 c.void_fraction, c.smooth_length, c.alpha_min, c.continuity, c.solver, c.solver_options.tol,
-                 c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
+                 models.drag, models.void_fraction, c.smooth_length, c.alpha_min, c.continuity,
+                 models.pressure_solver, c.momentum_tol, c.momentum_maxiter,
                  coupler_->nonlinear() ? fmt::format("up to {}, until a pass changes u by <= {} of max |u|",
                                                   c.picard_passes, c.picard_tol)
                                     : std::string("1 (linear drag and rheology)"),

@@ -42,7 +42,9 @@ namespace cfddem {
 // Version of this header's API, raised at every change a library user has to know of.
 //   2: Reduction, Coupler::set_reduction, particle_history / set_particle_history
 //      (particles divided among processes); version 1 programs compile unchanged.
-constexpr int kCouplerApiVersion = 2;
+//   3: model declarations (model_info.h: rheology_models(), drag_models(), ...),
+//      Coupler::describe_models(); version 2 programs compile unchanged.
+constexpr int kCouplerApiVersion = 3;
 
 // Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
 // MPI_Allreduce). sum() replaces values[0, n) on every process by their sum over all processes
@@ -123,6 +125,15 @@ struct CouplerConfig {
   // reproduces power-law plane Poiseuille flow across the gap exactly (coupler/README.md).
   bool hele_shaw = false;
   double gap = 0;
+};
+
+// The models a Coupler built, each as it describes itself (name, law, the values it was built
+// with): for a DEM code's log.
+struct ModelDescriptions {
+  std::string rheology;           // Rheology::description()
+  std::string drag;               // DragModel::description()
+  std::string void_fraction;      // VoidFractionModel::description()
+  std::string pressure_solver;    // name: law, tol T, maxiter M
 };
 
 // Seconds spent per phase, summed over all advance() calls.
@@ -292,6 +303,7 @@ class Coupler {
   // True when the drag or the rheology is nonlinear in the velocity (power law, Di Felice):
   // then each step runs up to picard_passes Picard passes; otherwise one.
   bool nonlinear() const;
+  ModelDescriptions describe_models() const;
   const MomentumExchange &momentum_exchange() const;
   double time() const;    // fluid time (s), sum of dt
 

@@ -43,6 +43,7 @@
 #ifndef CFDDEM_DRAG_H
 #define CFDDEM_DRAG_H
 
+#include "cfddem/model_info.h"
 #include "cfddem/rheology.h"
 
 #include <memory>
@@ -62,6 +63,8 @@ class DragModel {
  public:
   virtual ~DragModel() = default;
   virtual std::string name() const = 0;
+  // "name: the law" from the registry's declaration (drag_models()).
+  std::string description() const;
   // Throws ConfigError if the model cannot be used with this rheology (difelice: n != 1).
   virtual void check(const Rheology &) const {}
   // Momentum exchange coefficient beta (kg/s) of one particle; finite, > 0 for alpha < 1.
@@ -80,6 +83,8 @@ class DragModel {
 };
 
 std::vector<std::string> drag_names();    // {"powerlaw", "powerlaw/bk", "difelice"}
+// Their declarations: help line and traits (kNonlinearInSlip, kNewtonianOnly); no parameters.
+const std::vector<ModelInfo> &drag_models();
 // Unknown name -> ConfigError("unknown drag model 'x' (use powerlaw, powerlaw/bk or difelice)").
 std::unique_ptr<DragModel> make_drag(const std::string &name);
 

@@ -14,6 +14,7 @@
 #define CFDDEM_PRESSURE_SOLVER_H
 
 #include "cfddem/grid.h"
+#include "cfddem/model_info.h"
 
 #include <array>
 #include <memory>
@@ -91,6 +92,10 @@ class PressureSolver {
 //            (14-15); faster than fft from contrast 100 up on most fields, about even at
 //            contrast 10 and on random or disc-shaped fields (README)
 std::vector<std::string> pressure_solver_names();
+// Their declarations: each takes the optional parameters tol T and maxiter M (SolverOptions).
+const std::vector<ModelInfo> &pressure_solver_models();
+// Sets the SolverOptions field of a declared parameter ("tol", "maxiter"); ConfigError otherwise.
+void set_solver_option(SolverOptions &options, const std::string &parameter, double value);
 
 // unknown name -> ConfigError("unknown pressure solver 'x' (use fft, jacobi, eigen-ic or mg)")
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &options);

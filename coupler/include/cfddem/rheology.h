@@ -21,6 +21,8 @@
 #ifndef CFDDEM_RHEOLOGY_H
 #define CFDDEM_RHEOLOGY_H
 
+#include "cfddem/model_info.h"
+
 #include <cmath>
 #include <memory>
 #include <string>
@@ -41,6 +43,9 @@ class Rheology {
  public:
   virtual ~Rheology() = default;
   virtual std::string name() const = 0;
+  // The model as built: "guar K = 11 Pa s^n, n = 0.41, shear rate clamped to [0.001, 100000]
+  // 1/s", "newtonian mu = 0.001 Pa s (no shear rates computed)".
+  std::string description() const;
   // true: mu does not depend on the shear rate, callers may skip computing shear rates.
   virtual bool newtonian() const = 0;
   // Viscosity (Pa s) at shear rate gamma_dot (1/s), the shear rate clamped to the bounds.
@@ -77,6 +82,12 @@ class Rheology {
 };
 
 std::vector<std::string> rheology_names();    // {"newtonian", "powerlaw", "guar", "xanthan"}
+// Their declarations: parameters (newtonian MU; powerlaw K n; the power laws' optional gmin,
+// gmax) and traits (kNeedsShearRates).
+const std::vector<ModelInfo> &rheology_models();
+// Sets the RheologyParams field of a declared parameter ("MU", "K", "n", "gmin", "gmax");
+// ConfigError for another name.
+void set_rheology_parameter(RheologyParams &p, const std::string &parameter, double value);
 // Validates (ConfigError naming the parameter and its accepted range): mu > 0 (newtonian),
 // K > 0 and 0 < n <= 2 (powerlaw), 0 < gamma_min < gamma_max; unknown name lists the names.
 std::unique_ptr<Rheology> make_rheology(const RheologyParams &);

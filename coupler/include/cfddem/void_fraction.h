@@ -27,6 +27,7 @@
 #define CFDDEM_VOID_FRACTION_H
 
 #include "cfddem/grid.h"
+#include "cfddem/model_info.h"
 
 #include <cstddef>
 #include <memory>
@@ -58,11 +59,14 @@ class VoidFractionModel {
  public:
   virtual ~VoidFractionModel() = default;
   virtual std::string name() const = 0;
+  // "name: the mapping" from the registry's declaration (void_fraction_models()).
+  std::string description() const;
   // x: 3n positions (m), radius: n radii (m). Replaces the content of w.
   virtual void map(const Grid &, int n, const double *x, const double *radius, ParticleCellWeights &w) const = 0;
 };
 
 std::vector<std::string> void_fraction_names();    // {"centre", "divided"}
+const std::vector<ModelInfo> &void_fraction_models();    // their declarations (no parameters)
 // Unknown name -> ConfigError("unknown void fraction model 'x' (use centre or divided)").
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string &name);
 

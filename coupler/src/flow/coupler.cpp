@@ -569,7 +569,22 @@ bool Coupler::nonlinear() const
 {
   const Impl &m = *impl_;
   // A power law with n = 1 has mu = K and the power-law drag beta independent of the slip.
-  return m.rheology->index() != 1 || m.cfg.drag == "difelice";
+  const ModelInfo *drag = find_model(drag_models(), m.drag->name());
+  return m.rheology->index() != 1 || (drag && drag->has(kNonlinearInSlip));
+}
+
+ModelDescriptions Coupler::describe_models() const
+{
+  const Impl &m = *impl_;
+  ModelDescriptions d;
+  d.rheology = m.rheology->description();
+  d.drag = m.drag->description();
+  d.void_fraction = m.vfmodel->description();
+  const ModelInfo *solver = find_model(pressure_solver_models(), m.solver->name());
+  d.pressure_solver = m.solver->name() + (solver ? ": " + solver->help : std::string()) + ", tol " +
+                      number_text(m.cfg.solver_options.tol) + ", maxiter " +
+                      std::to_string(m.cfg.solver_options.maxiter);
+  return d;
 }
 const MomentumExchange &Coupler::momentum_exchange() const { return impl_->exchange; }
 double Coupler::time() const { return impl_->t; }

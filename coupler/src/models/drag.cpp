@@ -170,16 +170,29 @@ class DiFelice : public DragModel {
 };
 
 struct Entry {
-  const char *name;
+  ModelInfo info;
   std::function<std::unique_ptr<DragModel>()> make;
 };
 
+// The registry: name, declaration (cfddem/model_info.h) and factory of each law. The power
+// laws are nonlinear only through the rheology (n != 1); they take no parameters of their own.
 const std::vector<Entry> &registry()
 {
   static const std::vector<Entry> entries = {
-      {"powerlaw", [] { return std::make_unique<ChristopherMiddleman>(false); }},
-      {"powerlaw/bk", [] { return std::make_unique<ChristopherMiddleman>(true); }},
-      {"difelice", [] { return std::make_unique<DiFelice>(); }},
+      {{"powerlaw",
+        "Christopher-Middleman power law as the paper writes it (eqs 9-10); at n = 1 (1 - alpha) times "
+        "Blake-Kozeny",
+        {},
+        0},
+       [] { return std::make_unique<ChristopherMiddleman>(false); }},
+      {{"powerlaw/bk",
+        "the power law normalised so that a uniform bed gives the Christopher-Middleman pressure drop "
+        "(Blake-Kozeny at n = 1)",
+        {},
+        0},
+       [] { return std::make_unique<ChristopherMiddleman>(true); }},
+      {{"difelice", "Di Felice (1994) for water (permeability runs)", {}, kNonlinearInSlip | kNewtonianOnly},
+       [] { return std::make_unique<DiFelice>(); }},
   };
   return entries;
 }
@@ -196,8 +209,24 @@ double christopher_middleman_shear_factor(double n)
 std::vector<std::string> drag_names()
 {
   std::vector<std::string> names;
-  for (const auto &e : registry()) names.emplace_back(e.name);
+  for (const auto &e : registry()) names.emplace_back(e.info.name);
   return names;
+}
+
+const std::vector<ModelInfo> &drag_models()
+{
+  static const std::vector<ModelInfo> models = [] {
+    std::vector<ModelInfo> out;
+    for (const auto &e : registry()) out.push_back(e.info);
+    return out;
+  }();
+  return models;
+}
+
+std::string DragModel::description() const
+{
+  const ModelInfo *info = find_model(drag_models(), name());
+  return info ? name() + ": " + info->help : name();
 }
 
 void DragModel::beta_many(std::size_t n, const double *slip, const double *alpha, const double *diameter,
@@ -216,7 +245,7 @@ void DragModel::beta_many(std::size_t n, const double *slip, const double *alpha
 std::unique_ptr<DragModel> make_drag(const std::string &name)
 {
   for (const auto &e : registry())
-    if (name == e.name) return e.make();
+    if (name == e.info.name) return e.make();
   throw ConfigError("unknown drag model '" + name + "' (use " + join_names(drag_names()) + ")");
 }
 

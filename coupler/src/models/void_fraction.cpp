@@ -133,15 +133,22 @@ class DividedMapping : public VoidFractionModel {
 };
 
 struct Entry {
-  const char *name;
+  ModelInfo info;
   std::function<std::unique_ptr<VoidFractionModel>()> make;
 };
 
+// The registry: name, declaration (cfddem/model_info.h) and factory of each mapping.
 const std::vector<Entry> &registry()
 {
   static const std::vector<Entry> entries = {
-      {"centre", [] { return std::make_unique<CentreMapping>(); }},
-      {"divided", [] { return std::make_unique<DividedMapping>(); }},
+      {{"centre", "the whole particle volume goes to the cell holding its centre", {}, 0},
+       [] { return std::make_unique<CentreMapping>(); }},
+      {{"divided",
+        "each sphere cut into 28 pieces of equal volume, each to the cell holding its sample point "
+        "(CFDEM's divided)",
+        {},
+        0},
+       [] { return std::make_unique<DividedMapping>(); }},
   };
   return entries;
 }
@@ -161,14 +168,30 @@ double stable_step(const Grid &g)
 std::vector<std::string> void_fraction_names()
 {
   std::vector<std::string> names;
-  for (const auto &e : registry()) names.emplace_back(e.name);
+  for (const auto &e : registry()) names.emplace_back(e.info.name);
   return names;
+}
+
+const std::vector<ModelInfo> &void_fraction_models()
+{
+  static const std::vector<ModelInfo> models = [] {
+    std::vector<ModelInfo> out;
+    for (const auto &e : registry()) out.push_back(e.info);
+    return out;
+  }();
+  return models;
+}
+
+std::string VoidFractionModel::description() const
+{
+  const ModelInfo *info = find_model(void_fraction_models(), name());
+  return info ? name() + ": " + info->help : name();
 }
 
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string &name)
 {
   for (const auto &e : registry())
-    if (name == e.name) return e.make();
+    if (name == e.info.name) return e.make();
   throw ConfigError("unknown void fraction model '" + name + "' (use " + join_names(void_fraction_names()) + ")");
 }
 

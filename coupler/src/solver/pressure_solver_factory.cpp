@@ -9,7 +9,49 @@
 
 namespace cfddem {
 
-std::vector<std::string> pressure_solver_names() { return {"fft", "jacobi", "eigen-ic", "mg"}; }
+namespace {
+
+// tol and maxiter, which every solver takes (SolverOptions; defaults from there).
+std::vector<ParameterInfo> common_parameters()
+{
+  const SolverOptions defaults;
+  ParameterInfo tol{"tol", "T", "", ValueRange::between(0, 1, true, true), false, true, defaults.tol,
+                    "relative residual to reach"};
+  ParameterInfo maxiter{"maxiter", "M", "", ValueRange::between(1, 2147483647, false, false), true, true,
+                        static_cast<double>(defaults.maxiter), "iteration limit"};
+  return {tol, maxiter};
+}
+
+}    // namespace
+
+const std::vector<ModelInfo> &pressure_solver_models()
+{
+  static const std::vector<ModelInfo> models = {
+      {"fft", "PCG with an FFT fast-Poisson preconditioner (iterations flat in the grid size)", common_parameters(), 0},
+      {"jacobi", "PCG with the diagonal as preconditioner", common_parameters(), 0},
+      {"eigen-ic", "Eigen's CG with an incomplete Cholesky preconditioner (baseline)", common_parameters(), 0},
+      {"mg", "flexible PCG with an aggregation-multigrid K-cycle (iterations nearly independent of grid and contrast)",
+       common_parameters(), 0},
+  };
+  return models;
+}
+
+std::vector<std::string> pressure_solver_names()
+{
+  std::vector<std::string> names;
+  for (const auto &m : pressure_solver_models()) names.push_back(m.name);
+  return names;
+}
+
+void set_solver_option(SolverOptions &options, const std::string &parameter, double value)
+{
+  if (parameter == "tol")
+    options.tol = value;
+  else if (parameter == "maxiter")
+    options.maxiter = static_cast<int>(value);
+  else
+    throw ConfigError("pressure solver: no parameter '" + parameter + "' (use tol or maxiter)");
+}
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string &name, const SolverOptions &options)
 {
