@@ -129,7 +129,7 @@ const BadInput kBadInputs[] = {
     {"PatchOutside", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 patch y 0.004 0.02",
      "inlet: patch y 0.004 0.02 must satisfy 0 <= lo < hi <= 0.01"},
     {"PatchAxis", "every 10 grid 4 2 2 outlet xlo inlet xhi velocity 1e-3 patch w 0 0.01",
-     "inlet: patch axis 'w' (use x, y or z)"},
+     "inlet: unknown patch axis 'w' (use x, y or z)"},
     {"FaceTwice", "every 10 grid 4 2 2 outlet xlo wall xlo slip",
      "wall: face xlo already has a boundary condition"},
     {"WallType", "every 10 grid 4 2 2 outlet xlo wall ylo sticky",

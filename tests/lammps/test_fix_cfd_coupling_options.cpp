@@ -186,6 +186,7 @@ TEST(FixCfdCouplingOptionsParse, NearestNameIsCloseOrNothing)
   EXPECT_EQ(nearest_name("desnity", names), "density");    // two letters swapped: one edit
   EXPECT_EQ(nearest_name("densty", names), "density");
   EXPECT_EQ(nearest_name("dreg", names), "drag");
+  EXPECT_EQ(nearest_name("darg", names), "drag");    // a swap in a short word: still one edit
   EXPECT_EQ(nearest_name("gravty", names), "gravity");
   EXPECT_EQ(nearest_name("grid", names), "grid");
   EXPECT_EQ(nearest_name("g", names), "");
