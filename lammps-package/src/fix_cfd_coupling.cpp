@@ -362,7 +362,9 @@ void FixCfdCoupling::print_summary()
                  "  drag model: {}; forces on particles: {}{}\n"
                  "    {}\n"
                  "  void fraction: {}, smoothing length {} m, alpha_min {}; continuity {}\n"
-                 "  pressure solver: {}; momentum solve tol {}, maxiter {}\n"
+                 "    {}\n"
+                 "  pressure solver: {} (tol {}, maxiter {}); momentum solve tol {}, maxiter {}\n"
+                 "    {}\n"
                  "  Picard passes per fluid step: {}\n"
                  "  hele-shaw gap friction: {}; particles {}\n"
                  "  boundaries:\n{}"
@@ -373,8 +375,9 @@ void FixCfdCoupling::print_summary()
                  c.force_buoyancy ? fmt::format(" (g = {} {} {} m/s^2)", c.gravity[0], c.gravity[1],
                                                 c.gravity[2])
                                   : std::string(),
-                 models.drag, models.void_fraction, c.smooth_length, c.alpha_min, c.continuity,
-                 models.pressure_solver, c.momentum_tol, c.momentum_maxiter,
+                 models.drag, c.void_fraction, c.smooth_length, c.alpha_min, c.continuity, models.void_fraction,
+                 c.solver, c.solver_options.tol, c.solver_options.maxiter, c.momentum_tol, c.momentum_maxiter,
+                 models.pressure_solver,
                  coupler_->nonlinear() ? fmt::format("up to {}, until a pass changes u by <= {} of max |u|",
                                                   c.picard_passes, c.picard_tol)
                                     : std::string("1 (linear drag and rheology)"),

@@ -522,7 +522,7 @@ class Parser {
                                 cfddem::join_names(keyword_names()) + ")");
     Settings s;
     const Option *last = nullptr;
-    bool have_grid = false;
+    std::vector<const Option *> given;
     while (at_ < words_.size()) {
       const std::string &kw = words_[at_];
       const Option *o = at_ == 0 ? find_option("every") : (is_keyword(kw) ? find_option(kw) : nullptr);
@@ -530,10 +530,12 @@ class Parser {
       ++at_;
       const Given g = read(*o);
       o->apply(g, s, box_);
-      if (o->name == "grid") have_grid = true;
+      given.push_back(o);
       last = o;
     }
-    if (!have_grid) throw OptionError("", "keyword '" + synopsis(*find_option("grid")) + "' is required");
+    for (const auto &o : options())
+      if (o.required && std::find(given.begin(), given.end(), &o) == given.end())
+        throw OptionError("", "keyword '" + synopsis(o) + "' is required");
     s.config.grid = cfddem::Grid(s.cells, box_.lo, box_.hi);
     if (s.config.hele_shaw && s.cells[2] != 1)
       throw OptionError("hele-shaw", fmt::format("needs one cell across the gap (grid nz = 1), got nz = {}", s.cells[2]));

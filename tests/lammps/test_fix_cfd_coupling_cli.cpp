@@ -262,6 +262,9 @@ TEST(FixCfdCouplingOutput, SummaryTimingAndVtkSeries)
                            "grid: 4 x 2 x 2 cells", "powerlaw K = 11 Pa s^n, n = 0.41",
                            "forces on particles: drag gradp", "pressure solver: fft",
                            "xhi inlet/velocity 0.001 m/s on y in [0, 0.005] m",
+                           // each built model's own description, from its registry's declaration
+                           "\n    powerlaw: Christopher-Middleman power law", "\n    centre: the whole particle volume",
+                           "\n    fft: PCG with an FFT fast-Poisson preconditioner",
                            "fix cfd/coupling cfd timing", "mapping", "pressure", "MPI task timing breakdown"})
     EXPECT_NE(out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << out;
   EXPECT_LT(out.find("fix cfd/coupling cfd timing"), out.find("MPI task timing breakdown"));

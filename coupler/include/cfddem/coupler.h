@@ -133,7 +133,7 @@ struct ModelDescriptions {
   std::string rheology;           // Rheology::description()
   std::string drag;               // DragModel::description()
   std::string void_fraction;      // VoidFractionModel::description()
-  std::string pressure_solver;    // name: law, tol T, maxiter M
+  std::string pressure_solver;    // "name: method" (its tol and maxiter: config().solver_options)
 };
 
 // Seconds spent per phase, summed over all advance() calls.

@@ -581,9 +581,7 @@ ModelDescriptions Coupler::describe_models() const
   d.drag = m.drag->description();
   d.void_fraction = m.vfmodel->description();
   const ModelInfo *solver = find_model(pressure_solver_models(), m.solver->name());
-  d.pressure_solver = m.solver->name() + (solver ? ": " + solver->help : std::string()) + ", tol " +
-                      number_text(m.cfg.solver_options.tol) + ", maxiter " +
-                      std::to_string(m.cfg.solver_options.maxiter);
+  d.pressure_solver = m.solver->name() + (solver ? ": " + solver->help : std::string());
   return d;
 }
 const MomentumExchange &Coupler::momentum_exchange() const { return impl_->exchange; }
