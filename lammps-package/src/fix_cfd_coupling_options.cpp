@@ -236,7 +236,7 @@ std::string comma_list(const std::vector<std::string> &names)
   return out;
 }
 
-// ", did you mean 'x'?" or nothing.
+// "; did you mean 'x'?" or nothing.
 std::string hint(const std::string &word, const std::vector<std::string> &candidates)
 {
   const std::string near = nearest_name(word, candidates);
@@ -801,8 +801,9 @@ std::string markdown_table()
     out += "|\n";
   };
   for (const auto &o : options()) {
-    const std::string values = synopsis(o).substr(o.name.size() + (synopsis(o).size() > o.name.size() ? 1 : 0));
-    std::vector<Word> own;
+    const std::string form = synopsis(o);
+    const std::string values = form.size() > o.name.size() ? form.substr(o.name.size() + 1) : "";
+    // A model keyword: one row for the keyword, then one per model, after the words before it.
     const Family *family = nullptr;
     std::string before;
     for (const auto &w : o.words) {
@@ -810,11 +811,10 @@ std::string markdown_table()
         family = w.family;
         break;
       }
-      own.push_back(w);
       before += w.name + " ";
     }
-    std::string acc = accepted(o.is_list ? std::vector<Word>{o.list_item} : o.words);
-    if (o.is_list) acc = o.list_item.name + ": any of " + comma_list(o.list_item.choices);
+    const std::string acc =
+        o.is_list ? o.list_item.name + ": any of " + comma_list(o.list_item.choices) : accepted(o.words);
     row({code(o.name), code(values), join_cells(acc, pairs_accepted(o.pairs)), default_cell(o.default_text), o.help});
     if (!family) continue;
     for (const auto &v : family->variants) {
