@@ -50,6 +50,7 @@ struct Word {
   std::vector<std::string> choices;    // Choice
   std::string noun;                    // Choice, Model: what one is called in messages ("face")
   const Family *family = nullptr;      // Model
+  std::string help = {};               // what the value is, for the doc table ("consistency")
 };
 
 // An optional "word VALUE..." after the positional words, in any order, the last one given winning.
@@ -125,6 +126,7 @@ Word word_of(const cfddem::ParameterInfo &p, const std::string &name)
   w.kind = p.integer ? Kind::Integer : Kind::Real;
   w.unit = p.unit;
   w.range = p.range;
+  w.help = p.help;
   return w;
 }
 
@@ -727,7 +729,8 @@ std::string accepted(const std::vector<Word> &words, const std::string &prefix =
     std::string names;
     for (size_t k = i; k < j; ++k) names += (names.empty() ? "" : ", ") + prefix + words[k].name;
     const Word &w = words[i];
-    const std::string unit = w.unit.empty() ? "" : " (" + w.unit + ")";
+    const std::string unit = w.help.empty() && w.unit.empty() ? ""
+                             : " (" + w.help + (w.help.empty() || w.unit.empty() ? "" : ", ") + w.unit + ")";
     const std::string reason = w.range.reason.empty() ? "" : " (" + w.range.reason + ")";
     switch (w.kind) {
       case Kind::Integer: parts.push_back(names + unit + ": integer " + w.range.text(true)); break;
