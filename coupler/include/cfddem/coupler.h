@@ -42,9 +42,10 @@ namespace cfddem {
 // Version of this header's API, raised at every change a library user has to know of.
 //   2: Reduction, Coupler::set_reduction, particle_history / set_particle_history
 //      (particles divided among processes); version 1 programs compile unchanged.
-//   3: PvdWriter::keep_earlier (the index of a run continued from a restart file), and
-//      PvdWriter::add replaces a snapshot of a time already recorded; version 2 programs
-//      compile unchanged.
+//   3: model declarations (model_info.h: rheology_models(), drag_models(), ...),
+//      Coupler::describe_models(), PvdWriter::keep_earlier (the index of a run continued
+//      from a restart file) and PvdWriter::add replacing a snapshot of a time already
+//      recorded; version 2 programs compile unchanged.
 constexpr int kCouplerApiVersion = 3;
 
 // Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
@@ -126,6 +127,15 @@ struct CouplerConfig {
   // reproduces power-law plane Poiseuille flow across the gap exactly (coupler/README.md).
   bool hele_shaw = false;
   double gap = 0;
+};
+
+// The models a Coupler built, each as it describes itself (name, law, the values it was built
+// with): for a DEM code's log.
+struct ModelDescriptions {
+  std::string rheology;           // Rheology::description()
+  std::string drag;               // DragModel::description()
+  std::string void_fraction;      // VoidFractionModel::description()
+  std::string pressure_solver;    // "name: method" (its tol and maxiter: config().solver_options)
 };
 
 // Seconds spent per phase, summed over all advance() calls.
@@ -295,6 +305,7 @@ class Coupler {
   // True when the drag or the rheology is nonlinear in the velocity (power law, Di Felice):
   // then each step runs up to picard_passes Picard passes; otherwise one.
   bool nonlinear() const;
+  ModelDescriptions describe_models() const;
   const MomentumExchange &momentum_exchange() const;
   double time() const;    // fluid time (s), sum of dt
 
