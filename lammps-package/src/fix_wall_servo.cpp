@@ -1,6 +1,7 @@
 // fix wall/servo: stress-controlled frictionless Hertz wall on a box face.
 #include "fix_wall_servo.h"
 #include "gran_contact_laws.h"
+#include "cfddem/grid.h"
 #include "style_registry.h"
 
 #include "atom.h"
@@ -53,7 +54,7 @@ double round_down(double x)
 
 std::string face_name(int axis, int side)
 {
-  return std::string(1, static_cast<char>('x' + axis)) + (side < 0 ? "lo" : "hi");
+  return cfddem::face_name(static_cast<cfddem::Face>(2 * axis + (side > 0 ? 1 : 0)));
 }
 
 }    // namespace
@@ -75,12 +76,16 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
                       "not units {}",
                update->unit_style);
 
+  // The face names of fix cfd/coupling (and of LAMMPS's fix wall/lj93 and kin).
   const std::string face = arg[3];
-  if (face.size() != 3 || face[0] < 'x' || face[0] > 'z' ||
-      (face.substr(1) != "lo" && face.substr(1) != "hi"))
+  cfddem::Face wall_face = cfddem::Face::XLo;
+  try {
+    wall_face = cfddem::face_from_name(face.c_str());
+  } catch (const std::exception &) {
     bad_value("FACE", face, kFaces);
-  axis_ = face[0] - 'x';
-  side_ = face.substr(1) == "lo" ? -1 : 1;
+  }
+  axis_ = cfddem::face_axis(wall_face);
+  side_ = cfddem::face_is_high(wall_face) ? 1 : -1;
 
   if (std::strncmp(arg[4], "v_", 2) == 0) {
     sigma_varname_ = arg[4] + 2;
@@ -105,8 +110,10 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       need(arg[iarg], 2, "E (Pa, > 0) and nu (-1 < nu < 0.5)");
       const double E = parse_number(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
       const double nu = parse_number(keyword + " nu", arg[iarg + 2], "a Poisson ratio in (-1, 0.5)");
-      if (!(E > 0.0)) bad_value(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
-      if (!(nu > -1.0 && nu < 0.5))
+      // the ranges of the normal law of pair gran/jkr/bond
+      if (!cfddem::gran::check_positive(E, "E").empty())
+        bad_value(keyword + " E", arg[iarg + 1], "a Young's modulus in Pa > 0");
+      if (!cfddem::gran::check_poisson(nu).empty())
         bad_value(keyword + " nu", arg[iarg + 2], "a Poisson ratio in (-1, 0.5)");
       (keyword == "particle" ? particle_E_ : wall_E_) = E;
       (keyword == "particle" ? particle_nu_ : wall_nu_) = nu;
@@ -118,14 +125,15 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
       if (std::strcmp(arg[iarg + 1], "tsuji") == 0) {
         need(arg[iarg], 2, "'tsuji e' with the restitution coefficient e, 0 < e <= 1");
         const double e = parse_number("damping tsuji", arg[iarg + 2], "a restitution coefficient 0 < e <= 1");
-        if (!(e > 0.0 && e <= 1.0)) bad_value("damping tsuji", arg[iarg + 2], "a restitution coefficient 0 < e <= 1");
+        if (!cfddem::gran::check_damping(cfddem::gran::DAMPING_TSUJI, e).empty())
+          bad_value("damping tsuji", arg[iarg + 2], "a restitution coefficient 0 < e <= 1");
         tsuji_ = true;
         restitution_ = e;
-        damping_ = cfddem::gran::tsuji_damping_from_restitution(e);
+        damping_ = cfddem::gran::damping_prefactor(cfddem::gran::DAMPING_TSUJI, e);
         iarg += 3;
       } else {
         damping_ = parse_number(keyword, arg[iarg + 1], "a viscoelastic damping coefficient >= 0 or 'tsuji e'");
-        if (!(damping_ >= 0.0))
+        if (!cfddem::gran::check_damping(cfddem::gran::DAMPING_VISCOELASTIC, damping_).empty())
           bad_value(keyword, arg[iarg + 1], "a viscoelastic damping coefficient >= 0 or 'tsuji e'");
         tsuji_ = false;
         iarg += 2;
@@ -214,8 +222,8 @@ FixWallServo::FixWallServo(LAMMPS *lmp, int narg, char **arg) :
     wall_E_ = particle_E_;
     wall_nu_ = particle_nu_;
   }
-  estar_ = 1.0 / ((1.0 - particle_nu_ * particle_nu_) / particle_E_ +
-                  (1.0 - wall_nu_ * wall_nu_) / wall_E_);
+  normal_ = cfddem::gran::NormalLaw::wall(particle_E_, particle_nu_, wall_E_, wall_nu_);
+  estar_ = normal_.e_eff;
 
   if (domain->triclinic) error->all(FLERR, "fix wall/servo: requires an orthogonal box");
   if (domain->periodicity[axis_])
@@ -604,6 +612,12 @@ double FixWallServo::current_area()
 
 void FixWallServo::compute_wall_forces()
 {
+  if (tsuji_) compute_wall_forces<cfddem::gran::DAMPING_TSUJI>();
+  else compute_wall_forces<cfddem::gran::DAMPING_VISCOELASTIC>();
+}
+
+template <int DAMPING> void FixWallServo::compute_wall_forces()
+{
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
@@ -618,12 +632,11 @@ void FixWallServo::compute_wall_forces()
   // the stiffness-weighted speed of the contacts
   double local[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double dt = update->dt;
-  // The laws of pair gran/jkr/bond (gran_contact_laws.h) for a sphere against a plane, the limit
-  // of a sphere of infinite radius and mass: R* = R and m* = m of the particle. Damping
-  // viscoelastic (eta_n0 a m) or tsuji (eta(e) sqrt(m 4/3 E* a), restitution e whatever E).
+  // The normal and damping laws of pair gran/jkr/bond (gran_laws/) for a sphere against a plane,
+  // the limit of a sphere of infinite radius and mass: R* = R and m* = m of the particle.
+  // Damping viscoelastic (eta_n0 a m) or tsuji (eta(e) sqrt(m 4/3 E* a), restitution e whatever E).
   namespace law = cfddem::gran;
-  const double e43 = (4.0 / 3.0) * estar_;
-  const int damping_law = tsuji_ ? law::DAMPING_TSUJI : law::DAMPING_VISCOELASTIC;
+  const double e43 = normal_.e43;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     const double gap = (x[i][axis_] - position_) * normal;
@@ -631,8 +644,8 @@ void FixWallServo::compute_wall_forces()
     if (overlap <= 0.0) continue;
     const double a = law::hertz_contact_radius(law::effective_radius(radius[i], law::kWall), overlap);
     const double approach = v[i][axis_] * normal - wall_speed;
-    const double c = law::normal_damping(damping_law, damping_,
-                                         law::effective_mass(rmass[i], law::kWall), a, e43);
+    const double c =
+        law::normal_damping<DAMPING>(damping_, law::effective_mass(rmass[i], law::kWall), a, e43);
     const double fn = law::hertz_force(e43, a, overlap) - c * approach;
     f[i][axis_] += fn * normal;
     local[0] += fn;

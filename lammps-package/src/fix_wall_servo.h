@@ -11,6 +11,7 @@
 #define CFDDEM_FIX_WALL_SERVO_H
 
 #include "fix.h"
+#include "gran_laws/normal.h"
 
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ class FixWallServo : public Fix {
   double particle_E_, particle_nu_;    // Pa, -
   double wall_E_, wall_nu_;            // Pa, -
   double estar_;                       // Pa, effective contact modulus
+  cfddem::gran::NormalLaw normal_;     // Hertz of particle and wall (gran_laws/normal.h)
   std::string particle_text_, wall_text_;    // the keywords as given, for messages
   double damping_;                     // eta_n0 of viscoelastic normal damping, 1/(m s); tsuji: eta(e)
   bool tsuji_ = false;                 // damping tsuji e (restitution coefficient restitution_)
@@ -98,6 +100,7 @@ class FixWallServo : public Fix {
   double current_target();
   double current_area();
   void compute_wall_forces();
+  template <int DAMPING> void compute_wall_forces();
   void find_other_walls();
   void check_opposite_gap(bool at_setup);
   // Critical time step of the wall contact (Rayleigh estimate, smallest particle; 0: no

@@ -4,22 +4,22 @@
 // loops here then compute the contact radius and the forces of the whole batch with no
 // branch per pair (both sides of each choice are computed, then one is selected), so the
 // compiler vectorises them across pairs; the pair style adds the
-// results to the atoms. The physics is that of PairGranJKRBond::compute_kernel (see the doc
-// page): JKR for bonded pairs, Hertz otherwise, damping, Mindlin tangential force with
-// history, rotated into the current tangent plane, Coulomb limit.
+// results to the atoms. Each pair takes the steps of the per-pair kernel
+// (gran_jkr_bond_contact.h): JKR for bonded pairs, Hertz otherwise, damping, Mindlin tangential
+// force with history, rotated into the current tangent plane, Coulomb limit.
 #ifndef CFDDEM_GRAN_JKR_BOND_BATCH_H
 #define CFDDEM_GRAN_JKR_BOND_BATCH_H
 
-#include "gran_contact_laws.h"
+#include "gran_jkr_bond_contact.h"
 
 #include <cmath>
 
 namespace cfddem {
 namespace gran {
 
-// Contact coefficients shared by all pairs of a batch (SI units; see PairGranJKRBond::Contact).
+// The laws shared by all pairs of a batch.
 struct BatchCoeffs {
-  double e43, eta, kr_unit, kr4_e, shift_unit, kt, xgammat, mu, crit_damp;
+  PairLaws laws;
   double step;             // time step (s)
   double frame_epsilon;    // skip re-projections of the tangential history below this
 };
@@ -63,12 +63,10 @@ __attribute__((always_inline)) inline int batch_contact_radius(Batch &b, int n, 
 {
   int unsettled = 0;
   for (int k = 0; k < n; k++) {
-    const double r = std::sqrt(b.rsq[k]);
-    const double radsum = b.radi[k] + b.radj[k];
-    const double reff = b.radi[k] * b.radj[k] / radsum;
-    const double delta = radsum - r;
-    const double rd = delta * reff;
-    const double kr2 = 2.0 * c.kr_unit * reff;
+    const Overlap o = overlap_of(b.rsq[k], b.radi[k], b.radj[k]);
+    const double reff = o.r_eff;
+    const double rd = o.delta * reff;
+    const double kr2 = 2.0 * c.laws.normal.kr_unit * reff;
     const double x0 = b.guess[k];
     double x = x0 > 0.0 ? x0 : 1.0;
     double x2 = x * x;
@@ -84,9 +82,9 @@ __attribute__((always_inline)) inline int batch_contact_radius(Batch &b, int n, 
     const bool bonded = b.bonded[k] != 0.0;
     const bool settled =
         (x0 > 0.0) & (slope0 > 0.0) & (slope1 > 0.0) & (slope2 > 0.0) & (std::fabs(dx) < 1e-9 * x);
-    b.r[k] = r;
+    b.r[k] = o.r;
     b.reff[k] = reff;
-    b.delta[k] = delta;
+    b.delta[k] = o.delta;
     b.xs[k] = bonded ? x : x0;
     const bool redo = (bonded & !settled) | (b.rsq[k] == 0.0);
     b.unsettled[k] = redo ? 1.0 : 0.0;
@@ -102,86 +100,34 @@ __attribute__((always_inline)) inline void batch_forces(Batch &b, int n, const B
 {
   for (int k = 0; k < n; k++) {
     const double rinv = 1.0 / b.r[k];
-    const double nx = b.dx[k] * rinv, ny = b.dy[k] * rinv, nz = b.dz[k] * rinv;
-    const double reff = b.reff[k];
+    const double nrm[3] = {b.dx[k] * rinv, b.dy[k] * rinv, b.dz[k] * rinv};
     const double delta = b.delta[k];
-    const bool bonded = b.bonded[k] != 0.0;
+    const double vr[3] = {b.vr1[k], b.vr2[k], b.vr3[k]};
+    const double vn = vr[0] * nrm[0] + vr[1] * nrm[1] + vr[2] * nrm[2];
+    const NormalForce nf = normal_force<DAMPING>(c.laws, b.reff[k], delta, b.bonded[k] != 0.0,
+                                                 b.xs[k], vn, b.mnum[k] / b.mden[k]);
+    const double wr[3] = {b.wr1[k], b.wr2[k], b.wr3[k]};
+    double s[3] = {b.h1[k], b.h2[k], b.h3[k]};
+    double fs[3];
+    c.laws.tangential.force<UPDATE>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step,
+                                    c.frame_epsilon, s, fs);
+    b.h1[k] = s[0];
+    b.h2[k] = s[1];
+    b.h3[k] = s[2];
 
-    // normal elastic force: JKR when bonded, Hertz otherwise
-    const double xs = b.xs[k];
-    const double a_jkr = xs * xs;
-    const double dr = delta * reff;
-    const double a_hertz = std::sqrt(dr > 0.0 ? dr : 0.0);    // Hertz, clipped: no branch
-    const double a = bonded ? a_jkr : a_hertz;
-    const double fne_jkr = c.e43 * a_jkr * a_jkr * a_jkr / reff - c.kr4_e * (a_jkr * xs);
-    const double fne_hertz = hertz_force(c.e43, a_hertz, delta);
-    const double fne = bonded ? fne_jkr : fne_hertz;
-    const double fcrit_shift = bonded ? c.shift_unit * reff : 0.0;
-
-    const double vr1 = b.vr1[k], vr2 = b.vr2[k], vr3 = b.vr3[k];
-    const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-    const double meff = b.mnum[k] / b.mden[k];
-    const double damp_prefactor = normal_damping<DAMPING>(c.eta, meff, a, c.e43);
-    const double fdamp = -damp_prefactor * vnnr;
-    const double fntot = fne + fdamp;
-    const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);
-
-    // tangential relative velocity
-    const double wr1 = b.wr1[k], wr2 = b.wr2[k], wr3 = b.wr3[k];
-    const double vtr1 = vr1 - nx * vnnr - (nz * wr2 - ny * wr3);
-    const double vtr2 = vr2 - ny * vnnr - (nx * wr3 - nz * wr1);
-    const double vtr3 = vr3 - nz * vnnr - (ny * wr1 - nx * wr2);
-
-    const double fscrit = c.mu * fncrit;
-    const double kt = c.kt * a;
-    const double damp_t = c.xgammat * damp_prefactor;
-    double h1 = b.h1[k], h2 = b.h2[k], h3 = b.h3[k];
-    if (UPDATE) {
-      // rotate the stored displacement into the current tangent plane, same length
-      const double rsht = h1 * nx + h2 * ny + h3 * nz;
-      const bool rotate = std::fabs(rsht) * kt > c.frame_epsilon * fscrit;
-      const double mag2 = h1 * h1 + h2 * h2 + h3 * h3;
-      const double p1 = h1 - rsht * nx, p2 = h2 - rsht * ny, p3 = h3 - rsht * nz;
-      const double prj2 = p1 * p1 + p2 * p2 + p3 * p3;
-      const double stretch = std::sqrt(mag2 / prj2);
-      const double scale = prj2 > 0.0 ? stretch : 0.0;
-      h1 = (rotate ? p1 * scale : h1) + vtr1 * c.step;
-      h2 = (rotate ? p2 * scale : h2) + vtr2 * c.step;
-      h3 = (rotate ? p3 * scale : h3) + vtr3 * c.step;
-    }
-    double fs1 = -kt * h1 - damp_t * vtr1;
-    double fs2 = -kt * h2 - damp_t * vtr2;
-    double fs3 = -kt * h3 - damp_t * vtr3;
-    // Coulomb limit: scale the force to mu F_crit and the history to match
-    const double fs_sq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
-    const bool slide = fs_sq > fscrit * fscrit;
-    const bool stored = std::fabs(h1) + std::fabs(h2) + std::fabs(h3) != 0.0;
-    const double limit = fscrit / std::sqrt(fs_sq);
-    const double lim0 = stored ? limit : 0.0;
-    const double ratio = slide ? lim0 : 1.0;
-    const double kt_inv = 1.0 / kt;
-    const bool reset = slide & stored;
-    fs1 *= ratio;
-    fs2 *= ratio;
-    fs3 *= ratio;
-    b.h1[k] = reset ? -(fs1 + damp_t * vtr1) * kt_inv : h1;
-    b.h2[k] = reset ? -(fs2 + damp_t * vtr2) * kt_inv : h2;
-    b.h3[k] = reset ? -(fs3 + damp_t * vtr3) * kt_inv : h3;
-
-    b.fx[k] = nx * fntot + fs1;
-    b.fy[k] = ny * fntot + fs2;
-    b.fz[k] = nz * fntot + fs3;
-    const double tor1 = ny * fs3 - nz * fs2;
-    const double tor2 = nz * fs1 - nx * fs3;
-    const double tor3 = nx * fs2 - ny * fs1;
+    b.fx[k] = nrm[0] * nf.fntot + fs[0];
+    b.fy[k] = nrm[1] * nf.fntot + fs[1];
+    b.fz[k] = nrm[2] * nf.fntot + fs[2];
+    double tor[3];
+    tangential_torque(nrm, fs, tor);
     const double arm_i = b.radi[k] - 0.5 * delta;
     const double arm_j = b.radj[k] - 0.5 * delta;
-    b.ti1[k] = -arm_i * tor1;
-    b.ti2[k] = -arm_i * tor2;
-    b.ti3[k] = -arm_i * tor3;
-    b.tj1[k] = -arm_j * tor1;
-    b.tj2[k] = -arm_j * tor2;
-    b.tj3[k] = -arm_j * tor3;
+    b.ti1[k] = -arm_i * tor[0];
+    b.ti2[k] = -arm_i * tor[1];
+    b.ti3[k] = -arm_i * tor[2];
+    b.tj1[k] = -arm_j * tor[0];
+    b.tj2[k] = -arm_j * tor[1];
+    b.tj3[k] = -arm_j * tor[2];
   }
 }
 

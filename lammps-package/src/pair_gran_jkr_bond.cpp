@@ -1,13 +1,13 @@
-// pair_style gran/jkr/bond. Contact laws (see gran_jkr_bond_kernels.h and the doc page):
+// pair_style gran/jkr/bond. Contact laws (one part each in gran_laws/, and the doc page):
 //   bonded pairs: JKR normal force, Mindlin tangential, optional SDS rolling and Marshall
 //     twisting, all as LAMMPS pair granular "jkr ... tangential mindlin" computes them;
 //   other pairs: the same with gamma = 0 (Hertz-Mindlin, no cohesion).
-// History per pair (fix GRAN_JKR_BOND_HISTORY, a neighbor-history fix): tangential
-// displacement (3), rolling (3, optional), twisting (1, optional), bond state (1: 1 = bonded,
-// 0 = not), and the square root of the JKR contact radius of the last step (a warm start for
-// the next, not a physical state). The list of broken pairs is kept replicated on every rank
-// (it changes rarely) so that no later bond/form can re-bond them, whatever happened to their
-// neighbor history since.
+// History per pair (fix GRAN_JKR_BOND_HISTORY, a neighbor-history fix), each law's values in
+// turn: tangential displacement (3), rolling (3, optional), twisting (1, optional), then the
+// normal law's bond state (1: 1 = bonded, 0 = not) and the square root of the JKR contact
+// radius of the last step (a warm start for the next, not a physical state). The list of
+// broken pairs is kept replicated on every rank (it changes rarely) so that no later bond/form
+// can re-bond them, whatever happened to their neighbor history since.
 #include "pair_gran_jkr_bond.h"
 
 #include "fix_gran_jkr_bond_history.h"
@@ -43,13 +43,6 @@ using cfddem::gran::kPi;
 CFDDEM_PAIR_STYLE("gran/jkr/bond", PairGranJKRBond,
                   "JKR-bonded granular contacts, irreversible breakage, Hertz-Mindlin otherwise");
 
-static_assert(int(PairGranJKRBond::DAMP_VELOCITY) == int(cfddem::gran::DAMPING_VELOCITY) &&
-                  int(PairGranJKRBond::DAMP_MASS_VELOCITY) ==
-                      int(cfddem::gran::DAMPING_MASS_VELOCITY) &&
-                  int(PairGranJKRBond::DAMP_VISCOELASTIC) == int(cfddem::gran::DAMPING_VISCOELASTIC) &&
-                  int(PairGranJKRBond::DAMP_TSUJI) == int(cfddem::gran::DAMPING_TSUJI),
-              "the kernels take the damping law by its number in gran_contact_laws.h");
-
 namespace {
 
 constexpr double kFrameEpsilon = 1e-10;    // as pair granular: skip negligible re-projections
@@ -63,12 +56,6 @@ const char *const kSupportedWords =
 Fix *create_history_fix(LAMMPS *lmp, int narg, char **arg)
 {
   return new FixGranJKRBondHistory(lmp, narg, arg);
-}
-
-const char *damping_name(int d)
-{
-  static const char *names[] = {"velocity", "mass_velocity", "viscoelastic", "tsuji"};
-  return names[d];
 }
 
 }    // namespace
@@ -143,108 +130,100 @@ void PairGranJKRBond::settings(int narg, char **arg)
 
 void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
 {
+  namespace law = cfddem::gran;
   in = CoeffInput{};
-  in.normal = in.tangential = -1;
-  in.damping = DAMP_VISCOELASTIC;
-  in.rolling = ROLL_NONE;
-  in.twisting = TWIST_NONE;
-  in.kt = -1.0;
-  in.cutoff = -1.0;
 
   auto need = [&](int iarg, int count, const char *what) {
     if (iarg + count >= narg)
       error->all(FLERR, "pair_coeff gran/jkr/bond: '{}' needs {} values ({})", arg[iarg],
                  count, what);
   };
-  // value k (from 1) of sub-model `model`, whose values `names` start at arg[first]
-  auto number = [&](const char *model, const char *names, int first, int k) {
-    const char *word = arg[first + k - 1];
-    char *end = nullptr;
-    const double v = std::strtod(word, &end);
-    if (end == word || *end != '\0' || !std::isfinite(v)) {
-      std::vector<std::string> name = utils::split_words(names);
-      const int count = static_cast<int>(name.size());
-      error->all(FLERR, "pair_coeff gran/jkr/bond: '{}' expects {} value{} ({}): {} is '{}', not "
-                        "a number{}", model, count, count == 1 ? "" : "s", names, name[k - 1], word,
-                 std::isalpha(static_cast<unsigned char>(word[0])) ? " (a value missing?)" : "");
+  // the values of sub-model `model`, named by `names`, from arg[first] on (the first `skip`
+  // of them taken already)
+  auto numbers = [&](const char *model, const char *names, int first, double *out, int skip) {
+    const std::vector<std::string> name = utils::split_words(names);
+    const int count = static_cast<int>(name.size());
+    for (int k = skip; k < count; k++) {
+      const char *word = arg[first + k];
+      char *end = nullptr;
+      out[k] = std::strtod(word, &end);
+      if (end == word || *end != '\0' || !std::isfinite(out[k]))
+        error->all(FLERR, "pair_coeff gran/jkr/bond: '{}' expects {} value{} ({}): {} is '{}', "
+                          "not a number{}", model, count, count == 1 ? "" : "s", names, name[k],
+                   word, std::isalpha(static_cast<unsigned char>(word[0])) ? " (a value missing?)" : "");
     }
-    return v;
   };
 
   int iarg = 2;
   while (iarg < narg) {
     const std::string word = arg[iarg];
-    if (word == "jkr" || word == "hertz/material") {
-      const bool jkr = word == "jkr";
-      const char *names = jkr ? "E eta_n0 nu gamma" : "E eta_n0 nu";
-      need(iarg, jkr ? 4 : 3, names);
-      in.normal = jkr ? NORMAL_JKR : NORMAL_HERTZ_MATERIAL;
-      in.e = number(arg[iarg], names, iarg + 1, 1);
-      in.eta = number(arg[iarg], names, iarg + 1, 2);
-      in.nu = number(arg[iarg], names, iarg + 1, 3);
-      in.gamma = jkr ? number(arg[iarg], names, iarg + 1, 4) : 0.0;
-      iarg += jkr ? 5 : 4;
+    const int normal = law::normal_model(arg[iarg]);
+    if (normal >= 0) {
+      const law::NormalLawSpec &spec = law::normal_spec(normal);
+      const int count = law::normal_value_count(normal);
+      need(iarg, count, spec.values);
+      double v[4];
+      numbers(arg[iarg], spec.values, iarg + 1, v, 0);
+      in.normal = law::normal_input(normal, v);
+      iarg += 1 + count;
     } else if (word == "hooke" || word == "hertz" || word == "dmt") {
       error->all(FLERR, "pair_coeff gran/jkr/bond: normal model '{}' is not supported (use jkr "
                         "E eta_n0 nu gamma, or hertz/material E eta_n0 nu for types that never "
                         "bond)", word);
     } else if (word == "damping") {
-      need(iarg, 1, "velocity, mass_velocity, viscoelastic or tsuji");
-      const std::string model = arg[iarg + 1];
-      if (model == "velocity") in.damping = DAMP_VELOCITY;
-      else if (model == "mass_velocity") in.damping = DAMP_MASS_VELOCITY;
-      else if (model == "viscoelastic") in.damping = DAMP_VISCOELASTIC;
-      else if (model == "tsuji") in.damping = DAMP_TSUJI;
-      else
-        error->all(FLERR, "pair_coeff gran/jkr/bond: unknown damping model '{}' (use velocity, "
-                          "mass_velocity, viscoelastic or tsuji)", model);
+      need(iarg, 1, law::kDampingNames);
+      in.damping = law::damping_law(arg[iarg + 1]);
+      if (in.damping < 0)
+        error->all(FLERR, "pair_coeff gran/jkr/bond: unknown damping model '{}' (use {})",
+                   arg[iarg + 1], law::kDampingNames);
       iarg += 2;
     } else if (word == "tangential") {
-      need(iarg, 1, "mindlin kt|NULL xgammat mu");
+      const std::string what = std::string(law::Mindlin::kName) + " " + law::Mindlin::kValues;
+      need(iarg, 1, what.c_str());
       const std::string model = arg[iarg + 1];
-      if (model != "mindlin")
+      if (model != law::Mindlin::kName)
         error->all(FLERR, "pair_coeff gran/jkr/bond: tangential model '{}' is not supported "
-                          "(use tangential mindlin kt|NULL xgammat mu)", model);
-      need(iarg, 4, "mindlin kt|NULL xgammat mu");
-      in.tangential = TANGENTIAL_MINDLIN;
-      if (strcmp(arg[iarg + 2], "NULL") == 0) in.kt = -1.0;
-      else {
-        in.kt = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 1);
-        if (!(in.kt > 0.0))
-          error->all(FLERR, "pair_coeff gran/jkr/bond: tangential stiffness kt (Pa) must be > 0 "
-                            "(or NULL for 8 G*), got {}", in.kt);
-      }
-      in.xgammat = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 2);
-      in.mu = number("tangential mindlin", "kt|NULL xgammat mu", iarg + 2, 3);
+                          "(use tangential {})", model, what);
+      need(iarg, 4, what.c_str());
+      in.tangential.model = TANGENTIAL_MINDLIN;
+      double v[3];
+      const bool null_kt = strcmp(arg[iarg + 2], "NULL") == 0;
+      numbers("tangential mindlin", law::Mindlin::kValues, iarg + 2, v, null_kt ? 1 : 0);
+      in.tangential.kt = null_kt ? -1.0 : v[0];
+      if (!null_kt && !(in.tangential.kt > 0.0))
+        error->all(FLERR, "pair_coeff gran/jkr/bond: tangential stiffness kt (Pa) must be > 0 "
+                          "(or NULL for 8 G*), got {}", in.tangential.kt);
+      in.tangential.xgammat = v[1];
+      in.tangential.mu = v[2];
       iarg += 5;
     } else if (word == "rolling") {
-      need(iarg, 1, "none or sds kR gammaR muR");
+      const std::string what = std::string(law::RollingSds::kName) + " " + law::RollingSds::kValues;
+      need(iarg, 1, ("none or " + what).c_str());
       const std::string model = arg[iarg + 1];
       if (model == "none") {
-        in.rolling = ROLL_NONE;
+        in.rolling = law::RollingInput{};
         iarg += 2;
-      } else if (model == "sds") {
-        need(iarg, 4, "sds kR gammaR muR");
-        in.rolling = ROLL_SDS;
-        in.kroll = number("rolling sds", "kR gammaR muR", iarg + 2, 1);
-        in.gammaroll = number("rolling sds", "kR gammaR muR", iarg + 2, 2);
-        in.muroll = number("rolling sds", "kR gammaR muR", iarg + 2, 3);
+      } else if (model == law::RollingSds::kName) {
+        need(iarg, 4, what.c_str());
+        double v[3];
+        numbers("rolling sds", law::RollingSds::kValues, iarg + 2, v, 0);
+        in.rolling = {ROLL_SDS, v[0], v[1], v[2]};
         iarg += 5;
       } else
         error->all(FLERR, "pair_coeff gran/jkr/bond: unknown rolling model '{}' (use none or "
-                          "sds kR gammaR muR)", model);
+                          "{})", model, what);
     } else if (word == "twisting") {
       need(iarg, 1, "none or marshall");
       const std::string model = arg[iarg + 1];
       if (model == "none") in.twisting = TWIST_NONE;
-      else if (model == "marshall") in.twisting = TWIST_MARSHALL;
+      else if (model == law::TwistingMarshall::kName) in.twisting = TWIST_MARSHALL;
       else
         error->all(FLERR, "pair_coeff gran/jkr/bond: twisting model '{}' is not supported (use "
                           "none or marshall)", model);
       iarg += 2;
     } else if (word == "cutoff") {
       need(iarg, 1, "a cutoff in m");
-      in.cutoff = number("cutoff", "VALUE", iarg + 1, 1);
+      numbers("cutoff", "VALUE", iarg + 1, &in.cutoff, 0);
       if (!(in.cutoff > 0.0))
         error->all(FLERR, "pair_coeff gran/jkr/bond: cutoff (m) must be > 0, got {}", in.cutoff);
       iarg += 2;
@@ -256,42 +235,25 @@ void PairGranJKRBond::parse_coeff_words(int narg, char **arg, CoeffInput &in)
                  kSupportedWords);
     }
   }
-  if (in.normal < 0)
+  if (in.normal.model < 0)
     error->all(FLERR, "pair_coeff gran/jkr/bond: a normal model is required (jkr E eta_n0 nu "
                       "gamma, or hertz/material E eta_n0 nu)");
-  if (in.tangential < 0)
+  if (in.tangential.model < 0)
     error->all(FLERR, "pair_coeff gran/jkr/bond: a tangential model is required (tangential "
                       "mindlin kt|NULL xgammat mu)");
   validate_coeffs(in, "pair_coeff gran/jkr/bond");
 }
 
-// The ranges of the coefficients, for pair_coeff and for restart files (who: the prefix of
-// the messages).
+// The ranges of the coefficients, each law checking its own, for pair_coeff and for restart
+// files (who: the prefix of the messages).
 void PairGranJKRBond::validate_coeffs(const CoeffInput &in, const std::string &who)
 {
-  auto positive = [&](double v, const char *name) {
-    if (!(v > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", who, name, v);
-  };
-  auto nonnegative = [&](double v, const char *name) {
-    if (!(v >= 0.0)) error->all(FLERR, "{}: {} must be >= 0, got {}", who, name, v);
-  };
-  positive(in.e, "Young's modulus E (Pa)");
-  nonnegative(in.eta, "damping eta_n0");
-  if (!(in.nu > -1.0 && in.nu < 0.5))
-    error->all(FLERR, "{}: Poisson ratio nu must be in (-1, 0.5), got {}", who, in.nu);
-  nonnegative(in.gamma, "surface energy gamma (J/m^2)");
-  if (in.kt != -1.0) positive(in.kt, "tangential stiffness kt (Pa)");
-  nonnegative(in.xgammat, "tangential damping xgammat");
-  nonnegative(in.mu, "friction coefficient mu");
-  if (in.rolling == ROLL_SDS) {
-    positive(in.kroll, "rolling stiffness kR");
-    nonnegative(in.gammaroll, "rolling damping gammaR");
-    nonnegative(in.muroll, "rolling friction muR");
-  }
-  if (in.cutoff != -1.0) positive(in.cutoff, "cutoff (m)");
-  if (in.damping == DAMP_TSUJI && !(in.eta > 0.0 && in.eta <= 1.0))
-    error->all(FLERR, "{}: with damping tsuji eta_n0 is the coefficient of restitution and must "
-                      "be in (0, 1], got {}", who, in.eta);
+  namespace law = cfddem::gran;
+  const std::string message = law::first_error(
+      {law::check_normal(in.normal), law::check_damping(in.damping, in.normal.eta),
+       law::Mindlin::check(in.tangential), law::RollingSds::check(in.rolling),
+       in.cutoff == -1.0 ? std::string() : law::check_positive(in.cutoff, "cutoff (m)")});
+  if (!message.empty()) error->all(FLERR, "{}: {}", who, message);
 }
 
 void PairGranJKRBond::coeff(int narg, char **arg)
@@ -319,13 +281,15 @@ void PairGranJKRBond::coeff(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   Kernel coefficients of every type pair. Unset pairs mix: E* and G* from both materials
-   (E* = [(1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j]^-1, G* likewise, Mindlin 1949), the other
-   coefficients by geometric mean (see the doc page on how pair granular differs).
+   Kernel coefficients of every type pair. Unset pairs mix, each law by its own rule
+   (gran_laws/): E* and G* from both materials (E* = [(1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j]^-1,
+   G* likewise, Mindlin 1949), the other coefficients by geometric mean (see the doc page on
+   how pair granular differs).
 ------------------------------------------------------------------------- */
 
 void PairGranJKRBond::setup_contacts()
 {
+  namespace law = cfddem::gran;
   const int n = atom->ntypes;
   // type pairs with coefficients, given or mixed (as a pair_style hybrid sub-style this style
   // may have none for some types; those pairs are never asked of it)
@@ -334,58 +298,39 @@ void PairGranJKRBond::setup_contacts()
     for (int j = i; j <= n; j++) {
       const CoeffInput &ii = input[i * ntypes1 + i];
       const CoeffInput &jj = input[j * ntypes1 + j];
-      CoeffInput ij;
-      Contact c{};
       if (!setflag[i][j] && !(setflag[i][i] && setflag[j][j])) continue;
       have[i * ntypes1 + j] = 1;
+      Contact c;
+      CoeffInput ij;
       if (setflag[i][j]) {
         ij = input[i * ntypes1 + j];
-        c.e_eff = cfddem::gran::effective_modulus(ij.e, ij.nu, ij.e, ij.nu);
-        c.kt = ij.kt > 0.0 ? ij.kt : 8.0 * cfddem::gran::effective_shear_modulus(ij.e, ij.nu, ij.e, ij.nu);
+        const law::NormalInput &m = ij.normal;
+        c.normal = law::NormalLaw::of(m);
+        c.eta = law::damping_prefactor(ij.damping, m.eta);
+        c.tangential = law::Mindlin::of(ij.tangential, m.e, m.nu);
+        c.rolling = law::RollingSds::of(ij.rolling);
       } else {
-        if (ii.normal != jj.normal || ii.damping != jj.damping || ii.tangential != jj.tangential ||
-            ii.rolling != jj.rolling || ii.twisting != jj.twisting)
+        if (ii.normal.model != jj.normal.model || ii.damping != jj.damping ||
+            ii.tangential.model != jj.tangential.model || ii.rolling.model != jj.rolling.model ||
+            ii.twisting != jj.twisting)
           error->all(FLERR, "pair gran/jkr/bond: types {} and {} use different sub-models and "
                             "cannot be mixed: set pair_coeff {} {} explicitly", i, j, i, j);
-        auto geo = [](double a, double b) { return std::sqrt(a * b); };
+        const law::NormalInput &mi = ii.normal, &mj = jj.normal;
+        // the mixed input keeps the first type's material (E* and G* come from both)
         ij = ii;
-        ij.eta = geo(ii.eta, jj.eta);
-        ij.gamma = geo(ii.gamma, jj.gamma);
-        ij.xgammat = geo(ii.xgammat, jj.xgammat);
-        ij.mu = geo(ii.mu, jj.mu);
-        ij.kroll = geo(ii.kroll, jj.kroll);
-        ij.gammaroll = geo(ii.gammaroll, jj.gammaroll);
-        ij.muroll = geo(ii.muroll, jj.muroll);
+        ij.normal.eta = law::geometric_mean(mi.eta, mj.eta);
+        ij.normal.gamma = law::geometric_mean(mi.gamma, mj.gamma);
+        ij.rolling = law::RollingSds::mix(ii.rolling, jj.rolling);
         ij.cutoff = -1.0;
-        c.e_eff = cfddem::gran::effective_modulus(ii.e, ii.nu, jj.e, jj.nu);
-        if (ii.kt > 0.0 || jj.kt > 0.0) {
-          auto kt_of = [](const CoeffInput &t) {
-            return t.kt > 0.0 ? t.kt : 8.0 * cfddem::gran::effective_shear_modulus(t.e, t.nu, t.e, t.nu);
-          };
-          ij.kt = geo(kt_of(ii), kt_of(jj));
-          c.kt = ij.kt;
-        } else
-          c.kt = 8.0 * cfddem::gran::effective_shear_modulus(ii.e, ii.nu, jj.e, jj.nu);
+        c.normal = law::NormalLaw::mix(mi, mj);
+        c.eta = law::mix_damping_prefactor(ij.damping, mi.eta, mj.eta);
+        c.tangential = law::Mindlin::mix(ii.tangential, mi.e, mi.nu, jj.tangential, mj.e, mj.nu,
+                                         &ij.tangential.kt);
+        ij.tangential.xgammat = c.tangential.xgammat;
+        ij.tangential.mu = c.tangential.mu;
+        c.rolling = law::RollingSds::of(ij.rolling);
         input[i * ntypes1 + j] = input[j * ntypes1 + i] = ij;
       }
-      c.e43 = 4.0 / 3.0 * c.e_eff;
-      // tsuji converts the restitution coefficient first, then mixes (as pair granular)
-      auto eta_of = [](const CoeffInput &t) {
-        return t.damping == DAMP_TSUJI ? cfddem::gran::tsuji_damping_from_restitution(t.eta) : t.eta;
-      };
-      c.eta = setflag[i][j] ? eta_of(ij) : std::sqrt(eta_of(ii) * eta_of(jj));
-      c.gamma = ij.normal == NORMAL_JKR ? ij.gamma : 0.0;
-      c.bondable = (ij.normal == NORMAL_JKR && c.gamma > 0.0) ? 1 : 0;
-      c.kr_unit = std::sqrt(kPi * c.gamma / c.e_eff);
-      c.kr4_e = 4.0 * c.kr_unit * c.e_eff;
-      c.shift_unit = 6.0 * kPi * c.gamma;
-      c.pulloff_unit = c.bondable ? cfddem::gran::jkr_pulloff_distance(1.0, c.e_eff, c.gamma) : 0.0;
-      c.xgammat = ij.xgammat;
-      c.mu = ij.mu;
-      c.kroll = ij.kroll;
-      c.gammaroll = ij.gammaroll;
-      c.muroll = ij.muroll;
-      c.crit_damp = ij.normal == NORMAL_HERTZ_MATERIAL ? 1.0 : 0.0;
       contact[i * ntypes1 + j] = contact[j * ntypes1 + i] = c;
       cut_type[i * ntypes1 + j] = cut_type[j * ntypes1 + i] = ij.cutoff;
     }
@@ -405,29 +350,23 @@ void PairGranJKRBond::setup_contacts()
       const CoeffInput &ij = input[i * ntypes1 + j];
       if (ij.damping != first.damping)
         error->all(FLERR, "pair gran/jkr/bond: all type pairs must use the same damping model "
-                          "(types {} {} use {}, types {} {} use {})",
-                   fi, fj, damping_name(first.damping), i, j, damping_name(ij.damping));
-      if (ij.rolling != first.rolling || ij.twisting != first.twisting)
+                          "(types {} {} use {}, types {} {} use {})", fi, fj,
+                   cfddem::gran::damping_name(first.damping), i, j,
+                   cfddem::gran::damping_name(ij.damping));
+      if (ij.rolling.model != first.rolling.model || ij.twisting != first.twisting)
         error->all(FLERR, "pair gran/jkr/bond: all type pairs must use the same rolling and "
                           "twisting models (types {} {} differ from types {} {})", i, j, fi, fj);
     }
   damping_model = first.damping;
-  rolling = first.rolling == ROLL_SDS;
+  rolling = first.rolling.model == ROLL_SDS;
   twisting = first.twisting == TWIST_MARSHALL;
 
   // one set of coefficients for every type pair in use: the kernel needs no per-pair lookup
-  auto same = [](const Contact &p, const Contact &q) {
-    return p.e_eff == q.e_eff && p.e43 == q.e43 && p.eta == q.eta && p.gamma == q.gamma &&
-        p.kr_unit == q.kr_unit && p.kr4_e == q.kr4_e && p.shift_unit == q.shift_unit &&
-        p.pulloff_unit == q.pulloff_unit && p.kt == q.kt && p.xgammat == q.xgammat &&
-        p.mu == q.mu && p.kroll == q.kroll && p.gammaroll == q.gammaroll &&
-        p.muroll == q.muroll && p.crit_damp == q.crit_damp && p.bondable == q.bondable;
-  };
   uniform_contact = fi * ntypes1 + fj;
   for (int i = 1; i <= n; i++)
     for (int j = 1; j <= n; j++)
       if (!have[std::min(i, j) * ntypes1 + std::max(i, j)] ||
-          !same(contact[i * ntypes1 + j], contact[uniform_contact]))
+          !(contact[i * ntypes1 + j] == contact[uniform_contact]))
         uniform_contact = -1;
 }
 
@@ -446,16 +385,22 @@ void PairGranJKRBond::init_style()
 
   setup_contacts();
 
-  roll_index = 3;
-  twist_index = 3 + 3 * rolling;
-  bond_index = twist_index + twisting;
+  // The history of a pair, each law's values in turn: tangential, rolling and twisting when
+  // on, then the normal law's bond state and root guess.
+  namespace law = cfddem::gran;
+  roll_index = law::Mindlin::kHistory;
+  twist_index = roll_index + rolling * law::RollingSds::kHistory;
+  bond_index = twist_index + twisting * law::TwistingMarshall::kHistory;
   guess_index = bond_index + 1;
-  size_history = bond_index + 2;
-  // History seen from the partner: the tangential displacement is odd under i <-> j, the
-  // rolling displacement R* (w_i - w_j) x n and the twist angle (w_i - w_j).n are even
-  // (both factors change sign), as are the bond state and the contact-radius guess.
+  size_history = bond_index + law::kNormalHistory;
+  // History seen from the partner: each law says whether its values change sign under i <-> j
+  // (the tangential displacement does; the rolling displacement R* (w_i - w_j) x n and the twist
+  // angle (w_i - w_j).n do not, both factors changing sign; nor do the bond state and guess).
   transfer_factor.assign(size_history, 1.0);
-  for (int k = 0; k < 3; ++k) transfer_factor[k] = -1.0;
+  for (int k = 0; k < law::Mindlin::kHistory; ++k) transfer_factor[k] = law::Mindlin::kSwapSign;
+  for (int k = 0; k < rolling * law::RollingSds::kHistory; ++k)
+    transfer_factor[roll_index + k] = law::RollingSds::kSwapSign;
+  if (twisting) transfer_factor[twist_index] = law::TwistingMarshall::kSwapSign;
 
   static const auto table = kernel_table(std::make_index_sequence<32>{});
   static const auto batched = batched_table(std::make_index_sequence<16>{});
@@ -529,8 +474,8 @@ void PairGranJKRBond::check_time_step()
     if (!setflag[t][t] || r <= 0.0) continue;
     const CoeffInput &c = input[t * ntypes1 + t];
     const double rho = atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
-    const double g = c.e / (2.0 * (1.0 + c.nu));
-    dt_min = std::min(dt_min, cfddem::gran::rayleigh_time_step(r, rho, g, c.nu));
+    const double g = c.normal.e / (2.0 * (1.0 + c.normal.nu));
+    dt_min = std::min(dt_min, cfddem::gran::rayleigh_time_step(r, rho, g, c.normal.nu));
   }
   double dt_rayleigh;
   MPI_Allreduce(&dt_min, &dt_rayleigh, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -546,8 +491,8 @@ void PairGranJKRBond::check_time_step()
 double PairGranJKRBond::pulloff(double ri, double rj, int itype, int jtype) const
 {
   const Contact &c = contact[itype * ntypes1 + jtype];
-  if (!c.bondable || ri <= 0.0 || rj <= 0.0) return 0.0;
-  return c.pulloff_unit * std::cbrt(ri * rj / (ri + rj));
+  if (!c.normal.bondable || ri <= 0.0 || rj <= 0.0) return 0.0;
+  return c.normal.pulloff(ri * rj / (ri + rj));
 }
 
 double PairGranJKRBond::init_one(int i, int j)
@@ -633,7 +578,7 @@ void PairGranJKRBond::form_bonds()
     const Contact *crow = &contact[type[i] * ntypes1];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (!crow[type[j]].bondable) continue;
+      if (!crow[type[j]].normal.bondable) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double radsum = radius[i] + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
@@ -709,6 +654,35 @@ void PairGranJKRBond::compute(int eflag, int vflag)
   sync_broken(fresh_local);
 }
 
+// The first step of both kernels for the neighbor pair (i, j) at squared distance rsq: whether
+// it interacts this step, touching or bonded within the JKR pull-off separation (normal_of():
+// the pair's normal law, asked only then). A pair that stops interacting is released: its
+// history is cleared and a bond it had is recorded as broken (nh: history values per pair, ib:
+// the bond state's).
+template <class NormalOf>
+__attribute__((always_inline)) inline bool PairGranJKRBond::interacts(
+    int i, int j, double rsq, double radi, double radj, NormalOf normal_of, int &touch,
+    double *hist, int nh, int ib)
+{
+  const double radsum = radi + radj;
+  if (rsq >= radsum * radsum) {
+    if (!touch) return false;
+    bool holds = false;
+    if (hist[ib] != 0.0) {
+      const double dist_po = radsum + normal_of().pulloff(radi * radj / radsum);
+      holds = rsq < dist_po * dist_po;
+      if (!holds) fresh_local.push_back(pair_key(atom->tag[i], atom->tag[j]));
+    }
+    if (!holds) {
+      touch = 0;
+      for (int k = 0; k < nh; k++) hist[k] = 0.0;
+      return false;
+    }
+  }
+  touch = 1;
+  return true;
+}
+
 template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
 __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute_kernel(int, int)
 {
@@ -765,65 +739,27 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
       const double delx = xi - xj[0], dely = yi - xj[1], delz = zi - xj[2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radj = radius[j];
-      const double radsum = radi + radj;
       double *__restrict hist = hist_all + nh * jj;
-
-      if (rsq >= radsum * radsum) {
-        if (!touch[jj]) continue;
-        // a bonded pair beyond contact holds until the JKR pull-off separation
-        bool holds = false;
-        if (hist[ib] != 0.0) {
-          const double dist_po = radsum + crow[type[j]].pulloff_unit * std::cbrt(radi * radj / radsum);
-          holds = rsq < dist_po * dist_po;
-          if (!holds) fresh_local.push_back(pair_key(tag[i], tag[j]));
-        }
-        if (!holds) {
-          touch[jj] = 0;
-          for (int k = 0; k < nh; k++) hist[k] = 0.0;
-          continue;
-        }
-      }
-
+      auto normal_of = [&]() -> const cfddem::gran::NormalLaw & { return crow[type[j]].normal; };
+      if (!interacts(i, j, rsq, radi, radj, normal_of, touch[jj], hist, nh, ib)) continue;
       const Contact &c = crow[type[j]];
-      touch[jj] = 1;
       // Two centres at one point have no contact normal (the forces would be NaN).
       if (__builtin_expect(rsq == 0.0, 0))
         error->one(FLERR, "pair gran/jkr/bond: atoms {} and {} are at the same position ({} {} {}): no "
                           "contact normal; check the input for duplicate atoms",
                    tag[i], tag[j], xi, yi, zi);
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
-      const double reff = radi * radj / radsum;
-      const double delta = radsum - r;
+      const cfddem::gran::Overlap o = cfddem::gran::overlap_of(rsq, radi, radj);
+      const double rinv = 1.0 / o.r;
+      const double nrm[3] = {delx * rinv, dely * rinv, delz * rinv};
+      const double reff = o.r_eff;
+      const double delta = o.delta;
       const bool bonded = hist[ib] != 0.0;
+      if (bonded) hist[ig] = c.normal.bonded_root(reff, delta, hist[ig]);
 
-      // normal elastic force and contact radius
-      double a, fne, fcrit_shift;
-      if (bonded) {
-        const double kr = c.kr_unit * reff;
-        // warm start from the previous step's root; closed form when there is none
-        const double guess = hist[ig];
-        double xs = guess > 0.0
-            ? cfddem::gran::jkr_sqrt_contact_radius_newton(delta * reff, kr, guess)
-            : 0.0;
-        if (xs == 0.0) xs = cfddem::gran::jkr_sqrt_contact_radius(delta * reff, kr);
-        hist[ig] = xs;
-        a = xs * xs;
-        const double xs3 = a * xs;
-        fne = c.e43 * a * a * a / reff - c.kr4_e * xs3;
-        fcrit_shift = c.shift_unit * reff;    // 2 x pull-off force
-      } else {
-        a = cfddem::gran::hertz_contact_radius(reff, delta);
-        fne = cfddem::gran::hertz_force(c.e43, a, delta);
-        fcrit_shift = 0.0;
-      }
-
-      // relative velocity
+      // relative velocity, m*, normal force
       const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(j);
-      const double vr1 = vi1 - v[j3], vr2 = vi2 - v[j3 + 1], vr3 = vi3 - v[j3 + 2];
-      const double vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-
+      const double vr[3] = {vi1 - v[j3], vi2 - v[j3 + 1], vi3 - v[j3 + 2]};
+      const double vn = vr[0] * nrm[0] + vr[1] * nrm[1] + vr[2] * nrm[2];
       double meff = 0.0;
       if (DAMPING != DAMP_VELOCITY) {
         const double mj = rmass[j];
@@ -833,161 +769,65 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
           if (mask[j] & freeze_bit) meff = mi;
         }
       }
-      const double damp_prefactor = cfddem::gran::normal_damping<DAMPING>(c.eta, meff, a, c.e43);
-      const double fdamp = -damp_prefactor * vnnr;
-      const double fntot = fne + fdamp;
-      const double fncrit = std::fabs(fne + fcrit_shift + c.crit_damp * fdamp);
+      const cfddem::gran::NormalForce nf =
+          cfddem::gran::normal_force<DAMPING>(c, reff, delta, bonded, hist[ig], vn, meff);
 
-      // tangential (Mindlin with history, Coulomb limit)
+      // tangential
       const double wj1 = omega[j3], wj2 = omega[j3 + 1], wj3 = omega[j3 + 2];
-      const double wr1 = radi * wi1 + radj * wj1;
-      const double wr2 = radi * wi2 + radj * wj2;
-      const double wr3 = radi * wi3 + radj * wj3;
-      const double vtr1 = vr1 - nx * vnnr - (nz * wr2 - ny * wr3);
-      const double vtr2 = vr2 - ny * vnnr - (nx * wr3 - nz * wr1);
-      const double vtr3 = vr3 - nz * vnnr - (ny * wr1 - nx * wr2);
+      const double wr[3] = {radi * wi1 + radj * wj1, radi * wi2 + radj * wj2,
+                            radi * wi3 + radj * wj3};
+      double fs[3];
+      if (history_update)
+        c.tangential.force<true>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step, kFrameEpsilon,
+                                 hist, fs);
+      else
+        c.tangential.force<false>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step, kFrameEpsilon,
+                                  hist, fs);
 
-      const double fscrit = c.mu * fncrit;
-      const double kt = c.kt * a;
-      const double damp_t = c.xgammat * damp_prefactor;
-      double h1 = hist[0], h2 = hist[1], h3 = hist[2];
-      if (history_update) {
-        const double rsht = h1 * nx + h2 * ny + h3 * nz;
-        if (std::fabs(rsht) * kt > kFrameEpsilon * fscrit) {
-          // rotate the stored displacement into the current tangent plane, same length
-          const double mag2 = h1 * h1 + h2 * h2 + h3 * h3;
-          h1 -= rsht * nx;
-          h2 -= rsht * ny;
-          h3 -= rsht * nz;
-          const double prj2 = h1 * h1 + h2 * h2 + h3 * h3;
-          const double scale = prj2 > 0.0 ? std::sqrt(mag2 / prj2) : 0.0;
-          h1 *= scale;
-          h2 *= scale;
-          h3 *= scale;
-        }
-        h1 += vtr1 * step;
-        h2 += vtr2 * step;
-        h3 += vtr3 * step;
-      }
-      double fs1 = -kt * h1 - damp_t * vtr1;
-      double fs2 = -kt * h2 - damp_t * vtr2;
-      double fs3 = -kt * h3 - damp_t * vtr3;
-      // the square root only for sliding contacts
-      const double fs_sq = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
-      if (fs_sq > fscrit * fscrit) {
-        if (h1 != 0.0 || h2 != 0.0 || h3 != 0.0) {
-          const double ratio = fscrit / std::sqrt(fs_sq);
-          h1 = -(ratio * fs1 + damp_t * vtr1) / kt;
-          h2 = -(ratio * fs2 + damp_t * vtr2) / kt;
-          h3 = -(ratio * fs3 + damp_t * vtr3) / kt;
-          fs1 *= ratio;
-          fs2 *= ratio;
-          fs3 *= ratio;
-        } else
-          fs1 = fs2 = fs3 = 0.0;
-      }
-      hist[0] = h1;
-      hist[1] = h2;
-      hist[2] = h3;
-
-      double relrot1 = 0.0, relrot2 = 0.0, relrot3 = 0.0;
+      // rolling and twisting torques (on i; on j the opposite)
+      double troll[3] = {0.0, 0.0, 0.0}, ttwist[3] = {0.0, 0.0, 0.0};
       if (ROLLING || TWISTING) {
-        relrot1 = wi1 - wj1;
-        relrot2 = wi2 - wj2;
-        relrot3 = wi3 - wj3;
+        const double dw[3] = {wi1 - wj1, wi2 - wj2, wi3 - wj3};
+        if (ROLLING) {
+          if (history_update)
+            c.rolling.torque<true>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
+          else
+            c.rolling.torque<false>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
+        }
+        if (TWISTING) {
+          const double kt = c.tangential.stiffness(nf.a);
+          const double damp_t = c.tangential.damping(nf.damp);
+          if (history_update)
+            cfddem::gran::TwistingMarshall::torque<true>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
+                                                         nf.fncrit, step, hist + it, ttwist);
+          else
+            cfddem::gran::TwistingMarshall::torque<false>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
+                                                          nf.fncrit, step, hist + it, ttwist);
+        }
       }
 
-      // rolling resistance (SDS, rolling velocity of Wang et al. 2015)
-      double tr1 = 0.0, tr2 = 0.0, tr3 = 0.0;
-      if (ROLLING) {
-        const double vrl1 = reff * (relrot2 * nz - relrot3 * ny);
-        const double vrl2 = reff * (relrot3 * nx - relrot1 * nz);
-        const double vrl3 = reff * (relrot1 * ny - relrot2 * nx);
-        double *hr = hist + ir;
-        const double frcrit = c.muroll * fncrit;
-        if (history_update) {
-          const double rdn = hr[0] * nx + hr[1] * ny + hr[2] * nz;
-          if (std::fabs(rdn) * c.kroll > kFrameEpsilon * frcrit) {
-            const double mag2 = hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2];
-            hr[0] -= rdn * nx;
-            hr[1] -= rdn * ny;
-            hr[2] -= rdn * nz;
-            const double prj2 = hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2];
-            const double scale = prj2 > 0.0 ? std::sqrt(mag2 / prj2) : 0.0;
-            hr[0] *= scale;
-            hr[1] *= scale;
-            hr[2] *= scale;
-          }
-          hr[0] += vrl1 * step;
-          hr[1] += vrl2 * step;
-          hr[2] += vrl3 * step;
-        }
-        double fr1 = -c.kroll * hr[0] - c.gammaroll * vrl1;
-        double fr2 = -c.kroll * hr[1] - c.gammaroll * vrl2;
-        double fr3 = -c.kroll * hr[2] - c.gammaroll * vrl3;
-        const double fr = std::sqrt(fr1 * fr1 + fr2 * fr2 + fr3 * fr3);
-        if (fr > frcrit) {
-          if (hr[0] != 0.0 || hr[1] != 0.0 || hr[2] != 0.0) {
-            const double ratio = frcrit / fr;
-            hr[0] = -(ratio * fr1 + c.gammaroll * vrl1) / c.kroll;
-            hr[1] = -(ratio * fr2 + c.gammaroll * vrl2) / c.kroll;
-            hr[2] = -(ratio * fr3 + c.gammaroll * vrl3) / c.kroll;
-            fr1 *= ratio;
-            fr2 *= ratio;
-            fr3 *= ratio;
-          } else
-            fr1 = fr2 = fr3 = 0.0;
-        }
-        tr1 = reff * (ny * fr3 - nz * fr2);
-        tr2 = reff * (nz * fr1 - nx * fr3);
-        tr3 = reff * (nx * fr2 - ny * fr1);
-      }
-
-      // twisting (Marshall 2009: stiffness, damping and limit from the Mindlin contact)
-      double tt1 = 0.0, tt2 = 0.0, tt3 = 0.0;
-      if (TWISTING) {
-        const double twist_rate = relrot1 * nx + relrot2 * ny + relrot3 * nz;
-        const double k_twist = 0.5 * kt * a * a;
-        const double damp_twist = 0.5 * damp_t * a * a;
-        const double mtcrit = 2.0 / 3.0 * a * c.mu * fncrit;
-        if (history_update) hist[it] += twist_rate * step;
-        double mt = -k_twist * hist[it] - damp_twist * twist_rate;
-        if (std::fabs(mt) > mtcrit) {
-          // slip keeps the direction of the trial torque (as the tangential and rolling
-          // limits do); Marshall's sign of the twist rate flips it when the limit drops or
-          // the spin reverses at the limit (pair granular does that)
-          const double sign = (mt < 0.0) - (mt > 0.0);
-          hist[it] = (mtcrit * sign - damp_twist * twist_rate) / k_twist;
-          mt = -mtcrit * sign;
-        }
-        tt1 = mt * nx;
-        tt2 = mt * ny;
-        tt3 = mt * nz;
-      }
-
-      const double fx = nx * fntot + fs1;
-      const double fy = ny * fntot + fs2;
-      const double fz = nz * fntot + fs3;
+      const double fx = nrm[0] * nf.fntot + fs[0];
+      const double fy = nrm[1] * nf.fntot + fs[1];
+      const double fz = nrm[2] * nf.fntot + fs[2];
       f[3 * i] += fx;
       f[3 * i + 1] += fy;
       f[3 * i + 2] += fz;
 
-      const double tor1 = ny * fs3 - nz * fs2;
-      const double tor2 = nz * fs1 - nx * fs3;
-      const double tor3 = nx * fs2 - ny * fs1;
+      double tor[3];
+      cfddem::gran::tangential_torque(nrm, fs, tor);
       const double arm_i = radi - 0.5 * delta;
-      torque[3 * i] += -arm_i * tor1 + tt1 + tr1;
-      torque[3 * i + 1] += -arm_i * tor2 + tt2 + tr2;
-      torque[3 * i + 2] += -arm_i * tor3 + tt3 + tr3;
+      torque[3 * i] += -arm_i * tor[0] + ttwist[0] + troll[0];
+      torque[3 * i + 1] += -arm_i * tor[1] + ttwist[1] + troll[1];
+      torque[3 * i + 2] += -arm_i * tor[2] + ttwist[2] + troll[2];
 
       if (NEWTON || j < nlocal) {
         f[j3] -= fx;
         f[j3 + 1] -= fy;
         f[j3 + 2] -= fz;
         const double arm_j = radj - 0.5 * delta;
-        torque[j3] += -arm_j * tor1 - tt1 - tr1;
-        torque[j3 + 1] += -arm_j * tor2 - tt2 - tr2;
-        torque[j3 + 2] += -arm_j * tor3 - tt3 - tr3;
+        torque[j3] += -arm_j * tor[0] - ttwist[0] - troll[0];
+        torque[j3 + 1] += -arm_j * tor[1] - ttwist[1] - troll[1];
+        torque[j3 + 2] += -arm_j * tor[2] - ttwist[2] - troll[2];
       }
       if (tally) ev_tally_xyz(i, j, nlocal, NEWTON, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
     }
@@ -1039,12 +879,11 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
   const double *__restrict radius = atom->radius;
   const double *__restrict rmass = atom->rmass;
   const int *__restrict mask = atom->mask;
-  const tagint *tag = atom->tag;
   const int nh = size_history;
   const int ib = bond_index;
   const int ig = guess_index;
   const int freeze_bit = freeze_group_bit;
-  const double pulloff_unit = contact[uniform_contact].pulloff_unit;
+  const cfddem::gran::NormalLaw &normal_law = contact[uniform_contact].normal;
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
   const int inum = list->inum;
@@ -1082,25 +921,9 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
         const double delx = xi - x[j3], dely = yi - x[j3 + 1], delz = zi - x[j3 + 2];
         const double rsq = delx * delx + dely * dely + delz * delz;
         const double radj = radius[j];
-        const double radsum = radi + radj;
         double *hist = hist_all + nh * jj;
-
-        if (rsq >= radsum * radsum) {
-          if (!touch[jj]) continue;
-          // a bonded pair beyond contact holds until the JKR pull-off separation
-          bool holds = false;
-          if (hist[ib] != 0.0) {
-            const double dist_po = radsum + pulloff_unit * std::cbrt(radi * radj / radsum);
-            holds = rsq < dist_po * dist_po;
-            if (!holds) fresh_local.push_back(pair_key(tag[i], tag[j]));
-          }
-          if (!holds) {
-            touch[jj] = 0;
-            for (int k = 0; k < nh; k++) hist[k] = 0.0;
-            continue;
-          }
-        }
-        touch[jj] = 1;
+        auto normal_of = [&]() -> const cfddem::gran::NormalLaw & { return normal_law; };
+        if (!interacts(i, j, rsq, radi, radj, normal_of, touch[jj], hist, nh, ib)) continue;
 
         b.dx[n] = delx;
         b.dy[n] = dely;
@@ -1145,9 +968,7 @@ __attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int n, b
 {
   Batch &b = *batch;
   const Contact &c = contact[uniform_contact];
-  const BatchCoeffs coeffs{c.e43,   c.eta, c.kr_unit,     c.kr4_e,           c.shift_unit,
-                           c.kt,    c.xgammat, c.mu,      c.crit_damp,       dt,
-                           kFrameEpsilon};
+  const BatchCoeffs coeffs{c, dt, kFrameEpsilon};
   const bool history_update = !update->setupflag;
   // pairs whose warm start did not settle, or that have none: as compute_kernel
   const bool unsettled = cfddem::gran::batch_contact_radius(b, n, coeffs) > 0;
@@ -1160,12 +981,7 @@ __attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int n, b
                         "contact normal; check the input for duplicate atoms",
                  atom->tag[b.i[k]], atom->tag[b.j[k]], xi[0], xi[1], xi[2]);
     }
-    const double rd = b.delta[k] * b.reff[k];
-    const double kr = c.kr_unit * b.reff[k];
-    double xs = b.guess[k] > 0.0 ? cfddem::gran::jkr_sqrt_contact_radius_newton(rd, kr, b.guess[k])
-                                 : 0.0;
-    if (xs == 0.0) xs = cfddem::gran::jkr_sqrt_contact_radius(rd, kr);
-    b.xs[k] = xs;
+    b.xs[k] = c.normal.bonded_root(b.reff[k], b.delta[k], b.guess[k]);
   }
   if (history_update) cfddem::gran::batch_forces<DAMPING, true>(b, n, coeffs);
   else cfddem::gran::batch_forces<DAMPING, false>(b, n, coeffs);
@@ -1368,15 +1184,17 @@ void PairGranJKRBond::write_restart(FILE *fp)
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
       const CoeffInput &in = input[i * ntypes1 + j];
-      const RestartLaw &normal = restart_law("normal", in.normal);
-      if (in.normal == NORMAL_JKR) write_law(fp, normal, {in.e, in.eta, in.nu, in.gamma});
-      else write_law(fp, normal, {in.e, in.eta, in.nu});
+      const cfddem::gran::NormalInput &m = in.normal;
+      const RestartLaw &normal = restart_law("normal", m.model);
+      if (m.model == NORMAL_JKR) write_law(fp, normal, {m.e, m.eta, m.nu, m.gamma});
+      else write_law(fp, normal, {m.e, m.eta, m.nu});
       write_law(fp, restart_law("damping", in.damping), {});
-      write_law(fp, restart_law("tangential", in.tangential),
-                {in.kt > 0.0 ? in.kt : 0.0, in.xgammat, in.mu});
-      if (in.rolling == ROLL_SDS)
-        write_law(fp, restart_law("rolling", in.rolling), {in.kroll, in.gammaroll, in.muroll});
-      else write_law(fp, restart_law("rolling", in.rolling), {});
+      const cfddem::gran::MindlinInput &t = in.tangential;
+      write_law(fp, restart_law("tangential", t.model), {t.kt > 0.0 ? t.kt : 0.0, t.xgammat, t.mu});
+      const cfddem::gran::RollingInput &r = in.rolling;
+      if (r.model == ROLL_SDS)
+        write_law(fp, restart_law("rolling", r.model), {r.kroll, r.gammaroll, r.muroll});
+      else write_law(fp, restart_law("rolling", r.model), {});
       write_law(fp, restart_law("twisting", in.twisting), {});
       if (in.cutoff > 0.0) write_law(fp, restart_law("cutoff", 1), {in.cutoff});
       else write_law(fp, restart_law("cutoff", 0), {});
@@ -1422,25 +1240,17 @@ void PairGranJKRBond::read_restart(FILE *fp)
         file.read(v.data(), count);
         const std::string s = slot;
         if (s == "normal") {
-          in.normal = law->code;
-          in.e = v[0];
-          in.eta = v[1];
-          in.nu = v[2];
-          in.gamma = law->code == NORMAL_JKR ? v[3] : 0.0;
+          in.normal = cfddem::gran::normal_input(law->code, v.data());
         } else if (s == "damping") {
           in.damping = law->code;
         } else if (s == "tangential") {
-          in.tangential = law->code;
-          in.kt = v[0] == 0.0 ? -1.0 : v[0];
-          in.xgammat = v[1];
-          in.mu = v[2];
+          in.tangential.model = law->code;
+          in.tangential.kt = v[0] == 0.0 ? -1.0 : v[0];
+          in.tangential.xgammat = v[1];
+          in.tangential.mu = v[2];
         } else if (s == "rolling") {
-          in.rolling = law->code;
-          if (law->code == ROLL_SDS) {
-            in.kroll = v[0];
-            in.gammaroll = v[1];
-            in.muroll = v[2];
-          }
+          in.rolling = cfddem::gran::RollingInput{};
+          if (law->code == ROLL_SDS) in.rolling = {ROLL_SDS, v[0], v[1], v[2]};
         } else if (s == "twisting") {
           in.twisting = law->code;
         } else {

@@ -5,6 +5,7 @@
 #ifndef CFDDEM_PAIR_GRAN_JKR_BOND_H
 #define CFDDEM_PAIR_GRAN_JKR_BOND_H
 
+#include "gran_jkr_bond_contact.h"
 #include "pair.h"
 
 #include <array>
@@ -24,11 +25,16 @@ namespace LAMMPS_NS {
 
 class PairGranJKRBond : public Pair {
  public:
-  enum NormalModel { NORMAL_JKR = 0, NORMAL_HERTZ_MATERIAL = 1 };
-  enum DampingModel { DAMP_VELOCITY = 0, DAMP_MASS_VELOCITY, DAMP_VISCOELASTIC, DAMP_TSUJI };
-  enum TangentialModel { TANGENTIAL_MINDLIN = 0 };
-  enum RollingModel { ROLL_NONE = 0, ROLL_SDS };
-  enum TwistingModel { TWIST_NONE = 0, TWIST_MARSHALL };
+  enum NormalModel { NORMAL_JKR = cfddem::gran::NORMAL_JKR,
+                     NORMAL_HERTZ_MATERIAL = cfddem::gran::NORMAL_HERTZ_MATERIAL };
+  enum DampingModel { DAMP_VELOCITY = cfddem::gran::DAMPING_VELOCITY,
+                      DAMP_MASS_VELOCITY = cfddem::gran::DAMPING_MASS_VELOCITY,
+                      DAMP_VISCOELASTIC = cfddem::gran::DAMPING_VISCOELASTIC,
+                      DAMP_TSUJI = cfddem::gran::DAMPING_TSUJI };
+  enum TangentialModel { TANGENTIAL_MINDLIN = cfddem::gran::TANGENTIAL_MINDLIN };
+  enum RollingModel { ROLL_NONE = cfddem::gran::ROLL_NONE, ROLL_SDS = cfddem::gran::ROLL_SDS };
+  enum TwistingModel { TWIST_NONE = cfddem::gran::TWIST_NONE,
+                       TWIST_MARSHALL = cfddem::gran::TWIST_MARSHALL };
 
   PairGranJKRBond(class LAMMPS *);
   ~PairGranJKRBond() override;
@@ -59,32 +65,17 @@ class PairGranJKRBond : public Pair {
   void add_broken_pairs(const std::vector<uint64_t> &sorted_keys);
 
  protected:
-  // Per type pair, everything the force kernel needs, in SI units.
-  struct Contact {
-    double e_eff;          // E* (Pa)
-    double e43;            // 4/3 E*
-    double eta;            // damping coefficient (after tsuji conversion)
-    double gamma;          // surface energy (J/m^2); 0 for hertz/material
-    double kr_unit;        // sqrt(pi gamma / E*): kR / R of the JKR closed form
-    double kr4_e;          // 4 kr_unit E*: cohesive force per (contact radius)^(3/2)
-    double shift_unit;     // 6 pi gamma: twice the pull-off force per unit R*
-    double pulloff_unit;   // delta_po / R*^(1/3)
-    double kt;             // Mindlin stiffness per unit contact radius, 8 G* or given (Pa)
-    double xgammat;        // tangential damping relative to normal
-    double mu;             // Coulomb friction
-    double kroll, gammaroll, muroll;    // rolling sds
-    double crit_damp;      // 1 if the Coulomb limit includes the damping force (hertz/material)
-    int bondable;          // jkr with gamma > 0
-  };
+  // Per type pair, everything the force kernel needs (the laws of gran_laws/, SI units).
+  using Contact = cfddem::gran::PairLaws;
 
-  // As given on pair_coeff (for mixing and restart).
+  // As given on pair_coeff (for mixing and restart), one entry per law family.
   struct CoeffInput {
-    int normal, damping, tangential, rolling, twisting;
-    double e, eta, nu, gamma;
-    double kt;    // < 0: NULL (from E, nu)
-    double xgammat, mu;
-    double kroll, gammaroll, muroll;
-    double cutoff;    // < 0: from radii
+    cfddem::gran::NormalInput normal;
+    int damping = DAMP_VISCOELASTIC;
+    cfddem::gran::MindlinInput tangential;
+    cfddem::gran::RollingInput rolling;
+    int twisting = TWIST_NONE;
+    double cutoff = -1.0;    // < 0: from radii
   };
 
   template <int DAMPING, bool ROLLING, bool TWISTING, bool NEWTON>
@@ -99,6 +90,9 @@ class PairGranJKRBond : public Pair {
   void batched_walk();
   template <int DAMPING, bool NEWTON>
   void flush_batch(int n, bool tally);
+  template <class NormalOf>
+  bool interacts(int i, int j, double rsq, double radi, double radj, NormalOf normal_of,
+                 int &touch, double *hist, int nh, int ib);
   void form_bonds();
   void sync_broken(std::vector<uint64_t> &fresh);
   void allocate();

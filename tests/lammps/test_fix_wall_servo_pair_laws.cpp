@@ -1,5 +1,5 @@
 // fix wall/servo and pair gran/jkr/bond share their normal and damping laws
-// (gran_contact_laws.h): a wall is a sphere of infinite radius and mass. One sphere pressed
+// (gran_laws/normal.h and damping.h): a wall is a sphere of infinite radius and mass. One sphere pressed
 // against a held wall, and the same sphere pressed against a frozen sphere of radius 1 m of the
 // same material (pair gran/jkr/bond, hertz/material, frictionless), each at the same overlap
 // and normal speed, against the closed form

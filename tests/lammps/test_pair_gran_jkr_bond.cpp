@@ -124,9 +124,14 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
 {
   using namespace cfddem::gran;
   const double mu = 0.5;
-  const BatchCoeffs c{4.0 / 3.0 * kEeff, 0.0, std::sqrt(kPi * kGamma / kEeff),
-                      4.0 * std::sqrt(kPi * kGamma / kEeff) * kEeff, 6.0 * kPi * kGamma,
-                      8.0 * kEeff, 1.0, mu, 0.0, 1e-5, 1e-10};
+  PairLaws laws;
+  laws.normal.e_eff = kEeff;
+  laws.normal.e43 = 4.0 / 3.0 * kEeff;
+  laws.normal.kr_unit = std::sqrt(kPi * kGamma / kEeff);
+  laws.normal.kr4_e = 4.0 * std::sqrt(kPi * kGamma / kEeff) * kEeff;
+  laws.normal.shift_unit = 6.0 * kPi * kGamma;
+  laws.tangential = {8.0 * kEeff, 1.0, mu};
+  const BatchCoeffs c{laws, 1e-5, 1e-10};
   const double ratios[] = {-0.9, -0.3, 0.0, 0.5, 2.0, 10.0, 40.0, 3.0, 1.0};
   const int n = 9;
   Batch b{};
@@ -158,7 +163,7 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
   // sliding: |F_t| = mu |F_ne + 2 F_pulloff| and k_t xi = -F_t (no tangential velocity)
   const double fcrit = mu * std::fabs(jkr_force(ratios[6] * pulloff()) + 2.0 * pulloff_force());
   EXPECT_NEAR(std::fabs(b.fy[6]), fcrit, 1e-12 * fcrit);
-  const double kt = c.kt * b.xs[6] * b.xs[6];
+  const double kt = c.laws.tangential.kt * b.xs[6] * b.xs[6];
   EXPECT_NEAR(b.h2[6], -b.fy[6] / kt, 1e-12 * std::fabs(b.h2[6]));
   EXPECT_NEAR(b.tj3[6], b.ti3[6], 1e-15 * std::fabs(b.ti3[6]));
 }
