@@ -104,12 +104,12 @@ __attribute__((always_inline)) inline void batch_forces(Batch &b, int n, const B
     const double delta = b.delta[k];
     const double vr[3] = {b.vr1[k], b.vr2[k], b.vr3[k]};
     const double vn = vr[0] * nrm[0] + vr[1] * nrm[1] + vr[2] * nrm[2];
-    const NormalForce nf = normal_force<DAMPING>(c.laws, b.reff[k], delta, b.bonded[k] != 0.0,
+    const NormalForce nf = normal_force<DAMPING, true>(c.laws, b.reff[k], delta, b.bonded[k] != 0.0,
                                                  b.xs[k], vn, b.mnum[k] / b.mden[k]);
     const double wr[3] = {b.wr1[k], b.wr2[k], b.wr3[k]};
     double s[3] = {b.h1[k], b.h2[k], b.h3[k]};
     double fs[3];
-    c.laws.tangential.force<UPDATE>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step,
+    c.laws.tangential.force<UPDATE, true>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step,
                                     c.frame_epsilon, s, fs);
     b.h1[k] = s[0];
     b.h2[k] = s[1];

@@ -2,8 +2,9 @@
 // that both of the style's kernels take for it, the per-pair kernel (any sub-models) and the
 // batched one (gran_jkr_bond_batch.h: one set of coefficients, no rolling or twisting). Each
 // step is written once here: the overlap, the normal force with its damping and Coulomb
-// limit, and the tangential force. Both sides of every choice are computed and one selected, so
-// that the batched loops have no branch and vectorise.
+// limit, and the tangential force (gran_laws/tangential.h). The batched kernel takes them in
+// their VECTOR form, with both sides of every choice computed and one selected, so that its
+// loops have no branch and vectorise.
 #ifndef CFDDEM_GRAN_JKR_BOND_CONTACT_H
 #define CFDDEM_GRAN_JKR_BOND_CONTACT_H
 
@@ -48,21 +49,36 @@ struct NormalForce {
 
 // JKR from its root xs when bonded (NormalLaw::bonded_root; not read otherwise), Hertz
 // otherwise; vn the normal relative speed (m/s), m_eff m* (kg; not read by velocity damping).
-template <int DAMPING>
+// VECTOR: both laws computed and one selected (no branch, for the batched loops); otherwise
+// only the pair's own.
+template <int DAMPING, bool VECTOR>
 __attribute__((always_inline)) inline NormalForce normal_force(const PairLaws &c, double r_eff,
                                                                double delta, bool bonded,
                                                                double xs, double vn,
                                                                double m_eff)
 {
   const NormalLaw &nl = c.normal;
-  const double a_jkr = xs * xs;
-  const double dr = delta * r_eff;
-  const double a_hertz = std::sqrt(dr > 0.0 ? dr : 0.0);    // clipped: no branch
-  const double a = bonded ? a_jkr : a_hertz;
-  const double fne_jkr = nl.e43 * a_jkr * a_jkr * a_jkr / r_eff - nl.kr4_e * (a_jkr * xs);
-  const double fne_hertz = hertz_force(nl.e43, a_hertz, delta);
-  const double fne = bonded ? fne_jkr : fne_hertz;
-  const double fcrit_shift = bonded ? nl.shift_unit * r_eff : 0.0;
+  double a, fne, fcrit_shift;
+  auto jkr = [&](double &a_jkr, double &fne_jkr) {
+    a_jkr = xs * xs;
+    fne_jkr = nl.e43 * a_jkr * a_jkr * a_jkr / r_eff - nl.kr4_e * (a_jkr * xs);
+  };
+  auto hertz = [&](double &a_hertz, double &fne_hertz) {
+    const double dr = delta * r_eff;
+    a_hertz = std::sqrt(dr > 0.0 ? dr : 0.0);    // clipped: no branch
+    fne_hertz = hertz_force(nl.e43, a_hertz, delta);
+  };
+  if (VECTOR) {
+    double a_jkr, fne_jkr, a_hertz, fne_hertz;
+    jkr(a_jkr, fne_jkr);
+    hertz(a_hertz, fne_hertz);
+    a = bonded ? a_jkr : a_hertz;
+    fne = bonded ? fne_jkr : fne_hertz;
+  } else if (bonded)
+    jkr(a, fne);
+  else
+    hertz(a, fne);
+  fcrit_shift = bonded ? nl.shift_unit * r_eff : 0.0;
   const double damp = normal_damping<DAMPING>(c.eta, m_eff, a, nl.e43);
   const double fdamp = -damp * vn;
   return {a, fne, damp, fne + fdamp, std::fabs(fne + fcrit_shift + nl.crit_damp * fdamp)};

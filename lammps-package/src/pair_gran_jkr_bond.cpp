@@ -770,19 +770,23 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
         }
       }
       const cfddem::gran::NormalForce nf =
-          cfddem::gran::normal_force<DAMPING>(c, reff, delta, bonded, hist[ig], vn, meff);
+          cfddem::gran::normal_force<DAMPING, false>(c, reff, delta, bonded, hist[ig], vn, meff);
 
       // tangential
       const double wj1 = omega[j3], wj2 = omega[j3 + 1], wj3 = omega[j3 + 2];
       const double wr[3] = {radi * wi1 + radj * wj1, radi * wi2 + radj * wj2,
                             radi * wi3 + radj * wj3};
       double fs[3];
+      double ht[3] = {hist[0], hist[1], hist[2]};    // in registers until the end
       if (history_update)
-        c.tangential.force<true>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step, kFrameEpsilon,
-                                 hist, fs);
+        c.tangential.force<true, false>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step,
+                                        kFrameEpsilon, ht, fs);
       else
-        c.tangential.force<false>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step, kFrameEpsilon,
-                                  hist, fs);
+        c.tangential.force<false, false>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, step,
+                                         kFrameEpsilon, ht, fs);
+      hist[0] = ht[0];
+      hist[1] = ht[1];
+      hist[2] = ht[2];
 
       // rolling and twisting torques (on i; on j the opposite)
       double troll[3] = {0.0, 0.0, 0.0}, ttwist[3] = {0.0, 0.0, 0.0};
@@ -790,18 +794,18 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
         const double dw[3] = {wi1 - wj1, wi2 - wj2, wi3 - wj3};
         if (ROLLING) {
           if (history_update)
-            c.rolling.torque<true>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
+            c.rolling.torque<true, false>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
           else
-            c.rolling.torque<false>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
+            c.rolling.torque<false, false>(nrm, dw, reff, nf.fncrit, step, kFrameEpsilon, hist + ir, troll);
         }
         if (TWISTING) {
           const double kt = c.tangential.stiffness(nf.a);
           const double damp_t = c.tangential.damping(nf.damp);
           if (history_update)
-            cfddem::gran::TwistingMarshall::torque<true>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
+            cfddem::gran::TwistingMarshall::torque<true, false>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
                                                          nf.fncrit, step, hist + it, ttwist);
           else
-            cfddem::gran::TwistingMarshall::torque<false>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
+            cfddem::gran::TwistingMarshall::torque<false, false>(nrm, dw, nf.a, kt, damp_t, c.tangential.mu,
                                                           nf.fncrit, step, hist + it, ttwist);
         }
       }

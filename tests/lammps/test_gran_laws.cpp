@@ -113,32 +113,33 @@ TEST(GranLaws, HistoryValues)
   EXPECT_EQ(TwistingMarshall::kSwapSign, 1.0);
 }
 
-TEST(GranLaws, SpringTurnsIntoTheTangentPlaneAtConstantLength)
+// Each for both forms of the spring: VECTOR (no branch, the batched kernel) and not.
+template <bool VECTOR> void spring_turns_into_the_tangent_plane_at_constant_length()
 {
   const double n[3] = {0.0, 0.0, 1.0};
   double s[3] = {3e-6, 0.0, 4e-6};    // length 5e-6, partly along the normal
   const double v[3] = {0.0, 0.0, 0.0};
   double f[3];
-  history_spring<3, AT_REST_NO_FORCE, true>(s, n, v, 1e-5, 1e3, 0.0, 1.0, 1e-10, f);
+  history_spring<3, AT_REST_NO_FORCE, true, VECTOR>(s, n, v, 1e-5, 1e3, 0.0, 1.0, 1e-10, f);
   EXPECT_NEAR(s[0], 5e-6, 1e-20);
   EXPECT_EQ(s[1], 0.0);
   EXPECT_EQ(s[2], 0.0);
   EXPECT_NEAR(f[0], -5e-3, 1e-17);    // below the limit: the spring force
   // not during setup (UPDATE false): nothing turned, nothing added
   double s0[3] = {3e-6, 0.0, 4e-6};
-  history_spring<3, AT_REST_NO_FORCE, false>(s0, n, v, 1e-5, 1e3, 0.0, 1.0, 1e-10, f);
+  history_spring<3, AT_REST_NO_FORCE, false, VECTOR>(s0, n, v, 1e-5, 1e3, 0.0, 1.0, 1e-10, f);
   EXPECT_EQ(s0[0], 3e-6);
   EXPECT_EQ(s0[2], 4e-6);
 }
 
-TEST(GranLaws, SpringCoulombLimitKeepsTheTrialDirection)
+template <bool VECTOR> void spring_coulomb_limit_keeps_the_trial_direction()
 {
   const double n[3] = {0.0, 0.0, 1.0};
   const double k = 2e3, c = 0.5, fcrit = 1e-3;
   const double v[3] = {1e-3, -2e-3, 0.0};
   double s[3] = {4e-6, 3e-6, 0.0};
   double f[3];
-  history_spring<3, AT_REST_NO_FORCE, false>(s, n, v, 1e-5, k, c, fcrit, 1e-10, f);
+  history_spring<3, AT_REST_NO_FORCE, false, VECTOR>(s, n, v, 1e-5, k, c, fcrit, 1e-10, f);
   const double trial[3] = {-k * 4e-6 - c * v[0], -k * 3e-6 - c * v[1], 0.0};
   const double trial_mag = std::hypot(trial[0], trial[1]);
   ASSERT_GT(trial_mag, fcrit);
@@ -150,15 +151,27 @@ TEST(GranLaws, SpringCoulombLimitKeepsTheTrialDirection)
 
   // nothing stored: no force for the tangential and rolling laws, the limited one for twisting
   double rest[3] = {0.0, 0.0, 0.0};
-  history_spring<3, AT_REST_NO_FORCE, false>(rest, n, v, 1e-5, k, 10.0, fcrit, 1e-10, f);
+  history_spring<3, AT_REST_NO_FORCE, false, VECTOR>(rest, n, v, 1e-5, k, 10.0, fcrit, 1e-10, f);
   EXPECT_EQ(f[0], 0.0);
   EXPECT_EQ(f[1], 0.0);
   EXPECT_EQ(rest[0], 0.0);
   double angle = 0.0, torque = 0.0;
   const double rate = 2.0;
-  history_spring<1, AT_REST_LIMITED, false>(&angle, nullptr, &rate, 1e-5, k, 10.0, fcrit, 0.0, &torque);
+  history_spring<1, AT_REST_LIMITED, false, VECTOR>(&angle, nullptr, &rate, 1e-5, k, 10.0, fcrit, 0.0, &torque);
   EXPECT_NEAR(torque, -fcrit, 1e-18);
   EXPECT_NEAR(-k * angle - 10.0 * rate, torque, 1e-15 * 10.0 * rate);    // the sum of two terms of 20
+}
+
+TEST(GranLaws, SpringTurnsIntoTheTangentPlaneAtConstantLength)
+{
+  spring_turns_into_the_tangent_plane_at_constant_length<true>();
+  spring_turns_into_the_tangent_plane_at_constant_length<false>();
+}
+
+TEST(GranLaws, SpringCoulombLimitKeepsTheTrialDirection)
+{
+  spring_coulomb_limit_keeps_the_trial_direction<true>();
+  spring_coulomb_limit_keeps_the_trial_direction<false>();
 }
 
 }    // namespace

@@ -50,7 +50,7 @@ struct RollingSds {
 
   // The kernel: normal n, relative spin dw = w_i - w_j, R*, F_crit; s the stored displacement
   // (3, updated); torque: the torque on i (3).
-  template <bool UPDATE>
+  template <bool UPDATE, bool VECTOR>
   __attribute__((always_inline)) inline void torque(const double *n, const double *dw,
                                                     double r_eff, double fncrit, double step,
                                                     double frame_epsilon, double *s,
@@ -60,7 +60,7 @@ struct RollingSds {
                          r_eff * (dw[2] * n[0] - dw[0] * n[2]),
                          r_eff * (dw[0] * n[1] - dw[1] * n[0])};
     double fr[3];
-    history_spring<3, AT_REST_NO_FORCE, UPDATE>(s, n, v, step, kroll, gammaroll,
+    history_spring<3, AT_REST_NO_FORCE, UPDATE, VECTOR>(s, n, v, step, kroll, gammaroll,
                                                 muroll * fncrit, frame_epsilon, fr);
     torque[0] = r_eff * (n[1] * fr[2] - n[2] * fr[1]);
     torque[1] = r_eff * (n[2] * fr[0] - n[0] * fr[2]);

@@ -24,7 +24,7 @@ struct TwistingMarshall {
   // The kernel: normal n, relative spin dw = w_i - w_j, contact radius a, the Mindlin
   // stiffness k_t and damping coefficient c_t of the contact, mu, F_crit; s the twist angle
   // (updated); torque: the torque on i (3).
-  template <bool UPDATE>
+  template <bool UPDATE, bool VECTOR>
   __attribute__((always_inline)) static inline void torque(const double *n, const double *dw,
                                                            double a, double kt, double damp_t,
                                                            double mu, double fncrit,
@@ -36,7 +36,7 @@ struct TwistingMarshall {
     const double c = 0.5 * damp_t * a * a;
     const double limit = 2.0 / 3.0 * a * mu * fncrit;
     double mt;
-    history_spring<1, AT_REST_LIMITED, UPDATE>(s, nullptr, &rate, step, k, c, limit, 0.0, &mt);
+    history_spring<1, AT_REST_LIMITED, UPDATE, VECTOR>(s, nullptr, &rate, step, k, c, limit, 0.0, &mt);
     torque[0] = mt * n[0];
     torque[1] = mt * n[1];
     torque[2] = mt * n[2];
