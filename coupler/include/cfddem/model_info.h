@@ -82,6 +82,20 @@ std::string trait_text(unsigned traits);
 // The entry of `name` in a family's list, nullptr if there is none.
 const ModelInfo *find_model(const std::vector<ModelInfo> &models, const std::string &name);
 
+// The names of a family's list, in its order.
+std::vector<std::string> model_names(const std::vector<ModelInfo> &models);
+
+// "name: help" of `name` in a family's list (name alone if it is not declared there).
+std::string model_description(const std::vector<ModelInfo> &models, const std::string &name);
+
+// The declarations of a registry whose entries hold them as `info`, in its order.
+template <class Entries> std::vector<ModelInfo> infos_of(const Entries &entries)
+{
+  std::vector<ModelInfo> out;
+  for (const auto &e : entries) out.push_back(e.info);
+  return out;
+}
+
 }    // namespace cfddem
 
 #endif

@@ -206,28 +206,15 @@ double christopher_middleman_shear_factor(double n)
   return std::exp((n * std::log(9.0 + 3.0 / n) - std::log(12.0)) / (n - 1.0));
 }
 
-std::vector<std::string> drag_names()
-{
-  std::vector<std::string> names;
-  for (const auto &e : registry()) names.emplace_back(e.info.name);
-  return names;
-}
+std::vector<std::string> drag_names() { return model_names(drag_models()); }
 
 const std::vector<ModelInfo> &drag_models()
 {
-  static const std::vector<ModelInfo> models = [] {
-    std::vector<ModelInfo> out;
-    for (const auto &e : registry()) out.push_back(e.info);
-    return out;
-  }();
+  static const std::vector<ModelInfo> models = infos_of(registry());
   return models;
 }
 
-std::string DragModel::description() const
-{
-  const ModelInfo *info = find_model(drag_models(), name());
-  return info ? name() + ": " + info->help : name();
-}
+std::string DragModel::description() const { return model_description(drag_models(), name()); }
 
 void DragModel::beta_many(std::size_t n, const double *slip, const double *alpha, const double *diameter,
                           double rho_f, const Rheology &rh, double *out) const

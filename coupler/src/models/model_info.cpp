@@ -102,4 +102,17 @@ const ModelInfo *find_model(const std::vector<ModelInfo> &models, const std::str
   return nullptr;
 }
 
+std::vector<std::string> model_names(const std::vector<ModelInfo> &models)
+{
+  std::vector<std::string> names;
+  for (const auto &m : models) names.push_back(m.name);
+  return names;
+}
+
+std::string model_description(const std::vector<ModelInfo> &models, const std::string &name)
+{
+  const ModelInfo *info = find_model(models, name);
+  return info ? name + ": " + info->help : name;
+}
+
 }    // namespace cfddem

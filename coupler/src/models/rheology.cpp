@@ -130,20 +130,11 @@ std::string Rheology::description() const
          ", shear rate clamped to [" + number_text(gamma_min()) + ", " + number_text(gamma_max()) + "] 1/s";
 }
 
-std::vector<std::string> rheology_names()
-{
-  std::vector<std::string> names;
-  for (const auto &e : registry()) names.emplace_back(e.info.name);
-  return names;
-}
+std::vector<std::string> rheology_names() { return model_names(rheology_models()); }
 
 const std::vector<ModelInfo> &rheology_models()
 {
-  static const std::vector<ModelInfo> models = [] {
-    std::vector<ModelInfo> out;
-    for (const auto &e : registry()) out.push_back(e.info);
-    return out;
-  }();
+  static const std::vector<ModelInfo> models = infos_of(registry());
   return models;
 }
 

@@ -165,28 +165,15 @@ double stable_step(const Grid &g)
 
 }    // namespace
 
-std::vector<std::string> void_fraction_names()
-{
-  std::vector<std::string> names;
-  for (const auto &e : registry()) names.emplace_back(e.info.name);
-  return names;
-}
+std::vector<std::string> void_fraction_names() { return model_names(void_fraction_models()); }
 
 const std::vector<ModelInfo> &void_fraction_models()
 {
-  static const std::vector<ModelInfo> models = [] {
-    std::vector<ModelInfo> out;
-    for (const auto &e : registry()) out.push_back(e.info);
-    return out;
-  }();
+  static const std::vector<ModelInfo> models = infos_of(registry());
   return models;
 }
 
-std::string VoidFractionModel::description() const
-{
-  const ModelInfo *info = find_model(void_fraction_models(), name());
-  return info ? name() + ": " + info->help : name();
-}
+std::string VoidFractionModel::description() const { return model_description(void_fraction_models(), name()); }
 
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string &name)
 {

@@ -36,12 +36,7 @@ const std::vector<ModelInfo> &pressure_solver_models()
   return models;
 }
 
-std::vector<std::string> pressure_solver_names()
-{
-  std::vector<std::string> names;
-  for (const auto &m : pressure_solver_models()) names.push_back(m.name);
-  return names;
-}
+std::vector<std::string> pressure_solver_names() { return model_names(pressure_solver_models()); }
 
 void set_solver_option(SolverOptions &options, const std::string &parameter, double value)
 {
