@@ -186,11 +186,29 @@ def inlet_viscosity(log, row, t_peak, K, n, U=None, k=None, phi_i=None):
     raise LogError(f"{log.path}: no inlet viscosity (v_mu_inlet, v_gdot_inlet, vtk); pass --mu")
 
 
+def fracture_peak(log, p=None, times=None):
+    """peak_analysis of the run's inlet pressure, with the fracture rule: when the log counts
+    bonds, the fall after the maximum must come with bonds broken by the injection by the time
+    the pressure is 5 % below it; a fall with every bond intact is the bed's response to the
+    fluid's start, not fracture (e.g. the overshoot of a stiff bed in its first milliseconds),
+    and gives no peak. Adds the key without_breakage (True when that rule withdrew the peak)."""
+    p = log.column("v_p_inlet") if p is None else p
+    times = log.time() if times is None else times
+    pk = dict(peak_analysis(p, times), without_breakage=False)
+    rows = [i for i, v in enumerate(p) if not math.isnan(v)]
+    if pk["confirmed"] and log.has("v_bonds_broken") and rows:
+        broken = log.columns["v_bonds_broken"]
+        by_then = [broken[i] for i in rows if times[i] <= pk["t_confirmed"] + 1e-12]
+        if by_then and by_then[-1] <= broken[rows[0]]:
+            pk.update(confirmed=False, t_confirmed=None, without_breakage=True)
+    return pk
+
+
 def analyse(log, k=None, mu=None):
     """Dict of the run's headline numbers and groups."""
     p = log.column("v_p_inlet")
     times = log.time()
-    pk = peak_analysis(p, times)
+    pk = fracture_peak(log, p, times)
     p_peak, t_peak, row = pk["value"], pk["time"], pk["row"]
     K, n = log.param("K"), log.param("n")
     U, l, b = log.param("U"), log.param("l"), log.param("b")
@@ -209,17 +227,7 @@ def analyse(log, k=None, mu=None):
     }
     # the injection's rows: those with an inlet pressure (earlier blocks have no such column)
     rows = [i for i, v in enumerate(p) if not math.isnan(v)]
-    # A fracture peak: with bond counts in the log, the fall after the maximum must come with
-    # bonds broken by the injection (by the time the pressure is 5 % below it). A fall with
-    # every bond intact is the bed's response to the fluid's start, not fracture (e.g. the
-    # overshoot of a stiff bed in its first milliseconds): no peak.
-    result["peak_without_breakage"] = False
-    if pk["confirmed"] and log.has("v_bonds_broken") and rows:
-        broken = log.columns["v_bonds_broken"]
-        by_then = [broken[i] for i in rows if times[i] <= pk["t_confirmed"] + 1e-12]
-        if by_then and by_then[-1] <= broken[rows[0]]:
-            pk = dict(pk, confirmed=False, t_confirmed=None)
-            result["peak_without_breakage"] = True
+    result["peak_without_breakage"] = pk["without_breakage"]
     result["peak_confirmed"] = pk["confirmed"]
     result["t_confirmed"] = pk["t_confirmed"]
     result["startup"] = pk["startup"]

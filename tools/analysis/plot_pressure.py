@@ -5,8 +5,8 @@ Usage: plot_pressure.py -o pressure.png LOG|DIR [LOG|DIR ...] [--label-param sig
                         [--paper-time]
 Each curve is the column v_p_inlet against simulated time (DIR: a run folder of
 tools/studies/run_injection.py, its log.inject.1, .2, ... read as one run); the peak is marked
-(filled when groups.py confirms it: the run shows the pressure fall 5 % below it, with bonds
-broken by then when the log counts bonds; hollow otherwise). The legend shows the value of
+(filled when groups.fracture_peak confirms it: the run shows the pressure fall 5 % below it,
+with bonds broken by then when the log counts bonds; hollow otherwise). The legend shows the value of
 --label-param from the log's 'cfddem: param' lines. --paper-time puts each run on the time of
 the paper-scale case a similar reduced scene stands for: t / s^(1 + 1/n), s and n the log's
 parameters scale and n (tools/studies/study.py --similar).
@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from groups import analyse, peak_analysis  # noqa: E402
+from groups import fracture_peak  # noqa: E402
 from scene_log import LogError, SceneLog  # noqa: E402
 
 
@@ -55,15 +55,9 @@ def main(argv=None):
             factor = paper_time_factor(log) if args.paper_time else 1.0
             label = f"{args.label_param} = {log.params.get(args.label_param, '?')}"
             line, = ax.plot([v * factor for v in t], p, label=label)
-            try:
-                r = analyse(log)
-                t_peak, p_peak, confirmed = r["t_peak"], r["P_peak"], r["peak_confirmed"]
-            except (LogError, KeyError, ValueError):
-                # logs without the scene's parameters: the pressure alone
-                r = peak_analysis(p, t)
-                t_peak, p_peak, confirmed = r["time"], r["value"], r["confirmed"]
-            ax.plot([t_peak * factor], [p_peak], "o", color=line.get_color(),
-                    markerfacecolor=line.get_color() if confirmed else "none")
+            r = fracture_peak(log, p, t)
+            ax.plot([r["time"] * factor], [r["value"]], "o", color=line.get_color(),
+                    markerfacecolor=line.get_color() if r["confirmed"] else "none")
     except (LogError, OSError) as e:
         print(f"plot_pressure: error: {e}", file=sys.stderr)
         return 1

@@ -45,7 +45,7 @@ from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # n
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fluid_vtk import ImageData, read_pvd  # noqa: E402
 from fracture import dumps_of, mouth_of  # noqa: E402
-from groups import analyse, first_break_time  # noqa: E402
+from groups import first_break_time, fracture_peak  # noqa: E402
 from plot_pressure import run_logs  # noqa: E402
 from scene_log import LogError, SceneLog  # noqa: E402
 
@@ -187,13 +187,13 @@ class Run:
                     raise SnapshotError("--at first-break: the injection broke no bond within "
                                         f"the run (0 ... {t_end:.4g} s); use end or a time")
                 return spec, t
-            # the peak exactly as groups.py reports it (the inlet viscosity plays no part)
-            pk = analyse(self.log, mu=float("nan"))
-            if not pk["peak_confirmed"]:
+            # the peak exactly as groups.py reports it
+            pk = fracture_peak(self.log)
+            if not pk["confirmed"]:
                 raise SnapshotError(f"--at peak: no peak within the run (the pressure is highest, "
-                                    f"{pk['P_peak']:.4g} Pa, at {pk['t_peak']:.4g} s; see "
+                                    f"{pk['value']:.4g} Pa, at {pk['time']:.4g} s; see "
                                     "groups.py's report); use end or a time")
-            return spec, pk["t_peak"]
+            return spec, pk["time"]
         try:
             t = float(spec)
         except ValueError:
