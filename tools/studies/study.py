@@ -132,11 +132,16 @@ def paper_dt(E):
     return 1e-5 if E <= 1e6 else 1e-6
 
 
+def paper_setting(c, accuracy):
+    """True when a case runs at the paper's setting: asked for, or xanthan, whose injections
+    docs/accuracy.md has not priced."""
+    return accuracy == "paper" or c["fluid"] == "xanthan"
+
+
 def dem_step(c, accuracy):
     """DEM step (s) of a case: the paper's, or the recommended fraction of the Rayleigh step
-    (two significant digits) for guar and the Newtonian fluid; xanthan keeps the paper's
-    (docs/accuracy.md: xanthan injections have not been priced there)."""
-    if accuracy == "paper" or c["fluid"] == "xanthan":
+    (two significant digits) for guar and the Newtonian fluid (paper_setting)."""
+    if paper_setting(c, accuracy):
         return paper_dt(c["E"])
     return float(f"{RECOMMENDED_DT_FRACTION * rayleigh_step(c['E']):.2g}")
 
@@ -158,9 +163,8 @@ def case_name(c):
 
 
 def every_of(c, accuracy):
-    """DEM steps per fluid step of a case: the paper's 10, or the recommended for guar and the
-    Newtonian fluid (xanthan keeps the paper's setting, as in dem_step)."""
-    return PAPER_EVERY if accuracy == "paper" or c["fluid"] == "xanthan" else RECOMMENDED_EVERY
+    """DEM steps per fluid step of a case: the paper's 10, or the recommended (paper_setting)."""
+    return PAPER_EVERY if paper_setting(c, accuracy) else RECOMMENDED_EVERY
 
 
 def setting_name(accuracy):
