@@ -80,7 +80,14 @@ def injection_rows(log, name):
     return [(ti, vi) for ti, pi, vi in zip(t, p, v) if not math.isnan(pi)]
 
 
-class RegimeChecks:
+class StudyRuns:
+    """Mixed into a study's TestCase: its setUpClass fills cls.tmp (a TemporaryDirectory) and
+    cls.runs ({label: (groups.analyse result, SceneLog)}); every run must show a fracture peak."""
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
     def assert_fracture_peak(self, r, log, what):
         self.assertTrue(r["peak_confirmed"], f"{what}: no confirmed peak: {r}")
         self.assertIsNotNone(log.param("stopped_at"), f"{what}: the stop criterion did not end it")
@@ -93,48 +100,37 @@ class RegimeChecks:
         self.assertLess(at_peak, 0.5 * broken,
                         f"{what}: {at_peak} of {broken} bonds broke by the peak at {r['t_peak']} s")
 
+    def test_each_peak_is_a_fracture_peak(self):
+        for label, (r, log) in self.runs.items():
+            self.assert_fracture_peak(r, log, label)
 
-class Validation(unittest.TestCase, RegimeChecks):
+
+class Validation(StudyRuns, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.runs = {}
         for s3 in (500, 1000):
             sample = prepare(cls.tmp.name, f"s{s3}", "sigma3", s3)
-            cls.runs[s3] = inject(cls.tmp.name, f"s{s3}_U0.07", sample, 0.07, "sigma3", s3)
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
-
-    def test_each_peak_is_a_fracture_peak(self):
-        for s3, (r, log) in self.runs.items():
-            self.assert_fracture_peak(r, log, f"sigma3 {s3}")
+            cls.runs[f"sigma3 {s3}"] = inject(cls.tmp.name, f"s{s3}_U0.07", sample, 0.07,
+                                              "sigma3", s3)
 
     def test_peak_grows_with_sigma3_less_than_in_proportion(self):
-        lo, hi = self.runs[500][0], self.runs[1000][0]
+        lo, hi = self.runs["sigma3 500"][0], self.runs["sigma3 1000"][0]
         self.assertGreater(hi["P_peak"], lo["P_peak"])
         self.assertLess(hi["P_peak"] / 1000.0, lo["P_peak"] / 500.0)
         self.assertAlmostEqual(hi["ratio"], hi["P_peak"] / 1000.0, delta=1e-9)
 
 
-class Rate(unittest.TestCase, RegimeChecks):
+class Rate(StudyRuns, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         sample = prepare(cls.tmp.name, "s1000")
-        cls.runs = {U: inject(cls.tmp.name, f"U{U}", sample, U) for U in (0.07, 0.14)}
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
-
-    def test_each_peak_is_a_fracture_peak(self):
-        for U, (r, log) in self.runs.items():
-            self.assert_fracture_peak(r, log, f"U {U}")
+        cls.runs = {f"U {U}": inject(cls.tmp.name, f"U{U}", sample, U) for U in (0.07, 0.14)}
 
     def test_the_faster_injection_peaks_higher_and_sooner(self):
-        slow, fast = self.runs[0.07][0], self.runs[0.14][0]
+        slow, fast = self.runs["U 0.07"][0], self.runs["U 0.14"][0]
         self.assertGreater(fast["P_peak"], slow["P_peak"])
         self.assertLess(fast["t_peak"], slow["t_peak"])
 
