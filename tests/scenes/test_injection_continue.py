@@ -19,7 +19,6 @@ Usage: test_injection_continue.py LMP_CFDDEM
 """
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -29,19 +28,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 from scene_log import SceneLog  # noqa: E402
+sys.path.insert(0, HERE)
+import injection_scene  # noqa: E402
 
 LMP = None
 
 
 def run(out, log, extra, what):
-    inputdir = os.path.join(ROOT, "inputs", "injection")
-    cmd = [LMP, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
-           "-var", "out", out, "-log", log, "-screen", "none", "-var", "scale", "0.15",
-           "-var", "U", "0.07", "-var", "dump_every", "1000"] + extra
-    proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
-    if proc.returncode:
-        raise AssertionError(f"{what}: lmp_cfddem exit status {proc.returncode}\n"
-                             f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    pairs = [("scale", "0.15"), ("U", "0.07"), ("dump_every", "1000")] + list(zip(extra[1::3], extra[2::3]))
+    injection_scene.run(LMP, out, pairs, log=log, what=what)
 
 
 class Continuation(unittest.TestCase):

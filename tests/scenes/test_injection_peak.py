@@ -17,7 +17,6 @@ test does not set itself: mutation checks)
 (unittest options after the pairs)
 """
 import os
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -27,6 +26,8 @@ ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 import groups  # noqa: E402
 from scene_log import SceneLog  # noqa: E402
+sys.path.insert(0, HERE)
+import injection_scene  # noqa: E402
 
 T_INJECT = 1.0
 LMP, EXTRA = None, []
@@ -35,19 +36,12 @@ LMP, EXTRA = None, []
 class InjectionPeak(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        inputdir = os.path.join(ROOT, "inputs", "injection")
         cls.tmp = tempfile.TemporaryDirectory()
         tmp = cls.tmp.name
         log_path = os.path.join(tmp, "log.lammps")
-        cmd = [LMP, "-in", os.path.join(inputdir, "in.injection"), "-var", "inputdir", inputdir,
-               "-var", "out", tmp, "-log", log_path, "-screen", "none",
-               "-var", "scale", "0.15", "-var", "U", "0.07", "-var", "t_inject", str(T_INJECT),
-               "-var", "stop_drop", "0.1", "-var", "stop_hold", "0.03",
-               "-var", "dump_every", "1000000000"] + EXTRA
-        proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=900)
-        if proc.returncode != 0:
-            raise AssertionError(f"lmp_cfddem exit status {proc.returncode}:\n"
-                                 f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+        pairs = [("scale", "0.15"), ("U", "0.07"), ("t_inject", str(T_INJECT)),
+                 ("stop_drop", "0.1"), ("stop_hold", "0.03"), ("dump_every", "1000000000")]
+        injection_scene.run(LMP, tmp, pairs + list(zip(EXTRA[1::3], EXTRA[2::3])))
         cls.log = SceneLog(log_path)
         cls.r = groups.analyse(cls.log)
         cls.stopped = cls.log.param("stopped_at")

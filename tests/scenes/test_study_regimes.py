@@ -24,7 +24,6 @@ Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...] [unittest op
 """
 import math
 import os
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -32,27 +31,19 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
+sys.path.insert(0, HERE)
 import groups  # noqa: E402
+import injection_scene  # noqa: E402
 from scene_log import SceneLog  # noqa: E402
 
 LMP = None
-INPUTDIR = os.path.join(ROOT, "inputs", "injection")
 SCALE = "0.15"
 
 
 def lmp(out, *pairs):
-    """Runs in.injection with -var pairs into folder out; returns the log path."""
-    os.makedirs(out, exist_ok=True)
-    log = os.path.join(out, "log.lammps")
-    cmd = [LMP, "-in", os.path.join(INPUTDIR, "in.injection"), "-var", "inputdir", INPUTDIR,
-           "-var", "out", out, "-log", log, "-screen", "none", "-var", "scale", SCALE]
-    for name, value in zip(pairs[::2], pairs[1::2]):
-        cmd += ["-var", name, str(value)]
-    proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
-    if proc.returncode != 0:
-        raise AssertionError(f"lmp_cfddem exit status {proc.returncode}: {' '.join(cmd)}\n"
-                             f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
-    return log
+    """Runs in.injection at this test's scale with -var pairs into folder out; returns the log."""
+    injection_scene.run(LMP, out, [("scale", SCALE)] + list(zip(pairs[::2], pairs[1::2])))
+    return os.path.join(out, "log.lammps")
 
 
 def prepare(root, name, *pairs):
