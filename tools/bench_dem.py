@@ -23,8 +23,9 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-from scene_log import run_timings  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.scene_log import run_timings  # noqa: E402
 
 STYLES = (("ours", "gran/jkr/bond"), ("lammps", "granular"))
 

@@ -10,17 +10,27 @@ opened, as parameter bonds_broken_opening, and the summary reports both. The pea
 groups.py's: a start-up spike is reported apart, and a maximum the run does not show the
 pressure fall from is "no peak within the run".
 """
+import argparse
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "analysis"))
-from groups import PEAK_DROP, peak_analysis  # noqa: E402  (path set just above)
-from scene_log import parse_params, thermo_blocks  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.groups import PEAK_DROP, peak_analysis  # noqa: E402
+from tools.analysis.scene_log import parse_params, thermo_blocks  # noqa: E402
 
 
-def main(path):
-    with open(path, errors="replace") as f:
-        lines = f.readlines()
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("log", nargs="?", default="log.lammps",
+                        help="the LAMMPS log of a cfddem scene (default: log.lammps)")
+    path = parser.parse_args(argv).log
+    try:
+        with open(path, errors="replace") as f:
+            lines = f.readlines()
+    except OSError as e:
+        print(f"summary: cannot read {path}: {e.strerror}", file=sys.stderr)
+        return 1
     blocks = list(thermo_blocks(lines))
     if not blocks:
         print(f"summary: no thermo output in {path}")
@@ -55,4 +65,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "log.lammps"))
+    sys.exit(main())

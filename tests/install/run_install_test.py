@@ -180,8 +180,8 @@ def mode_layout(args, tmp):
           "cfddem-scenes names the groups when asked for a missing one")
     run(["lmp_cfddem", "-in", os.path.join(packing, "in.bonded_sample"), "-var", "inputdir",
          packing, "-log", "log.lammps", "-screen", "none"], env, cwd=work)
-    sys.path.insert(0, os.path.join(args.source_dir, "tools", "analysis"))
-    from scene_log import SceneLog
+    sys.path.insert(0, args.source_dir)  # the source tree's `tools` package reads the log
+    from tools.analysis.scene_log import SceneLog
     log = SceneLog(os.path.join(work, "log.lammps"))
     intact = log.column("c_bonds[1]")
     check(os.path.exists(os.path.join(work, "bonded.restart")) and intact[-1] > 0,

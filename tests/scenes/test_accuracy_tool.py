@@ -10,9 +10,9 @@ import unittest
 import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools", "studies"))
-import accuracy as acc  # noqa: E402
-import fracture  # noqa: E402   (tools/analysis, on the path through accuracy)
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
+from tools.studies import accuracy as acc  # noqa: E402
+from tools.analysis import fracture  # noqa: E402
 
 
 class RayleighStep(unittest.TestCase):

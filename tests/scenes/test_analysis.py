@@ -17,14 +17,15 @@ import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ANALYSIS = os.path.join(HERE, "..", "..", "tools", "analysis")
-sys.path.insert(0, ANALYSIS)
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+ANALYSIS = os.path.join(ROOT, "tools", "analysis")
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
 
-import groups  # noqa: E402
-import permeability  # noqa: E402
-import plot_map  # noqa: E402
-import plot_pressure  # noqa: E402
-from scene_log import LogError, SceneLog, run_timings  # noqa: E402
+from tools.analysis import groups  # noqa: E402
+from tools.analysis import permeability  # noqa: E402
+from tools.analysis import plot_map  # noqa: E402
+from tools.analysis import plot_pressure  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog, run_timings  # noqa: E402
 
 # Two thermo blocks as LAMMPS writes them: compaction (no fluid columns) then injection.
 # The peak (5000 Pa) is in the middle of the second block where v_gdot_inlet = 4.

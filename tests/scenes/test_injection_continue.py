@@ -26,9 +26,8 @@ import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-from scene_log import SceneLog  # noqa: E402
-sys.path.insert(0, HERE)
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
+from tools.analysis.scene_log import SceneLog  # noqa: E402
 import injection_scene  # noqa: E402
 
 LMP = None

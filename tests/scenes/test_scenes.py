@@ -20,10 +20,10 @@ import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-import groups  # noqa: E402
-import permeability  # noqa: E402
-from scene_log import SceneLog  # noqa: E402
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
+from tools.analysis import groups  # noqa: E402
+from tools.analysis import permeability  # noqa: E402
+from tools.analysis.scene_log import SceneLog  # noqa: E402
 
 LMP = None
 

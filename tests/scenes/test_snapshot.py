@@ -30,13 +30,14 @@ import unittest
 from contextlib import redirect_stdout
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "analysis"))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
 
 import numpy as np  # noqa: E402
 
-import plot_snapshot  # noqa: E402
-from fluid_vtk import ImageData  # noqa: E402
-from plot_snapshot import SnapshotError  # noqa: E402
+from tools.analysis import plot_snapshot  # noqa: E402
+from tools.analysis.fluid_vtk import ImageData  # noqa: E402
+from tools.analysis.plot_snapshot import SnapshotError  # noqa: E402
 
 STEP0, DT = 1000, 1e-3
 MM = 1e-3

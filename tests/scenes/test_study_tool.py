@@ -13,11 +13,11 @@ import tempfile
 import unittest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools", "studies"))
-import study  # noqa: E402
-import groups  # noqa: E402   (tools/analysis, on the path through study)
-import permeability  # noqa: E402
-from scene_log import SceneLog  # noqa: E402
+sys.path.insert(0, ROOT)  # the repository root: the `tools` package
+from tools.studies import study  # noqa: E402
+from tools.analysis import groups  # noqa: E402
+from tools.analysis import permeability  # noqa: E402
+from tools.analysis.scene_log import SceneLog  # noqa: E402
 
 LMP = None
 

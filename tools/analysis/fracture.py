@@ -194,8 +194,7 @@ def main(argv=None):
     if len(argv) != 1:
         print(__doc__, file=sys.stderr)
         return 2
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    from scene_log import SceneLog
+    from tools.analysis.scene_log import SceneLog
     folder = argv[0]
     logs = sorted((f for f in os.listdir(folder) if f.startswith("log.inject.")),
                   key=lambda f: int(f.rsplit(".", 1)[1]))

@@ -36,8 +36,9 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scene_log import LogError, SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.scene_log import LogError, SceneLog  # noqa: E402
 
 THRESHOLD_INV_PI1 = 0.06   # paper, abstract and section 3.5
 THRESHOLD_TAU2 = 2e-7      # paper, abstract and section 3.5
@@ -174,7 +175,7 @@ def inlet_viscosity(log, row, t_peak, K, n, U=None, k=None, phi_i=None):
     if isinstance(pvd, str):
         pvd = os.path.join(os.path.dirname(os.path.abspath(log.path)), pvd)
         if os.path.exists(pvd):
-            from fluid_vtk import ImageData, inlet_mean, nearest_snapshot
+            from tools.analysis.fluid_vtk import ImageData, inlet_mean, nearest_snapshot
             t_snap, vti = nearest_snapshot(pvd, t_peak)
             mu = inlet_mean(ImageData(vti), "mu", log.param("y_in_lo"), log.param("y_in_hi"))
             return mu, f"inlet cells of {os.path.basename(vti)} at t = {t_snap:.4g} s"
@@ -314,7 +315,7 @@ def main(argv=None):
     try:
         k = args.k
         if args.perm_log:
-            from permeability import analyse as perm_analyse
+            from tools.analysis.permeability import analyse as perm_analyse
             k = perm_analyse(SceneLog(args.perm_log))["k"]
         print(report(analyse(SceneLog(*args.log), k=k, mu=args.mu)))
     except (LogError, ValueError, OSError) as e:

@@ -16,8 +16,9 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scene_log import LogError, SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.scene_log import LogError, SceneLog  # noqa: E402
 
 # Paper Table 2: permeability (m^2) by (E in Pa, sigma3 in Pa).
 PAPER_TABLE2 = {

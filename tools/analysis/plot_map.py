@@ -17,9 +17,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from groups import THRESHOLD_INV_PI1, THRESHOLD_TAU2, analyse  # noqa: E402
-from scene_log import LogError, SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.groups import THRESHOLD_INV_PI1, THRESHOLD_TAU2, analyse  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog  # noqa: E402
 
 
 def point_fill(result):
@@ -38,7 +39,7 @@ def main(argv=None):
     try:
         k = args.k
         if args.perm_log:
-            from permeability import analyse as perm_analyse
+            from tools.analysis.permeability import analyse as perm_analyse
             k = perm_analyse(SceneLog(args.perm_log))["k"]
         results = [analyse(SceneLog(p), k=k) for p in args.logs]
     except (LogError, ValueError, OSError) as e:

@@ -19,9 +19,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from groups import fracture_peak  # noqa: E402
-from scene_log import LogError, SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.groups import fracture_peak  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog  # noqa: E402
 
 
 def run_logs(path):

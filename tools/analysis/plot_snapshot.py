@@ -42,12 +42,13 @@ from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fluid_vtk import ImageData, read_pvd  # noqa: E402
-from fracture import dumps_of, mouth_of  # noqa: E402
-from groups import first_break_time, fracture_peak  # noqa: E402
-from plot_pressure import run_logs  # noqa: E402
-from scene_log import LogError, SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.fluid_vtk import ImageData, read_pvd  # noqa: E402
+from tools.analysis.fracture import dumps_of, mouth_of  # noqa: E402
+from tools.analysis.groups import first_break_time, fracture_peak  # noqa: E402
+from tools.analysis.plot_pressure import run_logs  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog  # noqa: E402
 
 NAMED_TIMES = ("peak", "end", "first-break")
 KINDS = ("particles", "mu")

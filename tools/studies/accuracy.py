@@ -45,10 +45,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-import fracture  # noqa: E402
-import groups  # noqa: E402
-from scene_log import SceneLog, run_timings  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis import fracture, groups  # noqa: E402
+from tools.analysis.scene_log import SceneLog, run_timings  # noqa: E402
 
 # The paper's settings (the scene's defaults): the baseline of every knob.
 BASELINE = {"dt": 1e-5, "interval": 1e-4, "cell": 0.006, "tol": 1e-8, "mtol": 1e-10,

@@ -27,9 +27,10 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-import groups  # noqa: E402
-from scene_log import SceneLog  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis import groups  # noqa: E402
+from tools.analysis.scene_log import SceneLog  # noqa: E402
 
 
 def finished(log):

@@ -60,11 +60,10 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
-import fracture  # noqa: E402
-import groups  # noqa: E402
-import permeability  # noqa: E402
-from scene_log import LogError, SceneLog, thermo_blocks  # noqa: E402
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis import fracture, groups, permeability  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog, thermo_blocks  # noqa: E402
 
 FLUID_N = {"guar": 0.41, "xanthan": 0.1547, "newtonian": 1.0}
 # Sphere of the paper's Table 1 (in.sample): radius (m), density (kg/m^3), Poisson's ratio.

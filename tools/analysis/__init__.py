@@ -1,0 +1,1 @@
+"""Reading and analysing cfddem runs: logs, dumps, fluid snapshots, groups, figures."""

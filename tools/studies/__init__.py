@@ -1,0 +1,1 @@
+"""The paper's studies, the accuracy study and the injection runner."""
