@@ -98,8 +98,10 @@ class Settings(unittest.TestCase):
         self.assertEqual(folder, "/o/scale_0.25_paper/guar_U0.0014_s1000_E1e6")
         self.assertIn("--inject-var dt 1e-05 --inject-var every 10", " ".join(cmd))
         args.accuracy = "recommended"
-        _, cmd, _ = study.injection_job(args, study.case("xanthan", 1.4e-3, 1000, 1e6), 90.0)
+        folder, cmd, _ = study.injection_job(args, study.case("xanthan", 1.4e-3, 1000, 1e6), 90.0)
         self.assertIn("--inject-var dt 1e-05 --inject-var every 10", " ".join(cmd))
+        # the folder names the setting the case runs at, not the one asked for
+        self.assertEqual(folder, "/o/scale_0.25_paper/xanthan_U0.0014_s1000_E1e6")
 
 
 class Cases(unittest.TestCase):

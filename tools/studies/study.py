@@ -166,16 +166,17 @@ def every_of(c, accuracy):
     return PAPER_EVERY if paper_setting(c, accuracy) else RECOMMENDED_EVERY
 
 
-def setting_name(accuracy):
-    """The setting in a folder name: 'paper', or the recommended DEM step fraction and every."""
-    if accuracy == "paper":
+def setting_name(c, accuracy):
+    """The setting a case runs at, for its folder name: 'paper', or the recommended DEM step
+    fraction and every."""
+    if paper_setting(c, accuracy):
         return "paper"
     return f"dtR{RECOMMENDED_DT_FRACTION:g}_every{RECOMMENDED_EVERY}"
 
 
-def tree(args):
-    """Folder of one scale/accuracy/similarity setting within --out."""
-    return os.path.join(args.out, f"scale_{args.scale:g}_{setting_name(args.accuracy)}"
+def tree(args, c):
+    """Folder of the cases of one scale, setting and similarity within --out."""
+    return os.path.join(args.out, f"scale_{args.scale:g}_{setting_name(c, args.accuracy)}"
                         + ("_similar" if args.similar else ""))
 
 
@@ -189,7 +190,7 @@ def injection_job(args, c, T):
     U, t_end = (similar(c, args.scale, T) if args.similar else (c["U"], T))
     if args.t_inject is not None:
         t_end = args.t_inject
-    folder = os.path.join(tree(args), case_name(c))
+    folder = os.path.join(tree(args, c), case_name(c))
     cmd = [sys.executable, os.path.join(HERE, "run_injection.py"), "--out", folder,
            "--lmp", args.lmp, "--np", str(args.np), "--restart-every", str(args.restart_every)]
     for name, value in (("scale", f"{args.scale:g}"), ("fluid", c["fluid"]), ("U", f"{U:.6g}"),
