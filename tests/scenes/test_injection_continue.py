@@ -14,11 +14,15 @@ half-step velocities, so even the same run split in two at that step moves the p
 5.7e-5 relative 100 steps later; the restart adds 4e-6 to that. The restart itself is
 checked bit for bit in the fix's unit tests, where both runs have the same setups.) The fluid
 snapshots' index fluid.pvd of the continued run lists the same series as the straight run's.
+A finished run asked again for a longer injection (tools/studies/run_injection.py with a
+larger t_inject) is continued from its newer restart file to the new end: its logs then hold
+the straight run's steps up to that end, and a third call with the same t_inject runs nothing.
 
 Usage: test_injection_continue.py LMP_CFDDEM
 """
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -36,6 +40,17 @@ LMP = None
 def run(out, log, extra, what):
     pairs = [("scale", "0.15"), ("U", "0.07"), ("dump_every", "1000")] + list(zip(extra[1::3], extra[2::3]))
     injection_scene.run(LMP, out, pairs, log=log, what=what)
+
+
+def extend(out, t_inject):
+    """tools/studies/run_injection.py on OUT (holding bonded.restart) to t_inject s."""
+    cmd = [sys.executable, os.path.join(ROOT, "tools", "studies", "run_injection.py"), "--out", out,
+           "--lmp", LMP, "--restart-every", "1000", "--var", "scale", "0.15", "--var", "U", "0.07",
+           "--var", "dump_every", "1000", "--inject-var", "t_inject", t_inject]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    if proc.returncode != 0:
+        raise AssertionError(f"run_injection to {t_inject} s failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    return proc.stdout
 
 
 class Continuation(unittest.TestCase):
@@ -67,6 +82,13 @@ class Continuation(unittest.TestCase):
         shutil.copy(newer, restart)
         run(cut, os.path.join(cut, "log.2"),
             common + ["-var", "continue", "yes", "-var", "resume", restart], "the continued run")
+        # a finished run to 0.03 s, asked again for 0.05 s (the sample copied in: no preparation)
+        ext = os.path.join(tmp, "extended")
+        os.mkdir(ext)
+        shutil.copy(sample, os.path.join(ext, "bonded.restart"))
+        cls.ext_calls = [extend(ext, t) for t in ("0.03", "0.05", "0.05")]
+        cls.ext_logs = sorted(f for f in os.listdir(ext) if f.startswith("log.inject."))
+        cls.ext = SceneLog(*[os.path.join(ext, f) for f in cls.ext_logs])
         cls.step0, cls.mid = step0, mid
         cls.straight, cls.cut = straight, cut
         cls.a = SceneLog(os.path.join(straight, "log.lammps"))
@@ -107,6 +129,18 @@ class Continuation(unittest.TestCase):
         self.assertLess(max(abs(x - y) for (x, _), (y, _) in zip(a, m)), 1e-9)
         for _, f in m:
             self.assertTrue(os.path.exists(os.path.join(self.cut, f)), f)
+
+    def test_a_finished_run_asked_for_longer_is_continued_to_the_new_end(self):
+        self.assertEqual(self.ext_logs, ["log.inject.1", "log.inject.2"])
+        self.assertIn("continuing the finished run to t_inject 0.05 s", self.ext_calls[1])
+        self.assertNotIn("run_injection: " + LMP, self.ext_calls[2])    # nothing left to run
+        steps = [s for s, t in zip(self.a.column("Step"), self.a.time()) if t <= 0.05 + 1e-9]
+        self.assertEqual(self.ext.column("Step"), steps)
+        self.assertAlmostEqual(self.ext.time()[-1], 0.05, delta=1e-9)
+        self.assertEqual(self.ext.param("t_inject"), 0.05)
+        pa = self.a.column("v_p_inlet")[:len(steps)]
+        dev = max(abs(x - y) / max(abs(x), 1.0) for x, y in zip(pa, self.ext.column("v_p_inlet")) if x == x)
+        self.assertLessEqual(dev, 1e-3, f"p_inlet: max relative deviation {dev:.2g}")
 
     def test_the_running_maximum_is_carried(self):
         pa, pm = self.a.result("P_max"), self.b2.result("P_max")

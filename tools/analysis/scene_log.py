@@ -115,6 +115,27 @@ def parse_columns(lines):
     return columns
 
 
+def continue_columns(first, then):
+    """The columns of a run (first) continued by the log of its continuation from a restart
+    file (then): the continuation's rows replace the first's from its first Step on, also
+    when it starts at the first's last Step (a run that had finished, continued to a later
+    end), so that no step appears twice."""
+    if not first:
+        return then
+    if not then or "Step" not in first or "Step" not in then or not then["Step"]:
+        return {name: first.get(name, []) + then.get(name, []) for name in {**first, **then}}
+    start = then["Step"][0]
+    keep = len(first["Step"])
+    while keep > 0 and first["Step"][keep - 1] >= start:
+        keep -= 1
+    nthen = len(then["Step"])
+    merged = {}
+    for name in list(first) + [n for n in then if n not in first]:
+        head = first.get(name, [float("nan")] * len(first["Step"]))[:keep]
+        merged[name] = head + then.get(name, [float("nan")] * nthen)
+    return merged
+
+
 def run_timings(lines):
     """The timing summary LAMMPS prints after each run, one dict per run in order:
       loop, procs, steps, atoms   from "Loop time of L on P procs for S steps with A atoms";
@@ -162,11 +183,12 @@ class SceneLog:
         """path: the log of a run; continued: the logs of its continuations from restart
         files, in order (their rows replace the first log's from the step they restarted)."""
         self.path = path
-        lines = []
+        lines, self.columns = [], {}
         for p in (path,) + continued:
             with open(p, errors="replace") as f:
-                lines += f.readlines()
-        self.columns = parse_columns(lines)
+                mine = f.readlines()
+            lines += mine
+            self.columns = continue_columns(self.columns, parse_columns(mine))
         self.params = parse_params(lines)
         self.results = parse_results(lines)
 

@@ -11,7 +11,9 @@ In DIR: bonded.restart and log.prepare (the sample), log.inject.1, log.inject.2,
 injection and its continuations), inject.a/b.restart, inject.state, inject.pmax (the scene's
 continuation files, inputs/README.md), the dumps and fluid snapshots. A case is finished when
 its last log ends with LAMMPS's "Total wall time" line after the injection's result lines;
-then a rerun only prints the analysis. Example, the paper's base case at the recommended
+then a rerun only prints the analysis, unless it asks for a longer t_inject than a run that
+reached its own end (its stop criterion did not end it): that run is continued from its
+newer restart file to the new end. Example, the paper's base case at the recommended
 setting (docs/accuracy.md), stopped once its peak is past:
 
     tools/studies/run_injection.py --out out/paper_guar_1.4e-3 --np 2 \\
@@ -20,7 +22,6 @@ setting (docs/accuracy.md), stopped once its peak is past:
         --inject-var stop_drop 0.1 --inject-var stop_hold 1 --inject-var dump_every 20000
 """
 import argparse
-import glob
 import os
 import subprocess
 import sys
@@ -33,12 +34,41 @@ from tools.analysis import groups  # noqa: E402
 from tools.analysis.scene_log import SceneLog  # noqa: E402
 
 
+def injection_logs(folder):
+    """The injection's logs in DIR, in order: log.inject.1, log.inject.2, ..."""
+    if not os.path.isdir(folder):
+        return []
+    logs = [f for f in os.listdir(folder) if f.startswith("log.inject.")]
+    return [os.path.join(folder, f) for f in sorted(logs, key=lambda f: int(f.rsplit(".", 1)[1]))]
+
+
 def finished(log):
+    """The log ends after the injection's result lines: that run is over."""
     if not os.path.exists(log):
         return False
     with open(log, errors="replace") as f:
         text = f.read()
     return "cfddem: result bonds intact" in text and "Total wall time" in text
+
+
+def asks_for_longer(log, t_inject):
+    """A finished run that reached its own t_inject (its stop criterion did not end it), asked
+    now for a longer t_inject: it is continued from its newer restart file to the new end."""
+    if t_inject is None:
+        return False
+    params = SceneLog(log).params
+    t_old, stopped = params.get("t_inject"), params.get("stopped_at")
+    if not isinstance(t_old, float):
+        return False
+    dt = params.get("dt") if isinstance(params.get("dt"), float) else 0.0
+    reached_end = not isinstance(stopped, float) or stopped >= t_old - 1.5 * dt
+    return reached_end and t_inject > t_old * (1 + 1e-9)
+
+
+def injection_done(folder, t_inject=None):
+    """True when the case in DIR has nothing left to run (for a run asked for t_inject s)."""
+    logs = injection_logs(folder)
+    return bool(logs) and finished(logs[-1]) and not asks_for_longer(logs[-1], t_inject)
 
 
 def lammps(args, log, pairs):
@@ -80,24 +110,31 @@ def main(argv=None):
     if not os.path.exists(sample):
         lammps(args, os.path.join(args.out, "log.prepare"),
                both + [("stage", "prepare"), ("sample", sample)])
-    logs = sorted(glob.glob(os.path.join(args.out, "log.inject.*")),
-                  key=lambda p: int(p.rsplit(".", 1)[1]))
+    logs = injection_logs(args.out)
     inject = both + [tuple(p) for p in args.inject_var] + [
         ("stage", "inject"), ("sample", sample), ("restart_every", str(args.restart_every))]
-    if not logs or not finished(logs[-1]):
+    t_inject = dict(args.inject_var).get("t_inject")
+    t_inject = float(t_inject) if t_inject is not None else None
+    if not injection_done(args.out, t_inject):
         restarts = [p for p in (os.path.join(args.out, f"inject.{x}.restart") for x in "ab")
                     if os.path.exists(p)]
         log = os.path.join(args.out, f"log.inject.{len(logs) + 1}")
         if logs and restarts and os.path.exists(os.path.join(args.out, "inject.state")):
             newer = max(restarts, key=os.path.getmtime)
+            if finished(logs[-1]):
+                print(f"run_injection: continuing the finished run to t_inject {t_inject:g} s "
+                      f"from {os.path.basename(newer)}", flush=True)
             lammps(args, log, inject + [("continue", "yes"), ("resume", newer)])
+        elif logs and finished(logs[-1]):
+            sys.exit(f"run_injection: {args.out} holds a finished run and no restart file to "
+                     f"continue it to t_inject {t_inject:g} s from (it ran with --restart-every "
+                     "longer than the run?); remove its log.inject.* to run it anew")
         else:
             for old in logs:          # an injection that never wrote a restart file: anew
                 os.remove(old)
             log = os.path.join(args.out, "log.inject.1")
             lammps(args, log, inject)
-        logs = sorted(glob.glob(os.path.join(args.out, "log.inject.*")),
-                      key=lambda p: int(p.rsplit(".", 1)[1]))
+        logs = injection_logs(args.out)
     log = SceneLog(*logs)
     if args.k is None:
         print(f"run_injection: Pi1 and Pi2 below use k = {log.param('k'):g} m^2, the scene's value "

@@ -64,6 +64,7 @@ if not __package__:  # run as a script: the repository root on the path makes `t
     sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
 from tools.analysis import fracture, groups, permeability  # noqa: E402
 from tools.analysis.scene_log import LogError, SceneLog, thermo_blocks  # noqa: E402
+from tools.studies.run_injection import injection_done, injection_logs  # noqa: E402
 
 FLUID_N = {"guar": 0.41, "xanthan": 0.1547, "newtonian": 1.0}
 # Sphere of the paper's Table 1 (in.sample): radius (m), density (kg/m^3), Poisson's ratio.
@@ -225,22 +226,6 @@ def complete(log_path):
         return "Total wall time" in f.read()
 
 
-def injection_logs(folder):
-    if not os.path.isdir(folder):
-        return []
-    logs = [f for f in os.listdir(folder) if f.startswith("log.inject.")]
-    return [os.path.join(folder, f) for f in sorted(logs, key=lambda f: int(f.rsplit(".", 1)[1]))]
-
-
-def injection_finished(folder):
-    logs = injection_logs(folder)
-    if not logs:
-        return False
-    with open(logs[-1], errors="replace") as f:
-        text = f.read()
-    return "cfddem: result bonds intact" in text and "Total wall time" in text
-
-
 def progress_of(log_path):
     """(t_inj, p_inlet, bonds broken by the injection) at the last thermo row of a running
     injection log, None before its first row. t_inj counts from the injection's start
@@ -364,7 +349,7 @@ def analyse_case(args, c, folder):
     frac = fracture.diagnose(folder, *fracture.mouth_of(log))
     row = {"case": case_name(c), "fluid": c["fluid"], "U": log.param("U"), "U_case": c["U"],
            "sigma3": c["sigma3"],
-           "E": c["E"], "finished": injection_finished(folder),
+           "E": c["E"], "finished": injection_done(folder),
            "t_end": log.time()[-1], "P_peak": r["P_peak"], "confirmed": r["peak_confirmed"],
            "t_peak": r["t_peak"], "t_first_break": r["t_first_break"],
            "bonds": r.get("bonds_broken"), "opening": r.get("bonds_broken_opening"),
@@ -669,7 +654,7 @@ def main(argv=None):
     if args.study not in ("permeability", "map"):
         for c, t_case in pairs:
             folder, cmd, t_end = injection_job(args, c, t_case)
-            if not injection_finished(folder):
+            if not injection_done(folder, t_end):
                 jobs.append((case_name(c), folder, cmd, t_end))
     if args.study == "map":
         jobs = []
