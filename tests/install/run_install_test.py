@@ -30,6 +30,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PYTHON = "/usr/bin/python3"
@@ -267,9 +268,35 @@ def mode_python(args, tmp):
           "use_cfddem.py fails without the prefix's libcfddem_lammps.so")
 
 
+MODES = {"layout": mode_layout, "cmake": mode_cmake, "python": mode_python}
+ARGS = None
+
+
+class InstalledTree(unittest.TestCase):
+    """One test per mode; ctest runs each mode as its own entry."""
+
+    def run_mode(self, mode):
+        tmp = tempfile.mkdtemp(prefix=f"cfddem-install-{mode}-")
+        try:
+            MODES[mode](ARGS, tmp)
+        except Failure as e:
+            self.fail(f"install test {mode}: {e} (files kept in {tmp})")
+        shutil.rmtree(tmp)
+
+    def test_layout(self):
+        self.run_mode("layout")
+
+    def test_cmake(self):
+        self.run_mode("cmake")
+
+    def test_python(self):
+        self.run_mode("python")
+
+
 def main():
+    global ARGS
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("mode", choices=["layout", "cmake", "python"])
+    parser.add_argument("mode", choices=sorted(MODES))
     parser.add_argument("--cmake", required=True)
     parser.add_argument("--build-dir", required=True)
     parser.add_argument("--source-dir", required=True)
@@ -277,16 +304,10 @@ def main():
     parser.add_argument("--pythondir", required=True, help="CFDDEM_INSTALL_PYTHONDIR of the build")
     parser.add_argument("--cc")
     parser.add_argument("--cxx")
-    args = parser.parse_args()
-    tmp = tempfile.mkdtemp(prefix=f"cfddem-install-{args.mode}-")
-    try:
-        {"layout": mode_layout, "cmake": mode_cmake, "python": mode_python}[args.mode](args, tmp)
-    except Failure as e:
-        print(f"install test {args.mode}: FAILED: {e} (files kept in {tmp})")
-        return 1
-    shutil.rmtree(tmp)
-    print(f"install test {args.mode}: passed")
-    return 0
+    ARGS = parser.parse_args()
+    suite = unittest.TestSuite([InstalledTree(f"test_{ARGS.mode}")])
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    return 0 if result.wasSuccessful() else 1
 
 
 if __name__ == "__main__":
