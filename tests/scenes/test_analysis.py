@@ -21,7 +21,9 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 ANALYSIS = os.path.join(ROOT, "tools", "analysis")
 sys.path.insert(0, ROOT)  # the repository root: the `tools` package
 
-from tools.analysis import groups  # noqa: E402
+import math  # noqa: E402
+
+from tools.analysis import fracture, groups  # noqa: E402
 from tools.analysis import permeability  # noqa: E402
 from tools.analysis import plot_map  # noqa: E402
 from tools.analysis import plot_pressure  # noqa: E402
@@ -114,6 +116,65 @@ Section |  min time  |  avg time  |  max time  |%varavg|  %CPU | %total
 Pair    | 3          | 3          | 3          |   0.0 |  40.0 | 75.00
 Other   |            | 1          |            |       |       | 25.00
 """
+
+
+class Fractures(unittest.TestCase):
+    """fracture.fractures on a synthetic broken zone with known branches: mouth (0.3, 0.15),
+    wellbore radius 25 mm, 2 mm grains on a square packing (area d^2 per particle)."""
+    XM, YM, RW, D = 0.3, 0.15, 0.025, 0.002
+
+    def zone(self):
+        xm, ym, rw, d = self.XM, self.YM, self.RW, self.D
+        # a ring of broken grains at the wellbore wall (inside the near-wellbore disc)
+        ring = [(xm - (rw + d) * math.sin(a), ym + (rw + d) * math.cos(a))
+                for a in [k * math.pi / 16 for k in range(17)]]
+        # one grain wide along -x (perpendicular to sigma3), 60 mm beyond the wall
+        line = [(xm - (rw + k * d), ym) for k in range(1, 31)]
+        # three grains wide towards (-1, 1)/sqrt(2), 40 mm beyond the wall
+        ux, uy, nx, ny = -math.sqrt(0.5), math.sqrt(0.5), math.sqrt(0.5), math.sqrt(0.5)
+        band = [(xm + (rw + k * d) * ux + s * d * nx, ym + (rw + k * d) * uy + s * d * ny)
+                for k in range(1, 21) for s in (-1, 0, 1)]
+        # four grains far from the wellbore, not connected to it
+        lone = [(xm - 0.15 + a * d, ym - 0.1 + b * d) for a in (0, 1) for b in (0, 1)]
+        return ring, line, band, lone
+
+    def outside(self, pts):
+        return [p for p in pts if math.hypot(p[0] - self.XM, p[1] - self.YM) > self.RW + 3 * self.D]
+
+    def test_branches_their_length_direction_width_and_the_isolated_breaks(self):
+        ring, line, band, lone = self.zone()
+        found, isolated = fracture.fractures(ring + line + band + lone, self.XM, self.YM,
+                                             self.RW, self.D, self.D ** 2)
+        self.assertEqual(len(found), 2)
+        self.assertEqual(isolated, 4)
+        a, b = found    # longest first
+        self.assertEqual(a["count"], len(self.outside(line)))
+        self.assertAlmostEqual(a["length"], 0.06, delta=1e-12)
+        self.assertAlmostEqual(a["angle"], 0.0, delta=1e-9)
+        self.assertAlmostEqual(a["area"], a["count"] * self.D ** 2, delta=1e-15)
+        self.assertAlmostEqual(a["width"], self.D, delta=1e-9)    # 27 d^2 over 60 mm - 3 d
+        self.assertEqual(b["count"], len(self.outside(band)))
+        self.assertAlmostEqual(b["length"], math.hypot(self.RW + 20 * self.D, self.D) - self.RW, delta=1e-12)
+        self.assertAlmostEqual(b["angle"], 45.0, delta=1e-6)
+        self.assertLess(abs(b["width"] / (3 * self.D) - 1), 0.1)
+
+    def test_grains_at_the_wall_only_are_no_fracture(self):
+        ring, _, _, lone = self.zone()
+        self.assertEqual(fracture.fractures(ring, self.XM, self.YM, self.RW, self.D, self.D ** 2), ([], 0))
+        self.assertEqual(fracture.fractures([], self.XM, self.YM, self.RW, self.D, self.D ** 2), ([], 0))
+        self.assertEqual(fracture.fractures(lone, self.XM, self.YM, self.RW, self.D, self.D ** 2), ([], 4))
+        # a stub of two grains just outside the disc: no fracture
+        stub = [(self.XM - (self.RW + k * self.D), self.YM) for k in (4, 5)]
+        self.assertEqual(fracture.fractures(ring + stub, self.XM, self.YM, self.RW, self.D, self.D ** 2), ([], 2))
+
+    def test_a_gap_wider_than_the_link_splits_a_branch(self):
+        _, line, _, _ = self.zone()
+        cut = [p for p in line if not abs(p[0] - (self.XM - self.RW - 15 * self.D)) < 0.6 * self.D
+               and not abs(p[0] - (self.XM - self.RW - 16 * self.D)) < 0.6 * self.D]
+        found, isolated = fracture.fractures(cut, self.XM, self.YM, self.RW, self.D, self.D ** 2)
+        self.assertEqual(len(found), 1)                     # the part at the wellbore
+        self.assertAlmostEqual(found[0]["length"], 14 * self.D, delta=1e-12)
+        self.assertEqual(isolated, 14)                      # k = 17 ... 30, cut off
 
 
 class Timings(unittest.TestCase):

@@ -164,10 +164,15 @@ class Progress(unittest.TestCase):
         line = study.table_rows([row])[0]
         self.assertEqual(line[3], "1234.5 >")
         self.assertEqual(line[7], "no fracture (running)")
-        self.assertEqual(line[13], "-")          # no 1/Pi1 without a measured k
+        self.assertEqual(line[10], "-")          # no fracture diagnostics without dumps
+        self.assertEqual(line[14], "-")          # no 1/Pi1 without a measured k
         row.update(confirmed=True, finished=True)
         line = study.table_rows([row])[0]
         self.assertEqual((line[3], line[7]), ("1234.5", "no fracture"))
+        row["fractures"] = [{"length": 0.0832, "angle": 4.4, "width": 0.0051}] * 4
+        self.assertEqual(study.table_rows([row])[0][10],
+                         "4: 83 mm at 4 deg, 5.1 mm wide; 83 mm at 4 deg, 5.1 mm wide; "
+                         "83 mm at 4 deg, 5.1 mm wide; 1 more")
 
     def test_peaks_figure_data(self):
         def row(fluid, U_scene, U_case, s3, E, P, ok):
@@ -216,11 +221,11 @@ class EndToEnd(unittest.TestCase):
                 # too short for a peak, so 1/Pi1 is not given)
                 row = [line for line in read(md).splitlines() if line.startswith(f"| guar_U0.07_s{s3}_")][0]
                 cells = [c.strip() for c in row.strip().strip("|").split("|")]
-                self.assertEqual(cells[11], f"{perm['k']:.4g}")
-                self.assertEqual(cells[14], f"{g['Pi2']:.4g}")
-                self.assertNotEqual(cells[14], f"{groups.analyse(log, k=2.23e-8)['Pi2']:.4g}")
+                self.assertEqual(cells[12], f"{perm['k']:.4g}")
+                self.assertEqual(cells[15], f"{g['Pi2']:.4g}")
+                self.assertNotEqual(cells[15], f"{groups.analyse(log, k=2.23e-8)['Pi2']:.4g}")
                 self.assertFalse(g["peak_confirmed"])
-                self.assertEqual((cells[3][-1], cells[10], cells[13]), (">", "-", "-"))
+                self.assertEqual((cells[3][-1], cells[11], cells[14]), (">", "-", "-"))
                 self.assertEqual(cells[2], "0.03")
             # a rerun runs nothing and writes the same table
             before = read(md)

@@ -21,15 +21,36 @@ wellbore mouth at (x_mouth, y_mouth) on the front face and the wellbore radius r
   mechanism    the run's mechanism: "grain displacement" when the fluid cleared more than a
                quarter of the broken zone (opened > 0.25: the grains were pushed aside, the
                wellbore expands), "infiltration" when less (bonds broke with the grains left
-               in place, the fluid flowing between them); None without a broken zone.
+               in place, the fluid flowing between them); None without a broken zone;
+  fractures    the broken zone split into fractures: its particles outside the near-wellbore
+               disc (radius r_w + 3 grain diameters around the mouth), grouped into chains of
+               neighbours (centres closer than 2.5 grain diameters: along a crack, the
+               grains that lost bonds on one side may be a grain apart where one kept all
+               its bonds; at 1.5 diameters the paper-scale base case's 75 mm crack along x
+               falls apart into pieces, at 3 diameters two cracks 40 deg apart at scale 0.15
+               merge); a group that starts
+               within 2 diameters of the disc and reaches at least 3 diameters beyond it is
+               one fracture, the rest (stubs and breaks away from the wellbore) are
+               isolated breaks. Per fracture: its
+               length (m, the farthest particle's distance from the mouth minus r_w), angle
+               (its principal axis from the x axis in [0, 90] deg; sigma3 acts on the y faces,
+               so 0 is the direction a fracture perpendicular to sigma3 takes), area (m^2,
+               its particles times the area per particle of the packing) and width (area
+               over the length beyond the disc, m);
+  broken_area  all particles that lost bonds times the area per particle (m^2).
 
 Usage: fracture.py DIR     (the run folder: atoms.STEP.dump files and log.* with the params)
 """
+import argparse
 import math
 import os
 import sys
 
 import numpy as np
+
+if not __package__:  # run as a script: the repository root on the path makes `tools` importable
+    sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis.scene_log import SceneLog  # noqa: E402
 
 # Share of the broken zone the fluid must clear of grains for the mechanism to count as
 # grain displacement rather than infiltration.
@@ -157,6 +178,62 @@ def shape(points, x_mouth, y_mouth):
     return angle, elongation
 
 
+def groups_of(points, link):
+    """Connected groups (lists of indices) of points linked when closer than `link`."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    n = len(pts)
+    parent = list(range(n))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    if n:
+        # cells of size `link`: neighbours are in the same or an adjacent cell
+        keys = np.floor(pts / link).astype(int)
+        cells = {}
+        for i, k in enumerate(map(tuple, keys)):
+            cells.setdefault(k, []).append(i)
+        for (cx, cy), members in cells.items():
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    for j in cells.get((cx + dx, cy + dy), ()):
+                        for i in members:
+                            if i < j and np.hypot(*(pts[i] - pts[j])) < link:
+                                parent[root(i)] = root(j)
+    groups = {}
+    for i in range(n):
+        groups.setdefault(root(i), []).append(i)
+    return sorted(groups.values(), key=lambda g: (-len(g), g[0]))
+
+
+def fractures(points, x_mouth, y_mouth, radius, grain, per_particle):
+    """(fractures, isolated) of the broken particles `points` (list of (x, y)): see the module
+    docstring. grain: the grain diameter (m); per_particle: the area per particle of the
+    packing (m^2). Each fracture is a dict of count, length, angle, area, width."""
+    core = radius + 3.0 * grain
+    outside = [p for p in points if math.hypot(p[0] - x_mouth, p[1] - y_mouth) > core]
+    found, isolated = [], 0
+    for g in groups_of(outside, 2.5 * grain):
+        members = [outside[i] for i in g]
+        dist = [math.hypot(x - x_mouth, y - y_mouth) for x, y in members]
+        if min(dist) > core + 2.0 * grain or max(dist) - core < 3.0 * grain:
+            isolated += len(members)
+            continue
+        angle, _ = shape(members, x_mouth, y_mouth)
+        if angle is None:    # two particles: the direction of the farther one
+            x, y = members[int(np.argmax(dist))]
+            angle = abs(math.degrees(math.atan2(y - y_mouth, x - x_mouth)))
+            angle = 180.0 - angle if angle > 90.0 else angle
+        area = len(members) * per_particle
+        found.append({"count": len(members), "length": max(dist) - radius, "angle": angle,
+                      "area": area, "width": area / max(max(dist) - core, grain)})
+    found.sort(key=lambda f: -f["length"])
+    return found, isolated
+
+
 def diagnose(folder, x_mouth, y_mouth, radius):
     """Dict of reach, count, angle, elongation between the first and last dump of `folder`;
     None when it has fewer than two dumps."""
@@ -176,7 +253,10 @@ def diagnose(folder, x_mouth, y_mouth, radius):
     per_particle = (box[1] - box[0]) * (box[3] - box[2]) / max(len(r), 1)
     growth = areas[1] - areas[0]
     opened = growth / (len(points) * per_particle) if points else None
+    grain = 2.0 * float(np.median(r)) if len(r) else 0.0
+    branches, isolated = fractures(points, x_mouth, y_mouth, radius, grain, per_particle)
     return {"reach": reach, "count": len(points), "angle": angle, "elongation": elongation,
+            "fractures": branches, "isolated": isolated, "broken_area": len(points) * per_particle,
             "cavity_first": areas[0], "cavity_last": areas[1], "cavity_growth": growth,
             "opened": opened, "mechanism": mechanism_of(opened),
             "first": dumps[0], "last": dumps[-1]}
@@ -190,12 +270,12 @@ def mouth_of(log):
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1:
-        print(__doc__, file=sys.stderr)
-        return 2
-    from tools.analysis.scene_log import SceneLog
-    folder = argv[0]
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                     epilog="See the module docstring for the quantities.")
+    parser.add_argument("folder", help="the run folder: atoms.STEP.dump files and log.* with the params")
+    folder = parser.parse_args(argv).folder
+    if not os.path.isdir(folder):
+        parser.error(f"no folder {folder}")
     logs = sorted((f for f in os.listdir(folder) if f.startswith("log.inject.")),
                   key=lambda f: int(f.rsplit(".", 1)[1]))
     logs = [os.path.join(folder, f) for f in logs] or [os.path.join(folder, "log.lammps")]
@@ -212,6 +292,12 @@ def main(argv=None):
     print(f"fracture: grain-free cavity at the wellbore {d['cavity_first']:.4g} -> "
           f"{d['cavity_last']:.4g} m^2 (growth {d['cavity_growth']:.4g} m^2), {op} of the broken "
           f"zone cleared: mechanism {d['mechanism'] or '-'}")
+    print(f"fracture: {len(d['fractures'])} fracture(s) from the wellbore, broken area "
+          f"{d['broken_area']:.4g} m^2, {d['isolated']} particle(s) in isolated breaks")
+    for k, f in enumerate(d["fractures"], 1):
+        print(f"fracture {k}: length {f['length']:.4g} m, {f['angle']:.3g} deg from x "
+              f"(0: perpendicular to sigma3), width {f['width']:.3g} m, area {f['area']:.4g} m^2, "
+              f"{f['count']} particles")
     return 0
 
 

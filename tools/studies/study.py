@@ -360,6 +360,7 @@ def analyse_case(args, c, folder):
            "reach": frac["reach"] if frac else None, "angle": frac["angle"] if frac else None,
            "elongation": frac["elongation"] if frac else None,
            "mechanism": frac["mechanism"] if frac else None,
+           "fractures": frac["fractures"] if frac else None,
            "paper": PAPER.get((c["fluid"], c["U"], c["sigma3"], c["E"]), "-"),
            "logs": logs}
     if args.similar and args.scale != 1 and k is not None:
@@ -401,8 +402,19 @@ def peak_text(row):
 
 
 COLUMNS = ["case", "U (m/s)", "t run (s)", "P_peak (Pa)", "t_peak (s)", "1st break (s)",
-           "broken", "regime", "reach (m)", "dir (deg)", "P/sigma3", "k (m^2)", "k Table 2",
+           "broken", "regime", "reach (m)", "dir (deg)", "fractures", "P/sigma3", "k (m^2)", "k Table 2",
            "1/Pi1", "Pi2", "tau2", "paper"]
+
+
+def fractures_text(branches):
+    """The fractures column: their number, then length (mm), direction (deg) and width (mm)
+    of each, longest first (at most three shown)."""
+    if branches is None:
+        return "-"
+    parts = [f"{1e3 * f['length']:.0f} mm at {f['angle']:.0f} deg, {1e3 * f['width']:.1f} mm wide"
+             for f in branches[:3]]
+    more = f"; {len(branches) - 3} more" if len(branches) > 3 else ""
+    return f"{len(branches)}" + (": " + "; ".join(parts) + more if parts else "")
 
 
 def table_rows(rows):
@@ -416,7 +428,7 @@ def table_rows(rows):
         k = g(r["k"]) + ("" if r["k_steady"] in (None, True) else " (not steady)")
         out.append([r["case"], g(r["U"]), g(r["t_end"], ".3g"), peak_text(r), g(r["t_peak"]),
                     g(r["t_first_break"]), g(r["bonds"], ".0f"), regime, g(r["reach"], ".3g"),
-                    g(r["angle"], ".0f"), g(r["ratio"]), k, g(r["k_paper"], ".3g"),
+                    g(r["angle"], ".0f"), fractures_text(r.get("fractures")), g(r["ratio"]), k, g(r["k_paper"], ".3g"),
                     g(r["inv_Pi1"]), g(r["Pi2"]), g(r["tau2"]), r["paper"]])
     return out
 
@@ -436,7 +448,10 @@ def write_table(path_md, path_csv, title, rows, note):
                 "its grains (tools/analysis/fracture.py: grain displacement when the fluid "
                 "cleared more than a quarter of the broken zone of grains, else infiltration). "
                 "reach, dir: the broken zone's largest distance from the wellbore wall and its "
-                "direction from the x axis (0: along the injection axis). k: measured "
+                "direction from the x axis (0: along the injection axis). fractures: the "
+                "broken zone's branches from the wellbore (tools/analysis/fracture.py), each "
+                "with its length beyond the wellbore wall, direction from x (0: perpendicular "
+                "to sigma3) and width. k: measured "
                 "on the same sample (inputs/permeability); 1/Pi1 and Pi2 use it, '-' before it "
                 "is measured. With --similar, 1/Pi1, Pi2 and tau2 are those of the paper-scale "
                 "case the scene stands for (its P_peak, sigma3 and k with the paper's U and "
