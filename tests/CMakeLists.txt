@@ -43,6 +43,13 @@ if(CFDDEM_BUILD_LAMMPS_PACKAGE)
                                ${CMAKE_SOURCE_DIR}/lammps-package/src)
     add_dependencies(lammps_${name} lmp_cfddem)
   endforeach()
+  # The style-case driver: its case-file parser, and a relink (so a new discovery of its
+  # tests) when a case file is added or changed.
+  if(TARGET lammps_test_style_cases)
+    target_sources(lammps_test_style_cases PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps/style_case_format.cpp)
+    file(GLOB _style_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/style_cases/*.case)
+    set_property(TARGET lammps_test_style_cases APPEND PROPERTY LINK_DEPENDS ${_style_cases})
+  endif()
 endif()
 
 file(GLOB _suite_cmake CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
