@@ -5,11 +5,11 @@
 // Checked (a) on two particles of unequal radii against the JKR closed forms of
 // helpers/jkr_closed_forms.h with the mixed E*, gamma and R* (force across compression and
 // tension, pull-off force and release at the mixed pull-off distance), and (b) on a bonded
-// two-type packing against LAMMPS `pair granular jkr ... tangential mindlin` given the same
-// 1 1 and 2 2 coefficients plus an explicit 1 2 line holding the mixed values (a single
-// material with E_12 = 2 (1 - nu_12^2) E*, kt = 8 G*), while every bond holds.
+// two-type packing: an explicit 1 2 line holding the mixed values (a single material with
+// E_12 = 2 (1 - nu_12^2) E*, kt = 8 G*) gives the forces the style mixes. The same packing
+// against LAMMPS `pair granular` given that line is the style case two_types_mixed.
 // (c) checks that pair granular given the explicit 1 2 line is the JKR contact of the mixed
-// materials, which is what makes (b) a valid reference. Pair granular is not run without that
+// materials, which is what makes the style case a valid reference. Pair granular is not run without that
 // line: in this LAMMPS version (29 Sep 2021) its init_one mixes the coefficients of a type pair
 // without its own pair_coeff but never sets the sub-model choice for it (the arrays holding it
 // stay as allocated), so the mixed pair's force depends on whatever memory held, came out as
@@ -135,53 +135,28 @@ TEST(PairGranJkrBondTwoTypes, PairGranularGivenTheMixedLineIsTheMixedJkrContact)
   }
 }
 
-// ---- (b) bonded two-type packing against pair granular with the explicit 1 2 line ----
+// ---- (b) the explicit 1 2 line of the mixed values is what the style mixes ----
+// (the bonded two-type packing against pair granular given that line is the style case
+// style_cases/two_types_mixed.case)
 
-struct Snapshot {
-  gran_test::PerAtom f, t, x;
-};
-
-std::pair<Snapshot, Snapshot> trajectory(const std::string &style_lines, bool bond, int steps,
-                                         double *intact = nullptr)
+gran_test::PerAtom forces_after(const std::string &style_lines, int steps)
 {
   Lmp lmp;
   lmp.cmds(gran_test::packing_setup(5, 5, 4, true, 1e-3, "p p p", 2));
   lmp.cmds(style_lines);
-  if (bond) lmp.cmd("pair_modify bond/form yes");
-  if (intact) lmp.cmds("compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n");
-  lmp.cmd("run 0");
-  Snapshot setup{lmp.per_atom("f"), lmp.per_atom("torque"), lmp.per_atom("x")};
+  lmp.cmd("pair_modify bond/form yes");
   lmp.cmd("run " + std::to_string(steps));
-  if (intact) {
-    *intact = lmp.equal("c_bonds[1]");
-    EXPECT_EQ(lmp.equal("c_bonds[2]"), 0.0) << "a bond broke: the comparison needs all to hold";
-  }
-  return {setup, {lmp.per_atom("f"), lmp.per_atom("torque"), lmp.per_atom("x")}};
+  return lmp.per_atom("f");
 }
 
-void expect_same(const Snapshot &a, const Snapshot &b, const char *when)
+TEST(PairGranJkrBondTwoTypes, ExplicitMixedLineChangesNothingAndTheTypesMatter)
 {
-  std::cout << when << ": max relative difference force " << max_rel_diff(a.f, b.f) << " torque "
-            << max_rel_diff(a.t, b.t) << "\n";
-  EXPECT_LT(max_rel_diff(a.f, b.f), 1e-10) << when;
-  EXPECT_LT(max_rel_diff(a.t, b.t), 1e-10) << when;
-  EXPECT_LT(max_rel_diff(a.x, b.x), 1e-14) << when;
-}
-
-TEST(PairGranJkrBondTwoTypes, BondedPackingMatchesPairGranularGivenTheMixedCoefficients)
-{
-  double intact = 0.0;
-  const auto ours = trajectory(per_type_lines("gran/jkr/bond", false), true, 300, &intact);
-  const auto ref = trajectory(per_type_lines("granular", true), false, 300);
-  EXPECT_GT(intact, 150.0);
-  expect_same(ours.first, ref.first, "setup");
-  expect_same(ours.second, ref.second, "after 300 steps");
-  // the same 1 2 line given to our style changes nothing
-  const auto given = trajectory(per_type_lines("gran/jkr/bond", true), true, 300);
-  expect_same(given.second, ours.second, "ours, 1 2 given explicitly");
-  // and the types matter: one material for both types differs
-  const auto one = trajectory(gran_test::pair_lines("gran/jkr/bond", coeff_words(kType1)), true, 0);
-  EXPECT_GT(max_rel_diff(one.first.f, ours.first.f), 1e-2);
+  const auto mixed = forces_after(per_type_lines("gran/jkr/bond", false), 300);
+  const auto given = forces_after(per_type_lines("gran/jkr/bond", true), 300);
+  EXPECT_LT(max_rel_diff(given, mixed), 1e-10);
+  // one material for both types differs
+  const auto one = forces_after(gran_test::pair_lines("gran/jkr/bond", coeff_words(kType1)), 0);
+  EXPECT_GT(max_rel_diff(one, forces_after(per_type_lines("gran/jkr/bond", false), 0)), 1e-2);
 }
 
 }    // namespace
