@@ -127,8 +127,8 @@ std::string thermo(const Case &c, const Variant &var)
   return s + "\nthermo 1000000\n";
 }
 
-// Up to and including the start commands: the state the first `run 0` sees.
-std::string setup_script(const Case &c, const Variant &var)
+// Up to the start commands.
+std::string before_start(const Case &c, const Variant &var)
 {
   std::string s = variables(c, var);
   if (!c.packing.empty()) s += packing_commands(c, var);
@@ -142,9 +142,18 @@ std::string setup_script(const Case &c, const Variant &var)
   }
   s += var.reference ? c.reference_pair_commands : c.pair_commands;
   s += var.reference ? c.reference_commands : c.commands;
-  s += thermo(c, var);
-  s += var.reference ? c.reference_start_commands : c.start_commands;
-  return s;
+  return s + thermo(c, var);
+}
+
+std::string start(const Case &c, const Variant &var)
+{
+  return var.reference ? c.reference_start_commands : c.start_commands;
+}
+
+// Up to and including the start commands: the state the first `run 0` sees.
+std::string setup_script(const Case &c, const Variant &var)
+{
+  return before_start(c, var) + start(c, var);
 }
 
 PerAtom unwrapped(LAMMPS_NS::LAMMPS *lmp)
@@ -349,7 +358,8 @@ void check_restart(const Case &c, const Variant &var)
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
-// write_data before the first run, read_data in a new instance with the style lines again.
+// write_data before the start commands, read_data in a new instance with the style lines
+// and the start commands again.
 void check_data(const Case &c)
 {
   const std::string dir = cfddem_test::make_temp_dir("cfddem_style_data_");
@@ -357,8 +367,9 @@ void check_data(const Case &c)
   std::vector<Snapshot> original;
   {
     gran_test::Lmp lmp;
-    lmp.cmds(setup_script(c, {}));
+    lmp.cmds(before_start(c, {}));
     lmp.cmd("write_data " + file);
+    lmp.cmds(start(c, {}));
     lmp.cmd("run 0");
     original.push_back(take(lmp, c));
     lmp.cmd("run " + std::to_string(c.steps));
