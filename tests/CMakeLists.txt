@@ -34,11 +34,18 @@ endforeach()
 
 if(CFDDEM_BUILD_LAMMPS_PACKAGE)
   file(GLOB _lammps_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.cpp)
+  # The shared helpers (tests/lammps/helpers), compiled once for all the LAMMPS-side tests.
   file(GLOB _lammps_helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/helpers/*.cpp)
+  add_library(cfddem_lammps_test_helpers STATIC ${_lammps_helpers})
+  target_link_libraries(cfddem_lammps_test_helpers PUBLIC GTest::gtest cfddem::lammps cfddem::coupler)
+  target_include_directories(cfddem_lammps_test_helpers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lammps
+                             ${CMAKE_SOURCE_DIR}/lammps-package/src)
+  target_compile_definitions(cfddem_lammps_test_helpers PRIVATE
+      CFDDEM_LMP="$<IF:$<TARGET_EXISTS:lmp_cfddem>,${CMAKE_BINARY_DIR}/lmp_cfddem,>")
   foreach(src ${_lammps_tests})
-    cfddem_add_gtest(lammps ${src} ${_lammps_helpers})
+    cfddem_add_gtest(lammps ${src})
     get_filename_component(name ${src} NAME_WE)
-    target_link_libraries(lammps_${name} PRIVATE cfddem::lammps cfddem::coupler)
+    target_link_libraries(lammps_${name} PRIVATE cfddem_lammps_test_helpers cfddem::lammps cfddem::coupler)
     target_include_directories(lammps_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps
                                ${CMAKE_SOURCE_DIR}/lammps-package/src)
     add_dependencies(lammps_${name} lmp_cfddem)

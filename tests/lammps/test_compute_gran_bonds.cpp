@@ -39,19 +39,19 @@ std::string chain(bool newton, bool periodic)
   return s.str();
 }
 
-std::vector<double> per_atom_broken(gran_test::Lmp &lmp)
+std::vector<double> per_atom_broken(cfddem_test::LammpsInstance &lmp)
 {
-  auto *c = lmp.get()->modify->compute[lmp.get()->modify->find_compute("bonds")];
+  auto *c = lmp.lmp()->modify->compute[lmp.lmp()->modify->find_compute("bonds")];
   c->compute_peratom();
   std::vector<double> out(5, -1.0);
-  for (int i = 0; i < lmp.get()->atom->nlocal; i++) out[lmp.get()->atom->tag[i]] = c->vector_atom[i];
+  for (int i = 0; i < lmp.lmp()->atom->nlocal; i++) out[lmp.lmp()->atom->tag[i]] = c->vector_atom[i];
   return out;
 }
 
 void check_chain(bool newton, bool periodic)
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(chain(newton, periodic));
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(chain(newton, periodic));
   const double bonds0 = periodic ? 4.0 : 3.0;
   EXPECT_EQ(lmp.equal("c_bonds[1]"), bonds0);
   EXPECT_EQ(lmp.equal("c_bonds[2]"), 0.0);
@@ -60,8 +60,8 @@ void check_chain(bool newton, bool periodic)
   std::ostringstream mv;
   mv << std::setprecision(17) << "set atom 3 x "
      << 0.001 + 0.00199 * 2 + 0.00001 + jkr_test::pulloff_distance(reff, eeff, 1.0) + 1e-6;
-  lmp.cmd(mv.str());
-  lmp.cmd("run 0");
+  lmp.command(mv.str());
+  lmp.command("run 0");
   EXPECT_EQ(lmp.equal("c_bonds[1]"), bonds0 - 1.0);
   EXPECT_EQ(lmp.equal("c_bonds[2]"), 1.0);
   const auto broken = per_atom_broken(lmp);
@@ -78,23 +78,21 @@ TEST(ComputeGranBonds, PeriodicRingNewtonOff) { check_chain(false, true); }
 
 TEST(ComputeGranBonds, RequiresPairGranJkrBond)
 {
-  const auto p = gran_test::run_lmp(
-      "units si\natom_style sphere\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
+  const auto p = cfddem_test::run_lmp("units si\natom_style sphere\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
       "create_atoms 1 single 0.5 0.5 0.5\nset group all diameter 0.01\ncomm_modify vel yes\n"
       "pair_style granular\npair_coeff * * hertz/material 1e6 0 0.3 tangential linear_nohistory 0 0\n"
-      "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1]\nrun 0\n");
+      "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1]\nrun 0\n", {}, 1, 120, cfddem_test::Workdir::remove);
   EXPECT_NE(p.exit_code, 0);
-  EXPECT_NE(p.output.find("compute gran/bonds requires pair_style gran/jkr/bond"), std::string::npos)
-      << p.output;
+  EXPECT_NE(p.output().find("compute gran/bonds requires pair_style gran/jkr/bond"), std::string::npos)
+      << p.output();
 }
 
 TEST(ComputeGranBonds, RejectsArguments)
 {
-  const auto p = gran_test::run_lmp(
-      "units si\natom_style sphere\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
-      "compute bonds all gran/bonds extra\n");
+  const auto p = cfddem_test::run_lmp("units si\natom_style sphere\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
+      "compute bonds all gran/bonds extra\n", {}, 1, 120, cfddem_test::Workdir::remove);
   EXPECT_NE(p.exit_code, 0);
-  EXPECT_NE(p.output.find("compute gran/bonds: takes no arguments"), std::string::npos) << p.output;
+  EXPECT_NE(p.output().find("compute gran/bonds: takes no arguments"), std::string::npos) << p.output();
 }
 
 }    // namespace

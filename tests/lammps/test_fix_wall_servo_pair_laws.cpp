@@ -19,7 +19,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 1e-3;        // m, the sphere
@@ -79,8 +79,8 @@ std::string sphere(const std::string &box)
 
 double wall_force(const Damping &d)
 {
-  Lmp lmp;
-  lmp.cmds(sphere("0 0.01 -0.005 0.005 -0.005 0.005") +
+  LammpsInstance lmp;
+  lmp.commands(sphere("0 0.01 -0.005 0.005 -0.005 0.005") +
            "fix w all wall/servo xlo 1000 particle " + num(kE) + " " + num(kNu) + " wall " +
            num(kE) + " " + num(kNu) + " " + d.wall_words + " hold yes\nrun 0 post no\n");
   return lmp.per_atom("f").at(1)[0];
@@ -88,8 +88,8 @@ double wall_force(const Damping &d)
 
 double pair_force(const Damping &d)
 {
-  Lmp lmp;
-  lmp.cmds(sphere("-1.1 0.01 -1.1 1.1 -1.1 1.1") + "create_atoms 1 single " + num(-kBig) +
+  LammpsInstance lmp;
+  lmp.commands(sphere("-1.1 0.01 -1.1 1.1 -1.1 1.1") + "create_atoms 1 single " + num(-kBig) +
            " 0 0 units box\nset atom 2 diameter " + num(2 * kBig) + "\nset atom 2 density " +
            num(kDensity) + "\ngroup big id 2\nvelocity big set 0 0 0 units box\nfix hold big freeze\n"
            "pair_style gran/jkr/bond\npair_coeff * * hertz/material " + num(kE) + " " +

@@ -49,18 +49,18 @@ std::string two_particles(double separation, const std::string &extra = "")
 }
 
 struct TwoBody {
-  gran_test::Lmp lmp;
-  explicit TwoBody(double separation) { lmp.cmds(two_particles(separation)); }
+  cfddem_test::LammpsInstance lmp;
+  explicit TwoBody(double separation) { lmp.commands(two_particles(separation)); }
   void place(int id, double x)
   {
     std::ostringstream s;
     s << std::setprecision(17) << "set atom " << id << " x " << x;
-    lmp.cmd(s.str());
+    lmp.command(s.str());
   }
   // Normal force on atom 1 from atom 2 along +x, repulsive positive (N).
   double normal_force()
   {
-    lmp.cmd("run 0");
+    lmp.command("run 0");
     return -lmp.per_atom("f").at(1)[0];
   }
   double intact() { return lmp.equal("c_bonds[1]"); }
@@ -172,7 +172,7 @@ TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)
 {
   TwoBody sys(2 * kRadius - 0.2 * pulloff());
   // bond/form mixed with a generic pair_modify keyword, which goes on to LAMMPS
-  sys.lmp.cmd("pair_modify shift no bond/form yes");
+  sys.lmp.command("pair_modify shift no bond/form yes");
   sys.normal_force();
   ASSERT_EQ(sys.intact(), 1.0);
   for (double ratio : {5.0, 2.0, 1.0, 0.2, 0.0, -0.3, -0.7, -0.95, -0.999}) {
@@ -188,7 +188,7 @@ TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)
 TEST(PairGranJkrBond, BreaksAtPulloffDistanceThenHertzWithoutCohesion)
 {
   TwoBody sys(2 * kRadius - 0.5 * pulloff());
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   sys.normal_force();
   // just inside the pull-off separation: bonded, force at the pull-off force
   sys.place(2, 2 * kRadius + pulloff() * (1.0 - 1e-6));
@@ -209,7 +209,7 @@ TEST(PairGranJkrBond, BreaksAtPulloffDistanceThenHertzWithoutCohesion)
   EXPECT_EQ(sys.normal_force(), 0.0);
   // a new bond/form while the broken pair touches again does not re-bond it
   sys.place(2, 2 * kRadius - delta);
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
   EXPECT_EQ(sys.intact(), 0.0);
   EXPECT_EQ(sys.broken(), 1.0);
@@ -218,7 +218,7 @@ TEST(PairGranJkrBond, BreaksAtPulloffDistanceThenHertzWithoutCohesion)
 TEST(PairGranJkrBond, BreakageSurvivesSeparationBeyondNeighborRange)
 {
   TwoBody sys(2 * kRadius - 0.5 * pulloff());
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   sys.normal_force();
   sys.place(2, 2 * kRadius + 2.0 * pulloff());
   sys.normal_force();
@@ -227,7 +227,7 @@ TEST(PairGranJkrBond, BreakageSurvivesSeparationBeyondNeighborRange)
   sys.normal_force();
   const double delta = 0.3 * pulloff();
   sys.place(2, 2 * kRadius - delta);
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   const double hertz = hertz_of(delta);
   EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
   EXPECT_EQ(sys.intact(), 0.0);
@@ -242,7 +242,7 @@ TEST(PairGranJkrBond, NeverBondedPairIsHertzWithoutCohesion)
   sys.place(2, 2 * kRadius + 0.2 * pulloff());
   EXPECT_EQ(sys.normal_force(), 0.0);
   // bond/form while apart bonds nothing; the later contact stays Hertz
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   sys.normal_force();
   sys.place(2, 2 * kRadius - delta);
   EXPECT_NEAR(sys.normal_force(), hertz, 1e-12 * hertz);
@@ -255,19 +255,19 @@ TEST(PairGranJkrBond, NeverBondedPairIsHertzWithoutCohesion)
 TEST(PairGranJkrBond, ContactsMadeAfterBondFormDoNotBond)
 {
   TwoBody sys(2 * kRadius - 0.3 * pulloff());
-  sys.lmp.cmd("pair_modify bond/form yes");
+  sys.lmp.command("pair_modify bond/form yes");
   sys.normal_force();
   ASSERT_EQ(sys.intact(), 1.0);
   // atom 3 comes into contact with atom 2 later
   const double x2 = 2 * kRadius - 0.3 * pulloff();
   const double delta = 0.3 * pulloff();
   sys.place(3, x2 + 2 * kRadius - delta);
-  sys.lmp.cmd("run 0");
+  sys.lmp.command("run 0");
   const double hertz = hertz_of(delta);
   EXPECT_NEAR(sys.lmp.per_atom("f").at(3)[0], hertz, 1e-12 * hertz);
   EXPECT_EQ(sys.intact(), 1.0);
   sys.place(3, x2 + 2 * kRadius + 0.2 * pulloff());
-  sys.lmp.cmd("run 0");
+  sys.lmp.command("run 0");
   EXPECT_EQ(sys.lmp.per_atom("f").at(3)[0], 0.0);
 }
 

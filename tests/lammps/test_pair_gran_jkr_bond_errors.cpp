@@ -91,10 +91,10 @@ TEST(PairGranJkrBondErrors, BadInputsNameTheProblem)
        "must exceed the JKR pull-off distance"},
   };
   for (const auto &c : cases) {
-    const auto p = gran_test::run_lmp(c.input);
-    EXPECT_EQ(p.exit_code, 1) << c.message << "\n" << p.output;
-    EXPECT_NE(p.output.find(c.message), std::string::npos) << "expected: " << c.message << "\n" << p.output;
-    EXPECT_EQ(p.output.find("Illegal"), std::string::npos) << p.output;
+    const auto p = cfddem_test::run_lmp(c.input, {}, 1, 120, cfddem_test::Workdir::remove);
+    EXPECT_EQ(p.exit_code, 1) << c.message << "\n" << p.output();
+    EXPECT_NE(p.output().find(c.message), std::string::npos) << "expected: " << c.message << "\n" << p.output();
+    EXPECT_EQ(p.output().find("Illegal"), std::string::npos) << p.output();
   }
 }
 
@@ -102,40 +102,40 @@ TEST(PairGranJkrBondErrors, RayleighWarningOnceAboveThreshold)
 {
   // dt_R of 2 mm, 2650 kg/m^3, E = 1 MPa, nu = 0.3 spheres is about 2.9e-4 s
   const std::string pair = "pair_style gran/jkr/bond\npair_coeff * * " + kGood + "\n";
-  const auto warned = gran_test::run_lmp(base(pair, "run 1\n", "1e-4"));
-  EXPECT_EQ(warned.exit_code, 0) << warned.output;
+  const auto warned = cfddem_test::run_lmp(base(pair, "run 1\n", "1e-4"), {}, 1, 120, cfddem_test::Workdir::remove);
+  EXPECT_EQ(warned.exit_code, 0) << warned.output();
   const std::string text = "exceeds 0.3 of the Rayleigh time step";
-  const auto first = warned.output.find(text);
-  EXPECT_NE(first, std::string::npos) << warned.output;
-  EXPECT_EQ(warned.output.find(text, first + 1), std::string::npos) << "printed more than once";
+  const auto first = warned.output().find(text);
+  EXPECT_NE(first, std::string::npos) << warned.output();
+  EXPECT_EQ(warned.output().find(text, first + 1), std::string::npos) << "printed more than once";
   const std::string accuracy = "exceeds 0.1 of the Rayleigh time step";
-  EXPECT_EQ(warned.output.find(accuracy), std::string::npos) << "one warning: " << warned.output;
+  EXPECT_EQ(warned.output().find(accuracy), std::string::npos) << "one warning: " << warned.output();
   // 5e-5 s (0.17 of it): stable, but the accuracy warning, once
-  const auto coarse = gran_test::run_lmp(base(pair, "run 1\n", "5e-5"));
-  EXPECT_EQ(coarse.exit_code, 0) << coarse.output;
-  EXPECT_EQ(coarse.output.find(text), std::string::npos) << coarse.output;
-  const auto at = coarse.output.find(accuracy);
-  EXPECT_NE(at, std::string::npos) << coarse.output;
-  EXPECT_EQ(coarse.output.find(accuracy, at + 1), std::string::npos) << "printed more than once";
+  const auto coarse = cfddem_test::run_lmp(base(pair, "run 1\n", "5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
+  EXPECT_EQ(coarse.exit_code, 0) << coarse.output();
+  EXPECT_EQ(coarse.output().find(text), std::string::npos) << coarse.output();
+  const auto at = coarse.output().find(accuracy);
+  EXPECT_NE(at, std::string::npos) << coarse.output();
+  EXPECT_EQ(coarse.output().find(accuracy, at + 1), std::string::npos) << "printed more than once";
   // 2.5e-5 s (0.086 of it): neither
-  const auto quiet = gran_test::run_lmp(base(pair, "", "2.5e-5"));
-  EXPECT_EQ(quiet.exit_code, 0) << quiet.output;
-  EXPECT_EQ(quiet.output.find(text), std::string::npos) << quiet.output;
-  EXPECT_EQ(quiet.output.find(accuracy), std::string::npos) << quiet.output;
+  const auto quiet = cfddem_test::run_lmp(base(pair, "", "2.5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.output();
+  EXPECT_EQ(quiet.output().find(text), std::string::npos) << quiet.output();
+  EXPECT_EQ(quiet.output().find(accuracy), std::string::npos) << quiet.output();
 }
 
 // A cutoff below the contact distance leaves contacts without ghost atoms: warned once.
 TEST(PairGranJkrBondErrors, ShortCutoffWarnsOnce)
 {
   const std::string text = "is below their contact distance";
-  const auto warned = gran_test::run_lmp(base("pair_style gran/jkr/bond 0.001\npair_coeff * * " + kGood + "\n", "run 1\n"));
-  EXPECT_EQ(warned.exit_code, 0) << warned.output;
-  const auto first = warned.output.find(text);
-  EXPECT_NE(first, std::string::npos) << warned.output;
-  EXPECT_EQ(warned.output.find(text, first + 1), std::string::npos) << "printed more than once";
-  const auto quiet = gran_test::run_lmp(base("pair_style gran/jkr/bond 0.003\npair_coeff * * " + kGood + "\n"));
-  EXPECT_EQ(quiet.exit_code, 0) << quiet.output;
-  EXPECT_EQ(quiet.output.find(text), std::string::npos) << quiet.output;
+  const auto warned = cfddem_test::run_lmp(base("pair_style gran/jkr/bond 0.001\npair_coeff * * " + kGood + "\n", "run 1\n"), {}, 1, 120, cfddem_test::Workdir::remove);
+  EXPECT_EQ(warned.exit_code, 0) << warned.output();
+  const auto first = warned.output().find(text);
+  EXPECT_NE(first, std::string::npos) << warned.output();
+  EXPECT_EQ(warned.output().find(text, first + 1), std::string::npos) << "printed more than once";
+  const auto quiet = cfddem_test::run_lmp(base("pair_style gran/jkr/bond 0.003\npair_coeff * * " + kGood + "\n"), {}, 1, 120, cfddem_test::Workdir::remove);
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.output();
+  EXPECT_EQ(quiet.output().find(text), std::string::npos) << quiet.output();
 }
 
 }    // namespace

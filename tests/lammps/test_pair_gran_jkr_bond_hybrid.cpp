@@ -48,30 +48,30 @@ TEST(PairGranJkrBondHybrid, BondFormByCfddemCommand)
 {
   const double reff = 0.5e-3, eeff = 1e6 / (2 * (1 - 0.09));
   const double pulloff = jkr_test::pulloff_distance(reff, eeff, 1.0);
-  gran_test::Lmp hybrid, alone;
-  hybrid.cmds(scene(true));
-  alone.cmds(scene(false));
+  cfddem_test::LammpsInstance hybrid, alone;
+  hybrid.commands(scene(true));
+  alone.commands(scene(false));
   EXPECT_EQ(hybrid.equal("c_bonds[1]"), 1.0);
   EXPECT_EQ(alone.equal("c_bonds[1]"), 1.0);
 
   // in tension within the pull-off distance the bond holds and pulls atom 2 back
-  hybrid.cmds(move_to_gap(0.5 * pulloff));
-  alone.cmds(move_to_gap(0.5 * pulloff));
+  hybrid.commands(move_to_gap(0.5 * pulloff));
+  alone.commands(move_to_gap(0.5 * pulloff));
   const double fx_hybrid = hybrid.per_atom("f").at(2)[0];
   const double fx_alone = alone.per_atom("f").at(2)[0];
   EXPECT_LT(fx_hybrid, 0.0) << "no cohesion: the pair was not bonded under hybrid";
   EXPECT_NEAR(fx_hybrid, fx_alone, 1e-12 * std::fabs(fx_alone));
   EXPECT_EQ(hybrid.equal("c_bonds[1]"), 1.0);
 
-  hybrid.cmds(move_to_gap(1.5 * pulloff));
+  hybrid.commands(move_to_gap(1.5 * pulloff));
   EXPECT_EQ(hybrid.equal("c_bonds[1]"), 0.0);
   EXPECT_EQ(hybrid.equal("c_bonds[2]"), 1.0);
 
   // cfddem bond/form no cancels a pending request
-  gran_test::Lmp cancelled;
+  cfddem_test::LammpsInstance cancelled;
   std::string text = scene(true);
   text.replace(text.find("cfddem bond/form yes\n"), 21, "cfddem bond/form yes\ncfddem bond/form no\n");
-  cancelled.cmds(text);
+  cancelled.commands(text);
   EXPECT_EQ(cancelled.equal("c_bonds[1]"), 0.0);
 }
 

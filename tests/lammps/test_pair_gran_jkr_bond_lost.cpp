@@ -41,7 +41,7 @@ struct Counts {
   double intact, broken;
 };
 
-Counts counts(gran_test::Lmp &lmp)
+Counts counts(cfddem_test::LammpsInstance &lmp)
 {
   return {lmp.equal("c_bonds[1]"), lmp.equal("c_bonds[2]")};
 }
@@ -49,16 +49,16 @@ Counts counts(gran_test::Lmp &lmp)
 // Moves atom 2 far away by `away`, runs, moves it back by `back`, asks for bonds again.
 void check_jump(const std::string &away, const std::string &back, bool newton)
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(two_spheres(newton));
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(two_spheres(newton));
   Counts c = counts(lmp);
   ASSERT_EQ(c.intact, 1.0);
   ASSERT_EQ(c.broken, 0.0);
-  lmp.cmds(away + "\nrun 0\n");
+  lmp.commands(away + "\nrun 0\n");
   c = counts(lmp);
   EXPECT_EQ(c.intact, 0.0) << away;
   EXPECT_EQ(c.broken, 1.0) << away << ": the bond vanished without being counted as broken";
-  lmp.cmds(back + "\npair_modify bond/form yes\nrun 0\n");
+  lmp.commands(back + "\npair_modify bond/form yes\nrun 0\n");
   c = counts(lmp);
   EXPECT_EQ(c.intact, 0.0) << "a broken pair bonded again after " << away;
   EXPECT_EQ(c.broken, 1.0);
@@ -94,22 +94,22 @@ TEST(PairGranJkrBondLost, AcrossRestart)
 {
   const std::string dir = cfddem_test::make_temp_dir("bonds_lost");
   {
-    gran_test::Lmp lmp;
-    lmp.cmds(two_spheres());
-    lmp.cmds("displace_atoms two move 0.005 0 0 units box\nwrite_restart " + dir + "/jumped.restart\n");
+    cfddem_test::LammpsInstance lmp;
+    lmp.commands(two_spheres());
+    lmp.commands("displace_atoms two move 0.005 0 0 units box\nwrite_restart " + dir + "/jumped.restart\n");
   }
   {
-    gran_test::Lmp lmp;
-    lmp.cmds("read_restart " + dir + "/jumped.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
+    cfddem_test::LammpsInstance lmp;
+    lmp.commands("read_restart " + dir + "/jumped.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
              "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
     Counts c = counts(lmp);
     EXPECT_EQ(c.intact, 0.0);
     EXPECT_EQ(c.broken, 1.0) << "the bond lost before write_restart was not counted after read_restart";
-    lmp.cmds("write_restart " + dir + "/broken.restart\n");
+    lmp.commands("write_restart " + dir + "/broken.restart\n");
   }
   {
-    gran_test::Lmp lmp;
-    lmp.cmds("read_restart " + dir + "/broken.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
+    cfddem_test::LammpsInstance lmp;
+    lmp.commands("read_restart " + dir + "/broken.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
              "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n"
              "set atom 2 x 0.00149\n"
              "pair_modify bond/form yes\nrun 0\n");
@@ -122,9 +122,9 @@ TEST(PairGranJkrBondLost, AcrossRestart)
 // Deleting an atom removes its bonds: they are neither intact nor broken.
 TEST(PairGranJkrBondLost, DeletedPartnerIsNotBroken)
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(two_spheres());
-  lmp.cmds("delete_atoms group two compress no\nrun 0\n");
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(two_spheres());
+  lmp.commands("delete_atoms group two compress no\nrun 0\n");
   const Counts c = counts(lmp);
   EXPECT_EQ(c.intact, 0.0);
   EXPECT_EQ(c.broken, 0.0);
@@ -144,19 +144,19 @@ TEST(PairGranJkrBondLost, DeleteAtomsCompress)
           "pair_modify bond/form yes\nrun 0\nprint \"BONDS0 $(c_bonds[1]) $(c_bonds[2])\"\n"
           "group one id 8\ndelete_atoms group one compress " + compress + "\nrun 0\n"
           "print \"BONDS1 $(c_bonds[1]) $(c_bonds[2])\"\n";
-      const auto p = gran_test::run_lmp(in, nprocs);
-      ASSERT_EQ(p.exit_code, 0) << p.output;
+      const auto p = cfddem_test::run_lmp(in, {}, nprocs, 120, cfddem_test::Workdir::remove);
+      ASSERT_EQ(p.exit_code, 0) << p.output();
       const std::string tag = std::to_string(nprocs) + " ranks, compress " + compress;
-      std::istringstream before(line_after(p.output, "BONDS0")), after(line_after(p.output, "BONDS1"));
+      std::istringstream before(line_after(p.output(), "BONDS0")), after(line_after(p.output(), "BONDS1"));
       double intact0 = 0, broken0 = -1, intact1 = 0, broken1 = -1;
       before >> intact0 >> broken0;
       after >> intact1 >> broken1;
       EXPECT_EQ(intact0, 3.0 * 6 * 3 * 3) << tag;    // 6 axial bonds per atom, each shared
       EXPECT_EQ(broken1, 0.0) << tag;
       if (std::string(compress) == "yes") {
-        EXPECT_NE(p.output.find(warning), std::string::npos) << tag << "\n" << p.output;
+        EXPECT_NE(p.output().find(warning), std::string::npos) << tag << "\n" << p.output();
       } else {
-        EXPECT_EQ(p.output.find(warning), std::string::npos) << tag << "\n" << p.output;
+        EXPECT_EQ(p.output().find(warning), std::string::npos) << tag << "\n" << p.output();
         EXPECT_EQ(intact1, intact0 - 6.0) << tag;
       }
     }
@@ -182,12 +182,12 @@ TEST(PairGranJkrBondLost, RenumberedAtomDoesNotInheritABond)
         "print \"BONDS0 $(c_bonds[1]) $(c_bonds[2])\"\n"
         "group gone id 2\ndelete_atoms group gone compress ") + compress + "\nrun 0\n"
         "print \"BONDS1 $(c_bonds[1]) $(c_bonds[2])\"\n";
-    const auto p = gran_test::run_lmp(in);
-    ASSERT_EQ(p.exit_code, 0) << p.output;
-    EXPECT_EQ(line_after(p.output, "BONDS0"), "1 0") << compress;
-    EXPECT_EQ(line_after(p.output, "BONDS1"), "0 0") << "compress " << compress;
-    EXPECT_EQ(p.output.find(warning) != std::string::npos, std::string(compress) == "yes")
-        << "compress " << compress << "\n" << p.output;
+    const auto p = cfddem_test::run_lmp(in, {}, 1, 120, cfddem_test::Workdir::remove);
+    ASSERT_EQ(p.exit_code, 0) << p.output();
+    EXPECT_EQ(line_after(p.output(), "BONDS0"), "1 0") << compress;
+    EXPECT_EQ(line_after(p.output(), "BONDS1"), "0 0") << "compress " << compress;
+    EXPECT_EQ(p.output().find(warning) != std::string::npos, std::string(compress) == "yes")
+        << "compress " << compress << "\n" << p.output();
   }
 }
 
@@ -205,15 +205,15 @@ std::string ranks_input(bool newton)
 TEST(PairGranJkrBondLost, TwoRanks)
 {
   for (bool newton : {true, false}) {
-    const auto p = gran_test::run_lmp(ranks_input(newton), 2);
-    ASSERT_EQ(p.exit_code, 0) << p.output;
+    const auto p = cfddem_test::run_lmp(ranks_input(newton), {}, 2, 120, cfddem_test::Workdir::remove);
+    ASSERT_EQ(p.exit_code, 0) << p.output();
     const std::string tag = newton ? "newton on" : "newton off";
-    EXPECT_EQ(line_after(p.output, "BONDS0"), "1 0") << tag;
-    EXPECT_EQ(line_after(p.output, "BONDS1"), "0 1") << tag;
-    EXPECT_EQ(line_after(p.output, "BONDS2"), "0 1") << tag;
-    EXPECT_NE(p.output.find("1 bonded pair(s) left the neighbor list at once"), std::string::npos)
-        << tag << "\n" << p.output;
-    EXPECT_EQ(p.output.find("atom IDs changed"), std::string::npos) << tag << "\n" << p.output;
+    EXPECT_EQ(line_after(p.output(), "BONDS0"), "1 0") << tag;
+    EXPECT_EQ(line_after(p.output(), "BONDS1"), "0 1") << tag;
+    EXPECT_EQ(line_after(p.output(), "BONDS2"), "0 1") << tag;
+    EXPECT_NE(p.output().find("1 bonded pair(s) left the neighbor list at once"), std::string::npos)
+        << tag << "\n" << p.output();
+    EXPECT_EQ(p.output().find("atom IDs changed"), std::string::npos) << tag << "\n" << p.output();
   }
 }
 
@@ -230,20 +230,20 @@ TEST(PairGranJkrBondLost, MigrationIsNotLoss)
           "pair_modify bond/form yes\nrun 0\nprint \"BONDS0 $(c_bonds[1]) $(c_bonds[2])\"\n"
           "velocity all set 2.0 0.5 0.0 units box\nset group all omega 0 0 0\n"
           "run 3000\nprint \"BONDS1 $(c_bonds[1]) $(c_bonds[2])\"\n";
-      const auto p = gran_test::run_lmp(in, nprocs);
-      ASSERT_EQ(p.exit_code, 0) << p.output;
+      const auto p = cfddem_test::run_lmp(in, {}, nprocs, 120, cfddem_test::Workdir::remove);
+      ASSERT_EQ(p.exit_code, 0) << p.output();
       const std::string tag = std::to_string(nprocs) + " ranks, newton " + (newton ? "on" : "off");
-      const std::string before = line_after(p.output, "BONDS0");
+      const std::string before = line_after(p.output(), "BONDS0");
       std::istringstream s(before);
       double intact = 0.0, broken = -1.0;
       s >> intact >> broken;
       EXPECT_GT(intact, 100.0) << tag << ": " << before;
       EXPECT_EQ(broken, 0.0) << tag;
-      EXPECT_EQ(line_after(p.output, "BONDS1"), before) << tag;
-      EXPECT_EQ(p.output.find("WARNING: pair gran/jkr/bond"), std::string::npos) << tag << "\n"
-                                                                               << p.output;
+      EXPECT_EQ(line_after(p.output(), "BONDS1"), before) << tag;
+      EXPECT_EQ(p.output().find("WARNING: pair gran/jkr/bond"), std::string::npos) << tag << "\n"
+                                                                               << p.output();
       // the drift of 6 mm rebuilds the lists about every 50 steps
-      EXPECT_GE(std::stoi(line_after(p.output, "Neighbor list builds =")), 30) << tag;
+      EXPECT_GE(std::stoi(line_after(p.output(), "Neighbor list builds =")), 30) << tag;
     }
 }
 

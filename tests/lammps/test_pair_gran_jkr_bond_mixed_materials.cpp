@@ -27,7 +27,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 using gran_test::max_rel_diff;
 using gran_test::PerAtom;
 
@@ -189,18 +189,18 @@ struct Snapshot {
   PerAtom f, t, x;
 };
 
-Snapshot snap(Lmp &lmp) { return {lmp.per_atom("f"), lmp.per_atom("torque"), lmp.per_atom("x")}; }
+Snapshot snap(LammpsInstance &lmp) { return {lmp.per_atom("f"), lmp.per_atom("torque"), lmp.per_atom("x")}; }
 
 // Ours: two types, bond the cluster, then move the late atoms into contact.
 std::pair<Snapshot, Snapshot> ours(const Case &c, double *intact, double *broken)
 {
-  Lmp lmp;
-  lmp.cmds(setup(2, false, true));
+  LammpsInstance lmp;
+  lmp.commands(setup(2, false, true));
   std::string lines = "pair_style gran/jkr/bond\npair_coeff 1 1 " + words("jkr", c.m1, c.damping) +
       "\npair_coeff 2 2 " + words("jkr", c.m2, c.damping) + "\n";
   if (c.explicit_12) lines += "pair_coeff 1 2 " + words("jkr", c.m12, c.damping) + "\n";
-  lmp.cmds(lines);
-  lmp.cmds("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
+  lmp.commands(lines);
+  lmp.commands("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
            "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
   EXPECT_EQ(lmp.equal("c_bonds[1]"), 5.0) << "the cluster's five contacts bond";
   // the late atoms into contact (their bonded neighbours do not move)
@@ -209,9 +209,9 @@ std::pair<Snapshot, Snapshot> ours(const Case &c, double *intact, double *broken
   s << std::setprecision(17);
   for (size_t k = 6; k < list.size(); k++)
     s << "set atom " << k + 1 << " x " << list[k].x << " y " << list[k].y << "\n";
-  lmp.cmds(s.str() + velocities() + "run 0 post no\n");
+  lmp.commands(s.str() + velocities() + "run 0 post no\n");
   const Snapshot start = snap(lmp);
-  lmp.cmd("run " + std::to_string(kSteps) + " post no");
+  lmp.command("run " + std::to_string(kSteps) + " post no");
   *intact = lmp.equal("c_bonds[1]");
   *broken = lmp.equal("c_bonds[2]");
   return {start, snap(lmp)};
@@ -220,12 +220,12 @@ std::pair<Snapshot, Snapshot> ours(const Case &c, double *intact, double *broken
 // Pair granular: jkr for the bonded type pairs, hertz/material for every pair with a late atom.
 std::pair<Snapshot, Snapshot> reference(const Case &c, bool lammps_kt_rule = false)
 {
-  Lmp lmp;
-  lmp.cmds(setup(4, true, false) + velocities());
+  LammpsInstance lmp;
+  lmp.commands(setup(4, true, false) + velocities());
   const Mixed x = mixed(c, lammps_kt_rule);
   const Material &m12 = c.explicit_12 ? c.m12 : x.m;
   const double kt12 = c.explicit_12 ? -1.0 : x.kt;
-  lmp.cmds("pair_style granular\n"
+  lmp.commands("pair_style granular\n"
            "pair_coeff * * " + words("hertz/material", c.m1, c.damping) + "\n"
            "pair_coeff 1 1 " + words("jkr", c.m1, c.damping) + "\n"
            "pair_coeff 2 2 " + words("jkr", c.m2, c.damping) + "\n"
@@ -237,7 +237,7 @@ std::pair<Snapshot, Snapshot> reference(const Case &c, bool lammps_kt_rule = fal
            "pair_coeff 1 4 " + words("hertz/material", c.m1, c.damping) + "\n"
            "run 0 post no\n");
   const Snapshot start = snap(lmp);
-  lmp.cmd("run " + std::to_string(kSteps) + " post no");
+  lmp.command("run " + std::to_string(kSteps) + " post no");
   return {start, snap(lmp)};
 }
 

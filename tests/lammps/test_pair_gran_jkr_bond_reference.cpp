@@ -36,7 +36,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 using gran_test::max_rel_diff;
 using gran_test::PerAtom;
 
@@ -50,31 +50,31 @@ const std::string kCoeff = "jkr 1e6 1e7 0.3 1.0 damping viscoelastic tangential 
 
 // Bonded packing, then the periodic box stretched along x (strain rate 20 1/s) so that bonds
 // break on the way. pair granular needs no bond/form: its jkr contacts are cohesive.
-void setup(Lmp &lmp, bool newton, const std::string &style = "gran/jkr/bond")
+void setup(LammpsInstance &lmp, bool newton, const std::string &style = "gran/jkr/bond")
 {
-  lmp.cmds(gran_test::packing_setup(4, 4, 3, newton, 1e-3));
-  lmp.cmds(gran_test::pair_lines(style, kCoeff));
+  lmp.commands(gran_test::packing_setup(4, 4, 3, newton, 1e-3));
+  lmp.commands(gran_test::pair_lines(style, kCoeff));
   if (style == "gran/jkr/bond")
-    lmp.cmds("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
+    lmp.commands("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
              "thermo_style custom step c_bonds[1] c_bonds[2]\n");
-  lmp.cmds("thermo 100\nrun 0\nfix stretch all deform 1 x erate 20 remap x\n");
+  lmp.commands("thermo 100\nrun 0\nfix stretch all deform 1 x erate 20 remap x\n");
 }
 
-PerAtom bond_counts(Lmp &lmp)
+PerAtom bond_counts(LammpsInstance &lmp)
 {
   return {{0, {lmp.equal("c_bonds[1]"), lmp.equal("c_bonds[2]"), 0.0}}};
 }
 
 std::map<std::string, PerAtom> record(bool newton)
 {
-  Lmp lmp;
+  LammpsInstance lmp;
   setup(lmp, newton);
   std::map<std::string, PerAtom> out;
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   out["f_setup"] = lmp.per_atom("f");
   out["t_setup"] = lmp.per_atom("torque");
   out["bonds_setup"] = bond_counts(lmp);
-  lmp.cmd("run " + std::to_string(kSteps));
+  lmp.command("run " + std::to_string(kSteps));
   out["f_run"] = lmp.per_atom("f");
   out["t_run"] = lmp.per_atom("torque");
   out["x_run"] = lmp.per_atom("x");
@@ -87,32 +87,32 @@ struct BondTracker {
   std::set<std::pair<int, int>> intact, broken;
   int recontacts = 0;
   // separation and contact distance of atoms with IDs a, b (minimum image)
-  static std::pair<double, double> distance(Lmp &lmp, int a, int b)
+  static std::pair<double, double> distance(LammpsInstance &lmp, int a, int b)
   {
-    LAMMPS_NS::Atom *atom = lmp.get()->atom;
+    LAMMPS_NS::Atom *atom = lmp.lmp()->atom;
     const int i = atom->map(a), j = atom->map(b);
     double d[3] = {atom->x[i][0] - atom->x[j][0], atom->x[i][1] - atom->x[j][1],
                    atom->x[i][2] - atom->x[j][2]};
-    lmp.get()->domain->minimum_image(d[0], d[1], d[2]);
+    lmp.lmp()->domain->minimum_image(d[0], d[1], d[2]);
     return {std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), atom->radius[i] + atom->radius[j]};
   }
-  static double pulloff(Lmp &lmp, int a, int b)
+  static double pulloff(LammpsInstance &lmp, int a, int b)
   {
-    LAMMPS_NS::Atom *atom = lmp.get()->atom;
+    LAMMPS_NS::Atom *atom = lmp.lmp()->atom;
     const double ri = atom->radius[atom->map(a)], rj = atom->radius[atom->map(b)];
     return jkr_test::pulloff_distance(jkr_test::effective_radius(ri, rj),
                                       jkr_test::effective_modulus(kE, kNu, kE, kNu), kGamma);
   }
-  void bond_touching(Lmp &lmp)
+  void bond_touching(LammpsInstance &lmp)
   {
-    const int n = static_cast<int>(lmp.get()->atom->natoms);
+    const int n = static_cast<int>(lmp.lmp()->atom->natoms);
     for (int a = 1; a <= n; a++)
       for (int b = a + 1; b <= n; b++) {
         const auto [r, contact] = distance(lmp, a, b);
         if (r < contact) intact.insert({a, b});
       }
   }
-  void step(Lmp &lmp)
+  void step(LammpsInstance &lmp)
   {
     for (auto it = intact.begin(); it != intact.end();) {
       const auto [r, contact] = distance(lmp, it->first, it->second);
@@ -133,30 +133,30 @@ struct BondTracker {
 
 std::map<std::string, PerAtom> generate()
 {
-  Lmp lmp;
+  LammpsInstance lmp;
   setup(lmp, true, "granular");
   std::map<std::string, PerAtom> out;
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   out["f_setup"] = lmp.per_atom("f");
   out["t_setup"] = lmp.per_atom("torque");
   BondTracker bonds;
   bonds.bond_touching(lmp);
   out["bonds_setup"] = bonds.counts();
   // count at every step, from the positions the step's forces were computed at
-  lmp.cmd("fix track all external pf/callback 1 1");
+  lmp.command("fix track all external pf/callback 1 1");
   auto *track = dynamic_cast<LAMMPS_NS::FixExternal *>(
-      lmp.get()->modify->fix[lmp.get()->modify->find_fix("track")]);
+      lmp.lmp()->modify->fix[lmp.lmp()->modify->find_fix("track")]);
   struct Context {
-    Lmp *lmp;
+    LammpsInstance *lmp;
     BondTracker *bonds;
   } context{&lmp, &bonds};
   track->set_callback(
       [](void *ptr, LAMMPS_NS::bigint, int, LAMMPS_NS::tagint *, double **, double **) {
         auto *c = static_cast<Context *>(ptr);
-        if (!c->lmp->get()->update->setupflag) c->bonds->step(*c->lmp);
+        if (!c->lmp->lmp()->update->setupflag) c->bonds->step(*c->lmp);
       },
       &context);
-  lmp.cmd("run " + std::to_string(kSteps));
+  lmp.command("run " + std::to_string(kSteps));
   EXPECT_EQ(bonds.recontacts, 0) << "a broken pair touched again: pair granular is no reference then";
 
   out["f_run"] = lmp.per_atom("f");
@@ -228,33 +228,33 @@ TEST(PairGranJkrBondReference, RestartContinuesExactly)
   double cut_uninterrupted = 0.0;
   PerAtom bonds_restart, bonds_end;
   {
-    Lmp lmp;
+    LammpsInstance lmp;
     setup(lmp, true);
-    lmp.cmd("run " + std::to_string(first));
-    lmp.cmd("write_restart " + file);
-    lmp.cmd("run 0");
+    lmp.command("run " + std::to_string(first));
+    lmp.command("write_restart " + file);
+    lmp.command("run 0");
     f_restart = lmp.per_atom("f");
     t_restart = lmp.per_atom("torque");
     bonds_restart = bond_counts(lmp);
-    cut_uninterrupted = lmp.get()->comm->get_comm_cutoff();
-    lmp.cmd("run " + std::to_string(second));
+    cut_uninterrupted = lmp.lmp()->comm->get_comm_cutoff();
+    lmp.command("run " + std::to_string(second));
     f_end = lmp.per_atom("f");
     x_end = lmp.per_atom("x");
     bonds_end = bond_counts(lmp);
   }
   ASSERT_GT(bonds_restart.at(0)[1], 0.0) << "some bonds should have broken before the restart";
   {
-    Lmp lmp;
-    lmp.cmds("read_restart " + file + "\n"
+    LammpsInstance lmp;
+    lmp.commands("read_restart " + file + "\n"
              "comm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
              "fix integrate all nve/sphere\nfix stretch all deform 1 x erate 20 remap x\n"
              "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
-    EXPECT_DOUBLE_EQ(lmp.get()->comm->get_comm_cutoff(), cut_uninterrupted);
-    EXPECT_GT(lmp.get()->atom->nghost, 0) << "no ghost atoms after read_restart";
+    EXPECT_DOUBLE_EQ(lmp.lmp()->comm->get_comm_cutoff(), cut_uninterrupted);
+    EXPECT_GT(lmp.lmp()->atom->nghost, 0) << "no ghost atoms after read_restart";
     EXPECT_LT(max_rel_diff(lmp.per_atom("f"), f_restart), 1e-13);
     EXPECT_LT(max_rel_diff(lmp.per_atom("torque"), t_restart), 1e-13);
     EXPECT_EQ(bond_counts(lmp).at(0), bonds_restart.at(0));
-    lmp.cmd("run " + std::to_string(second));
+    lmp.command("run " + std::to_string(second));
     EXPECT_LT(max_rel_diff(lmp.per_atom("f"), f_end), 1e-11);
     EXPECT_LT(max_rel_diff(lmp.per_atom("x"), x_end), 1e-14);
     EXPECT_EQ(bond_counts(lmp).at(0), bonds_end.at(0));

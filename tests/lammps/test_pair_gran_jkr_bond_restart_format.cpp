@@ -25,7 +25,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 using gran_test::max_rel_diff;
 using gran_test::PerAtom;
 
@@ -70,7 +70,7 @@ struct Forces {
   PerAtom f, t;
 };
 
-Forces forces(Lmp &lmp) { return {lmp.per_atom("f"), lmp.per_atom("torque")}; }
+Forces forces(LammpsInstance &lmp) { return {lmp.per_atom("f"), lmp.per_atom("torque")}; }
 
 std::string before_restart(const Combination &c)
 {
@@ -88,25 +88,25 @@ TEST_P(PairGranJkrBondRestartFormat, ForcesAfterReadRestartEqualTheUninterrupted
   const Combination &c = GetParam();
   const std::string dir = cfddem_test::make_temp_dir("restart_format");
   const std::string file = dir + "/pair.restart";
-  Lmp lmp;
-  lmp.cmds(before_restart(c));
+  LammpsInstance lmp;
+  lmp.commands(before_restart(c));
   const double intact = lmp.equal("c_bonds[1]"), broken = lmp.equal("c_bonds[2]");
   EXPECT_GT(intact, 0.0);
   if (c.bonds_break) EXPECT_GT(broken, 0.0) << "the kick should break bonds before the restart";
-  lmp.cmd("write_restart " + file);
-  lmp.cmd("run 0 post no");
+  lmp.command("write_restart " + file);
+  lmp.command("run 0 post no");
   const Forces clean = forces(lmp);
-  lmp.cmd("run " + std::to_string(kContinue) + " post no");
+  lmp.command("run " + std::to_string(kContinue) + " post no");
   const Forces clean_end = forces(lmp);
 
-  lmp.cmds("clear\ncfddem register\nread_restart " + file +
+  lmp.commands("clear\ncfddem register\nread_restart " + file +
            "\ncomm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
            "fix integrate all nve/sphere\ncompute bonds all gran/bonds\n"
            "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
   EXPECT_EQ(lmp.equal("c_bonds[1]"), intact);
   EXPECT_EQ(lmp.equal("c_bonds[2]"), broken);
   const Forces restarted = forces(lmp);
-  lmp.cmd("run " + std::to_string(kContinue) + " post no");
+  lmp.command("run " + std::to_string(kContinue) + " post no");
   const Forces restarted_end = forces(lmp);
 
   const double df = max_rel_diff(restarted.f, clean.f), dt = max_rel_diff(restarted.t, clean.t);
@@ -171,8 +171,8 @@ class PairGranJkrBondRestartFormatErrors : public ::testing::Test {
   static void SetUpTestSuite()
   {
     dir = new std::string(cfddem_test::make_temp_dir("restart_format_errors"));
-    Lmp lmp;
-    lmp.cmds(gran_test::packing_setup(3, 3, 1, true, 1e-3, "p p p", 2) +
+    LammpsInstance lmp;
+    lmp.commands(gran_test::packing_setup(3, 3, 1, true, 1e-3, "p p p", 2) +
              "pair_style gran/jkr/bond\n"
              "pair_coeff 1 1 jkr 1e6 1e7 0.3 1.0 tangential mindlin NULL 1.0 0.5\n"
              "pair_coeff 2 2 hertz/material 2e6 1e7 0.3 tangential mindlin 4e6 1.0 0.5\n"
@@ -193,12 +193,11 @@ class PairGranJkrBondRestartFormatErrors : public ::testing::Test {
     patch(b);
     const std::string path = *dir + "/patched.restart";
     write_bytes(path, b);
-    const gran_test::Proc p = gran_test::run_lmp(
-        "cfddem register\nread_restart " + path + "\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
-        "run 0 post no\nprint \"READ OK\"\n");
-    if (expect_error) EXPECT_NE(p.exit_code, 0) << p.output;
-    else EXPECT_EQ(p.exit_code, 0) << p.output;
-    return p.output;
+    const auto p = cfddem_test::run_lmp("cfddem register\nread_restart " + path + "\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
+        "run 0 post no\nprint \"READ OK\"\n", {}, 1, 120, cfddem_test::Workdir::remove);
+    if (expect_error) EXPECT_NE(p.exit_code, 0) << p.output();
+    else EXPECT_EQ(p.exit_code, 0) << p.output();
+    return p.output();
   }
 
   static std::string *dir;

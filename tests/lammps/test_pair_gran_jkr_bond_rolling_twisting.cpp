@@ -25,7 +25,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 
 constexpr double kR = 1e-3, kE = 1e6, kNu = 0.3, kGamma = 1.0, kMu = 0.5;
 constexpr double kRollK = 1e3, kRollGamma = 2e-3, kRollMu = 0.1;    // N/m, N s/m, -
@@ -61,7 +61,7 @@ ClosedForm closed_form(bool bonded, double delta = kDelta)
 }
 
 struct SpinPair {
-  Lmp lmp;
+  LammpsInstance lmp;
   // bond: bonded pair of gran/jkr/bond (pair granular jkr is always cohesive)
   SpinPair(const std::string &style, bool bond)
   {
@@ -73,22 +73,22 @@ struct SpinPair {
       << " 0 0 units box\nset group all diameter " << 2 * kR << "\nset group all density 2650\n"
       << "pair_style " << style << "\npair_coeff * * " << coeff() << "\n"
       << "neighbor 2e-4 bin\nneigh_modify every 1 delay 0 check no\ntimestep " << kDt << "\n";
-    lmp.cmds(s.str());
-    if (bond && style == "gran/jkr/bond") lmp.cmd("pair_modify bond/form yes");
-    lmp.cmd("run 0 post no");
+    lmp.commands(s.str());
+    if (bond && style == "gran/jkr/bond") lmp.command("pair_modify bond/form yes");
+    lmp.command("run 0 post no");
   }
   void spin(const std::array<double, 3> &w1, const std::array<double, 3> &w2)
   {
     std::ostringstream s;
     s << std::setprecision(17) << "set atom 1 omega " << w1[0] << ' ' << w1[1] << ' ' << w1[2]
       << "\nset atom 2 omega " << w2[0] << ' ' << w2[1] << ' ' << w2[2] << "\n";
-    lmp.cmds(s.str());
+    lmp.commands(s.str());
   }
   // Torque on atom 1 after `steps` more steps; checks the torque on 2 is its opposite and
   // no force other than the normal one acts.
   std::array<double, 3> run(int steps)
   {
-    lmp.cmd("run " + std::to_string(steps) + " post no");
+    lmp.command("run " + std::to_string(steps) + " post no");
     const auto t = lmp.per_atom("torque");
     const auto f = lmp.per_atom("f");
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(t.at(2)[k], -t.at(1)[k], 1e-12 * norm(t.at(1)) + 1e-30);
@@ -100,7 +100,7 @@ struct SpinPair {
   {
     std::ostringstream s;
     s << std::setprecision(17) << "set atom 2 x " << 2 * kR - delta;
-    lmp.cmd(s.str());
+    lmp.command(s.str());
   }
   static double norm(const std::array<double, 3> &v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 };

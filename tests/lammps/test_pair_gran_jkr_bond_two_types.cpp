@@ -28,7 +28,7 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 using gran_test::max_rel_diff;
 
 struct Material {
@@ -76,7 +76,7 @@ constexpr double kR1 = 1.0e-3, kR2 = 1.5e-3;
 const double kReff = jkr_test::effective_radius(kR1, kR2);
 
 struct Pair12 {
-  Lmp lmp;
+  LammpsInstance lmp;
   explicit Pair12(const std::string &style_lines, double delta0)
   {
     std::ostringstream s;
@@ -87,15 +87,15 @@ struct Pair12 {
       << " 0 0 units box\nset atom 1 diameter " << 2 * kR1 << "\nset atom 2 diameter " << 2 * kR2
       << "\nset group all density 2650\n" << style_lines
       << "neighbor 2e-4 bin\ntimestep 1e-7\n";
-    lmp.cmds(s.str());
+    lmp.commands(s.str());
   }
   // Normal force on atom 1 along -x at overlap delta, repulsive positive (N).
   double force_at(double delta)
   {
     std::ostringstream s;
     s << std::setprecision(17) << "set atom 2 x " << kR1 + kR2 - delta;
-    lmp.cmd(s.str());
-    lmp.cmd("run 0");
+    lmp.command(s.str());
+    lmp.command("run 0");
     return -lmp.per_atom("f").at(1)[0];
   }
 };
@@ -105,8 +105,8 @@ TEST(PairGranJkrBondTwoTypes, MixedPairIsJkrWithMixedModulusSurfaceEnergyAndRadi
   const double po = jkr_test::pulloff_distance(kReff, kEmix, kGammaMix);
   Pair12 sys(per_type_lines("gran/jkr/bond", false) + "compute bonds all gran/bonds\n"
              "thermo_style custom step c_bonds[1] c_bonds[2]\n", 0.5 * po);
-  sys.lmp.cmd("pair_modify bond/form yes");
-  sys.lmp.cmd("run 0");
+  sys.lmp.command("pair_modify bond/form yes");
+  sys.lmp.command("run 0");
   ASSERT_EQ(sys.lmp.equal("c_bonds[1]"), 1.0);
   for (double ratio : {8.0, 2.0, 0.5, 0.0, -0.5, -0.9, -0.999}) {
     const double delta = ratio * po;
@@ -141,11 +141,11 @@ TEST(PairGranJkrBondTwoTypes, PairGranularGivenTheMixedLineIsTheMixedJkrContact)
 
 gran_test::PerAtom forces_after(const std::string &style_lines, int steps)
 {
-  Lmp lmp;
-  lmp.cmds(gran_test::packing_setup(5, 5, 4, true, 1e-3, "p p p", 2));
-  lmp.cmds(style_lines);
-  lmp.cmd("pair_modify bond/form yes");
-  lmp.cmd("run " + std::to_string(steps));
+  LammpsInstance lmp;
+  lmp.commands(gran_test::packing_setup(5, 5, 4, true, 1e-3, "p p p", 2));
+  lmp.commands(style_lines);
+  lmp.command("pair_modify bond/form yes");
+  lmp.command("run " + std::to_string(steps));
   return lmp.per_atom("f");
 }
 

@@ -168,14 +168,14 @@ PerAtom unwrapped(LAMMPS_NS::LAMMPS *lmp)
   return out;
 }
 
-double value_of(gran_test::Lmp &lmp, const std::string &expression)
+double value_of(cfddem_test::LammpsInstance &lmp, const std::string &expression)
 {
   return lmp.equal(expression);
 }
 
-Snapshot take(gran_test::Lmp &lmp, const Case &c, bool reference = false)
+Snapshot take(cfddem_test::LammpsInstance &lmp, const Case &c, bool reference = false)
 {
-  Snapshot s{unwrapped(lmp.get()), lmp.per_atom("v"), lmp.per_atom("f"), lmp.per_atom("omega"),
+  Snapshot s{unwrapped(lmp.lmp()), lmp.per_atom("v"), lmp.per_atom("f"), lmp.per_atom("omega"),
              lmp.per_atom("torque"), {}};
   if (!reference)
     for (const auto &v : c.values) s.values.push_back(value_of(lmp, v));
@@ -186,13 +186,13 @@ Snapshot take(gran_test::Lmp &lmp, const Case &c, bool reference = false)
 std::vector<Snapshot> trajectory(const Case &c, const Variant &var, const std::vector<int> &segments,
                                  const std::string &before_runs = "")
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(setup_script(c, var) + before_runs);
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(setup_script(c, var) + before_runs);
   std::vector<Snapshot> out;
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   out.push_back(take(lmp, c, var.reference));
   for (int n : segments) {
-    lmp.cmd("run " + std::to_string(n));
+    lmp.command("run " + std::to_string(n));
     out.push_back(take(lmp, c, var.reference));
   }
   return out;
@@ -272,7 +272,7 @@ void expect_sane(const Case &c, const Snapshot &s, const std::string &when)
 }
 
 // The expectations of a stage, evaluated in a fresh run of the case.
-void expect_expectations(const Case &c, const std::string &when, gran_test::Lmp &lmp)
+void expect_expectations(const Case &c, const std::string &when, cfddem_test::LammpsInstance &lmp)
 {
   for (const auto &e : c.expectations)
     if (e.when == when) {
@@ -285,9 +285,9 @@ void expect_expectations(const Case &c, const std::string &when, gran_test::Lmp 
 // Forces after setup: finite, not all zero, summing to zero (third_law), expectations.
 void check_setup(const Case &c)
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(setup_script(c, {}));
-  lmp.cmd("run 0");
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(setup_script(c, {}));
+  lmp.command("run 0");
   expect_sane(c, take(lmp, c), "setup");
   expect_expectations(c, "setup", lmp);
 }
@@ -298,20 +298,20 @@ void check_setup(const Case &c)
 // (damping) at full-step velocities where the step had half-step ones.
 void check_run(const Case &c)
 {
-  gran_test::Lmp lmp;
-  lmp.cmds(setup_script(c, {}));
-  lmp.cmd("run 0");
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(setup_script(c, {}));
+  lmp.command("run 0");
   const Snapshot setup = take(lmp, c);
-  lmp.cmd("run " + std::to_string(c.steps));
+  lmp.command("run " + std::to_string(c.steps));
   const Snapshot end = take(lmp, c);
   expect_sane(c, end, "end");
   expect_expectations(c, "end", lmp);
   const double change = gran_test::max_rel_diff(end.f, setup.f);
   EXPECT_GT(change, c.min_change) << "the forces hardly changed during the run: the run tests "
                                      "little (raise steps or the speeds, or lower min_change)";
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   const Snapshot once = take(lmp, c);
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   expect_same(take(lmp, c), once, once, c.tolerance, "second setup after the run");
 }
 
@@ -336,24 +336,24 @@ void check_restart(const Case &c, const Variant &var)
   const std::string file = dir + "/case.restart";
   const auto clean = trajectory(c, var, {first_half(c), 0, second_half(c)});
   {
-    gran_test::Lmp lmp;
-    lmp.cmds(setup_script(c, var));
-    lmp.cmd("run 0");
-    lmp.cmd("run " + std::to_string(first_half(c)));
-    lmp.cmd("write_restart " + file);
-    lmp.cmd("run 0");
+    cfddem_test::LammpsInstance lmp;
+    lmp.commands(setup_script(c, var));
+    lmp.command("run 0");
+    lmp.command("run " + std::to_string(first_half(c)));
+    lmp.command("write_restart " + file);
+    lmp.command("run 0");
     expect_same(take(lmp, c), clean[2], clean[0], c.tolerance, "run that wrote the restart");
-    lmp.cmd("run " + std::to_string(second_half(c)));
+    lmp.command("run " + std::to_string(second_half(c)));
     expect_same(take(lmp, c), clean[3], clean[0], c.tolerance, "run that wrote the restart, end");
   }
-  gran_test::Lmp lmp;
+  cfddem_test::LammpsInstance lmp;
   std::string pre = c.pre_commands;
   if (!c.packing.empty()) pre = packing_commands(c, var) + pre;
-  lmp.cmds(variables(c, var) + "read_restart " + file + "\n" + select(pre, kAfterRestart) +
+  lmp.commands(variables(c, var) + "read_restart " + file + "\n" + select(pre, kAfterRestart) +
            (var.reference ? c.reference_commands : c.commands) + thermo(c, var));
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   expect_same(take(lmp, c), clean[2], clean[0], c.tolerance, "right after read_restart");
-  lmp.cmd("run " + std::to_string(second_half(c)));
+  lmp.command("run " + std::to_string(second_half(c)));
   expect_same(take(lmp, c), clean[3], clean[0], c.tolerance, "restarted, end");
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
@@ -366,24 +366,24 @@ void check_data(const Case &c)
   const std::string file = dir + "/case.data";
   std::vector<Snapshot> original;
   {
-    gran_test::Lmp lmp;
-    lmp.cmds(before_start(c, {}));
-    lmp.cmd("write_data " + file);
-    lmp.cmds(start(c, {}));
-    lmp.cmd("run 0");
+    cfddem_test::LammpsInstance lmp;
+    lmp.commands(before_start(c, {}));
+    lmp.command("write_data " + file);
+    lmp.commands(start(c, {}));
+    lmp.command("run 0");
     original.push_back(take(lmp, c));
-    lmp.cmd("run " + std::to_string(c.steps));
+    lmp.command("run " + std::to_string(c.steps));
     original.push_back(take(lmp, c));
   }
   std::string pre = c.pre_commands;
   if (!c.packing.empty()) pre = packing_commands(c, {}) + pre;
-  gran_test::Lmp lmp;
-  lmp.cmds(variables(c, {}) + select(pre, kBeforeData) + "read_data " + file + "\n" +
+  cfddem_test::LammpsInstance lmp;
+  lmp.commands(variables(c, {}) + select(pre, kBeforeData) + "read_data " + file + "\n" +
            select(pre, kAfterData) + c.pair_commands + c.commands + thermo(c, {}) +
            c.start_commands);
-  lmp.cmd("run 0");
+  lmp.command("run 0");
   expect_same(take(lmp, c), original[0], original[0], c.tolerance, "after read_data, setup");
-  lmp.cmd("run " + std::to_string(c.steps));
+  lmp.command("run " + std::to_string(c.steps));
   expect_same(take(lmp, c), original[1], original[0], c.tolerance, "after read_data, end");
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }

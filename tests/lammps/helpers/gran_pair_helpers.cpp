@@ -1,10 +1,7 @@
 #include "gran_pair_helpers.h"
 
-#include "atom.h"
-#include "lammps.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -12,22 +9,6 @@
 #include <vector>
 
 namespace gran_test {
-
-PerAtom Lmp::per_atom(const std::string &name)
-{
-  LAMMPS_NS::Atom *atom = lmp()->atom;
-  double **data = name == "x" ? atom->x
-      : name == "v"           ? atom->v
-      : name == "f"           ? atom->f
-      : name == "omega"       ? atom->omega
-      : name == "torque"      ? atom->torque
-                              : nullptr;
-  if (!data) throw std::runtime_error("unknown per-atom field " + name);
-  PerAtom out;
-  for (int i = 0; i < atom->nlocal; i++)
-    out[atom->tag[i]] = {data[i][0], data[i][1], data[i][2]};
-  return out;
-}
 
 double max_rel_diff(const PerAtom &a, const PerAtom &b)
 {
@@ -87,13 +68,6 @@ std::string packing_setup(int nx, int ny, int nz, bool newton, double speed,
 std::string pair_lines(const std::string &style, const std::string &coeff_words)
 {
   return "pair_style " + style + "\npair_coeff * * " + coeff_words + "\n";
-}
-
-Proc run_lmp(const std::string &input_text, int nprocs)
-{
-  const cfddem_test::RunResult r = cfddem_test::run_lmp(input_text, {}, nprocs, 120);
-  std::filesystem::remove_all(r.workdir);
-  return {r.exit_code, r.output()};
 }
 
 std::map<std::string, PerAtom> read_dump(const std::string &path)

@@ -1,6 +1,6 @@
-// Helpers of the pair gran/jkr/bond and compute gran/bonds tests, on top of lammps_runner.h:
-// per-atom vectors keyed by atom ID, a small packing, and a plain-text reference-file format
-// ("name id x y z" lines).
+// Helpers of the pair gran/jkr/bond and compute gran/bonds tests, on top of lammps_runner.h
+// (which runs LAMMPS, in-process or as a subprocess): comparing per-atom vectors keyed by atom
+// ID, a small packing, dumps, and a plain-text reference-file format ("name id x y z" lines).
 #ifndef CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
 #define CFDDEM_TESTS_GRAN_PAIR_HELPERS_H
 
@@ -12,17 +12,7 @@
 
 namespace gran_test {
 
-using PerAtom = std::map<int, std::array<double, 3>>;    // atom ID -> 3-vector
-
-// The shared in-process instance, with the short names these tests use.
-class Lmp : public cfddem_test::LammpsInstance {
- public:
-  LAMMPS_NS::LAMMPS *get() { return lmp(); }
-  void cmd(const std::string &line) { command(line); }
-  void cmds(const std::string &text) { commands(text); }
-  // "x", "v", "f", "omega" or "torque" of the owned atoms (single-rank runs).
-  PerAtom per_atom(const std::string &name);
-};
+using cfddem_test::PerAtom;
 
 // max |a - b| over atoms and components divided by max |b| (0 if both vanish).
 double max_rel_diff(const PerAtom &a, const PerAtom &b);
@@ -40,13 +30,6 @@ std::string packing_setup(int nx, int ny, int nz, bool newton, double speed = 1e
 
 // Pair style lines with the pair_coeff words of the tests.
 std::string pair_lines(const std::string &style, const std::string &coeff_words);
-
-struct Proc {
-  int exit_code = -1;
-  std::string output;    // stdout and stderr
-};
-// cfddem_test::run_lmp with a 120 s limit, output as one string.
-Proc run_lmp(const std::string &input_text, int nprocs = 1);
 
 // A text dump of write_dump custom (columns "id" then any others) as blocks of three columns
 // keyed by the first column's name ("fx", "tqx", ...). Throws when it cannot be read.

@@ -116,11 +116,16 @@ RunResult run_command(const std::string &command, const std::string &workdir, in
 }
 
 RunResult run_lmp(const std::string &input_text, const std::vector<std::string> &extra_args,
-                  int nprocs, int timeout_s)
+                  int nprocs, int timeout_s, Workdir workdir)
 {
   const std::string dir = make_temp_dir("cfddem_lmp_");
   std::ofstream(fs::path(dir) / "in.test") << input_text;
-  return run_command(lmp_command("in.test", extra_args, nprocs), dir, timeout_s);
+  RunResult result = run_command(lmp_command("in.test", extra_args, nprocs), dir, timeout_s);
+  if (workdir == Workdir::remove) {
+    fs::remove_all(dir);
+    result.workdir.clear();
+  }
+  return result;
 }
 
 RunResult run_lmp_file(const std::string &input_path, const std::vector<std::string> &extra_args,
@@ -175,6 +180,21 @@ void LammpsInstance::commands(const std::string &text)
 double LammpsInstance::equal(const std::string &expression)
 {
   return lmp_->input->variable->compute_equal(expression);
+}
+
+PerAtom LammpsInstance::per_atom(const std::string &name)
+{
+  LAMMPS_NS::Atom *atom = lmp_->atom;
+  double **data = name == "x" ? atom->x
+      : name == "v"           ? atom->v
+      : name == "f"           ? atom->f
+      : name == "omega"       ? atom->omega
+      : name == "torque"      ? atom->torque
+                              : nullptr;
+  if (!data) throw std::runtime_error("unknown per-atom field " + name);
+  PerAtom out;
+  for (int i = 0; i < atom->nlocal; i++) out[atom->tag[i]] = {data[i][0], data[i][1], data[i][2]};
+  return out;
 }
 
 int LammpsInstance::local_index(int tag)
