@@ -147,6 +147,8 @@ Case parse_text(const std::string &text, const std::string &name, const std::str
        [&](const std::string &v) { c.reference_tolerance = number(v, "reference_tolerance"); }},
       {"min_change", [&](const std::string &v) { c.min_change = number(v, "min_change"); }},
       {"third_law", [&](const std::string &v) { c.third_law = yes_no(trim(v), "third_law"); }},
+      {"repeatable_setup",
+       [&](const std::string &v) { c.repeatable_setup = yes_no(trim(v), "repeatable_setup"); }},
       {"checks", [&](const std::string &v) { c.checks = words_of(v); }},
   };
   std::vector<std::string> key_names;

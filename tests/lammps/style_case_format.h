@@ -38,6 +38,7 @@ struct Case {
   double reference_tolerance = 1e-10;
   double min_change = 1e-4;
   bool third_law = true;
+  bool repeatable_setup = true;    // a second `run 0` gives the forces of the first
   std::vector<std::string> checks;
 };
 

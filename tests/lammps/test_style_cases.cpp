@@ -38,6 +38,7 @@ struct Snapshot {
   PerAtom x;    // unwrapped positions
   PerAtom v, f, omega, torque;
   std::vector<double> values;    // the case's values, in order
+  std::vector<std::string> names;    // their expressions
 };
 
 std::string num(double v)
@@ -178,7 +179,7 @@ Snapshot take(cfddem_test::LammpsInstance &lmp, const Case &c, bool reference = 
   Snapshot s{unwrapped(lmp.lmp()), lmp.per_atom("v"), lmp.per_atom("f"), lmp.per_atom("omega"),
              lmp.per_atom("torque"), {}};
   if (!reference)
-    for (const auto &v : c.values) s.values.push_back(value_of(lmp, v));
+    for (const auto &v : c.values) s.values.push_back(value_of(lmp, v)), s.names.push_back(v);
   return s;
 }
 
@@ -247,7 +248,7 @@ void expect_same(const Snapshot &now, const Snapshot &expected, const Snapshot &
   ASSERT_EQ(now.values.size(), expected.values.size()) << what;
   for (size_t k = 0; k < now.values.size(); k++)
     EXPECT_NEAR(now.values[k], expected.values[k], tol * std::fabs(expected.values[k]))
-        << what << ": value " << k + 1;
+        << what << ": " << (k < expected.names.size() ? expected.names[k] : "value");
 }
 
 // ---- the checks -----------------------------------------------------------------------------
@@ -309,6 +310,7 @@ void check_run(const Case &c)
   const double change = gran_test::max_rel_diff(end.f, setup.f);
   EXPECT_GT(change, c.min_change) << "the forces hardly changed during the run: the run tests "
                                      "little (raise steps or the speeds, or lower min_change)";
+  if (!c.repeatable_setup) return;
   lmp.command("run 0");
   const Snapshot once = take(lmp, c);
   lmp.command("run 0");
@@ -416,7 +418,7 @@ std::vector<Snapshot> subprocess_run(const Case &c, const Variant &var, int npro
   for (int k = 0; k < 2; k++) {
     auto blocks = gran_test::read_dump((fs::path(r.workdir) / files[k]).string());
     Snapshot snap{blocks["xu"], blocks["vx"], blocks["fx"], blocks["omegax"], blocks["tqx"],
-                  values.size() == 2 ? values[k] : std::vector<double>{}};
+                  values.size() == 2 ? values[k] : std::vector<double>{}, c.values};
     out.push_back(snap);
   }
   fs::remove_all(r.workdir);
@@ -447,7 +449,7 @@ void check_reference(const Case &c)
   const auto theirs = trajectory(c, ref, {c.steps});
   // the values are those of our style (bond counts, fix outputs): not compared here
   Snapshot a = ours[0], b = ours[1];
-  a.values.clear(), b.values.clear();
+  a.values.clear(), b.values.clear(), a.names.clear(), b.names.clear();
   expect_same(a, theirs[0], theirs[0], c.reference_tolerance, "against the reference style, setup");
   expect_same(b, theirs[1], theirs[0], c.reference_tolerance, "against the reference style, end");
 }
