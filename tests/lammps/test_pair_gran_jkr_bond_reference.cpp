@@ -1,8 +1,9 @@
 // LAMMPS-style reference test of pair gran/jkr/bond: a bonded periodic packing with rolling
 // and twisting resistance, stretched until bonds break; forces and torques after setup and
 // after N steps, positions and bond counts against the stored reference
-// (tests/lammps/reference/pair_gran_jkr_bond.ref), identical with newton on and off, and
-// continued exactly across write_restart/read_restart.
+// (tests/lammps/reference/pair_gran_jkr_bond.ref), and continued exactly across
+// write_restart/read_restart with the ghost cutoff of the uninterrupted run. (Newton on and
+// off for a stretched packing with rolling and twisting: the style case jkr_bonds_breaking.)
 //
 // Provenance of the reference: it is not written by pair gran/jkr/bond. CFDDEM_REGENERATE=1
 // runs the generator below: the same packing and stretch with LAMMPS `pair granular` and the
@@ -210,11 +211,6 @@ TEST(PairGranJkrBondReference, StoredReferenceIsWhatPairGranularGives)
 {
   if (std::getenv("CFDDEM_REGENERATE")) GTEST_SKIP();
   expect_blocks_equal(generate(), gran_test::read_reference(kReference), 1e-12);
-}
-
-TEST(PairGranJkrBondReference, NewtonOnAndOffAgree)
-{
-  expect_blocks_equal(record(false), record(true), 1e-9);
 }
 
 TEST(PairGranJkrBondReference, RestartContinuesExactly)
