@@ -135,8 +135,9 @@ std::string before_start(const Case &c, const Variant &var)
   if (!c.packing.empty()) s += packing_commands(c, var);
   s += c.pre_commands;
   if (var.periodic_drift && !c.packing.empty()) {
-    // the outermost atoms 30 um inside the high faces, drifting across them at 0.5 m/s
-    // (50 um per 100 steps of 1 us); relative motion unchanged
+    // the outermost atoms 30 um inside the high faces (half the packing's 1.98 mm spacing
+    // from them), drifting across them at 0.5 m/s (50 um per 100 steps of 1 us) before a
+    // neighbor list rebuild wraps them; relative motion unchanged
     const double shift = 0.5 * 1.98e-3 - 3e-5;
     s += "displace_atoms all move " + num(shift) + " " + num(shift) + " " + num(shift) +
         " units box\nvelocity all set 0.5 0.35 0.2 sum yes units box\n";
@@ -169,26 +170,20 @@ PerAtom unwrapped(LAMMPS_NS::LAMMPS *lmp)
   return out;
 }
 
-double value_of(cfddem_test::LammpsInstance &lmp, const std::string &expression)
-{
-  return lmp.equal(expression);
-}
-
 Snapshot take(cfddem_test::LammpsInstance &lmp, const Case &c, bool reference = false)
 {
   Snapshot s{unwrapped(lmp.lmp()), lmp.per_atom("v"), lmp.per_atom("f"), lmp.per_atom("omega"),
              lmp.per_atom("torque"), {}};
   if (!reference)
-    for (const auto &v : c.values) s.values.push_back(value_of(lmp, v)), s.names.push_back(v);
+    for (const auto &v : c.values) s.values.push_back(lmp.equal(v)), s.names.push_back(v);
   return s;
 }
 
 // The case run in one instance: `run 0`, then one run per segment; the snapshot after each.
-std::vector<Snapshot> trajectory(const Case &c, const Variant &var, const std::vector<int> &segments,
-                                 const std::string &before_runs = "")
+std::vector<Snapshot> trajectory(const Case &c, const Variant &var, const std::vector<int> &segments)
 {
   cfddem_test::LammpsInstance lmp;
-  lmp.commands(setup_script(c, var) + before_runs);
+  lmp.commands(setup_script(c, var));
   std::vector<Snapshot> out;
   lmp.command("run 0");
   out.push_back(take(lmp, c, var.reference));
