@@ -81,8 +81,8 @@ double wall_force(const Damping &d)
 {
   LammpsInstance lmp;
   lmp.commands(sphere("0 0.01 -0.005 0.005 -0.005 0.005") +
-           "fix w all wall/servo xlo 1000 particle " + num(kE) + " " + num(kNu) + " wall " +
-           num(kE) + " " + num(kNu) + " " + d.wall_words + " hold yes\nrun 0 post no\n");
+               "fix w all wall/servo xlo 1000 particle " + num(kE) + " " + num(kNu) + " wall " +
+               num(kE) + " " + num(kNu) + " " + d.wall_words + " hold yes\nrun 0 post no\n");
   return lmp.per_atom("f").at(1)[0];
 }
 
@@ -90,11 +90,11 @@ double pair_force(const Damping &d)
 {
   LammpsInstance lmp;
   lmp.commands(sphere("-1.1 0.01 -1.1 1.1 -1.1 1.1") + "create_atoms 1 single " + num(-kBig) +
-           " 0 0 units box\nset atom 2 diameter " + num(2 * kBig) + "\nset atom 2 density " +
-           num(kDensity) + "\ngroup big id 2\nvelocity big set 0 0 0 units box\nfix hold big freeze\n"
-           "pair_style gran/jkr/bond\npair_coeff * * hertz/material " + num(kE) + " " +
-           d.pair_words + " tangential mindlin NULL 0 0\nneighbor 1e-4 bin\n"
-           "run 0 post no\n");
+               " 0 0 units box\nset atom 2 diameter " + num(2 * kBig) + "\nset atom 2 density " +
+               num(kDensity) + "\ngroup big id 2\nvelocity big set 0 0 0 units box\nfix hold big freeze\n"
+               "pair_style gran/jkr/bond\npair_coeff * * hertz/material " + num(kE) + " " +
+               d.pair_words + " tangential mindlin NULL 0 0\nneighbor 1e-4 bin\n"
+               "run 0 post no\n");
   return lmp.per_atom("f").at(1)[0];
 }
 

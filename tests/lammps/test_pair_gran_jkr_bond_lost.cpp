@@ -101,7 +101,7 @@ TEST(PairGranJkrBondLost, AcrossRestart)
   {
     cfddem_test::LammpsInstance lmp;
     lmp.commands("read_restart " + dir + "/jumped.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
-             "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
+                 "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
     Counts c = counts(lmp);
     EXPECT_EQ(c.intact, 0.0);
     EXPECT_EQ(c.broken, 1.0) << "the bond lost before write_restart was not counted after read_restart";
@@ -110,9 +110,9 @@ TEST(PairGranJkrBondLost, AcrossRestart)
   {
     cfddem_test::LammpsInstance lmp;
     lmp.commands("read_restart " + dir + "/broken.restart\ncomm_modify vel yes\nneighbor 2e-4 bin\n"
-             "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n"
-             "set atom 2 x 0.00149\n"
-             "pair_modify bond/form yes\nrun 0\n");
+                 "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n"
+                 "set atom 2 x 0.00149\n"
+                 "pair_modify bond/form yes\nrun 0\n");
     Counts c = counts(lmp);
     EXPECT_EQ(c.intact, 0.0) << "the broken pair bonded again after read_restart";
     EXPECT_EQ(c.broken, 1.0);

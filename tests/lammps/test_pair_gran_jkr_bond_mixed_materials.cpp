@@ -201,7 +201,7 @@ std::pair<Snapshot, Snapshot> ours(const Case &c, double *intact, double *broken
   if (c.explicit_12) lines += "pair_coeff 1 2 " + words("jkr", c.m12, c.damping) + "\n";
   lmp.commands(lines);
   lmp.commands("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
-           "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
+               "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
   EXPECT_EQ(lmp.equal("c_bonds[1]"), 5.0) << "the cluster's five contacts bond";
   // the late atoms into contact (their bonded neighbours do not move)
   const auto list = atoms();
@@ -226,16 +226,16 @@ std::pair<Snapshot, Snapshot> reference(const Case &c, bool lammps_kt_rule = fal
   const Material &m12 = c.explicit_12 ? c.m12 : x.m;
   const double kt12 = c.explicit_12 ? -1.0 : x.kt;
   lmp.commands("pair_style granular\n"
-           "pair_coeff * * " + words("hertz/material", c.m1, c.damping) + "\n"
-           "pair_coeff 1 1 " + words("jkr", c.m1, c.damping) + "\n"
-           "pair_coeff 2 2 " + words("jkr", c.m2, c.damping) + "\n"
-           "pair_coeff 1 2 " + words("jkr", m12, c.damping, kt12) + "\n"
-           // late atom 7 (type 3, material 2) on atom 3 (type 1), 8 (type 3) on 5 (type 2),
-           // 9 (type 4, material 1) on 6 (type 1)
-           "pair_coeff 1 3 " + words("hertz/material", m12, c.damping, kt12) + "\n"
-           "pair_coeff 2 3 " + words("hertz/material", c.m2, c.damping) + "\n"
-           "pair_coeff 1 4 " + words("hertz/material", c.m1, c.damping) + "\n"
-           "run 0 post no\n");
+               "pair_coeff * * " + words("hertz/material", c.m1, c.damping) + "\n"
+               "pair_coeff 1 1 " + words("jkr", c.m1, c.damping) + "\n"
+               "pair_coeff 2 2 " + words("jkr", c.m2, c.damping) + "\n"
+               "pair_coeff 1 2 " + words("jkr", m12, c.damping, kt12) + "\n"
+               // late atom 7 (type 3, material 2) on atom 3 (type 1), 8 (type 3) on 5 (type 2),
+               // 9 (type 4, material 1) on 6 (type 1)
+               "pair_coeff 1 3 " + words("hertz/material", m12, c.damping, kt12) + "\n"
+               "pair_coeff 2 3 " + words("hertz/material", c.m2, c.damping) + "\n"
+               "pair_coeff 1 4 " + words("hertz/material", c.m1, c.damping) + "\n"
+               "run 0 post no\n");
   const Snapshot start = snap(lmp);
   lmp.command("run " + std::to_string(kSteps) + " post no");
   return {start, snap(lmp)};

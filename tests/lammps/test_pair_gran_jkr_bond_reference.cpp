@@ -57,7 +57,7 @@ void setup(LammpsInstance &lmp, bool newton, const std::string &style = "gran/jk
   lmp.commands(gran_test::pair_lines(style, kCoeff));
   if (style == "gran/jkr/bond")
     lmp.commands("pair_modify bond/form yes\ncompute bonds all gran/bonds\n"
-             "thermo_style custom step c_bonds[1] c_bonds[2]\n");
+                 "thermo_style custom step c_bonds[1] c_bonds[2]\n");
   lmp.commands("thermo 100\nrun 0\nfix stretch all deform 1 x erate 20 remap x\n");
 }
 
@@ -242,9 +242,9 @@ TEST(PairGranJkrBondReference, RestartContinuesExactly)
   {
     LammpsInstance lmp;
     lmp.commands("read_restart " + file + "\n"
-             "comm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
-             "fix integrate all nve/sphere\nfix stretch all deform 1 x erate 20 remap x\n"
-             "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
+                 "comm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
+                 "fix integrate all nve/sphere\nfix stretch all deform 1 x erate 20 remap x\n"
+                 "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\nrun 0\n");
     EXPECT_DOUBLE_EQ(lmp.lmp()->comm->get_comm_cutoff(), cut_uninterrupted);
     EXPECT_GT(lmp.lmp()->atom->nghost, 0) << "no ghost atoms after read_restart";
     EXPECT_LT(max_rel_diff(lmp.per_atom("f"), f_restart), 1e-13);

@@ -100,9 +100,9 @@ TEST_P(PairGranJkrBondRestartFormat, ForcesAfterReadRestartEqualTheUninterrupted
   const Forces clean_end = forces(lmp);
 
   lmp.commands("clear\ncfddem register\nread_restart " + file +
-           "\ncomm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
-           "fix integrate all nve/sphere\ncompute bonds all gran/bonds\n"
-           "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
+               "\ncomm_modify vel yes\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
+               "fix integrate all nve/sphere\ncompute bonds all gran/bonds\n"
+               "thermo_style custom step c_bonds[1] c_bonds[2]\nrun 0 post no\n");
   EXPECT_EQ(lmp.equal("c_bonds[1]"), intact);
   EXPECT_EQ(lmp.equal("c_bonds[2]"), broken);
   const Forces restarted = forces(lmp);
@@ -173,11 +173,11 @@ class PairGranJkrBondRestartFormatErrors : public ::testing::Test {
     dir = new std::string(cfddem_test::make_temp_dir("restart_format_errors"));
     LammpsInstance lmp;
     lmp.commands(gran_test::packing_setup(3, 3, 1, true, 1e-3, "p p p", 2) +
-             "pair_style gran/jkr/bond\n"
-             "pair_coeff 1 1 jkr 1e6 1e7 0.3 1.0 tangential mindlin NULL 1.0 0.5\n"
-             "pair_coeff 2 2 hertz/material 2e6 1e7 0.3 tangential mindlin 4e6 1.0 0.5\n"
-             "pair_coeff 1 2 hertz/material 1.5e6 1e7 0.3 tangential mindlin NULL 1.0 0.5\n"
-             "pair_modify bond/form yes\nrun 0 post no\nwrite_restart " + *dir + "/good.restart\n");
+                 "pair_style gran/jkr/bond\n"
+                 "pair_coeff 1 1 jkr 1e6 1e7 0.3 1.0 tangential mindlin NULL 1.0 0.5\n"
+                 "pair_coeff 2 2 hertz/material 2e6 1e7 0.3 tangential mindlin 4e6 1.0 0.5\n"
+                 "pair_coeff 1 2 hertz/material 1.5e6 1e7 0.3 tangential mindlin NULL 1.0 0.5\n"
+                 "pair_modify bond/form yes\nrun 0 post no\nwrite_restart " + *dir + "/good.restart\n");
   }
   static void TearDownTestSuite()
   {
