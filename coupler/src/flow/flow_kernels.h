@@ -1,10 +1,11 @@
 // Pointwise kernels of the MAC-grid flow solver: face indexing, face averages, inlet patch
-// overlap, the power-law-free pieces of the momentum stencil. Data and boundary conditions
-// live in Coupler::Impl (coupler_impl.h).
+// overlap, the control volume of a face, the Hele-Shaw shear factor. The classes that own data
+// and boundary conditions are apart (mac_grid.h, boundary_conditions.h, fields.h).
 #ifndef CFDDEM_FLOW_KERNELS_H
 #define CFDDEM_FLOW_KERNELS_H
 
 #include "cfddem/grid.h"
+#include "flow/box.h"
 
 #include <algorithm>
 #include <array>
@@ -14,21 +15,9 @@
 namespace cfddem {
 namespace flow {
 
-// Face layout of axis a: n[b] + (a == b) faces along b (the layout of cx, cy, cz in
-// pressure_solver.h). Face index i_a is the face between cells i_a - 1 and i_a.
-struct FaceLayout {
-  std::array<int, 3> n{1, 1, 1};
-  std::size_t size() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
-  std::size_t index(int i, int j, int k) const
-  {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k);
-  }
-  // Index stride along axis b.
-  std::size_t stride(int b) const
-  {
-    return b == 0 ? 1 : (b == 1 ? static_cast<std::size_t>(n[0]) : static_cast<std::size_t>(n[0]) * n[1]);
-  }
-};
+// Face layout of axis a: the box of n[b] + (a == b) faces along b (the layout of cx, cy, cz
+// in pressure_solver.h). Face index i_a is the face between cells i_a - 1 and i_a.
+using FaceLayout = Box;
 
 inline FaceLayout face_layout(const Grid &g, int axis)
 {
@@ -39,13 +28,7 @@ inline FaceLayout face_layout(const Grid &g, int axis)
 }
 
 // Calls fn(i, j, k, face_index) for every face of a layout, in index order.
-template <class Fn> void for_each_face(const FaceLayout &L, Fn fn)
-{
-  std::size_t f = 0;
-  for (int k = 0; k < L.n[2]; ++k)
-    for (int j = 0; j < L.n[1]; ++j)
-      for (int i = 0; i < L.n[0]; ++i, ++f) fn(i, j, k, f);
-}
+template <class Fn> void for_each_face(const FaceLayout &L, Fn fn) { for_each_index(L, fn); }
 
 // Index of the cell with coordinates c among the cells of box face f: the 2D index over the
 // face's two tangential axes, the lower axis first (the per-face-cell arrays of the coupler).

@@ -2,22 +2,23 @@
 // ("implicit", default) or the lagged d(alpha)/dt form ("lagged"). See solid_flux.h for the
 // prediction and coupler/README.md ("Continuity") for why the lagged form is unstable with
 // mobile particles.
-#include "flow/coupler_impl.h"
+#include "flow/particle_exchange.h"
 
 #include "cfddem/particle_forces.h"
 
 #include <algorithm>
 
 namespace cfddem {
+namespace flow {
 
-void Coupler::Impl::solid_flux_coefficients(double dt)
+void ParticleExchange::solid_flux_coefficients(double dt)
 {
   flow::SolidFlux &s = solid;
   s.dt_last = dt;
   s.advanced = true;
   s.held_valid = false;
   constexpr int kComp = flow::kSolidComponents;
-  const std::size_t nc = g.cells();
+  const std::size_t nc = grid.g.cells();
   if (np_total == 0) s.cq.assign(kComp * nc, 0.0);
   if (cfg.smooth_length > 0) {
     // The same smoothing as the solid fraction, so the ratios below are means over the same
@@ -25,7 +26,7 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
     s.cfield.resize(nc);
     for (int k = 0; k < kComp; ++k) {
       for (std::size_t c = 0; c < nc; ++c) s.cfield[c] = s.cq[kComp * c + k];
-      smooth_field(g, cfg.smooth_length, s.cfield);
+      smooth_field(grid.g, cfg.smooth_length, s.cfield);
       for (std::size_t c = 0; c < nc; ++c) s.cq[kComp * c + k] = s.cfield[c];
     }
   }
@@ -33,27 +34,27 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
   // (the clipped, smoothed one the fluid sees), so alpha + phi = 1 in the mixture flux.
   for (std::size_t c = 0; c < nc; ++c) {
     double *q = &s.cq[kComp * c];
-    const double scale = q[0] > 0 ? (1 - alpha[c]) / q[0] : 0.0;
+    const double scale = q[0] > 0 ? (1 - fl.alpha[c]) / q[0] : 0.0;
     for (int k = 1; k < kComp; ++k) q[k] *= scale;
   }
   // Decided from what every process shares (the particle sets differ): u_start and up_start
   // exist whenever there is drag, gface_old and gpart_old whenever gradp is held.
   const bool start_u = cfg.force_drag && np_total > 0;
   const bool start_g = !gface_old[0].empty();
-  for (int a = 0; a < dims; ++a) {
-    const flow::FaceLayout &L = layout[a];
+  for (int a = 0; a < grid.dims; ++a) {
+    const flow::FaceLayout &L = grid.layout[a];
     s.g[a].assign(L.size(), 0.0);
     s.q[a].assign(L.size(), 0.0);
     s.mob[a].assign(L.size(), 0.0);
-    const std::size_t cs = flow::cell_stride(g, a);
+    const std::size_t cs = flow::cell_stride(grid.g, a);
     for (int k = 0; k < L.n[2]; ++k)
       for (int j = 0; j < L.n[1]; ++j)
         for (int i = 0; i < L.n[0]; ++i) {
           const int idx[3] = {i, j, k};
-          if (idx[a] == 0 || idx[a] == g.n[a]) continue;    // box faces: no solid flux
+          if (idx[a] == 0 || idx[a] == grid.g.n[a]) continue;    // box faces: no solid flux
           const std::size_t f = L.index(i, j, k);
-          const double *r = &s.cq[kComp * face_to_cell(a, f, idx[a])];
-          const double *l = &s.cq[kComp * (face_to_cell(a, f, idx[a]) - cs)];
+          const double *r = &s.cq[kComp * grid.face_to_cell(a, f, idx[a])];
+          const double *l = &s.cq[kComp * (grid.face_to_cell(a, f, idx[a]) - cs)];
           s.g[a][f] = 0.5 * (l[1] + r[1]);
           s.q[a][f] = 0.5 * (l[2 + a] + r[2 + a]);
           s.mob[a][f] = 0.5 * (l[5] + r[5]);
@@ -64,35 +65,7 @@ void Coupler::Impl::solid_flux_coefficients(double dt)
   }
 }
 
-double Coupler::Impl::pressure_conductance(int a, std::size_t f) const
-{
-  if (!implicit_continuity()) return af[a][f] * pressure_coefficient(a, f) / A[a][f];
-  return (af[a][f] + solid.g[a][f]) * pressure_coefficient(a, f) / A[a][f] + solid.mob[a][f];
-}
-
-double Coupler::Impl::continuity_defect(int i, int j, int k, double dt) const
-{
-  if (!implicit_continuity()) {
-    const std::size_t c = g.index(i, j, k);
-    return divergence(i, j, k) + (alpha[c] - alpha_prev[c]) / dt;
-  }
-  // div(alpha u + phi v_s) with phi v_s = g u + q - mob grad p at the current u and p.
-  const int c[3] = {i, j, k};
-  double div = 0;
-  for (int a = 0; a < dims; ++a) {
-    const std::size_t f0 = layout[a].index(c[0], c[1], c[2]);
-    const std::size_t f1 = f0 + layout[a].stride(a);
-    auto flux = [&](std::size_t f, int ia) {
-      double F = (af[a][f] + solid.g[a][f]) * u[a][f] + solid.q[a][f];
-      if (solid.mob[a][f] != 0) F -= solid.mob[a][f] * face_pressure_gradient(a, f, ia, p, true);
-      return F;
-    };
-    div += (flux(f1, c[a] + 1) - flux(f0, c[a])) / h[a];
-  }
-  return div;
-}
-
-void Coupler::Impl::particle_accel(std::size_t i, const double *held_v, const double *held_f, double inv_dt)
+void ParticleExchange::particle_accel(std::size_t i, const double *held_v, const double *held_f, double inv_dt)
 {
   // F_other/m = (v - v_held)/dt - F_held/m: what the DEM added besides the drag and gradp.
   flow::SolidFlux &s = solid;
@@ -103,7 +76,7 @@ void Coupler::Impl::particle_accel(std::size_t i, const double *held_v, const do
   }
 }
 
-void Coupler::Impl::record_particle_history()
+void ParticleExchange::record_particle_history()
 {
   flow::SolidFlux &s = solid;
   const std::size_t n = static_cast<std::size_t>(np);
@@ -122,7 +95,7 @@ void Coupler::Impl::record_particle_history()
   for (std::size_t i = 0; i < n; ++i) particle_accel(i, &s.held_v[3 * i], &s.held_force[3 * i], inv_dt);
 }
 
-double *Coupler::Impl::hold_forces_begin() const
+double *ParticleExchange::hold_forces_begin() const
 {
   if (!implicit_continuity() || !solid.advanced || !have_mass) return nullptr;
   const std::size_t n3 = 3 * static_cast<std::size_t>(np);
@@ -132,7 +105,7 @@ double *Coupler::Impl::hold_forces_begin() const
   return solid.held_force.data();
 }
 
-void Coupler::Impl::save_solid_history(std::vector<double> &state) const
+void ParticleExchange::save_solid_history(std::vector<double> &state) const
 {
   const flow::SolidFlux &s = solid;
   state.push_back(s.held_valid ? 1.0 : 0.0);
@@ -146,7 +119,7 @@ void Coupler::Impl::save_solid_history(std::vector<double> &state) const
   state.insert(state.end(), s.held_force.begin(), s.held_force.end());
 }
 
-std::size_t Coupler::Impl::load_solid_history(const std::vector<double> &state, std::size_t pos)
+std::size_t ParticleExchange::load_solid_history(const std::vector<double> &state, std::size_t pos)
 {
   flow::SolidFlux &s = solid;
   CFDDEM_CHECK(state.size() >= pos + 4, ConfigError, "load_state: state ends before the solid-flux history");
@@ -163,13 +136,12 @@ std::size_t Coupler::Impl::load_solid_history(const std::vector<double> &state, 
   return pos + 2 * nh;
 }
 
-void Coupler::particle_history(double *h) const
+void ParticleExchange::particle_history(double *h) const
 {
-  const Impl &m = *impl_;
-  const flow::SolidFlux &s = m.solid;
-  const std::size_t n = static_cast<std::size_t>(m.np);
+  const flow::SolidFlux &s = solid;
+  const std::size_t n = static_cast<std::size_t>(np);
   const bool have = s.held_valid && s.held_v.size() == 3 * n && s.held_force.size() == 3 * n;
-  constexpr int kRow = kParticleHistoryValues;
+  constexpr int kRow = Coupler::kParticleHistoryValues;
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
       h[kRow * i + k] = have ? s.held_v[3 * i + k] : 0.0;
@@ -177,21 +149,21 @@ void Coupler::particle_history(double *h) const
     }
 }
 
-void Coupler::set_particle_history(const double *h)
+void ParticleExchange::set_particle_history(const double *h)
 {
-  Impl &m = *impl_;
-  flow::SolidFlux &s = m.solid;
-  m.external_history = true;
-  if (!m.implicit_continuity()) return;
+  flow::SolidFlux &s = solid;
+  external_history = true;
+  if (!implicit_continuity()) return;
   if (!h || !s.history_usable) {
     s.accel.clear();
     return;
   }
-  const std::size_t n = static_cast<std::size_t>(m.np);
+  const std::size_t n = static_cast<std::size_t>(np);
   s.accel.resize(3 * n);
   const double inv_dt = 1.0 / s.dt_last;
-  constexpr int kRow = kParticleHistoryValues;
-  for (std::size_t i = 0; i < n; ++i) m.particle_accel(i, &h[kRow * i], &h[kRow * i + 3], inv_dt);
+  constexpr int kRow = Coupler::kParticleHistoryValues;
+  for (std::size_t i = 0; i < n; ++i) particle_accel(i, &h[kRow * i], &h[kRow * i + 3], inv_dt);
 }
 
+}    // namespace flow
 }    // namespace cfddem

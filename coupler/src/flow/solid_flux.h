@@ -1,6 +1,7 @@
 // Mixture continuity with the implicitly predicted solid velocity ("continuity implicit",
-// coupler/README.md "Continuity"): data kept between steps. The functions are members of
-// Coupler::Impl (coupler_impl.h), defined in solid_flux.cpp.
+// coupler/README.md "Continuity"): data kept between steps. The functions that fill it are
+// members of the particle exchange (particle_exchange.h), defined in solid_flux.cpp; the
+// pressure step (pressure_step.h) reads its face coefficients.
 //
 // Over one coupling interval dt the DEM code holds the fluid force of particle i constant, so
 // its velocity at the end of the interval is exactly
@@ -31,7 +32,7 @@ namespace flow {
 constexpr int kSolidComponents = 6;
 
 struct SolidFlux {
-  // Face coefficients of the solid flux of the current step (layouts as Impl::u[a]);
+  // Face coefficients of the solid flux of the current step (layouts as FlowFields::u[a]);
   // zero on box faces (particles do not cross them).
   std::vector<double> g[3];     // phi (1 - E)                     (dimensionless)
   std::vector<double> q[3];     // phi (E v + dt (F_other - o)/m), axis a (m/s)

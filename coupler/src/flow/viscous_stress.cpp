@@ -133,11 +133,16 @@ void ViscousStencil::add_transposed(int a, const double *mu, const std::vector<d
 void ViscousStencil::apply(int a, const std::vector<double> &diag, const std::vector<double> (&coef)[3],
                            const std::vector<char> &fixed_a, const std::vector<double> &x, std::vector<double> &y) const
 {
+  y.resize(layout_[a].size());
+  apply(a, diag, coef, fixed_a, x.data(), y.data());
+}
+
+void ViscousStencil::apply(int a, const std::vector<double> &diag, const std::vector<double> (&coef)[3],
+                           const std::vector<char> &fixed_a, const double *xx, double *yy) const
+{
   const FaceLayout &L = layout_[a];
   const std::size_t nf = L.size();
-  y.resize(nf);
-  double *yy = y.data();
-  const double *xx = x.data(), *d = diag.data();
+  const double *d = diag.data();
   for (std::size_t f = 0; f < nf; ++f) yy[f] = d[f] * xx[f];
   // The symmetric couplings c_b[f] between faces f and f + stride_b, as two gathers per axis
   // (the upper and the lower neighbour), so that each loop vectorises.

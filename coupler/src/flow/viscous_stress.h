@@ -1,7 +1,7 @@
 // Viscous stress of the MAC grid: the discrete alpha div(tau), tau = mu (grad u + grad u^T),
 // of the momentum equation (coupler/README.md, "Viscous stress"). Pointwise stencils over the
 // face layouts; the velocity ghosts at the box faces come from the per-face-cell no-slip flags
-// of Coupler::Impl (tangential_noslip). Quasi-2D grids (nz = 1) have no z velocity and no z
+// of the boundary conditions (BoundaryConditions::tangential_noslip). Quasi-2D grids (nz = 1) have no z velocity and no z
 // derivatives, only the wall ghost of the z plates on the in-plane velocity.
 //
 // Component a of div(tau), at the faces of u_a (per unit volume):
@@ -73,9 +73,12 @@ class ViscousStencil {
                       const std::vector<char> &fixed_a, std::vector<double> &src) const;
 
   // y = diag x - sum_b (coef_b couplings) x on layout(a), zero on fixed rows: the operator
-  // assembled by the add_* functions (and the momentum matrix of Coupler::Impl).
+  // assembled by the add_* functions (and the momentum matrix of MomentumPredictor).
   void apply(int a, const std::vector<double> &diag, const std::vector<double> (&coef)[3],
              const std::vector<char> &fixed_a, const std::vector<double> &x, std::vector<double> &y) const;
+  // The same on arrays of layout(a).size() values (x and y must not alias).
+  void apply(int a, const std::vector<double> &diag, const std::vector<double> (&coef)[3],
+             const std::vector<char> &fixed_a, const double *x, double *y) const;
 
   // [div tau]_a at every face of every component (0 on fixed faces): the Laplacian couplings
   // applied to u plus the transposed part, the operator of the momentum predictor (there with
@@ -95,7 +98,7 @@ class ViscousStencil {
   const std::vector<char> (*noslip_)[kNumFaces] = nullptr;
 };
 
-// Inline: called per cell edge by the shear rate (flow_step.cpp) and the transposed part.
+// Inline: called per cell edge by the shear rate (viscosity.cpp) and the transposed part.
 inline double ViscousStencil::tangential_sign(Face bface, int a, const int fc[3]) const
 {
   int c[3] = {fc[0], fc[1], fc[2]};

@@ -1,5 +1,6 @@
 #include "solver/pcg_solvers.h"
 
+#include "solver/krylov.h"
 #include "solver/pressure_internal.h"
 
 #include "cfddem/errors.h"
@@ -11,6 +12,45 @@
 namespace cfddem {
 
 using solver_detail::dot;
+
+// The pressure operator for krylov::conjugate_gradient: the stencil passes fused with the
+// direction updates (pressure_internal.h), the derived class's preconditioner, and with the
+// constant null space (all-Neumann) z kept at zero mean like x.
+struct PcgPressureSolver::PressureSystem {
+  PcgPressureSolver &solver;
+  const PressureProblem &A;
+  std::size_t n;
+  const double *b;
+
+  std::size_t size() const { return n; }
+  double residual(const double *x, double *r)
+  {
+    apply_pressure_operator(A, x, r);
+    for (std::size_t c = 0; c < n; ++c) r[c] = b[c] - r[c];
+    return std::sqrt(solver_detail::dot(r, r, n));
+  }
+  double precondition(const double *r, double *z)
+  {
+    const double rz = solver.precondition(r, z);
+    if (!solver.singular_) return rz;
+    const double mean = solver_detail::blocked_sum(n, [z](std::size_t c) { return z[c]; }) / static_cast<double>(n);
+    for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
+    return solver_detail::dot(r, z, n);
+  }
+  double first_direction(const double *z, double *p, double *q)
+  {
+    return solver_detail::copy_apply_operator_dot(A, z, p, q);
+  }
+  double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+  {
+    return solver_detail::step_apply_operator_dot(A, alpha, x, z, beta, p, q);
+  }
+  double residual_step(double alpha, const double *q, double *r) { return solver_detail::residual_step(alpha, q, r, n); }
+  void add_scaled(double alpha, const double *p, double *x) { solver_detail::add_scaled(alpha, p, x, n); }
+  double dot(const double *u, const double *v) const { return solver_detail::dot(u, v, n); }
+  bool correct_start(const double *r, double *x) { return solver.correct_start(r, x); }
+  bool flexible() const { return solver.flexible(); }
+};
 
 void PcgPressureSolver::set_operator(const PressureProblem &problem)
 {
@@ -56,63 +96,11 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
     return stats;
   }
   const double tol = options_.tol, target = tol * bnorm;
-  double *xp = x.data(), *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data();
-  const double *bp = b_.data();
-
-  auto true_residual = [&]() {
-    apply_pressure_operator(A, xp, r);
-    for (std::size_t c = 0; c < n; ++c) r[c] = bp[c] - r[c];
-    return std::sqrt(dot(r, r, n));
-  };
-  // z = M^-1 r, returns r.z; with the null space, z is kept at zero mean like x.
-  auto precondition_projected = [&]() {
-    const double rz = precondition(r, z);
-    if (!singular_) return rz;
-    const double mean = solver_detail::blocked_sum(n, [z](std::size_t c) { return z[c]; }) / static_cast<double>(n);
-    for (std::size_t c = 0; c < n; ++c) z[c] -= mean;
-    return dot(r, z, n);
-  };
-
-  double rnorm = true_residual();
-  int it = 0;
-  // CG runs on the recursively updated residual; when it reports convergence the true
-  // residual is checked and, if round-off made them drift apart, CG restarts from it.
-  while (rnorm > target && it < options_.maxiter) {
-    if (correct_start(r, xp)) {
-      rnorm = true_residual();
-      if (!(rnorm > target)) break;
-    }
-    double rz = precondition_projected();
-    // The passes over the vectors are fused into the operator's: it forms p (p = z, then
-    // p = z + beta p) row by row just ahead of its stencil, and with it the iterate's step
-    // x += alpha p along the old direction, which is therefore one iteration late (applied
-    // after the loop for the last one). The values are those of the unfused loop.
-    double pq = solver_detail::copy_apply_operator_dot(A, z, p, q);
-    while (true) {
-      CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
-                   "pressure solver " << name() << ": breakdown after " << it << " iterations (p.Ap = " << pq
-                                      << ", r.z = " << rz << "), residual " << rnorm / bnorm << " > tol " << tol);
-      const double alpha = rz / pq;
-      rnorm = std::sqrt(solver_detail::residual_step(alpha, q, r, n));
-      ++it;
-      if (!(rnorm > target) || it >= options_.maxiter) {
-        solver_detail::add_scaled(alpha, p, xp, n);
-        break;
-      }
-      const double rz_new = precondition_projected();
-      const double beta = flexible() ? -dot(z, q, n) / pq : rz_new / rz;
-      rz = rz_new;
-      pq = solver_detail::step_apply_operator_dot(A, alpha, xp, z, beta, p, q);
-    }
-    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
-                 "pressure solver " << name() << ": residual became " << rnorm << " after " << it << " iterations");
-    const double recursive = rnorm;
-    rnorm = true_residual();
-    // Restart only if the recursion was honest to a factor: otherwise stop with the numbers.
-    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
-                 "pressure solver " << name() << ": residual drift after " << it << " iterations, residual "
-                                    << rnorm / bnorm << " > tol " << tol);
-  }
+  PressureSystem system{*this, A, n, b_.data()};
+  const krylov::Result res = krylov::conjugate_gradient(system, x.data(), {r_.data(), z_.data(), p_.data(), q_.data()},
+                                                        target, options_.maxiter, "pressure solver " + name(), tol, bnorm);
+  const int it = res.iterations;
+  const double rnorm = res.residual;
   if (singular_) solver_detail::project_zero_mean(x);
   stats.iterations = it;
   stats.residual = rnorm / bnorm;

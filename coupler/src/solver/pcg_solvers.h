@@ -14,8 +14,9 @@
 
 namespace cfddem {
 
-// Preconditioned conjugate gradients on A = -div(c grad .), matrix-free; the derived classes
-// supply the preconditioner z = M^-1 r (symmetric positive definite).
+// Preconditioned conjugate gradients on A = -div(c grad .), matrix-free (the loop of
+// solver/krylov.h); the derived classes supply the preconditioner z = M^-1 r (symmetric
+// positive definite).
 class PcgPressureSolver : public PressureSolver {
  public:
   explicit PcgPressureSolver(const SolverOptions &options) : options_(options) {}
@@ -39,6 +40,7 @@ class PcgPressureSolver : public PressureSolver {
   std::vector<double> diag_;
 
  private:
+  struct PressureSystem;    // the operator and preconditioner for solver/krylov.h
   std::vector<double> b_, r_, z_, p_, q_;
 };
 

@@ -1,0 +1,192 @@
+// The momentum predictor (momentum.h): assembly per component and its CG solve.
+#include "flow/momentum.h"
+
+#include "solver/krylov.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace cfddem {
+namespace flow {
+
+namespace {
+
+// One component's system for krylov::conjugate_gradient: the assembled operator, Jacobi
+// preconditioning, plain passes over the vectors (sums in index order).
+struct MomentumSystem {
+  const MomentumPredictor &op;
+  int a;
+  std::size_t n;
+  const double *b, *diag;
+  double *ax;    // scratch for A x (none of the work vectors)
+
+  std::size_t size() const { return n; }
+  double residual(const double *x, double *r)
+  {
+    op.apply(a, x, ax);
+    double rr = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      r[f] = b[f] - ax[f];
+      rr += r[f] * r[f];
+    }
+    return std::sqrt(rr);
+  }
+  double precondition(const double *r, double *z)
+  {
+    double rz = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      z[f] = r[f] / diag[f];
+      rz += r[f] * z[f];
+    }
+    return rz;
+  }
+  double first_direction(const double *z, double *p, double *q)
+  {
+    for (std::size_t f = 0; f < n; ++f) p[f] = z[f];
+    op.apply(a, p, q);
+    return dot(p, q);
+  }
+  double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+  {
+    for (std::size_t f = 0; f < n; ++f) {
+      x[f] += alpha * p[f];
+      p[f] = z[f] + beta * p[f];
+    }
+    op.apply(a, p, q);
+    return dot(p, q);
+  }
+  double residual_step(double alpha, const double *q, double *r)
+  {
+    double rr = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      r[f] -= alpha * q[f];
+      rr += r[f] * r[f];
+    }
+    return rr;
+  }
+  void add_scaled(double alpha, const double *p, double *x)
+  {
+    for (std::size_t f = 0; f < n; ++f) x[f] += alpha * p[f];
+  }
+  double dot(const double *u, const double *v) const
+  {
+    double s = 0;
+    for (std::size_t f = 0; f < n; ++f) s += u[f] * v[f];
+    return s;
+  }
+  bool correct_start(const double *, double *) { return false; }
+  bool flexible() const { return false; }
+};
+
+}    // namespace
+
+MomentumPredictor::MomentumPredictor(const MacGrid &grid, const BoundaryConditions &bcs,
+                                     const ViscousStencil &viscous, const CouplerConfig &cfg)
+    : grid_(&grid), bcs_(&bcs), viscous_(&viscous), rho_(cfg.density), gap_(cfg.gap), tol_(cfg.momentum_tol),
+      hele_shaw_(cfg.hele_shaw), maxiter_(cfg.momentum_maxiter)
+{
+}
+
+void MomentumPredictor::set_pass_velocity(const std::vector<double> (&u)[3])
+{
+  for (int a = 0; a < grid_->dims; ++a) guess_[a] = u[a];
+}
+
+void MomentumPredictor::clear_pass_velocity()
+{
+  for (auto &g : guess_) g.clear();
+}
+
+void MomentumPredictor::apply(int a, const double *x, double *y) const
+{
+  viscous_->apply(a, diag_, coef_, bcs_->fixed(a), x, y);
+}
+
+void MomentumPredictor::predict(double dt, FlowFields &f, long &iterations)
+{
+  const MacGrid &m = *grid_;
+  // The transposed part of the viscous stress, div(mu (grad u)^T), lagged: at the velocity this
+  // pass's mu was evaluated at (the old velocity in the first pass, the previous pass's in
+  // later ones), for every component before any is solved.
+  const std::vector<double>(&u_lag)[3] = later_pass() ? guess_ : f.u;
+  for (int a = 0; a < m.dims; ++a) {
+    transposed_[a].assign(m.layout[a].size(), 0.0);
+    viscous_->add_transposed(a, f.mu.data(), f.muf[a], u_lag, bcs_->fixed(a), transposed_[a]);
+  }
+  for (int a = 0; a < m.dims; ++a) {
+    for_each_face(m.layout[a], [&](int, int, int, std::size_t fc) {
+      double Af = rho_ * f.af[a][fc] / dt + f.K[a][fc];
+      if (hele_shaw_) Af += f.af[a][fc] * 12 * f.muf[a][fc] / (gap_ * gap_);
+      f.A[a][fc] = Af;
+    });
+    build(a, dt, f);
+    iterations += solve(a, f.u[a]);
+  }
+}
+
+void MomentumPredictor::build(int a, double dt, const FlowFields &fl)
+{
+  const MacGrid &m = *grid_;
+  const FaceLayout &L = m.layout[a];
+  const std::vector<char> &fixed = bcs_->fixed(a);
+  const std::size_t nf = L.size();
+  diag_.assign(nf, 0.0);
+  rhs_.assign(nf, 0.0);
+  for (int b = 0; b < 3; ++b) coef_[b].assign(nf, 0.0);
+  const int na = m.g.n[a];
+  for_each_face(L, [&](int i, int j, int k, std::size_t f) {
+    // A prescribed face keeps its couplings (its value enters the neighbours' rows) but has
+    // no equation of its own.
+    if (fixed[f]) return;
+    const int idx[3] = {i, j, k};
+    const double s = face_volume_fraction(idx[a], na);
+    diag_[f] += s * fl.A[a][f] / fl.af[a][f];
+    const double gp = bcs_->face_pressure_gradient(a, f, idx[a], fl.p, true);
+    // alpha div(tau) divided by alpha: the lagged transposed part enters as it is.
+    rhs_[f] = s * ((rho_ * fl.afold[a][f] * fl.u[a][f] / dt + fl.Kv[a][f] - fl.af[a][f] * gp) / fl.af[a][f] +
+                   transposed_[a][f]);
+  });
+  // The Laplacian part of -s div(tau): implicit, symmetric (viscous_stress.h).
+  viscous_->add_laplacian(a, fl.mu.data(), fl.muf[a], fixed, diag_, coef_);
+  // Fixed rows are identity (apply zeroes them).
+  for (std::size_t f = 0; f < nf; ++f)
+    if (fixed[f]) diag_[f] = 1.0;
+}
+
+int MomentumPredictor::solve(int a, std::vector<double> &x)
+{
+  const std::vector<char> &fixed = bcs_->fixed(a);
+  const std::size_t nf = grid_->layout[a].size();
+  for (auto *v : {&r_, &z_, &d_, &q_, &ax_}) v->resize(nf);
+  // Known part: the prescribed faces; b' = rhs - A x_fixed on the unknown rows.
+  x_.assign(nf, 0.0);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (fixed[f]) x_[f] = x[f];
+  apply(a, x_.data(), q_.data());
+  double bnorm = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    rhs_[f] = fixed[f] ? 0.0 : rhs_[f] - q_[f];
+    bnorm += rhs_[f] * rhs_[f];
+  }
+  bnorm = std::sqrt(bnorm);
+  // The unknown rows from the guess (0 for a zero right-hand side).
+  x_.assign(nf, 0.0);
+  const std::vector<double> &x0 = guess_[a].size() == nf ? guess_[a] : x;
+  if (bnorm > 0)
+    for (std::size_t f = 0; f < nf; ++f)
+      if (!fixed[f]) x_[f] = x0[f];
+  MomentumSystem system{*this, a, nf, rhs_.data(), diag_.data(), ax_.data()};
+  std::ostringstream who;
+  who << "coupler: momentum predictor (axis " << a << ")";
+  const krylov::Result res = krylov::conjugate_gradient(system, x_.data(), {r_.data(), z_.data(), d_.data(), q_.data()},
+                                                        tol_ * bnorm, maxiter_, who.str(), tol_, bnorm);
+  CFDDEM_CHECK(res.converged, SolverError,
+               who.str() << ": no convergence after " << res.iterations << " iterations, residual "
+                         << res.residual / bnorm << " > tol " << tol_);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (!fixed[f]) x[f] = x_[f];
+  return res.iterations;
+}
+
+}    // namespace flow
+}    // namespace cfddem

@@ -1,0 +1,102 @@
+// The library's preconditioned conjugate-gradient loop, shared by the pressure solvers
+// (pcg_solvers.cpp) and the momentum predictor (flow/momentum.cpp). The operator, the
+// preconditioner and the vector passes come from a System, so each caller keeps its own fused
+// or plain kernels while the iteration, its stopping rule and its checks exist once.
+//
+// A System provides (n = size(), the vectors of length n, none aliasing):
+//   std::size_t size() const
+//   double residual(const double *x, double *r)        r = b - A x, returns |r|
+//   double precondition(const double *r, double *z)    z = M^-1 r, returns r.z
+//   double first_direction(const double *z, double *p, double *q)
+//                                                      p = z, q = A p, returns p.q
+//   double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+//                                                      x += alpha p, then p = z + beta p,
+//                                                      q = A p, returns p.q
+//   double residual_step(double alpha, const double *q, double *r)
+//                                                      r -= alpha q, returns r.r
+//   void add_scaled(double alpha, const double *p, double *x)    x += alpha p
+//   double dot(const double *a, const double *b) const
+//   bool correct_start(const double *r, double *x)     may improve x from r = b - A x (true if
+//                                                      it did; false for plain CG)
+//   bool flexible() const                              M^-1 not a fixed linear operator: the
+//                                                      directions are A-orthogonalised
+//                                                      explicitly (beta = -z.Ap / p.Ap)
+// The iterate's step along a direction is applied in next_direction, one iteration after the
+// step length is known (so that a System may fuse it into its operator pass); the values are
+// those of the textbook loop.
+#ifndef CFDDEM_SOLVER_KRYLOV_H
+#define CFDDEM_SOLVER_KRYLOV_H
+
+#include "cfddem/errors.h"
+
+#include <cmath>
+#include <string>
+
+namespace cfddem {
+namespace krylov {
+
+struct Result {
+  int iterations = 0;
+  double residual = 0;    // |b - A x| (absolute, the true residual at the end)
+  bool converged = false;
+};
+
+// Work vectors of one solve (length n each).
+struct Work {
+  double *r, *z, *p, *q;
+};
+
+// Solves A x = b from the given x until |b - A x| <= target or maxiter iterations. CG runs on
+// the recursively updated residual; when it reports convergence the true residual is checked
+// and, if round-off made them drift apart, CG restarts from it. who names the solver in the
+// messages of the SolverErrors (breakdown, non-finite residual, drift); tol and bnorm only
+// enter those messages (target = tol * bnorm).
+template <class System>
+Result conjugate_gradient(System &s, double *x, Work w, double target, int maxiter, const std::string &who,
+                          double tol, double bnorm)
+{
+  double rnorm = s.residual(x, w.r);
+  int it = 0;
+  while (rnorm > target && it < maxiter) {
+    if (s.correct_start(w.r, x)) {
+      rnorm = s.residual(x, w.r);
+      if (!(rnorm > target)) break;
+    }
+    double rz = s.precondition(w.r, w.z);
+    double pq = s.first_direction(w.z, w.p, w.q);
+    while (true) {
+      CFDDEM_CHECK(std::isfinite(pq) && pq > 0 && std::isfinite(rz) && rz > 0, SolverError,
+                   who << ": breakdown after " << it << " iterations (p.Ap = " << pq << ", r.z = " << rz
+                       << "), residual " << rnorm / bnorm << " > tol " << tol);
+      const double alpha = rz / pq;
+      rnorm = std::sqrt(s.residual_step(alpha, w.q, w.r));
+      ++it;
+      if (!(rnorm > target) || it >= maxiter) {
+        s.add_scaled(alpha, w.p, x);
+        break;
+      }
+      const double rz_new = s.precondition(w.r, w.z);
+      const double beta = s.flexible() ? -s.dot(w.z, w.q) / pq : rz_new / rz;
+      rz = rz_new;
+      pq = s.next_direction(alpha, x, w.z, beta, w.p, w.q);
+    }
+    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
+                 who << ": residual became " << rnorm << " after " << it << " iterations");
+    const double recursive = rnorm;
+    rnorm = s.residual(x, w.r);
+    // Restart only if the recursion was honest to a factor: otherwise stop with the numbers.
+    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
+                 who << ": residual drift after " << it << " iterations, residual " << rnorm / bnorm << " > tol "
+                     << tol);
+  }
+  Result res;
+  res.iterations = it;
+  res.residual = rnorm;
+  res.converged = rnorm <= target;
+  return res;
+}
+
+}    // namespace krylov
+}    // namespace cfddem
+
+#endif
