@@ -7,6 +7,7 @@
 #define CFDDEM_FLOW_BOX_H
 
 #include <array>
+#include <cassert>
 #include <cstddef>
 #include <vector>
 
@@ -49,12 +50,19 @@ template <class Fn> void for_each_index(const Box &b, Fn fn)
       for (int i = 0; i < b.n[0]; ++i, ++f) fn(i, j, k, f);
 }
 
-// One value per entry of a box, owned. The values are a std::vector (values()), which the
-// kernels and the public accessors of Coupler take as they are.
+// One value per entry of a box, owned. The values are a std::vector, which the kernels and the
+// public accessors of Coupler take as they are (values(), or the conversion where a
+// std::vector is expected); assigning a std::vector keeps the box and must match its size.
 template <class T> class BoxField {
  public:
   BoxField() = default;
   explicit BoxField(const Box &box, T value = T()) : box_(box), v_(box.size(), value) {}
+  BoxField &operator=(const std::vector<T> &values)
+  {
+    assert(values.size() == box_.size());
+    v_ = values;
+    return *this;
+  }
   // Re-lays the field on box, every value set to value.
   void reset(const Box &box, T value = T())
   {
@@ -70,6 +78,12 @@ template <class T> class BoxField {
   const T *data() const { return v_.data(); }
   std::vector<T> &values() { return v_; }
   const std::vector<T> &values() const { return v_; }
+  operator std::vector<T> &() { return v_; }
+  operator const std::vector<T> &() const { return v_; }
+  typename std::vector<T>::iterator begin() { return v_.begin(); }
+  typename std::vector<T>::iterator end() { return v_.end(); }
+  typename std::vector<T>::const_iterator begin() const { return v_.begin(); }
+  typename std::vector<T>::const_iterator end() const { return v_.end(); }
 
  private:
   Box box_;

@@ -128,19 +128,6 @@ Coupler::Impl::Impl(const CouplerConfig &c)
   rheology->reset_counters();
 }
 
-void Coupler::Impl::face_void_fractions()
-{
-  for (int a = 0; a < grid.dims; ++a) {
-    grid.cells_to_faces(a, fields.alpha.data(), 1, 0, fields.af[a]);
-    grid.cells_to_faces(a, fields.alpha_prev.data(), 1, 0, fields.afold[a]);
-  }
-}
-
-void Coupler::Impl::face_viscosity()
-{
-  for (int a = 0; a < grid.dims; ++a) grid.cells_to_faces(a, fields.mu.data(), 1, 0, fields.muf[a]);
-}
-
 Coupler::Coupler(const CouplerConfig &config)
 try : impl_(std::make_unique<Impl>(config)) {
 } catch (const std::bad_alloc &) {

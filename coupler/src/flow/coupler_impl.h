@@ -39,9 +39,6 @@ struct Coupler::Impl {
   flow::ParticleExchange particles;        // particles, mapping, drag, forces, solid flux
   double t = 0;                            // fluid time (s)
 
-  // Face means of alpha (and its last mapping) and of mu.
-  void face_void_fractions();
-  void face_viscosity();
   // Picard stop test after a pass: the velocity moved by at most picard_tol of the largest
   // speed from u_eval, the velocity the pass's beta and mu were evaluated at.
   bool picard_converged(const std::vector<double> (&u_eval)[3]) const;

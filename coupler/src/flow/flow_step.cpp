@@ -55,7 +55,7 @@ void Coupler::advance(double dt)
     for (int a = 0; a < dims; ++a) u_old[a] = f.u[a];
     p_old = f.p;
   }
-  m.face_void_fractions();    // alpha is fixed over the step; mu changes per pass
+  f.face_void_fractions(m.grid);    // alpha is fixed over the step; mu changes per pass
   particles.start_gradient();
   m.bcs.save_inlet_velocities(f.u);
   if (m.cfg.force_drag)
@@ -71,7 +71,7 @@ void Coupler::advance(double dt)
       for (int a = 0; a < dims; ++a) f.u[a] = u_old[a];
       f.p = p_old;
     }
-    m.face_viscosity();
+    f.face_viscosity(m.grid);
     m.bcs.apply_inlet_values(f.u, f.af);
     // 3. Exchange coefficients (and the solid flux sums of the implicit continuity).
     particles.drag_coefficients(dt, pass == 0);

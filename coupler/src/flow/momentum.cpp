@@ -85,6 +85,11 @@ MomentumPredictor::MomentumPredictor(const MacGrid &grid, const BoundaryConditio
     : grid_(&grid), bcs_(&bcs), viscous_(&viscous), rho_(cfg.density), gap_(cfg.gap), tol_(cfg.momentum_tol),
       hele_shaw_(cfg.hele_shaw), maxiter_(cfg.momentum_maxiter)
 {
+  for (int a = 0; a < 3; ++a) {
+    std::ostringstream who;
+    who << "coupler: momentum predictor (axis " << a << ")";
+    name_[a] = who.str();
+  }
 }
 
 void MomentumPredictor::set_pass_velocity(const std::vector<double> (&u)[3])
@@ -176,12 +181,10 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
     for (std::size_t f = 0; f < nf; ++f)
       if (!fixed[f]) x_[f] = x0[f];
   MomentumSystem system{*this, a, nf, rhs_.data(), diag_.data(), ax_.data()};
-  std::ostringstream who;
-  who << "coupler: momentum predictor (axis " << a << ")";
   const krylov::Result res = krylov::conjugate_gradient(system, x_.data(), {r_.data(), z_.data(), d_.data(), q_.data()},
-                                                        tol_ * bnorm, maxiter_, who.str(), tol_, bnorm);
+                                                        tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
   CFDDEM_CHECK(res.converged, SolverError,
-               who.str() << ": no convergence after " << res.iterations << " iterations, residual "
+               name_[a] << ": no convergence after " << res.iterations << " iterations, residual "
                          << res.residual / bnorm << " > tol " << tol_);
   for (std::size_t f = 0; f < nf; ++f)
     if (!fixed[f]) x[f] = x_[f];

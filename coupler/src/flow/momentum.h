@@ -17,6 +17,7 @@
 #include "flow/fields.h"
 #include "flow/viscous_stress.h"
 
+#include <string>
 #include <vector>
 
 namespace cfddem {
@@ -60,6 +61,7 @@ class MomentumPredictor {
   // The lagged transposed part of div(tau) per face (layout[a]), per volume (N/m^3).
   std::vector<double> transposed_[3];
   std::vector<double> guess_[3];
+  std::string name_[3];    // per component, for the solver's messages
 };
 
 }    // namespace flow

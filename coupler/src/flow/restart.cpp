@@ -91,8 +91,8 @@ void Coupler::load_state(const std::vector<double> &state)
   }
   m.particles.load_solid_history(state, pos);
   m.fields.alpha_prev = m.fields.alpha;
-  m.face_void_fractions();
-  m.face_viscosity();
+  m.fields.face_void_fractions(m.grid);
+  m.fields.face_viscosity(m.grid);
   m.grid.cell_velocity(m.fields.u, m.fields.ucell);
   // gradp and div(tau) of the saved state: the next step's held-drag offsets include them.
   m.particles.force_fields();
