@@ -219,6 +219,7 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
   scratch_cells.assign(ncomp * nc, 0.0);
   double *xc = scratch_cells.data();
   const double *vp = scratch_vp.data();
+  const SolidTermSources sources = solid_terms ? solid_term_sources(dt) : SolidTermSources();
   for (std::size_t i = 0; i < n; ++i) {
     double qi[kMaxComp];
     double *qs = qi;
@@ -232,7 +233,7 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
       for (int k = 0; k < 3; ++k) qi[idc + k] = beta_eff[i] * up_start[3 * i + k];
       qs += ndrag;
     }
-    if (solid_terms) solid_particle_terms(i, vp[i], dt, qs);
+    if (solid_terms) solid_particle_terms(sources, i, vp[i], qs);
     for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
       const double we = wt[e];
       double *dst = xc + ncomp * wcell[e];

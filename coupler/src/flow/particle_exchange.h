@@ -140,9 +140,9 @@ struct ParticleExchange {
   // Continuity (solid_flux.cpp): cfg.continuity "implicit" (mixture flux with the predicted
   // solid velocity) or "lagged" (d(alpha)/dt of the last mapping).
   SolidFlux solid;
-  // The kSolidComponents per-particle terms of particle i (volume V) spread to cells;
-  // uses beta_eff[i] and drag_offset of this pass.
-  void solid_particle_terms(std::size_t i, double V, double dt, double *q) const;
+  // What the solid-flux kernel (solid_particle_terms, solid_flux.h) reads of this pass's
+  // particles: beta_eff, drag_offset, hold_frac and the start-of-step values.
+  SolidTermSources solid_term_sources(double dt) const;
   // Face coefficients g, q, mob of this pass from solid.cq (filled by drag_coefficients).
   void solid_flux_coefficients(double dt);
   void record_particle_history();               // set_particles: F_other from the last interval
@@ -156,44 +156,6 @@ struct ParticleExchange {
   void particle_history(double *h) const;
   void set_particle_history(const double *h);
 };
-
-// Inline: called per particle in the loop of drag_coefficients (particle_exchange.cpp), where
-// the tests of what is present are loop-invariant.
-inline void ParticleExchange::solid_particle_terms(std::size_t i, double V, double dt, double *q) const
-{
-  const flow::SolidFlux &s = solid;
-  const bool history = s.accel.size() == 3 * static_cast<std::size_t>(np);
-  // Immobile particles (no mass given) keep their velocity: E = 1, no response.
-  // dt/m once per particle: one division instead of five (they bounded this loop).
-  const double dt_m = have_mass ? dt / pm[i] : 0.0;
-  double relax = 0, mobility = 0;
-  if (have_mass) {
-    relax = std::min(1.0, beta_eff[i] * dt_m);    // 1 - E_i (particle_forces.h), to round-off
-    // The drag takes up hold_frac of the held pressure-gradient force; the particle moves
-    // with the rest, r = beta_eff/beta of it (v(dt) in particle_forces.h).
-    if (cfg.force_gradp) mobility = (hold_frac.size() == beta_eff.size() ? 1 - hold_frac[i] : 1.0) * V * dt_m;
-  }
-  q[0] = V;
-  q[1] = V * relax;
-  // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets; its
-  // start-of-step gradp part is replaced by the implicit one (mob).
-  const bool gold = have_mass && gpart_old.size() == 3 * static_cast<std::size_t>(np) && hold_frac.size() == beta_eff.size();
-  // The response to u and grad p at the particle, (1 - E) u(x_i) - mob grad p(x_i), is taken at
-  // the faces (g u_f - mob grad p_f) so the pressure equation keeps its 5-point form. Its value
-  // at the start of the step is added here in particle form and subtracted in face form
-  // (solid_flux_coefficients): only the change over the step is in face form, so a bed held at
-  // rest is predicted at rest cell by cell, whatever E.
-  const bool ustart = up_start.size() == 3 * static_cast<std::size_t>(np);
-  for (int k = 0; k < 3; ++k) {
-    const double off = have_mass ? drag_offset[3 * i + k] + (gold ? hold_frac[i] * V * gpart_old[3 * i + k] : 0.0) : 0.0;
-    double start = 0;
-    if (ustart) start += relax * up_start[3 * i + k];
-    if (gold) start -= mobility * gpart_old[3 * i + k];
-    q[2 + k] = V * ((1 - relax) * pv[3 * i + k] + (history ? dt * s.accel[3 * i + k] : 0.0) -
-                    (have_mass ? off * dt_m : 0.0) + start);
-  }
-  q[5] = V * mobility;
-}
 
 }    // namespace flow
 }    // namespace cfddem

@@ -11,6 +11,24 @@
 namespace cfddem {
 namespace flow {
 
+SolidTermSources ParticleExchange::solid_term_sources(double dt) const
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(np);
+  SolidTermSources s;
+  s.dt = dt;
+  s.mobile = have_mass;
+  s.gradp = cfg.force_gradp;
+  s.mass = have_mass ? pm.data() : nullptr;
+  s.beta_eff = beta_eff.data();
+  s.hold = hold_frac.size() == beta_eff.size() ? hold_frac.data() : nullptr;
+  s.v = pv.data();
+  s.offset = drag_offset.data();
+  s.accel = solid.accel.size() == n3 ? solid.accel.data() : nullptr;
+  s.u_start = up_start.size() == n3 ? up_start.data() : nullptr;
+  s.g_old = gpart_old.size() == n3 ? gpart_old.data() : nullptr;
+  return s;
+}
+
 void ParticleExchange::solid_flux_coefficients(double dt)
 {
   flow::SolidFlux &s = solid;

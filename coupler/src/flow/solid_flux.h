@@ -22,6 +22,8 @@
 #ifndef CFDDEM_SOLID_FLUX_H
 #define CFDDEM_SOLID_FLUX_H
 
+#include <algorithm>
+#include <cstddef>
 #include <vector>
 
 namespace cfddem {
@@ -52,6 +54,60 @@ struct SolidFlux {
   // Scratch (per particle and per cell).
   std::vector<double> cq, cfield;
 };
+
+// The per-particle inputs of solid_particle_terms (3n arrays x, y, z per particle); nullptr
+// where the step has none. Loop-invariant: built once per pass.
+struct SolidTermSources {
+  double dt = 0;                    // coupling interval (s)
+  bool mobile = false;              // masses given (immobile particles keep their velocity)
+  bool gradp = false;               // the pressure-gradient force is on
+  const double *mass = nullptr;     // kg (mobile)
+  const double *beta_eff = nullptr; // kg/s
+  const double *hold = nullptr;     // 1 - beta_eff/beta, the held share of gradp
+  const double *v = nullptr;        // velocities given (m/s, 3n)
+  const double *offset = nullptr;   // held-drag offsets (1 - beta_eff/beta) F_nd (N, 3n)
+  const double *accel = nullptr;    // F_other/m of the history (m/s^2, 3n)
+  const double *u_start = nullptr;  // u at the particles at the start of the step (m/s, 3n)
+  const double *g_old = nullptr;    // grad p at the particles at the start of the step (Pa/m, 3n)
+};
+
+// The kSolidComponents terms particle i (volume V, m^3) gives the cells (times its weights):
+// V, V (1 - E), V (E v + dt a_other - dt o/m) (x, y, z; with the start-of-step response in
+// particle form) and V dt/m, whose solid-volume means make g, q and mob of the face flux.
+// Inline: called per particle in the loop of ParticleExchange::drag_coefficients, where the
+// tests of what is present are loop-invariant.
+inline void solid_particle_terms(const SolidTermSources &s, std::size_t i, double V, double *q)
+{
+  // Immobile particles (no mass given) keep their velocity: E = 1, no response.
+  // dt/m once per particle: one division instead of five (they bounded this loop).
+  const double dt_m = s.mobile ? s.dt / s.mass[i] : 0.0;
+  double relax = 0, mobility = 0;
+  if (s.mobile) {
+    relax = std::min(1.0, s.beta_eff[i] * dt_m);    // 1 - E_i (particle_forces.h), to round-off
+    // The drag takes up hold of the held pressure-gradient force; the particle moves with the
+    // rest, r = beta_eff/beta of it (v(dt) in particle_forces.h).
+    if (s.gradp) mobility = (s.hold ? 1 - s.hold[i] : 1.0) * V * dt_m;
+  }
+  q[0] = V;
+  q[1] = V * relax;
+  // The held-drag offset (1 - beta_eff/beta) F_nd is part of the drag the particle gets; its
+  // start-of-step gradp part is replaced by the implicit one (mob).
+  const bool gold = s.mobile && s.g_old && s.hold;
+  // The response to u and grad p at the particle, (1 - E) u(x_i) - mob grad p(x_i), is taken at
+  // the faces (g u_f - mob grad p_f) so the pressure equation keeps its 5-point form. Its value
+  // at the start of the step is added here in particle form and subtracted in face form
+  // (solid_flux_coefficients): only the change over the step is in face form, so a bed held at
+  // rest is predicted at rest cell by cell, whatever E.
+  for (int k = 0; k < 3; ++k) {
+    const double off = s.mobile ? s.offset[3 * i + k] + (gold ? s.hold[i] * V * s.g_old[3 * i + k] : 0.0) : 0.0;
+    double start = 0;
+    if (s.u_start) start += relax * s.u_start[3 * i + k];
+    if (gold) start -= mobility * s.g_old[3 * i + k];
+    q[2 + k] = V * ((1 - relax) * s.v[3 * i + k] + (s.accel ? s.dt * s.accel[3 * i + k] : 0.0) -
+                    (s.mobile ? off * dt_m : 0.0) + start);
+  }
+  q[5] = V * mobility;
+}
 
 }    // namespace flow
 }    // namespace cfddem
