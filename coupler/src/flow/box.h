@@ -28,17 +28,6 @@ struct Box {
   {
     return b == 0 ? 1 : (b == 1 ? static_cast<std::size_t>(n[0]) : static_cast<std::size_t>(n[0]) * n[1]);
   }
-  // The box grown by `layers` entries on both sides of each of the first `dims` axes (halo
-  // layers around a process's part).
-  Box grown(int layers, int dims) const
-  {
-    Box b = *this;
-    for (int a = 0; a < dims; ++a) {
-      b.lo[a] -= layers;
-      b.n[a] += 2 * layers;
-    }
-    return b;
-  }
 };
 
 // Calls fn(i, j, k, index) for every entry of a box (coordinates from lo), in index order.
@@ -69,7 +58,6 @@ template <class T> class BoxField {
     box_ = box;
     v_.assign(box.size(), value);
   }
-  void fill(T value) { v_.assign(v_.size(), value); }
   const Box &box() const { return box_; }
   std::size_t size() const { return v_.size(); }
   T &operator[](std::size_t i) { return v_[i]; }
