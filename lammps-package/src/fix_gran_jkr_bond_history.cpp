@@ -32,6 +32,12 @@ void FixGranJKRBondHistory::init()
   FixNeighHistory::init();
 }
 
+void FixGranJKRBondHistory::pre_exchange()
+{
+  static_cast<PairGranJKRBond *>(pair)->sync_contact_history();
+  FixNeighHistory::pre_exchange();
+}
+
 void FixGranJKRBondHistory::post_neighbor()
 {
   FixNeighHistory::post_neighbor();

@@ -12,7 +12,12 @@
 // carried along with migrating atoms. During a run, a restart written by the restart command
 // comes on a step where the lists were just rebuilt, so refreshing from them is right.
 //
-// Second change: after each neighbor list build it checks that every bond recorded with the
+// Second change: pair gran/jkr/bond's batched kernel keeps the pair history in its own contact
+// list between neighbor list builds; before this fix reads the per-neighbor values (its
+// pre_exchange, which the end of a run, minimization and restart files go through too) it
+// has the pair style write them back.
+//
+// Third change: after each neighbor list build it checks that every bond recorded with the
 // atoms (the per-atom partner records the new lists were filled from) was found again. A
 // bonded pair that left the list in one jump (displace_atoms, set, change_box remap, a
 // restart of such a state) is otherwise dropped without a trace; here it is handed to the
@@ -34,6 +39,7 @@ class FixGranJKRBondHistory : public FixNeighHistory {
 
   FixGranJKRBondHistory(class LAMMPS *, int, char **);
   void init() override;
+  void pre_exchange() override;
   void post_neighbor() override;
   void post_run() override;
   void write_restart(FILE *) override;

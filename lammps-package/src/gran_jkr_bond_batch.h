@@ -1,18 +1,23 @@
 // Batched contact kernel of pair gran/jkr/bond for the case the paper's scenes use: one set of
-// contact coefficients for every type pair, no rolling, no twisting. The pair style walks the
-// neighbor list and copies the touching pairs into a Batch (structure of arrays); the two
-// loops here then compute the contact radius and the forces of the whole batch with no
-// branch per pair (both sides of each choice are computed, then one is selected), so the
-// compiler vectorises them across pairs; the pair style adds the
-// results to the atoms. Each pair takes the steps of the per-pair kernel
-// (gran_jkr_bond_contact.h): JKR for bonded pairs, Hertz otherwise, damping, Mindlin tangential
-// force with history, rotated into the current tangent plane, Coulomb limit.
+// contact coefficients for every type pair, no rolling, no twisting. The pair style keeps the
+// neighbor pairs of the current neighbor list, with their history, in a ContactList
+// (structure of arrays, list order) from one list build to the next, and runs the loops here
+// over batches of consecutive pairs of it: batch_pairs gathers the atoms' data of each pair
+// and tests contact; batch_contact_radius and batch_forces compute the contact radius, the
+// forces and the history with no branch per pair (both sides of each choice are computed,
+// then one is selected), so the compiler vectorises them across pairs. Pairs not in contact
+// ride along in the batch, marked inactive: their history is left as it is and the pair style
+// adds only the active pairs' forces to the atoms. Each pair takes the steps of the per-pair
+// kernel (gran_jkr_bond_contact.h): JKR for bonded pairs, Hertz otherwise, damping, Mindlin
+// tangential force with history, rotated into the current tangent plane, Coulomb limit.
 #ifndef CFDDEM_GRAN_JKR_BOND_BATCH_H
 #define CFDDEM_GRAN_JKR_BOND_BATCH_H
 
 #include "gran_jkr_bond_contact.h"
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 namespace cfddem {
 namespace gran {
@@ -26,18 +31,43 @@ struct BatchCoeffs {
 
 constexpr int kBatchSize = 64;
 
-// One batch of touching pairs. Inputs are filled by the pair style, the rest by the loops.
+// The neighbor pairs of one neighbor list build, in list order, with their history (the
+// per-pair values of the history fix: touch flag, tangential displacement, bond state, root
+// guess). The pair style copies them in after each build and back before the history fix
+// needs them (migration, restart files, the end of a run).
+struct ContactList {
+  std::vector<int> i, j;
+  std::vector<double> touch;              // 1: the pair has history (touching or bonded)
+  std::vector<double> h1, h2, h3;         // tangential displacement
+  std::vector<double> bonded, guess;      // bond state (1/0), previous root (0: none)
+
+  void resize(std::size_t n)
+  {
+    for (std::vector<int> *a : {&i, &j}) a->resize(n);
+    for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess}) a->resize(n);
+  }
+  std::size_t size() const { return i.size(); }
+  std::size_t bytes() const { return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)); }
+};
+
+// The per-atom arrays the batch reads (x, v, omega: 3 values per atom).
+struct BatchAtoms {
+  const double *x, *v, *omega, *radius, *rmass;
+  const int *mask;
+  int freeze_bit;
+};
+
+// One batch of consecutive pairs of the contact list. Filled by batch_pairs, then the loops.
 struct alignas(64) Batch {
-  // inputs: separation x_i - x_j, its square, radii, relative velocity v_i - v_j,
-  // R_i w_i + R_j w_j, effective mass as numerator and denominator, bond state (1/0),
-  // previous contact-radius root (0: none), tangential history
+  // batch_pairs(): separation x_i - x_j, its square, radii, relative velocity v_i - v_j,
+  // R_i w_i + R_j w_j, effective mass as numerator and denominator, 1 for pairs in contact
+  // (the pair style also sets it for bonded pairs within the pull-off distance)
   double dx[kBatchSize], dy[kBatchSize], dz[kBatchSize], rsq[kBatchSize];
   double radi[kBatchSize], radj[kBatchSize];
   double vr1[kBatchSize], vr2[kBatchSize], vr3[kBatchSize];
   double wr1[kBatchSize], wr2[kBatchSize], wr3[kBatchSize];
   double mnum[kBatchSize], mden[kBatchSize];
-  double bonded[kBatchSize], guess[kBatchSize];
-  double h1[kBatchSize], h2[kBatchSize], h3[kBatchSize];    // updated in place
+  double active[kBatchSize];
   // contact_radius(): distance, R*, overlap, sqrt of the JKR contact radius (the guess for
   // unbonded pairs), and 1 where the warm start did not settle (the caller solves those) or
   // the distance is 0
@@ -47,10 +77,64 @@ struct alignas(64) Batch {
   double fx[kBatchSize], fy[kBatchSize], fz[kBatchSize];
   double ti1[kBatchSize], ti2[kBatchSize], ti3[kBatchSize];
   double tj1[kBatchSize], tj2[kBatchSize], tj3[kBatchSize];
-  // where the results go (used by the pair style only)
-  int i[kBatchSize], j[kBatchSize];
-  double *hist[kBatchSize];
 };
+
+// The atoms' data of pairs (ci[k], cj[k]), k < n, and whether they touch. Returns the number
+// of pairs that have history (touch) but no longer touch: the caller decides whether those
+// still interact (bonded within the pull-off distance) or are released.
+template <bool MASS, bool FREEZE>
+__attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms &a,
+                                                      const int *__restrict ci,
+                                                      const int *__restrict cj,
+                                                      const double *__restrict touch, int n)
+{
+  const double *__restrict x = a.x;
+  const double *__restrict v = a.v;
+  const double *__restrict omega = a.omega;
+  const double *__restrict radius = a.radius;
+  const double *__restrict rmass = a.rmass;
+  int apart = 0;
+#pragma GCC ivdep
+  for (int k = 0; k < n; k++) {
+    const std::ptrdiff_t i3 = 3 * static_cast<std::ptrdiff_t>(ci[k]);
+    const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(cj[k]);
+    const double delx = x[i3] - x[j3], dely = x[i3 + 1] - x[j3 + 1], delz = x[i3 + 2] - x[j3 + 2];
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double radi = radius[ci[k]], radj = radius[cj[k]];
+    b.dx[k] = delx;
+    b.dy[k] = dely;
+    b.dz[k] = delz;
+    b.rsq[k] = rsq;
+    b.radi[k] = radi;
+    b.radj[k] = radj;
+    b.vr1[k] = v[i3] - v[j3];
+    b.vr2[k] = v[i3 + 1] - v[j3 + 1];
+    b.vr3[k] = v[i3 + 2] - v[j3 + 2];
+    b.wr1[k] = radi * omega[i3] + radj * omega[j3];
+    b.wr2[k] = radi * omega[i3 + 1] + radj * omega[j3 + 1];
+    b.wr3[k] = radi * omega[i3 + 2] + radj * omega[j3 + 2];
+    if (MASS) {
+      // m* = mi mj/(mi + mj), or the other mass if one particle is frozen
+      const double mi = rmass[ci[k]], mj = rmass[cj[k]];
+      double num = mi * mj, den = mi + mj;
+      if (FREEZE) {
+        const bool frozen_i = (a.mask[ci[k]] & a.freeze_bit) != 0;
+        const bool frozen_j = (a.mask[cj[k]] & a.freeze_bit) != 0;
+        num = frozen_i ? mj : num;
+        den = frozen_i ? 1.0 : den;
+        num = frozen_j ? mi : num;
+        den = frozen_j ? 1.0 : den;
+      }
+      b.mnum[k] = num;
+      b.mden[k] = den;
+    }
+    const double radsum = radi + radj;
+    const bool touching = rsq < radsum * radsum;
+    b.active[k] = touching ? 1.0 : 0.0;
+    apart += (!touching & (touch[k] != 0.0)) ? 1 : 0;
+  }
+  return apart;
+}
 
 // Distance, R*, overlap and, for bonded pairs, the root x = sqrt(a) of
 // x^4 - 2 kR x - R* delta = 0 (gran_jkr_bond_kernels.h) by three Newton steps from the previous
@@ -59,15 +143,19 @@ struct alignas(64) Batch {
 // 3e-18 (see jkr_sqrt_contact_radius_newton). Pairs without a previous root, off the stable
 // branch or not settled are marked unsettled, and so are pairs at distance 0 (no normal; the
 // caller stops with an error). Returns the number of unsettled pairs.
-__attribute__((always_inline)) inline int batch_contact_radius(Batch &b, int n, const BatchCoeffs c)
+__attribute__((always_inline)) inline int batch_contact_radius(Batch &b,
+                                                               const double *__restrict bonded_in,
+                                                               const double *__restrict guess,
+                                                               int n, const BatchCoeffs c)
 {
   int unsettled = 0;
+#pragma GCC ivdep
   for (int k = 0; k < n; k++) {
     const Overlap o = overlap_of(b.rsq[k], b.radi[k], b.radj[k]);
     const double reff = o.r_eff;
     const double rd = o.delta * reff;
     const double kr2 = 2.0 * c.laws.normal.kr_unit * reff;
-    const double x0 = b.guess[k];
+    const double x0 = guess[k];
     double x = x0 > 0.0 ? x0 : 1.0;
     double x2 = x * x;
     const double slope0 = 4.0 * x2 * x - kr2;
@@ -79,41 +167,53 @@ __attribute__((always_inline)) inline int batch_contact_radius(Batch &b, int n, 
     const double slope2 = 4.0 * x2 * x - kr2;
     const double dx = (x2 * x2 - kr2 * x - rd) / slope2;
     x -= dx;
-    const bool bonded = b.bonded[k] != 0.0;
+    const bool active = b.active[k] != 0.0;
+    const bool bonded = active & (bonded_in[k] != 0.0);
     const bool settled =
         (x0 > 0.0) & (slope0 > 0.0) & (slope1 > 0.0) & (slope2 > 0.0) & (std::fabs(dx) < 1e-9 * x);
     b.r[k] = o.r;
     b.reff[k] = reff;
     b.delta[k] = o.delta;
     b.xs[k] = bonded ? x : x0;
-    const bool redo = (bonded & !settled) | (b.rsq[k] == 0.0);
+    const bool redo = (bonded & !settled) | (active & (b.rsq[k] == 0.0));
     b.unsettled[k] = redo ? 1.0 : 0.0;
     unsettled += redo ? 1 : 0;
   }
   return unsettled;
 }
 
-// Forces and torques of the batch from the contact radii; advances the tangential history
-// when UPDATE (not during setup).
+// Forces and torques of the batch from the contact radii; advances the tangential history of
+// the active pairs when UPDATE (not during setup); stores the roots as the next guesses and
+// the touch flags (1 for the active pairs, 0 for the others).
 template <int DAMPING, bool UPDATE>
-__attribute__((always_inline)) inline void batch_forces(Batch &b, int n, const BatchCoeffs c)
+__attribute__((always_inline)) inline void batch_forces(Batch &b, double *__restrict h1,
+                                                        double *__restrict h2,
+                                                        double *__restrict h3,
+                                                        const double *__restrict bonded,
+                                                        double *__restrict guess,
+                                                        double *__restrict touch, int n,
+                                                        const BatchCoeffs c)
 {
+#pragma GCC ivdep
   for (int k = 0; k < n; k++) {
     const double rinv = 1.0 / b.r[k];
     const double nrm[3] = {b.dx[k] * rinv, b.dy[k] * rinv, b.dz[k] * rinv};
     const double delta = b.delta[k];
     const double vr[3] = {b.vr1[k], b.vr2[k], b.vr3[k]};
     const double vn = vr[0] * nrm[0] + vr[1] * nrm[1] + vr[2] * nrm[2];
-    const NormalForce nf = normal_force<DAMPING, true>(c.laws, b.reff[k], delta, b.bonded[k] != 0.0,
-                                                 b.xs[k], vn, b.mnum[k] / b.mden[k]);
+    const NormalForce nf = normal_force<DAMPING, true>(c.laws, b.reff[k], delta, bonded[k] != 0.0,
+                                                       b.xs[k], vn, b.mnum[k] / b.mden[k]);
     const double wr[3] = {b.wr1[k], b.wr2[k], b.wr3[k]};
-    double s[3] = {b.h1[k], b.h2[k], b.h3[k]};
+    double s[3] = {h1[k], h2[k], h3[k]};
     double fs[3];
     c.laws.tangential.force<UPDATE, true>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step,
                                     c.frame_epsilon, s, fs);
-    b.h1[k] = s[0];
-    b.h2[k] = s[1];
-    b.h3[k] = s[2];
+    const bool active = b.active[k] != 0.0;
+    h1[k] = active ? s[0] : h1[k];
+    h2[k] = active ? s[1] : h2[k];
+    h3[k] = active ? s[2] : h3[k];
+    guess[k] = b.xs[k];
+    touch[k] = b.active[k];
 
     b.fx[k] = nrm[0] * nf.fntot + fs[0];
     b.fy[k] = nrm[1] * nf.fntot + fs[1];

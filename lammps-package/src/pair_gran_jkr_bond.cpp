@@ -414,8 +414,11 @@ void PairGranJKRBond::init_style()
     const int avx2 = 0;
 #endif
     kernel = batched[avx2 * 8 + damping_model * 2 + newton];
-  } else
+    batched_kernel = true;
+  } else {
     kernel = table[damping_model * 8 + rolling * 4 + twisting * 2 + newton];
+    batched_kernel = false;
+  }
 
   int irequest = neighbor->request(this, instance_me);
   neighbor->requests[irequest]->size = 1;
@@ -574,6 +577,9 @@ void PairGranJKRBond::modify_params(int narg, char **arg)
 
 void PairGranJKRBond::form_bonds()
 {
+  // the contact list is built again from the history fix's arrays at the next kernel call
+  sync_contact_history();
+  contacts_build = -1;
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *type = atom->type;
@@ -630,9 +636,10 @@ void PairGranJKRBond::add_broken_pairs(const std::vector<uint64_t> &sorted_keys)
   broken_keys.swap(merged);
 }
 
-double PairGranJKRBond::local_intact_bonds() const
+double PairGranJKRBond::local_intact_bonds()
 {
   if (!fix_history || !list) return 0.0;
+  sync_contact_history();
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
   const bool newton = force->newton_pair;
@@ -657,6 +664,11 @@ double PairGranJKRBond::local_intact_bonds() const
 void PairGranJKRBond::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (!batched_kernel && contacts_newer) {
+    // the per-pair kernel reads the history fix's arrays
+    sync_contact_history();
+    contacts_build = -1;
+  }
   if (bond_form_pending) {
     form_bonds();
     bond_form_pending = 0;
@@ -884,139 +896,160 @@ template <int DAMPING, bool NEWTON> void PairGranJKRBond::compute_batched(int, i
   else batched_walk<DAMPING, NEWTON, false>();
 }
 
+// The pairs of the neighbor list in list order, with the history the history fix holds for
+// them (every neighbor pair: one not in contact now may come into contact before the next
+// build).
+void PairGranJKRBond::build_contacts()
+{
+  if (!contacts) contacts = std::make_unique<cfddem::gran::ContactList>();
+  cfddem::gran::ContactList &cl = *contacts;
+  const int inum = list->inum;
+  std::size_t np = 0;
+  for (int ii = 0; ii < inum; ii++) np += list->numneigh[list->ilist[ii]];
+  cl.resize(np);
+  const int nh = size_history;
+  std::size_t p = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const int *touch = fix_history->firstflag[i];
+    const double *hist = fix_history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++, p++) {
+      cl.i[p] = i;
+      cl.j[p] = jlist[jj] & NEIGHMASK;
+      cl.touch[p] = touch[jj] ? 1.0 : 0.0;
+      cl.h1[p] = hist[nh * jj];
+      cl.h2[p] = hist[nh * jj + 1];
+      cl.h3[p] = hist[nh * jj + 2];
+      cl.bonded[p] = hist[nh * jj + bond_index];
+      cl.guess[p] = hist[nh * jj + guess_index];
+    }
+  }
+  contacts_build = neighbor->ncalls;
+  contacts_newer = false;
+}
+
+void PairGranJKRBond::sync_contact_history()
+{
+  if (!contacts_newer) return;
+  contacts_newer = false;
+  // The list was built again without the history fix asking first: nothing to write to (the
+  // history fix has already filled the new list from its per-atom copy).
+  if (contacts_build != neighbor->ncalls) return;
+  const cfddem::gran::ContactList &cl = *contacts;
+  const int nh = size_history;
+  std::size_t p = 0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    int *touch = fix_history->firstflag[i];
+    double *hist = fix_history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++, p++) {
+      touch[jj] = cl.touch[p] != 0.0 ? 1 : 0;
+      hist[nh * jj] = cl.h1[p];
+      hist[nh * jj + 1] = cl.h2[p];
+      hist[nh * jj + 2] = cl.h3[p];
+      hist[nh * jj + bond_index] = cl.bonded[p];
+      hist[nh * jj + guess_index] = cl.guess[p];
+    }
+  }
+}
+
+// Pairs of the batch at p0 that have history but no longer touch: as interacts(), a bonded
+// pair within the pull-off distance still interacts; the others are released, their history
+// cleared and a bond they had recorded as broken.
+void PairGranJKRBond::release_apart(int p0, int n)
+{
+  Batch &b = *batch;
+  cfddem::gran::ContactList &cl = *contacts;
+  const cfddem::gran::NormalLaw &normal_law = contact[uniform_contact].normal;
+  for (int k = 0; k < n; k++) {
+    const int p = p0 + k;
+    if (b.active[k] != 0.0 || cl.touch[p] == 0.0) continue;
+    bool holds = false;
+    if (cl.bonded[p] != 0.0) {
+      const double radsum = b.radi[k] + b.radj[k];
+      const double dist_po = radsum + normal_law.pulloff(b.radi[k] * b.radj[k] / radsum);
+      holds = b.rsq[k] < dist_po * dist_po;
+      if (!holds) fresh_local.push_back(pair_key(atom->tag[cl.i[p]], atom->tag[cl.j[p]]));
+    }
+    if (holds) {
+      b.active[k] = 1.0;
+      continue;
+    }
+    cl.touch[p] = 0.0;
+    cl.h1[p] = cl.h2[p] = cl.h3[p] = cl.bonded[p] = cl.guess[p] = 0.0;
+  }
+}
+
 template <int DAMPING, bool NEWTON, bool FREEZE>
 __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
 {
   if (list->inum == 0) return;    // the per-atom arrays may not exist yet
-  const double *__restrict x = atom->x[0];
-  const double *__restrict v = atom->v[0];
-  const double *__restrict omega = atom->omega[0];
-  const double *__restrict radius = atom->radius;
-  const double *__restrict rmass = atom->rmass;
-  const int *__restrict mask = atom->mask;
-  const int nh = size_history;
-  const int ib = bond_index;
-  const int ig = guess_index;
-  const int freeze_bit = freeze_group_bit;
-  const cfddem::gran::NormalLaw &normal_law = contact[uniform_contact].normal;
-  int **firsttouch = fix_history->firstflag;
-  double **firsthistory = fix_history->firstvalue;
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  if (!contacts || contacts_build != neighbor->ncalls) build_contacts();
+  contacts_newer = true;
+  const cfddem::gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
+                                       atom->rmass, atom->mask, freeze_group_bit};
+  cfddem::gran::ContactList &cl = *contacts;
   const bool tally = evflag != 0;
-  Batch &b = *batch;
-  int n = 0;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
-    const double vi1 = v[3 * i], vi2 = v[3 * i + 1], vi3 = v[3 * i + 2];
-    const double wi1 = omega[3 * i], wi2 = omega[3 * i + 1], wi3 = omega[3 * i + 2];
-    const double radi = radius[i];
-    const double mi = rmass[i];
-    const bool frozen_i = FREEZE && (mask[i] & freeze_bit) != 0;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    int *touch = firsttouch[i];
-    double *hist_all = firsthistory[i];
-
-    // the batch is flushed between runs of neighbors, so that no call in the loop over them
-    // forces the values of atom i out of registers
-    for (int jj = 0; jj < jnum;) {
-      if (n == cfddem::gran::kBatchSize) {
-        flush_batch<DAMPING, NEWTON>(n, tally);
-        n = 0;
-      }
-      const int jend = std::min(jnum, jj + cfddem::gran::kBatchSize - n);
-      for (; jj < jend; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(j);
-        const double delx = xi - x[j3], dely = yi - x[j3 + 1], delz = zi - x[j3 + 2];
-        const double rsq = delx * delx + dely * dely + delz * delz;
-        const double radj = radius[j];
-        double *hist = hist_all + nh * jj;
-        auto normal_of = [&]() -> const cfddem::gran::NormalLaw & { return normal_law; };
-        if (!interacts(i, j, rsq, radi, radj, normal_of, touch[jj], hist, nh, ib)) continue;
-
-        b.dx[n] = delx;
-        b.dy[n] = dely;
-        b.dz[n] = delz;
-        b.rsq[n] = rsq;
-        b.radi[n] = radi;
-        b.radj[n] = radj;
-        b.vr1[n] = vi1 - v[j3];
-        b.vr2[n] = vi2 - v[j3 + 1];
-        b.vr3[n] = vi3 - v[j3 + 2];
-        b.wr1[n] = radi * wi1 + radj * omega[j3];
-        b.wr2[n] = radi * wi2 + radj * omega[j3 + 1];
-        b.wr3[n] = radi * wi3 + radj * omega[j3 + 2];
-        if (DAMPING != DAMP_VELOCITY) {
-          // m* = mi mj/(mi + mj), or the other mass if one particle is frozen
-          const double mj = rmass[j];
-          double num = mi * mj, den = mi + mj;
-          if (FREEZE) {
-            if (frozen_i) num = mj, den = 1.0;
-            if (mask[j] & freeze_bit) num = mi, den = 1.0;
-          }
-          b.mnum[n] = num;
-          b.mden[n] = den;
-        }
-        b.bonded[n] = hist[ib];
-        b.guess[n] = hist[ig];
-        b.h1[n] = hist[0];
-        b.h2[n] = hist[1];
-        b.h3[n] = hist[2];
-        b.i[n] = i;
-        b.j[n] = j;
-        b.hist[n] = hist;
-        n++;
-      }
-    }
+  const int np = static_cast<int>(cl.size());
+  for (int p0 = 0; p0 < np; p0 += cfddem::gran::kBatchSize) {
+    const int n = std::min(cfddem::gran::kBatchSize, np - p0);
+    const int apart = cfddem::gran::batch_pairs<DAMPING != DAMP_VELOCITY, FREEZE>(
+        *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
+    if (apart) release_apart(p0, n);
+    flush_batch<DAMPING, NEWTON>(p0, n, tally);
   }
-  if (n) flush_batch<DAMPING, NEWTON>(n, tally);
 }
 
 template <int DAMPING, bool NEWTON>
-__attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int n, bool tally)
+__attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int p0, int n, bool tally)
 {
   Batch &b = *batch;
+  cfddem::gran::ContactList &cl = *contacts;
   const Contact &c = contact[uniform_contact];
   const BatchCoeffs coeffs{c, dt, kFrameEpsilon};
   const bool history_update = !update->setupflag;
+  const int *__restrict ci = cl.i.data() + p0;
+  const int *__restrict cj = cl.j.data() + p0;
+  double *guess = cl.guess.data() + p0;
   // pairs whose warm start did not settle, or that have none: as compute_kernel
-  const bool unsettled = cfddem::gran::batch_contact_radius(b, n, coeffs) > 0;
+  const bool unsettled =
+      cfddem::gran::batch_contact_radius(b, cl.bonded.data() + p0, guess, n, coeffs) > 0;
   for (int k = 0; unsettled && k < n; k++) {
     if (b.unsettled[k] == 0.0) continue;
     // Two centres at one point have no contact normal (the forces would be NaN).
     if (b.rsq[k] == 0.0) {
-      const double *xi = atom->x[b.i[k]];
+      const double *xi = atom->x[ci[k]];
       error->one(FLERR, "pair gran/jkr/bond: atoms {} and {} are at the same position ({} {} {}): no "
                         "contact normal; check the input for duplicate atoms",
-                 atom->tag[b.i[k]], atom->tag[b.j[k]], xi[0], xi[1], xi[2]);
+                 atom->tag[ci[k]], atom->tag[cj[k]], xi[0], xi[1], xi[2]);
     }
-    b.xs[k] = c.normal.bonded_root(b.reff[k], b.delta[k], b.guess[k]);
+    b.xs[k] = c.normal.bonded_root(b.reff[k], b.delta[k], guess[k]);
   }
-  if (history_update) cfddem::gran::batch_forces<DAMPING, true>(b, n, coeffs);
-  else cfddem::gran::batch_forces<DAMPING, false>(b, n, coeffs);
+  double *h1 = cl.h1.data() + p0, *h2 = cl.h2.data() + p0, *h3 = cl.h3.data() + p0;
+  const double *bonded = cl.bonded.data() + p0;
+  double *touch = cl.touch.data() + p0;
+  if (history_update)
+    cfddem::gran::batch_forces<DAMPING, true>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
+  else
+    cfddem::gran::batch_forces<DAMPING, false>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
 
   double *__restrict f = atom->f[0];
   double *__restrict torque = atom->torque[0];
   const int nlocal = atom->nlocal;
-  const int ig = guess_index;
   for (int k = 0; k < n; k++) {
-    double *fi = f + 3 * static_cast<std::ptrdiff_t>(b.i[k]);
-    double *ti = torque + 3 * static_cast<std::ptrdiff_t>(b.i[k]);
+    if (b.active[k] == 0.0) continue;
+    double *fi = f + 3 * static_cast<std::ptrdiff_t>(ci[k]);
+    double *ti = torque + 3 * static_cast<std::ptrdiff_t>(ci[k]);
     fi[0] += b.fx[k];
     fi[1] += b.fy[k];
     fi[2] += b.fz[k];
     ti[0] += b.ti1[k];
     ti[1] += b.ti2[k];
     ti[2] += b.ti3[k];
-    if (NEWTON || b.j[k] < nlocal) {
-      double *fj = f + 3 * static_cast<std::ptrdiff_t>(b.j[k]);
-      double *tj = torque + 3 * static_cast<std::ptrdiff_t>(b.j[k]);
+    if (NEWTON || cj[k] < nlocal) {
+      double *fj = f + 3 * static_cast<std::ptrdiff_t>(cj[k]);
+      double *tj = torque + 3 * static_cast<std::ptrdiff_t>(cj[k]);
       fj[0] -= b.fx[k];
       fj[1] -= b.fy[k];
       fj[2] -= b.fz[k];
@@ -1024,16 +1057,12 @@ __attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int n, b
       tj[1] += b.tj2[k];
       tj[2] += b.tj3[k];
     }
-    double *hist = b.hist[k];
-    hist[0] = b.h1[k];
-    hist[1] = b.h2[k];
-    hist[2] = b.h3[k];
-    hist[ig] = b.xs[k];
   }
   if (tally)
     for (int k = 0; k < n; k++)
-      ev_tally_xyz(b.i[k], b.j[k], nlocal, NEWTON, 0.0, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k],
-                   b.dy[k], b.dz[k]);
+      if (b.active[k] != 0.0)
+        ev_tally_xyz(ci[k], cj[k], nlocal, NEWTON, 0.0, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k],
+                     b.dy[k], b.dz[k]);
 }
 
 template <std::size_t... I>
@@ -1064,6 +1093,7 @@ void PairGranJKRBond::reset_dt() { dt = update->dt; }
 double PairGranJKRBond::memory_usage()
 {
   return Pair::memory_usage() + broken_keys.capacity() * sizeof(uint64_t) +
+      (contacts ? contacts->bytes() : 0) +
       (input.capacity() * sizeof(CoeffInput) + contact.capacity() * sizeof(Contact));
 }
 

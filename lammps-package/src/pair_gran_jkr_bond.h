@@ -18,6 +18,7 @@
 namespace cfddem {
 namespace gran {
 struct Batch;
+struct ContactList;
 }
 }    // namespace cfddem
 
@@ -57,12 +58,16 @@ class PairGranJKRBond : public Pair {
 
   // For compute gran/bonds: intact bonds held by this rank, each pair counted once
   // over all ranks (fractional weights never needed: ties are broken by atom IDs).
-  double local_intact_bonds() const;
+  double local_intact_bonds();
   // Broken pairs so far, identical on every rank: keys (min tag << 32 | max tag), sorted.
   const std::vector<uint64_t> &broken_pairs() const { return broken_keys; }
   static uint64_t pair_key(tagint a, tagint b);
   // Adds pairs broken outside the force kernel (sorted keys, the same on every rank).
   void add_broken_pairs(const std::vector<uint64_t> &sorted_keys);
+  // The batched kernel keeps the pair history in its contact list between neighbor list
+  // builds; this writes it back to the history fix's per-neighbor arrays. The history fix
+  // calls it before it reads them (migration, restart files, the end of a run).
+  void sync_contact_history();
 
  protected:
   // Per type pair, everything the force kernel needs (the laws of gran_laws/, SI units).
@@ -89,7 +94,9 @@ class PairGranJKRBond : public Pair {
   template <int DAMPING, bool NEWTON, bool FREEZE>
   void batched_walk();
   template <int DAMPING, bool NEWTON>
-  void flush_batch(int n, bool tally);
+  void flush_batch(int p0, int n, bool tally);
+  void build_contacts();
+  void release_apart(int p0, int n);
   template <class NormalOf>
   bool interacts(int i, int j, double rsq, double radi, double radj, NormalOf normal_of,
                  int &touch, double *hist, int nh, int ib);
@@ -130,6 +137,13 @@ class PairGranJKRBond : public Pair {
   static std::array<Kernel, sizeof...(I)> batched_table(std::index_sequence<I...>);
   int uniform_contact = -1;    // index into contact when all type pairs in use share one
   std::unique_ptr<cfddem::gran::Batch> batch;
+  // The batched kernel's pairs and their history; built from the neighbor list and the history
+  // fix after each list build (contacts_build: neighbor->ncalls then). contacts_newer: it holds
+  // values the history fix's arrays do not have yet.
+  std::unique_ptr<cfddem::gran::ContactList> contacts;
+  bigint contacts_build = -1;
+  bool batched_kernel = false;
+  bool contacts_newer = false;
   int history_size_created = 0;
   bool cutoff_warned = false;    // the short-cutoff warning is printed once
 
