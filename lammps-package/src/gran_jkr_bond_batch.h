@@ -40,6 +40,8 @@ struct ContactList {
   std::vector<double> touch;              // 1: the pair has history (touching or bonded)
   std::vector<double> h1, h2, h3;         // tangential displacement
   std::vector<double> bonded, guess;      // bond state (1/0), previous root (0: none)
+  // per-atom rows of the AVX2 build, filled at each kernel call (gran_jkr_bond_batch_avx2.h)
+  std::vector<double> atom_rows, force_rows;
 
   void resize(std::size_t n)
   {
@@ -47,7 +49,11 @@ struct ContactList {
     for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess}) a->resize(n);
   }
   std::size_t size() const { return i.size(); }
-  std::size_t bytes() const { return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)); }
+  std::size_t bytes() const
+  {
+    return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)) +
+        (atom_rows.capacity() + force_rows.capacity()) * sizeof(double);
+  }
 };
 
 // The per-atom arrays the batch reads (x, v, omega: 3 values per atom).

@@ -13,6 +13,7 @@
 #include "fix_gran_jkr_bond_history.h"
 #include "gran_contact_laws.h"
 #include "gran_jkr_bond_batch.h"
+#include "gran_jkr_bond_batch_avx2.h"
 #include "gran_jkr_bond_kernels.h"
 #include "style_registry.h"
 
@@ -887,7 +888,11 @@ template <int DAMPING, bool NEWTON>
 CFDDEM_TARGET_AVX2 void PairGranJKRBond::compute_batched_avx2(int, int)
 {
   if (freeze_group_bit) batched_walk<DAMPING, NEWTON, true>();
+#if defined(__x86_64__) || defined(__i386__)
+  else batched_walk_rows<DAMPING, NEWTON>();
+#else
   else batched_walk<DAMPING, NEWTON, false>();
+#endif
 }
 
 template <int DAMPING, bool NEWTON> void PairGranJKRBond::compute_batched(int, int)
@@ -981,36 +986,74 @@ void PairGranJKRBond::release_apart(int p0, int n)
   }
 }
 
+// The contact list up to date with the neighbor list; false when there are no pairs to
+// compute (the per-atom arrays may not exist yet).
+bool PairGranJKRBond::prepare_contacts()
+{
+  if (list->inum == 0) return false;
+  if (!contacts || contacts_build != neighbor->ncalls) build_contacts();
+  contacts_newer = true;
+  return true;
+}
+
 template <int DAMPING, bool NEWTON, bool FREEZE>
 __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
 {
-  if (list->inum == 0) return;    // the per-atom arrays may not exist yet
-  if (!contacts || contacts_build != neighbor->ncalls) build_contacts();
-  contacts_newer = true;
+  if (!prepare_contacts()) return;
   const cfddem::gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
                                        atom->rmass, atom->mask, freeze_group_bit};
   cfddem::gran::ContactList &cl = *contacts;
-  const bool tally = evflag != 0;
   const int np = static_cast<int>(cl.size());
   for (int p0 = 0; p0 < np; p0 += cfddem::gran::kBatchSize) {
     const int n = std::min(cfddem::gran::kBatchSize, np - p0);
     const int apart = cfddem::gran::batch_pairs<DAMPING != DAMP_VELOCITY, FREEZE>(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
-    flush_batch<DAMPING, NEWTON>(p0, n, tally);
+    batch_physics<DAMPING>(p0, n);
+    scatter_batch<NEWTON>(p0, n);
+    if (evflag) tally_batch<NEWTON>(p0, n);
   }
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+// The same with the gather and scatter of gran_jkr_bond_batch_avx2.h.
 template <int DAMPING, bool NEWTON>
-__attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int p0, int n, bool tally)
+CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk_rows()
+{
+  if (!prepare_contacts()) return;
+  namespace gran = cfddem::gran;
+  const gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
+                               atom->rmass, atom->mask, freeze_group_bit};
+  gran::ContactList &cl = *contacts;
+  const int nall = atom->nlocal + atom->nghost;
+  cl.atom_rows.resize(gran::kAtomRow * static_cast<std::size_t>(nall));
+  cl.force_rows.resize(gran::kForceRow * static_cast<std::size_t>(nall));
+  gran::pack_atom_rows(cl.atom_rows.data(), atoms, nall);
+  gran::force_rows_in(cl.force_rows.data(), atom->f[0], atom->torque[0], nall);
+  const int np = static_cast<int>(cl.size());
+  for (int p0 = 0; p0 < np; p0 += gran::kBatchSize) {
+    const int n = std::min(gran::kBatchSize, np - p0);
+    const int apart = gran::batch_pairs_rows<DAMPING != DAMP_VELOCITY>(
+        *batch, cl.atom_rows.data(), cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
+    if (apart) release_apart(p0, n);
+    batch_physics<DAMPING>(p0, n);
+    gran::scatter_force_rows(cl.force_rows.data(), *batch, cl.i.data() + p0, cl.j.data() + p0, n);
+    if (evflag) tally_batch<NEWTON>(p0, n);
+  }
+  // newton off: the forces on ghost atoms are not kept
+  gran::force_rows_out(cl.force_rows.data(), atom->f[0], atom->torque[0],
+                       NEWTON ? nall : atom->nlocal);
+}
+#endif
+
+// Contact radius, forces, torques and history of the batch at p0.
+template <int DAMPING>
+__attribute__((always_inline)) inline void PairGranJKRBond::batch_physics(int p0, int n)
 {
   Batch &b = *batch;
   cfddem::gran::ContactList &cl = *contacts;
   const Contact &c = contact[uniform_contact];
   const BatchCoeffs coeffs{c, dt, kFrameEpsilon};
-  const bool history_update = !update->setupflag;
-  const int *__restrict ci = cl.i.data() + p0;
-  const int *__restrict cj = cl.j.data() + p0;
   double *guess = cl.guess.data() + p0;
   // pairs whose warm start did not settle, or that have none: as compute_kernel
   const bool unsettled =
@@ -1019,21 +1062,29 @@ __attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int p0, 
     if (b.unsettled[k] == 0.0) continue;
     // Two centres at one point have no contact normal (the forces would be NaN).
     if (b.rsq[k] == 0.0) {
-      const double *xi = atom->x[ci[k]];
+      const int i = cl.i[p0 + k], j = cl.j[p0 + k];
       error->one(FLERR, "pair gran/jkr/bond: atoms {} and {} are at the same position ({} {} {}): no "
                         "contact normal; check the input for duplicate atoms",
-                 atom->tag[ci[k]], atom->tag[cj[k]], xi[0], xi[1], xi[2]);
+                 atom->tag[i], atom->tag[j], atom->x[i][0], atom->x[i][1], atom->x[i][2]);
     }
     b.xs[k] = c.normal.bonded_root(b.reff[k], b.delta[k], guess[k]);
   }
   double *h1 = cl.h1.data() + p0, *h2 = cl.h2.data() + p0, *h3 = cl.h3.data() + p0;
   const double *bonded = cl.bonded.data() + p0;
   double *touch = cl.touch.data() + p0;
-  if (history_update)
+  if (!update->setupflag)
     cfddem::gran::batch_forces<DAMPING, true>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
   else
     cfddem::gran::batch_forces<DAMPING, false>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
+}
 
+// Adds the forces and torques of the active pairs of the batch at p0 to the atoms, in order.
+template <bool NEWTON>
+__attribute__((always_inline)) inline void PairGranJKRBond::scatter_batch(int p0, int n)
+{
+  const Batch &b = *batch;
+  const int *__restrict ci = contacts->i.data() + p0;
+  const int *__restrict cj = contacts->j.data() + p0;
   double *__restrict f = atom->f[0];
   double *__restrict torque = atom->torque[0];
   const int nlocal = atom->nlocal;
@@ -1058,11 +1109,17 @@ __attribute__((always_inline)) inline void PairGranJKRBond::flush_batch(int p0, 
       tj[2] += b.tj3[k];
     }
   }
-  if (tally)
-    for (int k = 0; k < n; k++)
-      if (b.active[k] != 0.0)
-        ev_tally_xyz(ci[k], cj[k], nlocal, NEWTON, 0.0, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k],
-                     b.dy[k], b.dz[k]);
+}
+
+template <bool NEWTON> void PairGranJKRBond::tally_batch(int p0, int n)
+{
+  const Batch &b = *batch;
+  const int *ci = contacts->i.data() + p0;
+  const int *cj = contacts->j.data() + p0;
+  for (int k = 0; k < n; k++)
+    if (b.active[k] != 0.0)
+      ev_tally_xyz(ci[k], cj[k], atom->nlocal, NEWTON, 0.0, 0.0, b.fx[k], b.fy[k], b.fz[k],
+                   b.dx[k], b.dy[k], b.dz[k]);
 }
 
 template <std::size_t... I>

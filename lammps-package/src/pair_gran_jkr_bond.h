@@ -93,8 +93,17 @@ class PairGranJKRBond : public Pair {
   void compute_batched_avx2(int eflag, int vflag);
   template <int DAMPING, bool NEWTON, bool FREEZE>
   void batched_walk();
+  // the AVX2 build without frozen atoms: gather and scatter through per-atom rows
+  // (gran_jkr_bond_batch_avx2.h)
   template <int DAMPING, bool NEWTON>
-  void flush_batch(int p0, int n, bool tally);
+  void batched_walk_rows();
+  bool prepare_contacts();
+  template <int DAMPING>
+  void batch_physics(int p0, int n);
+  template <bool NEWTON>
+  void scatter_batch(int p0, int n);
+  template <bool NEWTON>
+  void tally_batch(int p0, int n);
   void build_contacts();
   void release_apart(int p0, int n);
   template <class NormalOf>
