@@ -40,8 +40,6 @@ struct ContactList {
   std::vector<double> touch;              // 1: the pair has history (touching or bonded)
   std::vector<double> h1, h2, h3;         // tangential displacement
   std::vector<double> bonded, guess;      // bond state (1/0), previous root (0: none)
-  // per-atom rows of the AVX2 build, filled at each kernel call (gran_jkr_bond_batch_avx2.h)
-  std::vector<double> atom_rows, force_rows;
 
   void resize(std::size_t n)
   {
@@ -49,11 +47,7 @@ struct ContactList {
     for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess}) a->resize(n);
   }
   std::size_t size() const { return i.size(); }
-  std::size_t bytes() const
-  {
-    return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)) +
-        (atom_rows.capacity() + force_rows.capacity()) * sizeof(double);
-  }
+  std::size_t bytes() const { return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)); }
 };
 
 // The per-atom arrays the batch reads (x, v, omega: 3 values per atom).
@@ -85,14 +79,15 @@ struct alignas(64) Batch {
   double tj1[kBatchSize], tj2[kBatchSize], tj3[kBatchSize];
 };
 
-// The atoms' data of pairs (ci[k], cj[k]), k < n, and whether they touch. Returns the number
+// The atoms' data of pairs (ci[k], cj[k]), first <= k < n, and whether they touch. Returns the number
 // of pairs that have history (touch) but no longer touch: the caller decides whether those
 // still interact (bonded within the pull-off distance) or are released.
 template <bool MASS, bool FREEZE>
 __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms &a,
                                                       const int *__restrict ci,
                                                       const int *__restrict cj,
-                                                      const double *__restrict touch, int n)
+                                                      const double *__restrict touch, int n,
+                                                      int first = 0)
 {
   const double *__restrict x = a.x;
   const double *__restrict v = a.v;
@@ -101,7 +96,7 @@ __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms
   const double *__restrict rmass = a.rmass;
   int apart = 0;
 #pragma GCC ivdep
-  for (int k = 0; k < n; k++) {
+  for (int k = first; k < n; k++) {
     const std::ptrdiff_t i3 = 3 * static_cast<std::ptrdiff_t>(ci[k]);
     const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(cj[k]);
     const double delx = x[i3] - x[j3], dely = x[i3 + 1] - x[j3 + 1], delz = x[i3 + 2] - x[j3 + 2];

@@ -1025,24 +1025,17 @@ CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::b
   const gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
                                atom->rmass, atom->mask, freeze_group_bit};
   gran::ContactList &cl = *contacts;
-  const int nall = atom->nlocal + atom->nghost;
-  cl.atom_rows.resize(gran::kAtomRow * static_cast<std::size_t>(nall));
-  cl.force_rows.resize(gran::kForceRow * static_cast<std::size_t>(nall));
-  gran::pack_atom_rows(cl.atom_rows.data(), atoms, nall);
-  gran::force_rows_in(cl.force_rows.data(), atom->f[0], atom->torque[0], nall);
   const int np = static_cast<int>(cl.size());
   for (int p0 = 0; p0 < np; p0 += gran::kBatchSize) {
     const int n = std::min(gran::kBatchSize, np - p0);
-    const int apart = gran::batch_pairs_rows<DAMPING != DAMP_VELOCITY>(
-        *batch, cl.atom_rows.data(), cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
+    const int apart = gran::batch_pairs_avx2<DAMPING != DAMP_VELOCITY>(
+        *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
     batch_physics<DAMPING>(p0, n);
-    gran::scatter_force_rows(cl.force_rows.data(), *batch, cl.i.data() + p0, cl.j.data() + p0, n);
+    gran::scatter_avx2<NEWTON>(atom->f[0], atom->torque[0], atom->nlocal, *batch,
+                               cl.i.data() + p0, cl.j.data() + p0, n);
     if (evflag) tally_batch<NEWTON>(p0, n);
   }
-  // newton off: the forces on ghost atoms are not kept
-  gran::force_rows_out(cl.force_rows.data(), atom->f[0], atom->torque[0],
-                       NEWTON ? nall : atom->nlocal);
 }
 #endif
 

@@ -135,6 +135,8 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
   const double ratios[] = {-0.9, -0.3, 0.0, 0.5, 2.0, 10.0, 40.0, 3.0, 1.0};
   const int n = 9;
   Batch b{};
+  // the pair history, as the contact list holds it
+  double bonded[n], guess[n], touch[n], h1[n] = {}, h2[n] = {}, h3[n] = {};
   for (int k = 0; k < n; k++) {
     const double delta = ratios[k] * pulloff();
     const double r = 2.0 * kRadius - delta;
@@ -143,16 +145,18 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
     b.radi[k] = b.radj[k] = kRadius;
     b.mnum[k] = 1.0;
     b.mden[k] = 2.0;
-    b.bonded[k] = k < 7 ? 1.0 : 0.0;
+    b.active[k] = 1.0;
+    bonded[k] = k < 7 ? 1.0 : 0.0;
+    touch[k] = 1.0;
     // warm start 1e-4 off for most, none for pair 1 (left to the caller)
     const double exact = std::sqrt(jkr_test::contact_radius(delta, kReff, kEeff, kGamma));
-    b.guess[k] = k == 1 ? 0.0 : exact * (1.0 + 1e-4);
+    guess[k] = k == 1 ? 0.0 : exact * (1.0 + 1e-4);
   }
-  b.h2[6] = 1.0;    // far beyond the Coulomb limit: slides
-  batch_contact_radius(b, n, c);
+  h2[6] = 1.0;    // far beyond the Coulomb limit: slides
+  batch_contact_radius(b, bonded, guess, n, c);
   EXPECT_EQ(b.unsettled[1], 1.0);
   b.xs[1] = std::sqrt(jkr_test::contact_radius(ratios[1] * pulloff(), kReff, kEeff, kGamma));
-  batch_forces<2, true>(b, n, c);
+  batch_forces<2, true>(b, h1, h2, h3, bonded, guess, touch, n, c);
   for (int k = 0; k < n; k++) {
     const double delta = ratios[k] * pulloff();
     const double f_ref = k < 7 ? jkr_force(delta) : hertz_of(delta);
@@ -164,7 +168,8 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
   const double fcrit = mu * std::fabs(jkr_force(ratios[6] * pulloff()) + 2.0 * pulloff_force());
   EXPECT_NEAR(std::fabs(b.fy[6]), fcrit, 1e-12 * fcrit);
   const double kt = c.laws.tangential.kt * b.xs[6] * b.xs[6];
-  EXPECT_NEAR(b.h2[6], -b.fy[6] / kt, 1e-12 * std::fabs(b.h2[6]));
+  EXPECT_NEAR(h2[6], -b.fy[6] / kt, 1e-12 * std::fabs(h2[6]));
+  EXPECT_EQ(guess[1], b.xs[1]);    // the roots are the next step's guesses
   EXPECT_NEAR(b.tj3[6], b.ti3[6], 1e-15 * std::fabs(b.ti3[6]));
 }
 
