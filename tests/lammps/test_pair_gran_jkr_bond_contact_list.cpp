@@ -75,11 +75,12 @@ void expect_same(const State &batched, const State &per_pair, const std::string 
   EXPECT_EQ(batched.broken, per_pair.broken) << when << ": broken bonds";
 }
 
-// A 4 x 4 x 2 block (walls in z cut through nothing: boundary f f f), bonded at step 0, whose
-// upper layer is then lifted 30 um (its contacts with the lower layer open by 10 um) and sent
-// down at 0.2 m/s: those pairs touch again after about 50 steps, as Hertz contacts. Two atoms of
-// the lower layer are pulled apart sideways fast enough to break their bonds. With a skin of
-// 0.4 mm the lists are not built again within the 150 steps.
+// A 4 x 4 x 2 block (boundary f f f), bonded at step 0, whose upper layer is then lifted 60 um:
+// its contacts with the lower layer open by 40 um, beyond the pull-off distance (15 um), so
+// their bonds break at the next force call and the pairs stay in the neighbor list apart. Sent
+// down at 0.4 m/s, they touch again after about 100 steps, as Hertz contacts. Two atoms of the
+// lower layer are pulled apart sideways fast enough to break their bond. With a skin of 0.4 mm
+// the lists are not built again within the 150 steps.
 std::string approach(Kernel kernel)
 {
   return setup(4, 4, 2, true, 1e-3, "f f f", kernel) +
@@ -88,8 +89,8 @@ std::string approach(Kernel kernel)
       "thermo_style custom step c_bonds[1] c_bonds[2]\n"
       "pair_modify bond/form yes\nrun 0\n"
       "group upper id 17:32\n"
-      "displace_atoms upper move 0 0 3e-5 units box\n"
-      "velocity upper set NULL NULL -0.2 sum yes units box\n"
+      "displace_atoms upper move 0 0 6e-5 units box\n"
+      "velocity upper set NULL NULL -0.4 sum yes units box\n"
       "group left id 6\ngroup right id 7\n"
       "velocity left set -0.5 NULL NULL units box\n"
       "velocity right set 0.5 NULL NULL units box\n";
@@ -153,7 +154,7 @@ TEST(PairGranJkrBondContactList, HistoryCarriedAcrossListBuildsAndRestart)
     lmp.cmds("read_restart " + restart + "\n"
              "comm_modify vel yes\nneighbor 1e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
              "timestep 1e-6\nfix integrate all nve/sphere\n"
-             "compute bonds all gran/bonds\n");
+             "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n");
     lmp.cmd("run 100");
     cont[int(k)] = state(lmp);
     std::filesystem::remove(restart);
