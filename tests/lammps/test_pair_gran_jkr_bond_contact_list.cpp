@@ -77,7 +77,8 @@ void expect_same(const State &batched, const State &per_pair, const std::string 
 
 // A 4 x 4 x 2 block (boundary f f f), bonded at step 0, whose upper layer is then lifted 60 um:
 // its contacts with the lower layer open by 40 um, beyond the pull-off distance (15 um), so
-// their bonds break at the next force call and the pairs stay in the neighbor list apart. Sent
+// their bonds break at the next force call and the pairs stay in the neighbor list apart, with
+// no history at the next list build, after which no build comes. Sent
 // down at 0.4 m/s, they touch again after about 100 steps, as Hertz contacts. Two atoms of the
 // lower layer are pulled apart sideways fast enough to break their bond. With a skin of 0.4 mm
 // the lists are not built again within the 150 steps.
@@ -103,7 +104,8 @@ TEST(PairGranJkrBondContactList, ContactsFormAndBondsBreakBetweenListBuilds)
   for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
     Lmp lmp;
     lmp.cmds(approach(k));
-    lmp.cmd("run 0");
+    lmp.cmd("run 0");    // releases the opened pairs (their bonds break)
+    lmp.cmd("run 0");    // builds the lists with those pairs apart, without history
     before[int(k)] = state(lmp);
     // the compared window: no list build in it
     lmp.cmd("run 150 pre no post no");
