@@ -40,6 +40,7 @@ void FixGranJKRBondHistory::pre_exchange()
 
 void FixGranJKRBondHistory::post_neighbor()
 {
+  static_cast<PairGranJKRBond *>(pair)->neighbor_lists_built();
   FixNeighHistory::post_neighbor();
   list_values_newer = true;
   if (bond_slot >= 0) account_for_lost_bonds();

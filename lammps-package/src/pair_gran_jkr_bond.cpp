@@ -580,7 +580,7 @@ void PairGranJKRBond::form_bonds()
 {
   // the contact list is built again from the history fix's arrays at the next kernel call
   sync_contact_history();
-  contacts_build = -1;
+  contacts_current = false;
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *type = atom->type;
@@ -668,7 +668,7 @@ void PairGranJKRBond::compute(int eflag, int vflag)
   if (!batched_kernel && contacts_newer) {
     // the per-pair kernel reads the history fix's arrays
     sync_contact_history();
-    contacts_build = -1;
+    contacts_current = false;
   }
   if (bond_form_pending) {
     form_bonds();
@@ -930,7 +930,7 @@ void PairGranJKRBond::build_contacts()
       cl.guess[p] = hist[nh * jj + guess_index];
     }
   }
-  contacts_build = neighbor->ncalls;
+  contacts_current = true;
   contacts_newer = false;
 }
 
@@ -940,7 +940,7 @@ void PairGranJKRBond::sync_contact_history()
   contacts_newer = false;
   // The list was built again without the history fix asking first: nothing to write to (the
   // history fix has already filled the new list from its per-atom copy).
-  if (contacts_build != neighbor->ncalls) return;
+  if (!contacts_current) return;
   const cfddem::gran::ContactList &cl = *contacts;
   const int nh = size_history;
   std::size_t p = 0;
@@ -991,7 +991,7 @@ void PairGranJKRBond::release_apart(int p0, int n)
 bool PairGranJKRBond::prepare_contacts()
 {
   if (list->inum == 0) return false;
-  if (!contacts || contacts_build != neighbor->ncalls) build_contacts();
+  if (!contacts || !contacts_current) build_contacts();
   contacts_newer = true;
   return true;
 }

@@ -68,6 +68,9 @@ class PairGranJKRBond : public Pair {
   // builds; this writes it back to the history fix's per-neighbor arrays. The history fix
   // calls it before it reads them (migration, restart files, the end of a run).
   void sync_contact_history();
+  // Called by the history fix after each neighbor list build: the contact list is built again
+  // at the next force call.
+  void neighbor_lists_built() { contacts_current = false; }
 
  protected:
   // Per type pair, everything the force kernel needs (the laws of gran_laws/, SI units).
@@ -147,10 +150,11 @@ class PairGranJKRBond : public Pair {
   int uniform_contact = -1;    // index into contact when all type pairs in use share one
   std::unique_ptr<cfddem::gran::Batch> batch;
   // The batched kernel's pairs and their history; built from the neighbor list and the history
-  // fix after each list build (contacts_build: neighbor->ncalls then). contacts_newer: it holds
-  // values the history fix's arrays do not have yet.
+  // fix after each list build (contacts_current: it still indexes the current lists; LAMMPS
+  // resets neighbor->ncalls at each run's setup, so builds are counted by the history fix).
+  // contacts_newer: it holds values the history fix's arrays do not have yet.
   std::unique_ptr<cfddem::gran::ContactList> contacts;
-  bigint contacts_build = -1;
+  bool contacts_current = false;
   bool batched_kernel = false;
   bool contacts_newer = false;
   int history_size_created = 0;

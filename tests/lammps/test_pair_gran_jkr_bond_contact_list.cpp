@@ -113,8 +113,11 @@ TEST(PairGranJkrBondContactList, ContactsFormAndBondsBreakBetweenListBuilds)
     upper_force[int(k)] = lmp.equal("fcm(upper,z)");
     EXPECT_EQ(after[int(k)].builds, before[int(k)].builds) << name(k) << ": a list build";
   }
-  // the layers touch again (a downward push on the upper layer), and bonds broke
-  EXPECT_GT(upper_force[0], 0.0) << "the upper layer did not come into contact";
+  // the layers touch again (16 Hertz contacts at up to 20 um overlap push the upper layer up
+  // by about 0.02 N), and bonds broke
+  std::cout << "force on the upper layer " << upper_force[0] << " / " << upper_force[1] << " N\n";
+  EXPECT_GT(upper_force[1], 1e-3) << "the upper layer did not come into contact";
+  EXPECT_NEAR(upper_force[0], upper_force[1], kTolerance * upper_force[1]);
   EXPECT_GT(after[0].broken, before[0].broken) << "no bond broke";
   expect_same(before[0], before[1], "after setup");
   expect_same(after[0], after[1], "after 150 steps without a list build");
