@@ -18,6 +18,7 @@
 namespace cfddem {
 namespace gran {
 struct Batch;
+struct ContactList;
 }
 }    // namespace cfddem
 
@@ -57,12 +58,19 @@ class PairGranJKRBond : public Pair {
 
   // For compute gran/bonds: intact bonds held by this rank, each pair counted once
   // over all ranks (fractional weights never needed: ties are broken by atom IDs).
-  double local_intact_bonds() const;
+  double local_intact_bonds();
   // Broken pairs so far, identical on every rank: keys (min tag << 32 | max tag), sorted.
   const std::vector<uint64_t> &broken_pairs() const { return broken_keys; }
   static uint64_t pair_key(tagint a, tagint b);
   // Adds pairs broken outside the force kernel (sorted keys, the same on every rank).
   void add_broken_pairs(const std::vector<uint64_t> &sorted_keys);
+  // The batched kernel keeps the pair history in its contact list between neighbor list
+  // builds; this writes it back to the history fix's per-neighbor arrays. The history fix
+  // calls it before it reads them (migration, restart files, the end of a run).
+  void sync_contact_history();
+  // Called by the history fix after each neighbor list build: the contact list is built again
+  // at the next force call.
+  void neighbor_lists_built() { contacts_current = false; }
 
  protected:
   // Per type pair, everything the force kernel needs (the laws of gran_laws/, SI units).
@@ -88,8 +96,19 @@ class PairGranJKRBond : public Pair {
   void compute_batched_avx2(int eflag, int vflag);
   template <int DAMPING, bool NEWTON, bool FREEZE>
   void batched_walk();
+  // the AVX2 build without frozen atoms: gather and scatter through per-atom rows
+  // (gran_jkr_bond_batch_avx2.h)
   template <int DAMPING, bool NEWTON>
-  void flush_batch(int n, bool tally);
+  void batched_walk_rows();
+  bool prepare_contacts();
+  template <int DAMPING>
+  void batch_physics(int p0, int n);
+  template <bool NEWTON>
+  void scatter_batch(int p0, int n);
+  template <bool NEWTON>
+  void tally_batch(int p0, int n);
+  void build_contacts();
+  void release_apart(int p0, int n);
   template <class NormalOf>
   bool interacts(int i, int j, double rsq, double radi, double radj, NormalOf normal_of,
                  int &touch, double *hist, int nh, int ib);
@@ -130,6 +149,14 @@ class PairGranJKRBond : public Pair {
   static std::array<Kernel, sizeof...(I)> batched_table(std::index_sequence<I...>);
   int uniform_contact = -1;    // index into contact when all type pairs in use share one
   std::unique_ptr<cfddem::gran::Batch> batch;
+  // The batched kernel's pairs and their history; built from the neighbor list and the history
+  // fix after each list build (contacts_current: it still indexes the current lists; LAMMPS
+  // resets neighbor->ncalls at each run's setup, so builds are counted by the history fix).
+  // contacts_newer: it holds values the history fix's arrays do not have yet.
+  std::unique_ptr<cfddem::gran::ContactList> contacts;
+  bool contacts_current = false;
+  bool batched_kernel = false;
+  bool contacts_newer = false;
   int history_size_created = 0;
   bool cutoff_warned = false;    // the short-cutoff warning is printed once
 
