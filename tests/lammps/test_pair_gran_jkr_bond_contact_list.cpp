@@ -21,9 +21,9 @@
 
 namespace {
 
-using gran_test::Lmp;
+using cfddem_test::LammpsInstance;
 using gran_test::max_rel_diff;
-using gran_test::PerAtom;
+using cfddem_test::PerAtom;
 
 const std::string kCoeff =
     "jkr 1e6 1e7 0.3 1.0 damping viscoelastic tangential mindlin NULL 1.0 0.5";
@@ -55,10 +55,10 @@ struct State {
   long long builds = 0;    // neighbor list builds so far
 };
 
-State state(Lmp &lmp)
+State state(LammpsInstance &lmp)
 {
   return {lmp.per_atom("f"), lmp.per_atom("torque"), lmp.per_atom("x"), lmp.equal("c_bonds[1]"),
-          lmp.equal("c_bonds[2]"), static_cast<long long>(lmp.get()->neighbor->ncalls)};
+          lmp.equal("c_bonds[2]"), static_cast<long long>(lmp.lmp()->neighbor->ncalls)};
 }
 
 void expect_same(const State &batched, const State &per_pair, const std::string &when)
@@ -102,13 +102,13 @@ TEST(PairGranJkrBondContactList, ContactsFormAndBondsBreakBetweenListBuilds)
   State before[2], after[2];
   double upper_force[2] = {0.0, 0.0};
   for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
-    Lmp lmp;
-    lmp.cmds(approach(k));
-    lmp.cmd("run 0");    // releases the opened pairs (their bonds break)
-    lmp.cmd("run 0");    // builds the lists with those pairs apart, without history
+    LammpsInstance lmp;
+    lmp.commands(approach(k));
+    lmp.command("run 0");    // releases the opened pairs (their bonds break)
+    lmp.command("run 0");    // builds the lists with those pairs apart, without history
     before[int(k)] = state(lmp);
     // the compared window: no list build in it
-    lmp.cmd("run 150 pre no post no");
+    lmp.command("run 150 pre no post no");
     after[int(k)] = state(lmp);
     upper_force[int(k)] = lmp.equal("fcm(upper,z)");
     EXPECT_EQ(after[int(k)].builds, before[int(k)].builds) << name(k) << ": a list build";
@@ -147,20 +147,20 @@ TEST(PairGranJkrBondContactList, HistoryCarriedAcrossListBuildsAndRestart)
   for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
     const std::string restart = tmp + name(k) + ".restart";
     {
-      Lmp lmp;
-      lmp.cmds(drift(k));
-      lmp.cmd("run 300");
+      LammpsInstance lmp;
+      lmp.commands(drift(k));
+      lmp.command("run 300");
       mid[int(k)] = state(lmp);
       for (int n = 0; n < 3; n++) sampled[int(k)][n] = lmp.equal("f_sample[" + std::to_string(n + 1) + "]");
       EXPECT_GE(mid[int(k)].builds, 4) << name(k) << ": too few list builds to test";
-      lmp.cmd("write_restart " + restart);
+      lmp.command("write_restart " + restart);
     }
-    Lmp lmp;
-    lmp.cmds("read_restart " + restart + "\n"
+    LammpsInstance lmp;
+    lmp.commands("read_restart " + restart + "\n"
              "comm_modify vel yes\nneighbor 1e-4 bin\nneigh_modify delay 0 every 1 check yes\n"
              "timestep 1e-6\nfix integrate all nve/sphere\n"
              "compute bonds all gran/bonds\nthermo_style custom step c_bonds[1] c_bonds[2]\n");
-    lmp.cmd("run 100");
+    lmp.command("run 100");
     cont[int(k)] = state(lmp);
     std::filesystem::remove(restart);
   }
@@ -178,12 +178,12 @@ TEST(PairGranJkrBondContactList, TwoRanksWithMigration)
   const std::string dir = std::filesystem::temp_directory_path();
   for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
     const std::string dump = dir + "/cfddem_contact_list_" + name(k) + ".dump";
-    const gran_test::Proc p = gran_test::run_lmp(
+    const cfddem_test::RunResult p = cfddem_test::run_lmp(
         drift(k) + "run 300\nwrite_dump all custom " + dump +
             " id fx fy fz tqx tqy tqz modify format float %.17g sort id\n"
             "print \"BONDS $(c_bonds[1]) $(c_bonds[2])\"\n",
-        2);
-    ASSERT_EQ(p.exit_code, 0) << p.output;
+        {}, 2, 120, cfddem_test::Workdir::remove);
+    ASSERT_EQ(p.exit_code, 0) << p.output();
     dumps[int(k)] = gran_test::read_dump(dump);
     std::filesystem::remove(dump);
   }
