@@ -27,7 +27,7 @@ wellbore mouth at (x_mouth, y_mouth) on the front face and the wellbore radius r
                neighbours (centres closer than 2.5 grain diameters: along a crack, the
                grains that lost bonds on one side may be a grain apart where one kept all
                its bonds; at 1.5 diameters the paper-scale base case's 75 mm crack along x
-               falls apart into pieces, at 3 diameters two cracks 40 deg apart at scale 0.15
+               falls apart into pieces, at 3 diameters two cracks 52 deg apart at scale 0.15
                merge); a group that starts
                within 2 diameters of the disc and reaches at least 3 diameters beyond it is
                one fracture, the rest (stubs and breaks away from the wellbore) are

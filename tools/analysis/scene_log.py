@@ -84,56 +84,39 @@ def result_value(results, name):
     return None
 
 
-def parse_columns(lines):
+def parse_columns(lines, *continued):
     """Concatenate all thermo blocks into {column: list of floats}.
 
     A column missing from some block is padded with NaN so rows stay aligned. A block that
     starts at an earlier Step than the last row before it (a run continued from a restart
     file, its log appended to the first) replaces the rows from its first Step on; a block
-    that starts at the last row's Step (the next run of a script) is appended as it is."""
+    that starts at the last row's Step (the next run of a script) is appended as it is.
+    continued: the lines of the logs of continuations from restart files, in order; the first
+    block of each replaces the rows from its first Step on also when it starts at the last
+    row's Step (a finished run continued to a later end), so no step appears twice."""
     columns, nrows = {}, 0
-    for header, rows in thermo_blocks(lines):
-        if "Step" in header and "Step" in columns and rows and nrows and \
-                rows[0][header.index("Step")] < columns["Step"][nrows - 1]:
-            first = rows[0][header.index("Step")]
-            keep = nrows
-            while keep > 0 and columns["Step"][keep - 1] >= first:
-                keep -= 1
-            if keep < nrows:
-                for name in columns:
-                    del columns[name][keep:]
-                nrows = keep
-        for name in header:
-            columns.setdefault(name, [float("nan")] * nrows)
-        for name in columns:
-            if name in header:
-                i = header.index(name)
-                columns[name].extend(r[i] for r in rows)
-            else:
-                columns[name].extend([float("nan")] * len(rows))
-        nrows += len(rows)
+    sources = [(lines, False)] + [(more, True) for more in continued]
+    for text, is_continuation in sources:
+        for b, (header, rows) in enumerate(thermo_blocks(text)):
+            if "Step" in header and "Step" in columns and rows and nrows:
+                first, last = rows[0][header.index("Step")], columns["Step"][nrows - 1]
+                if first < last or (is_continuation and b == 0 and first == last):
+                    keep = nrows
+                    while keep > 0 and columns["Step"][keep - 1] >= first:
+                        keep -= 1
+                    for name in columns:
+                        del columns[name][keep:]
+                    nrows = keep
+            for name in header:
+                columns.setdefault(name, [float("nan")] * nrows)
+            for name in columns:
+                if name in header:
+                    i = header.index(name)
+                    columns[name].extend(r[i] for r in rows)
+                else:
+                    columns[name].extend([float("nan")] * len(rows))
+            nrows += len(rows)
     return columns
-
-
-def continue_columns(first, then):
-    """The columns of a run (first) continued by the log of its continuation from a restart
-    file (then): the continuation's rows replace the first's from its first Step on, also
-    when it starts at the first's last Step (a run that had finished, continued to a later
-    end), so that no step appears twice."""
-    if not first:
-        return then
-    if not then or "Step" not in first or "Step" not in then or not then["Step"]:
-        return {name: first.get(name, []) + then.get(name, []) for name in {**first, **then}}
-    start = then["Step"][0]
-    keep = len(first["Step"])
-    while keep > 0 and first["Step"][keep - 1] >= start:
-        keep -= 1
-    nthen = len(then["Step"])
-    merged = {}
-    for name in list(first) + [n for n in then if n not in first]:
-        head = first.get(name, [float("nan")] * len(first["Step"]))[:keep]
-        merged[name] = head + then.get(name, [float("nan")] * nthen)
-    return merged
 
 
 def run_timings(lines):
@@ -183,12 +166,12 @@ class SceneLog:
         """path: the log of a run; continued: the logs of its continuations from restart
         files, in order (their rows replace the first log's from the step they restarted)."""
         self.path = path
-        lines, self.columns = [], {}
+        texts = []
         for p in (path,) + continued:
             with open(p, errors="replace") as f:
-                mine = f.readlines()
-            lines += mine
-            self.columns = continue_columns(self.columns, parse_columns(mine))
+                texts.append(f.readlines())
+        lines = [line for text in texts for line in text]
+        self.columns = parse_columns(*texts)
         self.params = parse_params(lines)
         self.results = parse_results(lines)
 
