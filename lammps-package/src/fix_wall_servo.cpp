@@ -534,7 +534,10 @@ void FixWallServo::setup(int /*vflag*/)
   check_nothing_behind(true);
   check_damping_step();
   check_fixed_gain();
-  update_velocity();
+  // The forces were cleared and are computed again; the velocity for the next move was chosen
+  // after the previous force evaluation (or comes from the restart file) and is kept. Chosen
+  // again here from the same state, it would change with every setup (a "run 0", a restart).
+  if (!velocity_chosen_) update_velocity();
 }
 
 void FixWallServo::post_force(int /*vflag*/)
@@ -672,6 +675,7 @@ template <int DAMPING> void FixWallServo::compute_wall_forces()
 
 void FixWallServo::update_velocity()
 {
+  velocity_chosen_ = true;
   if (hold_) {
     velocity_ = 0.0;
     return;
@@ -808,6 +812,7 @@ void FixWallServo::restart(char *buf)
                    id, position_, position);
   position_ = position;
   velocity_ = velocity;
+  velocity_chosen_ = true;
   if (me0)
     utils::logmesg(lmp, "fix wall/servo {}: continuing on face {} from the restart at {:.6g} m, "
                         "speed {:.6g} m/s{}\n",

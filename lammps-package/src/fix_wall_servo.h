@@ -69,6 +69,9 @@ class FixWallServo : public Fix {
 
   double position_;    // m, wall coordinate along axis_
   double velocity_;    // m/s, inward positive
+  // A velocity has been chosen (by a force evaluation, or read from a restart file): the setup
+  // of a later run keeps it, so that split and restarted runs move the wall as one run.
+  bool velocity_chosen_ = false;
   bool position_given_ = false;    // `position X` given (a restart overrides it)
 
   // The wall/servo fixes on the opposite face of the same axis whose groups share atoms with

@@ -359,6 +359,67 @@ TEST(FixWallServo, RestartRestoresWallState)
   EXPECT_DOUBLE_EQ(lmp.fix_vector("wylo", 6), velocity);
 }
 
+// Extra "run 0" commands, or a continuation from a restart file, move the walls as the run
+// without them: the setup of a run computes the wall forces (they were cleared) but keeps the
+// velocity chosen after the last force evaluation; choosing it again from the same forces
+// would move the wall differently at every setup.
+TEST(FixWallServo, ExtraSetupsAndRestartsMoveTheWallsAsOneRun)
+{
+  const std::string input = packing_input({"soft", 1e6, 1000.0, 2e-5});
+  auto walls = [](LammpsInstance &lmp) {
+    return std::vector<double>{lmp.fix_vector("wxlo", 1), lmp.fix_vector("wxlo", 6),
+                               lmp.fix_vector("wylo", 1), lmp.fix_vector("wylo", 6),
+                               lmp.fix_vector("wyhi", 1), lmp.fix_vector("wyhi", 6)};
+  };
+  std::vector<double> one;
+  {
+    LammpsInstance lmp;
+    lmp.commands(input);
+    // Split at the same step as the runs below: a setup evaluates the damping at full-step
+    // velocities (LAMMPS's own behaviour), which alone moves the trajectory by about 1e-6.
+    lmp.command("run 1000");
+    lmp.command("run 500");
+    lmp.command("run 0");
+    const auto before = walls(lmp);
+    lmp.command("run 0");
+    EXPECT_EQ(walls(lmp), before) << "a second run 0 changed the walls' state";
+    lmp.command("run 200");
+    one = walls(lmp);
+  }
+  ASSERT_GT(std::abs(one[3]), 1e-6) << "the ylo wall is at rest: the test would be vacuous";
+  const std::string dir = cfddem_test::make_temp_dir("cfddem_servo_split_");
+  const std::string file = dir + "/servo.restart";
+  std::vector<double> split;
+  {
+    LammpsInstance lmp;
+    lmp.commands(input);
+    lmp.command("run 1000");
+    lmp.command("run 500");
+    lmp.command("write_restart " + file);
+    lmp.command("run 200");
+    split = walls(lmp);
+  }
+  // The restart file keeps the atoms, the pair style and the walls' states; the fixes are
+  // defined again with the same IDs, as a user's continuation script does.
+  std::string again = "read_restart " + file + "\ncomm_modify vel yes\n";
+  for (const std::string word : {"pair_coeff", "timestep", "fix "}) {
+    for (std::size_t at = input.find(word); at != std::string::npos; at = input.find(word, at + 1))
+      if (at == 0 || input[at - 1] == '\n') again += input.substr(at, input.find('\n', at) - at + 1);
+  }
+  std::vector<double> restarted;
+  {
+    LammpsInstance lmp;
+    lmp.commands(again);
+    lmp.command("run 200");
+    restarted = walls(lmp);
+  }
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const double scale = k % 2 == 0 ? 0.04 : std::max(1e-6, std::abs(one[k]));
+    EXPECT_NEAR(split[k], one[k], 1e-9 * scale) << "value " << k << " (without run 0)";
+    EXPECT_NEAR(restarted[k], one[k], 1e-9 * scale) << "value " << k << " (restarted run)";
+  }
+}
+
 TEST(FixWallServo, OneAndTwoRanksAgree)
 {
   const std::string input = packing_input({"soft", 1e6, 1000.0, 2e-5}) +
