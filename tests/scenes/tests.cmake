@@ -8,6 +8,11 @@ set_tests_properties(scenes_analysis PROPERTIES TIMEOUT 120)
 add_test(NAME scenes_snapshot
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_snapshot.py)
 set_tests_properties(scenes_snapshot PROPERTIES TIMEOUT 120)
+# scenes_run_injection: the rerun bookkeeping of tools/studies/run_injection.py on hand-made
+# folders (no LAMMPS).
+add_test(NAME scenes_run_injection
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_run_injection.py)
+set_tests_properties(scenes_run_injection PROPERTIES TIMEOUT 60)
 # scenes_accuracy_tool: the accuracy study's bookkeeping on hand-made data (no LAMMPS).
 add_test(NAME scenes_accuracy_tool
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_accuracy_tool.py)
