@@ -30,6 +30,8 @@ BAD = [
     ("every", "2.5", "must be an integer >= 1"),
     ("dt", "-1e-5", "must be > 0 s"),
     ("fluid", "honey", "unknown fluid honey"),
+    ("confine", "triaxial", "unknown confine triaxial (use anisotropic or bonded)"),
+    ("n_load", "0", "must be an integer >= 1"),
     ("stage", "both", "unknown stage both"),
 ]
 
