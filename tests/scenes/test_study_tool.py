@@ -195,6 +195,21 @@ class Progress(unittest.TestCase):
             study.plot_peaks(path, "rate", "t", rows)
             self.assertGreater(os.path.getsize(path), 1000)
 
+    def test_groups_figure_data(self):
+        # Pi1 = 1/(1/Pi1); Pi1/Pi2 = P_peak/sigma3; rows without a peak or without k left out
+        rows = [{"fluid": "guar", "sigma3": 1000.0, "Pi2": 0.5, "inv_Pi1": 1.0 / 1.875},
+                {"fluid": "guar", "sigma3": 500.0, "Pi2": 0.25, "inv_Pi1": 1.0 / 1.2},
+                {"fluid": "guar", "sigma3": 750.0, "Pi2": 0.375, "inv_Pi1": None},
+                {"fluid": "guar", "sigma3": 1250.0, "Pi2": None, "inv_Pi1": None}]
+        pts = study.group_points(rows)
+        self.assertEqual([(p[2], p[3]) for p in pts], [(500.0, "guar"), (1000.0, "guar")])
+        self.assertAlmostEqual(pts[0][1] / pts[0][0], 4.8, places=12)     # 2400 Pa / 500 Pa
+        self.assertAlmostEqual(pts[1][1] / pts[1][0], 3.75, places=12)    # 3750 Pa / 1000 Pa
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "g.png")
+            study.plot_groups(path, "t", rows)
+            self.assertGreater(os.path.getsize(path), 1000)
+
 
 class EndToEnd(unittest.TestCase):
     def test_two_cases_at_once_with_their_own_permeability(self):
@@ -209,7 +224,7 @@ class EndToEnd(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
             self.assertEqual(r.stdout.count("study: start"), 4)     # 2 samples k, 2 injections
             md = os.path.join(tmp, "validation_scale0.15.md")
-            for suffix in (".md", ".csv", "_pressure.png", "_map.png"):
+            for suffix in (".md", ".csv", "_pressure.png", "_map.png", "_groups.png"):
                 self.assertTrue(os.path.exists(md[:-3] + suffix), suffix)
             for s3 in (1000, 1500):
                 perm = permeability.analyse(SceneLog(os.path.join(

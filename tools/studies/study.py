@@ -46,7 +46,7 @@ Outputs in --out: one folder per case (scale_<s>_<setting>[_similar]/<case>/) an
 permeability sample; <study>.md and <study>.csv (the table), <study>_pressure.png (the
 pressure histories), <study>_peaks.png (the peaks against the study's variable: P_peak/sigma3
 against sigma3 for validation, P_peak against U or E, the paper's stated peaks beside them),
-<study>_map.png. While cases run, a progress line per running case
+<study>_map.png, and for validation <study>_groups.png (Pi1 against Pi2, the paper's Fig. 5). While cases run, a progress line per running case
 every --progress s: simulated time, pressure, bonds broken by the injection, time left.
 """
 import argparse
@@ -515,6 +515,46 @@ def plot_map(path, title, rows):
     plt.close(fig)
 
 
+def group_points(rows):
+    """[(Pi2, Pi1, sigma3, fluid)] of the dimensionless comparison (the paper's Fig. 5), sorted
+    by Pi2: the rows that have a peak and a measured permeability (Pi1 = 1/(1/Pi1)); with
+    --similar the groups of the paper-scale case. Pi1/Pi2 is P_peak/sigma3."""
+    pts = [(r["Pi2"], 1.0 / r["inv_Pi1"], r["sigma3"], r["fluid"]) for r in rows
+           if r.get("inv_Pi1") and r.get("Pi2")]
+    return sorted(pts)
+
+
+def plot_groups(path, title, rows):
+    """Pi1 against Pi2 (log-log), with lines of constant P_peak/sigma3 = Pi1/Pi2: the paper
+    compares its validation runs with the experiments this way (Fig. 5)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    pts = group_points(rows)
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    markers = {"guar": "o", "xanthan": "s", "newtonian": "^"}
+    for pi2, pi1, s3, fluid in pts:
+        ax.plot(pi2, pi1, markers.get(fluid, "o"), color="C0")
+        ax.annotate(f"{s3:g} Pa", (pi2, pi1), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    if pts:
+        lo, hi = min(p[0] for p in pts) / 1.5, max(p[0] for p in pts) * 1.5
+        for ratio, style in ((PAPER_RATIO_HIGH_STRESS, "-"), (2.0 * PAPER_RATIO_HIGH_STRESS, ":")):
+            ax.plot([lo, hi], [ratio * lo, ratio * hi], style, color="orange", lw=1,
+                    label=f"P_peak/sigma3 = {ratio:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\Pi_2 = (\sigma_3/K)\,(k^{3/2}/Q)^n$")
+    ax.set_ylabel(r"$\Pi_1 = (P_{peak}/K)\,(k^{3/2}/Q)^n$")
+    ax.set_title(title + "\nthe paper's Fig. 5 (ours only; orange: constant P_peak/sigma3, "
+                 "3.5 the paper's high-stress value)", fontsize=8)
+    ax.grid(True, alpha=0.3, which="both")
+    if pts:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 # What the peaks figure puts on its x axis for each study (the variable the study sweeps),
 # and whether it plots P_peak/sigma3 (validation, the paper's Fig. 4b) or P_peak.
 PEAK_AXES = {"validation": ("sigma3", "sigma3 (Pa)", True), "rate": ("U", "U (m/s)", False),
@@ -719,12 +759,16 @@ def main(argv=None):
     plot_pressure(stem + "_pressure.png", title, rows)
     if args.study in PEAK_AXES:
         plot_peaks(stem + "_peaks.png", args.study, title, rows)
+    if args.study == "validation":
+        plot_groups(stem + "_groups.png", title + (" (groups at the paper's scale)" if args.similar else ""),
+                    rows)
     plot_map(stem + "_map.png", title + (" (groups at the paper's scale)" if args.similar else ""),
              rows)
     with open(stem + ".md") as f:
         print(f.read())
     print(f"study: wrote {stem}.md, .csv, _pressure.png, _map.png"
-          + (", _peaks.png" if args.study in PEAK_AXES else ""))
+          + (", _peaks.png" if args.study in PEAK_AXES else "")
+          + (", _groups.png" if args.study == "validation" else ""))
     return 1 if failed else 0
 
 
