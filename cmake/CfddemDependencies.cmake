@@ -1,5 +1,5 @@
 # Imported targets for every dependency (Debian 12 packages).
-#   Eigen3::Eigen, FFTW3::fftw3, FFTW3::fftw3f, MPI::MPI_CXX, GTest::gtest, LAMMPS::lammps, cfddem::lammps_internal
+#   Eigen3::Eigen, FFTW3::fftw3, FFTW3::fftw3f, FFTW3::fftw3_mpi, MPI::MPI_CXX, GTest::gtest, LAMMPS::lammps, cfddem::lammps_internal
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 
@@ -14,6 +14,20 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 if(NOT TARGET FFTW3::fftw3f)
   add_library(FFTW3::fftw3f INTERFACE IMPORTED)
   target_link_libraries(FFTW3::fftw3f INTERFACE PkgConfig::FFTW3F)
+endif()
+
+# FFTW's MPI transforms (the fast-Poisson preconditioner on a distributed grid), Debian
+# libfftw3-mpi-dev, which ships no pkg-config file.
+find_path(FFTW3_MPI_INCLUDE_DIR fftw3-mpi.h HINTS ${FFTW3_INCLUDE_DIRS})
+find_library(FFTW3_MPI_LIBRARY fftw3_mpi HINTS ${FFTW3_LIBRARY_DIRS})
+if(NOT FFTW3_MPI_INCLUDE_DIR OR NOT FFTW3_MPI_LIBRARY)
+  message(FATAL_ERROR "FFTW's MPI library (fftw3-mpi.h, libfftw3_mpi) not found: install libfftw3-mpi-dev")
+endif()
+if(NOT TARGET FFTW3::fftw3_mpi)
+  add_library(FFTW3::fftw3_mpi UNKNOWN IMPORTED)
+  set_target_properties(FFTW3::fftw3_mpi PROPERTIES IMPORTED_LOCATION ${FFTW3_MPI_LIBRARY}
+                        INTERFACE_INCLUDE_DIRECTORIES ${FFTW3_MPI_INCLUDE_DIR})
+  target_link_libraries(FFTW3::fftw3_mpi INTERFACE FFTW3::fftw3 MPI::MPI_C)
 endif()
 
 if(CFDDEM_BUILD_TESTS)

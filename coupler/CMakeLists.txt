@@ -3,7 +3,8 @@
 file(GLOB_RECURSE CFDDEM_COUPLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # Shared, so that libcfddem_lammps.so, lmp_cfddem and programs of other DEM codes share one
 # copy, in the build tree as when installed. The public headers use neither Eigen nor FFTW:
-# both are private, and a program linking cfddem::coupler needs neither.
+# both are private, and a program linking cfddem::coupler needs neither. MPI (the distributed
+# grid, src/parallel) is private too.
 add_library(cfddem_coupler SHARED ${CFDDEM_COUPLER_SOURCES})
 add_library(cfddem::coupler ALIAS cfddem_coupler)
 # The version string the libraries report is the project's.
@@ -18,7 +19,7 @@ target_include_directories(cfddem_coupler
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cfddem_coupler PRIVATE Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f)
+target_link_libraries(cfddem_coupler PRIVATE Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f FFTW3::fftw3_mpi MPI::MPI_CXX)
 target_compile_features(cfddem_coupler PUBLIC cxx_std_17)
 target_compile_options(cfddem_coupler PRIVATE -Wall -Wextra)
 # Floating-point operations never trap (the IEEE default, non-stop arithmetic): lets the
@@ -41,4 +42,4 @@ add_library(cfddem_coupler_internal INTERFACE)
 add_library(cfddem::coupler_internal ALIAS cfddem_coupler_internal)
 target_include_directories(cfddem_coupler_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cfddem_coupler_internal INTERFACE
-  cfddem_coupler Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f)
+  cfddem_coupler Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f FFTW3::fftw3_mpi MPI::MPI_CXX)

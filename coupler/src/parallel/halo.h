@@ -1,0 +1,81 @@
+// A process's block of the fluid grid with its halo layers, and the two exchanges between
+// neighbouring blocks:
+//   fill           every halo entry gets the value of the cell it mirrors, from the process
+//                  that owns it (edges and corners included: the axes are exchanged in turn,
+//                  x, y, z, each pass carrying the halo layers the earlier ones filled);
+//   sum_to_owners  what was accumulated in halo entries (particle contributions mapped into
+//                  cells of a neighbouring block) is added into the owner's cells, in the
+//                  reverse order of fill, so a contribution in a corner halo reaches the
+//                  diagonal neighbour; the sent halo entries are then zero.
+// Halo entries beyond the global box (no neighbour there) are left as they are by both.
+// Fields are stored on local(): the owned box grown by the halo width on each solved axis
+// (x and y; z too unless the grid is quasi-2D), x fastest, ncomp values per cell.
+#ifndef CFDDEM_PARALLEL_HALO_H
+#define CFDDEM_PARALLEL_HALO_H
+
+#include "parallel/block_layout.h"
+
+#include <mpi.h>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace cfddem {
+namespace parallel {
+
+class Halo {
+ public:
+  // The process of rank r in comm owns layout.block(r) (the layout is copied); width <= the
+  // halo the layout checked.
+  Halo(const BlockLayout &layout, MPI_Comm comm, int width);
+
+  const BlockLayout &layout() const { return layout_; }
+  MPI_Comm comm() const { return comm_; }
+  int rank() const { return rank_; }
+  int width(int axis) const { return width_[axis]; }
+  const flow::Box &owned() const { return owned_; }    // global cell indices
+  const flow::Box &local() const { return local_; }    // lo may lie outside the grid (< 0)
+  // Index in local() of the global cell (i, j, k) (within local()).
+  std::size_t local_index(int i, int j, int k) const
+  {
+    return local_.index(i - local_.lo[0], j - local_.lo[1], k - local_.lo[2]);
+  }
+  // Neighbouring process along axis a on the low (side 0) or high (side 1) side, MPI_PROC_NULL
+  // at the box.
+  int neighbour(int a, int side) const { return neighbour_[a][side]; }
+
+  void fill(double *v, int ncomp = 1) const;
+  void sum_to_owners(double *v, int ncomp = 1) const;
+  // Owned cells between a compact array (owned() order) and a local() array.
+  void to_local(const double *owned, double *local, int ncomp = 1) const;
+  void to_owned(const double *local, double *owned, int ncomp = 1) const;
+
+  // Sums over the processes of comm.
+  double sum(double v) const;
+  void sum(double *v, int n) const;
+
+ private:
+  // The region one pass along axis a exchanges: per axis [lo, hi) in local() coordinates of
+  // the layers sent (send = true) or received on side s.
+  struct Region {
+    std::array<int, 3> lo, hi;
+  };
+  Region region(int a, int side, bool owned_layers) const;
+  void pack(const Region &r, const double *v, int ncomp, std::vector<double> &buf) const;
+  void unpack(const Region &r, double *v, int ncomp, const std::vector<double> &buf, bool add) const;
+  void zero(const Region &r, double *v, int ncomp) const;
+
+  BlockLayout layout_;
+  MPI_Comm comm_;
+  int rank_ = 0;
+  std::array<int, 3> width_{0, 0, 0};
+  flow::Box owned_, local_;
+  std::array<std::array<int, 2>, 3> neighbour_;
+  mutable std::vector<double> send_[2], recv_[2];
+};
+
+}    // namespace parallel
+}    // namespace cfddem
+
+#endif

@@ -1,0 +1,490 @@
+// The distributed grid (coupler/src/parallel) and the distributed pressure solvers
+// (solver/distributed_pressure.h) on however many MPI processes run this (ctest: 1 to 4,
+// oversubscribed). Each process also builds the whole-grid answer itself (the test grids are
+// small) and compares its own block with it.
+#include "parallel/block_layout.h"
+#include "parallel/halo.h"
+#include "solver/distributed_fft_poisson.h"
+#include "solver/distributed_pressure.h"
+#include "solver/fft_poisson.h"
+
+#include "cfddem/errors.h"
+#include "cfddem/pressure_solver.h"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace cfddem;
+using parallel::BlockLayout;
+using parallel::Halo;
+
+namespace {
+
+int world_size()
+{
+  int n = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+int world_rank()
+{
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+// The process grid LAMMPS picks for the paper cell (0.6 x 0.3 x 0.002 m): 1, 2x1, 3x1, 2x2.
+std::array<int, 3> paper_procs(int n)
+{
+  if (n == 4) return {2, 2, 1};
+  return {n, 1, 1};
+}
+
+// A 3D split that divides z too from 2 processes up.
+std::array<int, 3> procs_3d(int n)
+{
+  if (n == 2) return {1, 1, 2};
+  if (n == 3) return {1, 3, 1};
+  if (n == 4) return {2, 1, 2};
+  return {1, 1, 1};
+}
+
+// Processes placed on the grid in the order LAMMPS's MPI_Cart_create gives (z fastest), not x
+// fastest, and with cuts away from equal fractions where given: the layout must follow the
+// table, whatever it is.
+BlockLayout lammps_like_layout(const Grid &g, const std::array<int, 3> &procs, int halo, bool uneven)
+{
+  std::array<std::vector<double>, 3> cuts;
+  for (int a = 0; a < 3; ++a) {
+    cuts[a].resize(procs[a] + 1);
+    for (int m = 0; m <= procs[a]; ++m) {
+      double f = static_cast<double>(m) / procs[a];
+      if (uneven && m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
+      cuts[a][m] = g.lo[a] + (g.hi[a] - g.lo[a]) * f;
+    }
+  }
+  std::vector<std::array<int, 3>> location;
+  for (int i = 0; i < procs[0]; ++i)
+    for (int j = 0; j < procs[1]; ++j)
+      for (int k = 0; k < procs[2]; ++k) location.push_back({i, j, k});
+  return BlockLayout(g, procs, cuts, location, halo);
+}
+
+Grid paper_grid() { return Grid({100, 50, 1}, {0, 0, 0}, {0.6, 0.3, 0.002}); }
+Grid grid_3d() { return Grid({20, 18, 12}, {0, 0, 0}, {0.2, 0.18, 0.12}); }
+
+double field_value(int i, int j, int k, int comp) { return 0.5 + i + 1000.0 * j + 1e6 * k + 0.25 * comp; }
+
+// Largest |a - b| over the block, relative to the largest |b| of the whole vector.
+double block_difference(const Halo &halo, const std::vector<double> &block, const std::vector<double> &whole,
+                        const Grid &g)
+{
+  const flow::Box &b = halo.owned();
+  double diff = 0, scale = 0;
+  for (double v : whole) scale = std::max(scale, std::abs(v));
+  flow::for_each_index(b, [&](int i, int j, int k, std::size_t c) {
+    diff = std::max(diff, std::abs(block[c] - whole[g.index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k)]));
+  });
+  double both[2] = {diff, scale};
+  MPI_Allreduce(MPI_IN_PLACE, both, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return both[0] / both[1];
+}
+
+std::vector<double> block_of(const Halo &halo, const std::vector<double> &whole, const Grid &g)
+{
+  const flow::Box &b = halo.owned();
+  std::vector<double> v(b.size());
+  flow::for_each_index(
+      b, [&](int i, int j, int k, std::size_t c) { v[c] = whole[g.index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k)]; });
+  return v;
+}
+
+// A blocky log-uniform coefficient field of the given contrast (blocks of 4 cells), like the
+// packed and open regions of a bed.
+PressureProblem blocky_problem(const Grid &g, const std::array<PressureBC, 6> &bc, double contrast, unsigned seed)
+{
+  PressureProblem p;
+  p.grid = g;
+  p.bc = bc;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int bx = (g.nx() + 4) / 4 + 1, by = (g.ny() + 4) / 4 + 1, bz = (g.nz() + 4) / 4 + 1;
+  std::vector<double> level(static_cast<std::size_t>(bx) * by * bz);
+  for (double &v : level) v = std::pow(contrast, u(rng));
+  std::vector<double> *c[3] = {&p.cx, &p.cy, &p.cz};
+  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) {
+    std::array<int, 3> n = g.n;
+    ++n[a];
+    c[a]->resize(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+    std::size_t f = 0;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i, ++f)
+          (*c[a])[f] = level[i / 4 + bx * (j / 4 + static_cast<std::size_t>(by) * (k / 4))];
+  }
+  return p;
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> v(n);
+  for (double &x : v) x = u(rng);
+  return v;
+}
+
+const std::array<PressureBC, 6> kScene = {PressureBC::Dirichlet, PressureBC::Neumann, PressureBC::Dirichlet,
+                                          PressureBC::Dirichlet, PressureBC::Neumann, PressureBC::Neumann};
+const std::array<PressureBC, 6> kAllNeumann = {PressureBC::Neumann, PressureBC::Neumann, PressureBC::Neumann,
+                                               PressureBC::Neumann, PressureBC::Neumann, PressureBC::Neumann};
+
+}    // namespace
+
+TEST(BlockLayout, BlocksTileTheGridAndFollowTheSubdomains)
+{
+  const Grid g = paper_grid();
+  const std::array<int, 3> procs = paper_procs(world_size());
+  for (bool uneven : {false, true}) {
+    const BlockLayout layout = lammps_like_layout(g, procs, 1, uneven);
+    std::vector<int> owners(g.cells(), -1);
+    long cells = 0;
+    for (int r = 0; r < layout.processes(); ++r) {
+      const flow::Box b = layout.block(r);
+      cells += static_cast<long>(b.size());
+      flow::for_each_index(b, [&](int i, int j, int k, std::size_t) {
+        const std::size_t c = g.index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
+        EXPECT_EQ(owners[c], -1) << "cell owned twice";
+        owners[c] = r;
+      });
+    }
+    EXPECT_EQ(cells, static_cast<long>(g.cells()));
+    // Each cell lies with the process whose sub-domain holds its centre (cuts at the fractions
+    // lammps_like_layout used), and owner() agrees.
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const int r = owners[g.index(i, j, 0)];
+        ASSERT_GE(r, 0);
+        EXPECT_EQ(layout.owner(i, j, 0), r);
+        const std::array<int, 3> &loc = layout.location(r);
+        for (int a = 0; a < 2; ++a) {
+          const int idx = a == 0 ? i : j;
+          const double x = g.centre(a, idx);
+          const int m = loc[a];
+          double lo = static_cast<double>(m) / procs[a], hi = static_cast<double>(m + 1) / procs[a];
+          if (uneven) {
+            if (m > 0) lo += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
+            if (m + 1 < procs[a]) hi += 0.37 / procs[a] * ((m + 1) % 2 ? 1 : -1) * 0.5;
+          }
+          if (m > 0) EXPECT_GE(x, g.lo[a] + (g.hi[a] - g.lo[a]) * lo);
+          if (m + 1 < procs[a]) EXPECT_LT(x, g.lo[a] + (g.hi[a] - g.lo[a]) * hi);
+        }
+      }
+  }
+  if (world_size() == 2) {
+    const BlockLayout layout = BlockLayout::uniform(g, procs, 1);
+    EXPECT_EQ(layout.block(0).n[0], 50);
+    EXPECT_EQ(layout.block(1).lo[0], 50);
+  }
+  if (world_size() == 3) {    // centres below 0.2 m: cells 0-32; below 0.4 m: 33-66
+    const BlockLayout layout = BlockLayout::uniform(g, procs, 1);
+    EXPECT_EQ(layout.cut(0, 1), 33);
+    EXPECT_EQ(layout.cut(0, 2), 67);
+  }
+}
+
+TEST(BlockLayout, RejectsWhatItCannotDivide)
+{
+  const Grid g = paper_grid();
+  try {
+    BlockLayout::uniform(g, {1, 1, 2}, 1);
+    FAIL() << "a quasi-2D grid divided along z";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("along z"), std::string::npos) << e.what();
+  }
+  try {
+    BlockLayout::uniform(g, {60, 1, 1}, 2);
+    FAIL() << "blocks thinner than the halo";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("fewer than 2 (the halo width)"), std::string::npos) << e.what();
+  }
+  try {
+    BlockLayout(g, {2, 1, 1}, {std::vector<double>{0, 0.3, 0.6}, {0, 0.3}, {0, 0.002}}, {{0, 0, 0}, {0, 0, 0}}, 1);
+    FAIL() << "two processes at one position";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("share the position"), std::string::npos) << e.what();
+  }
+}
+
+// fill: every halo entry inside the grid holds the value of the cell it mirrors (faces, edges
+// and corners), entries beyond the box keep what they had.
+void check_fill(const Grid &g, const std::array<int, 3> &procs, int width, int ncomp)
+{
+  const BlockLayout layout = lammps_like_layout(g, procs, width, true);
+  const Halo halo(layout, MPI_COMM_WORLD, width);
+  const flow::Box &L = halo.local();
+  std::vector<double> v(ncomp * L.size(), -1.0);
+  const flow::Box &b = halo.owned();
+  flow::for_each_index(b, [&](int i, int j, int k, std::size_t) {
+    for (int q = 0; q < ncomp; ++q)
+      v[ncomp * halo.local_index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k) + q] =
+          field_value(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k, q);
+  });
+  halo.fill(v.data(), ncomp);
+  long wrong = 0, checked = 0;
+  flow::for_each_index(L, [&](int i, int j, int k, std::size_t l) {
+    const int gi = L.lo[0] + i, gj = L.lo[1] + j, gk = L.lo[2] + k;
+    const bool inside = gi >= 0 && gj >= 0 && gk >= 0 && gi < g.nx() && gj < g.ny() && gk < g.nz();
+    for (int q = 0; q < ncomp; ++q) {
+      const double want = inside ? field_value(gi, gj, gk, q) : -1.0;
+      if (v[ncomp * l + q] != want) ++wrong;
+      ++checked;
+    }
+  });
+  EXPECT_EQ(wrong, 0) << "of " << checked << " entries on process " << world_rank() << ", width " << width;
+}
+
+TEST(Halo, FillMirrorsTheNeighboursCells)
+{
+  check_fill(paper_grid(), paper_procs(world_size()), 1, 1);
+  check_fill(paper_grid(), paper_procs(world_size()), 2, 3);
+  check_fill(grid_3d(), procs_3d(world_size()), 1, 2);
+  check_fill(grid_3d(), procs_3d(world_size()), 2, 1);
+}
+
+// Particles deposit by cloud-in-cell (the 2^dims cells around the centre, clamped at the box)
+// from the process whose sub-domain holds them, into the block and its halo; after
+// sum_to_owners the owned cells equal the mapping of all particles on the whole grid.
+void check_reverse_sum(const Grid &g, const std::array<int, 3> &procs)
+{
+  const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+  const Halo halo(layout, MPI_COMM_WORLD, 1);
+  const int dims = g.is2d() ? 2 : 3;
+  // Sub-domain of this process, from the cuts lammps_like_layout made.
+  const std::array<int, 3> &me = layout.location(world_rank());
+  std::array<double, 3> sub_lo, sub_hi;
+  for (int a = 0; a < 3; ++a) {
+    auto cut = [&](int m) {
+      double f = static_cast<double>(m) / procs[a];
+      if (m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
+      return g.lo[a] + (g.hi[a] - g.lo[a]) * f;
+    };
+    sub_lo[a] = me[a] == 0 ? -1e30 : cut(me[a]);
+    sub_hi[a] = me[a] + 1 == procs[a] ? 1e30 : cut(me[a] + 1);
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int np = 3000;
+  std::vector<double> whole(2 * g.cells(), 0.0), local(2 * halo.local().size(), 0.0);
+  long mine = 0;
+  for (int p = 0; p < np; ++p) {
+    double x[3];
+    for (int a = 0; a < 3; ++a) x[a] = g.lo[a] + (g.hi[a] - g.lo[a]) * u(rng);
+    const double volume = 1e-9 * (1 + u(rng));
+    bool own = true;
+    for (int a = 0; a < 3; ++a) own = own && x[a] >= sub_lo[a] && x[a] < sub_hi[a];
+    int c0[3];
+    double t[3];
+    for (int a = 0; a < 3; ++a) {
+      const double s = (x[a] - g.lo[a]) / g.h(a) - 0.5;
+      c0[a] = static_cast<int>(std::floor(s));
+      t[a] = s - c0[a];
+    }
+    for (int corner = 0; corner < (1 << dims); ++corner) {
+      int c[3] = {0, 0, 0};
+      double w = volume;
+      for (int a = 0; a < dims; ++a) {
+        const int up = (corner >> a) & 1;
+        c[a] = std::clamp(c0[a] + up, 0, g.n[a] - 1);
+        w *= up ? t[a] : 1 - t[a];
+      }
+      whole[2 * g.index(c[0], c[1], c[2])] += w;
+      whole[2 * g.index(c[0], c[1], c[2]) + 1] += w * x[0];
+      if (own) {
+        local[2 * halo.local_index(c[0], c[1], c[2])] += w;
+        local[2 * halo.local_index(c[0], c[1], c[2]) + 1] += w * x[0];
+      }
+    }
+    if (own) ++mine;
+  }
+  long all = mine;
+  MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_EQ(all, np);    // every particle on exactly one process
+  halo.sum_to_owners(local.data(), 2);
+  std::vector<double> owned(2 * halo.owned().size());
+  halo.to_owned(local.data(), owned.data(), 2);
+  for (int q = 0; q < 2; ++q) {
+    std::vector<double> ow(halo.owned().size()), wh(g.cells());
+    for (std::size_t c = 0; c < ow.size(); ++c) ow[c] = owned[2 * c + q];
+    for (std::size_t c = 0; c < wh.size(); ++c) wh[c] = whole[2 * c + q];
+    EXPECT_LT(block_difference(halo, ow, wh, g), 1e-13) << "component " << q;
+  }
+  // The halo entries inside the grid were handed over (zero now).
+  double left = 0;
+  const flow::Box &L = halo.local(), &b = halo.owned();
+  flow::for_each_index(L, [&](int i, int j, int k, std::size_t l) {
+    const int gi = L.lo[0] + i, gj = L.lo[1] + j, gk = L.lo[2] + k;
+    const bool owned_cell = gi >= b.lo[0] && gi < b.lo[0] + b.n[0] && gj >= b.lo[1] && gj < b.lo[1] + b.n[1] &&
+                            gk >= b.lo[2] && gk < b.lo[2] + b.n[2];
+    if (!owned_cell) left += std::abs(local[2 * l]);
+  });
+  EXPECT_EQ(left, 0.0);
+}
+
+TEST(Halo, SumToOwnersGivesTheWholeGridMapping)
+{
+  check_reverse_sum(paper_grid(), paper_procs(world_size()));
+  check_reverse_sum(grid_3d(), procs_3d(world_size()));
+}
+
+void check_operator(const Grid &g, const std::array<int, 3> &procs, const std::array<PressureBC, 6> &bc)
+{
+  const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+  const Halo halo(layout, MPI_COMM_WORLD, 1);
+  const PressureProblem whole = blocky_problem(g, bc, 100, 3);
+  const std::vector<double> x = random_vector(g.cells(), 5);
+  std::vector<double> y(g.cells());
+  apply_pressure_operator(whole, x.data(), y.data());
+  const PressureProblem mine = block_problem(whole, layout, world_rank());
+  const std::vector<double> xb = block_of(halo, x, g);
+  std::vector<double> yb(xb.size());
+  apply_distributed_pressure_operator(mine, layout, MPI_COMM_WORLD, xb.data(), yb.data());
+  EXPECT_LT(block_difference(halo, yb, y, g), 1e-14);
+}
+
+TEST(DistributedPressure, OperatorEqualsTheWholeGridOne)
+{
+  check_operator(paper_grid(), paper_procs(world_size()), kScene);
+  check_operator(paper_grid(), paper_procs(world_size()), kAllNeumann);
+  check_operator(grid_3d(), procs_3d(world_size()), kScene);
+}
+
+// The distributed fast-Poisson solve equals FftPoisson's for every pair of face conditions.
+TEST(DistributedPressure, FftPoissonEqualsTheWholeGridOne)
+{
+  const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
+  const std::array<std::pair<PressureBC, PressureBC>, 4> pairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
+  for (const Grid &g : {paper_grid(), grid_3d()}) {
+    const std::array<int, 3> procs = g.is2d() ? paper_procs(world_size()) : procs_3d(world_size());
+    const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+    const Halo halo(layout, MPI_COMM_WORLD, 1);
+    for (int px = 0; px < 4; ++px)
+      for (int py = 0; py < 4; ++py) {
+        const int pz = g.is2d() ? 0 : (px + py) % 4;
+        PressureProblem p;
+        p.grid = g;
+        p.bc = {pairs[px].first, pairs[px].second, pairs[py].first, pairs[py].second, pairs[pz].first,
+                pairs[pz].second};
+        FftPoisson serial(p, FFTW_ESTIMATE);
+        const std::vector<double> r = random_vector(g.cells(), 11 + px + 4 * py);
+        std::vector<double> z(g.cells());
+        const double rz = serial.apply(r.data(), z.data(), 0.5);
+        DistributedFftPoisson distributed(layout, p.bc, MPI_COMM_WORLD, FFTW_ESTIMATE);
+        const std::vector<double> rb = block_of(halo, r, g);
+        std::vector<double> zb(rb.size());
+        const double rzb = distributed.apply(rb.data(), zb.data(), 0.5);
+        EXPECT_LT(block_difference(halo, zb, z, g), 1e-12) << "pairs " << px << py << pz << " nz " << g.nz();
+        EXPECT_NEAR(rzb, rz, 1e-12 * std::abs(rz));
+      }
+  }
+}
+
+// jacobi and fft on the blocks reach the whole-grid solution of the same solver to 1e-10, fft
+// in the same number of iterations (its preconditioner is the same operator).
+void check_solver(const std::string &name, const Grid &g, const std::array<int, 3> &procs,
+                  const std::array<PressureBC, 6> &bc)
+{
+  const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+  const Halo halo(layout, MPI_COMM_WORLD, 1);
+  SolverOptions options;
+  options.tol = 1e-12;
+  options.maxiter = 20000;
+  const PressureProblem whole = blocky_problem(g, bc, 100, 9);
+  const std::vector<double> b = random_vector(g.cells(), 13);
+  std::unique_ptr<PressureSolver> serial = make_pressure_solver(name, options);
+  serial->set_operator(whole);
+  std::vector<double> x(g.cells(), 0.0);
+  const SolveStats s = serial->solve(b, x);
+  std::unique_ptr<PressureSolver> dist = make_distributed_pressure_solver(name, options, layout, MPI_COMM_WORLD);
+  EXPECT_EQ(dist->name(), name);
+  const PressureProblem mine = block_problem(whole, layout, world_rank());
+  std::vector<double> xb;
+  SolveStats d;
+  // Twice: the second set_operator changes the coefficients only (as each fluid step does).
+  for (int round = 0; round < 2; ++round) {
+    dist->set_operator(mine);
+    xb.assign(halo.owned().size(), 0.0);
+    d = dist->solve(block_of(halo, b, g), xb);
+  }
+  EXPECT_TRUE(d.converged);
+  EXPECT_LT(block_difference(halo, xb, x, g), 1e-10) << name << " nz " << g.nz();
+  if (name == "fft") EXPECT_NEAR(d.iterations, s.iterations, 2) << "serial " << s.iterations;
+  // The distributed solution's own residual on the whole grid.
+  std::vector<double> y(xb.size());
+  apply_distributed_pressure_operator(mine, layout, MPI_COMM_WORLD, xb.data(), y.data());
+  std::vector<double> bb = block_of(halo, b, g);
+  double s2[3] = {0, 0, static_cast<double>(bb.size())};
+  for (double v : bb) s2[1] += v;
+  MPI_Allreduce(MPI_IN_PLACE, &s2[1], 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  const bool singular = bc == kAllNeumann;
+  const double mean = singular ? s2[1] / s2[2] : 0.0;
+  double rr[2] = {0, 0};
+  for (std::size_t c = 0; c < bb.size(); ++c) {
+    rr[0] += (bb[c] - mean - y[c]) * (bb[c] - mean - y[c]);
+    rr[1] += (bb[c] - mean) * (bb[c] - mean);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, rr, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_LT(std::sqrt(rr[0] / rr[1]), 1e-11);
+}
+
+TEST(DistributedPressure, JacobiEqualsTheWholeGridSolve)
+{
+  check_solver("jacobi", paper_grid(), paper_procs(world_size()), kScene);
+  check_solver("jacobi", paper_grid(), paper_procs(world_size()), kAllNeumann);
+  check_solver("jacobi", grid_3d(), procs_3d(world_size()), kScene);
+}
+
+TEST(DistributedPressure, FftEqualsTheWholeGridSolve)
+{
+  check_solver("fft", paper_grid(), paper_procs(world_size()), kScene);
+  check_solver("fft", paper_grid(), paper_procs(world_size()), kAllNeumann);
+  check_solver("fft", grid_3d(), procs_3d(world_size()), kScene);
+}
+
+TEST(DistributedPressure, OtherSolversSayWhatRunsDistributed)
+{
+  const BlockLayout layout = BlockLayout::uniform(paper_grid(), paper_procs(world_size()), 1);
+  for (const char *name : {"mg", "eigen-ic"}) {
+    try {
+      make_distributed_pressure_solver(name, SolverOptions(), layout, MPI_COMM_WORLD);
+      FAIL() << name << " accepted on a distributed grid";
+    } catch (const ConfigError &e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(std::string("'") + name + "'"), std::string::npos) << m;
+      EXPECT_NE(m.find("fft or jacobi"), std::string::npos) << m;
+    }
+  }
+  try {
+    make_distributed_pressure_solver("fftt", SolverOptions(), layout, MPI_COMM_WORLD);
+    FAIL() << "unknown name accepted";
+  } catch (const ConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("unknown pressure solver 'fftt'"), std::string::npos) << e.what();
+  }
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int failed = RUN_ALL_TESTS() != 0 ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return failed;
+}
