@@ -16,19 +16,32 @@ Halo::Halo(const BlockLayout &layout, MPI_Comm comm, int width) : layout_(layout
   owned_ = layout.block(rank_);
   local_ = owned_;
   const int dims = layout.grid().is2d() ? 2 : 3;
-  for (int a = 0; a < dims; ++a) {
-    width_[a] = width;
-    local_.lo[a] -= width;
-    local_.n[a] += 2 * width;
-  }
   const std::array<int, 3> &me = layout.location(rank_);
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) {
       std::array<int, 3> at = me;
       at[a] += side == 0 ? -1 : 1;
-      const int r = layout.rank_at(at[0], at[1], at[2]);
+      const int r = a < dims ? layout.rank_at(at[0], at[1], at[2]) : -1;
       neighbour_[a][side] = r < 0 ? MPI_PROC_NULL : r;
+      width_[a][side] = r < 0 ? 0 : width;
     }
+  for (int a = 0; a < 3; ++a) {
+    local_.lo[a] -= width_[a][0];
+    local_.n[a] += width_[a][0] + width_[a][1];
+  }
+}
+
+Grid Halo::local_grid() const
+{
+  const Grid &g = layout_.grid();
+  Grid l = g;
+  for (int a = 0; a < 3; ++a) {
+    const int end = local_.lo[a] + local_.n[a];
+    l.n[a] = local_.n[a];
+    l.lo[a] = local_.lo[a] == 0 ? g.lo[a] : g.lo[a] + local_.lo[a] * g.h(a);
+    l.hi[a] = end == g.n[a] ? g.hi[a] : g.lo[a] + end * g.h(a);
+  }
+  return l;
 }
 
 Halo::Region Halo::region(int a, int side, bool owned_layers) const
@@ -39,17 +52,18 @@ Halo::Region Halo::region(int a, int side, bool owned_layers) const
       r.lo[b] = 0;
       r.hi[b] = local_.n[b];
     } else {
-      r.lo[b] = width_[b];
-      r.hi[b] = width_[b] + owned_.n[b];
+      r.lo[b] = width_[b][0];
+      r.hi[b] = width_[b][0] + owned_.n[b];
     }
   }
-  const int w = width_[a], n = owned_.n[a];
+  // The layers exchanged are as wide as the halo on that side (the neighbour's is the same).
+  const int lo = width_[a][0], n = owned_.n[a], w = width_[a][side];
   if (owned_layers) {
-    r.lo[a] = side == 0 ? w : n;
-    r.hi[a] = side == 0 ? 2 * w : n + w;
+    r.lo[a] = side == 0 ? lo : lo + n - w;
+    r.hi[a] = side == 0 ? lo + w : lo + n;
   } else {
-    r.lo[a] = side == 0 ? 0 : w + n;
-    r.hi[a] = side == 0 ? w : n + 2 * w;
+    r.lo[a] = side == 0 ? 0 : lo + n;
+    r.hi[a] = side == 0 ? lo : lo + n + w;
   }
   return r;
 }
@@ -98,7 +112,7 @@ std::size_t region_size(const std::array<int, 3> &lo, const std::array<int, 3> &
 void Halo::fill(double *v, int ncomp) const
 {
   for (int a = 0; a < 3; ++a) {
-    if (width_[a] == 0) continue;
+    if (width_[a][0] + width_[a][1] == 0) continue;
     for (int side = 0; side < 2; ++side) {
       // Own layers of this side to the neighbour there; the opposite neighbour's into the halo
       // of the other side.
@@ -117,7 +131,7 @@ void Halo::fill(double *v, int ncomp) const
 void Halo::sum_to_owners(double *v, int ncomp) const
 {
   for (int a = 2; a >= 0; --a) {
-    if (width_[a] == 0) continue;
+    if (width_[a][0] + width_[a][1] == 0) continue;
     for (int side = 0; side < 2; ++side) {
       // The halo layers of this side belong to the neighbour there, whose own layers of the
       // other side they mirror.
@@ -137,7 +151,7 @@ void Halo::sum_to_owners(double *v, int ncomp) const
 void Halo::to_local(const double *owned, double *local, int ncomp) const
 {
   flow::for_each_index(owned_, [&](int i, int j, int k, std::size_t c) {
-    double *d = local + ncomp * local_.index(i + width_[0], j + width_[1], k + width_[2]);
+    double *d = local + ncomp * local_.index(i + width_[0][0], j + width_[1][0], k + width_[2][0]);
     for (int q = 0; q < ncomp; ++q) d[q] = owned[ncomp * c + q];
   });
 }
@@ -145,7 +159,7 @@ void Halo::to_local(const double *owned, double *local, int ncomp) const
 void Halo::to_owned(const double *local, double *owned, int ncomp) const
 {
   flow::for_each_index(owned_, [&](int i, int j, int k, std::size_t c) {
-    const double *s = local + ncomp * local_.index(i + width_[0], j + width_[1], k + width_[2]);
+    const double *s = local + ncomp * local_.index(i + width_[0][0], j + width_[1][0], k + width_[2][0]);
     for (int q = 0; q < ncomp; ++q) owned[ncomp * c + q] = s[q];
   });
 }

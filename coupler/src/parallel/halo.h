@@ -7,9 +7,11 @@
 //                  cells of a neighbouring block) is added into the owner's cells, in the
 //                  reverse order of fill, so a contribution in a corner halo reaches the
 //                  diagonal neighbour; the sent halo entries are then zero.
-// Halo entries beyond the global box (no neighbour there) are left as they are by both.
-// Fields are stored on local(): the owned box grown by the halo width on each solved axis
-// (x and y; z too unless the grid is quasi-2D), x fastest, ncomp values per cell.
+// Fields are stored on local(): the owned box grown by the halo width on each side that has a
+// neighbour, along the solved axes (x and y; z too unless the grid is quasi-2D), x fastest,
+// ncomp values per cell. local() thus lies within the grid, and local_grid() is the part of the
+// grid it covers: whole-grid kernels (a void-fraction mapping, which clamps points outside
+// into the edge cells) run on it unchanged, the box faces of the grid being its own there.
 #ifndef CFDDEM_PARALLEL_HALO_H
 #define CFDDEM_PARALLEL_HALO_H
 
@@ -33,9 +35,13 @@ class Halo {
   const BlockLayout &layout() const { return layout_; }
   MPI_Comm comm() const { return comm_; }
   int rank() const { return rank_; }
-  int width(int axis) const { return width_[axis]; }
+  // Halo layers on the low (side 0) or high (side 1) side along axis a (0 where no neighbour).
+  int width(int axis, int side) const { return width_[axis][side]; }
   const flow::Box &owned() const { return owned_; }    // global cell indices
-  const flow::Box &local() const { return local_; }    // lo may lie outside the grid (< 0)
+  const flow::Box &local() const { return local_; }    // global cell indices
+  // The cells of local() as a grid of their own (the same cell size; the box corners of the
+  // whole grid where local() reaches them).
+  Grid local_grid() const;
   // Index in local() of the global cell (i, j, k) (within local()).
   std::size_t local_index(int i, int j, int k) const
   {
@@ -56,8 +62,8 @@ class Halo {
   void sum(double *v, int n) const;
 
  private:
-  // The region one pass along axis a exchanges: per axis [lo, hi) in local() coordinates of
-  // the layers sent (send = true) or received on side s.
+  // The region one pass along axis a exchanges on side s: per axis [lo, hi) in local()
+  // coordinates, the owned layers next to that side or the halo layers beyond it.
   struct Region {
     std::array<int, 3> lo, hi;
   };
@@ -69,7 +75,7 @@ class Halo {
   BlockLayout layout_;
   MPI_Comm comm_;
   int rank_ = 0;
-  std::array<int, 3> width_{0, 0, 0};
+  std::array<std::array<int, 2>, 3> width_{};
   flow::Box owned_, local_;
   std::array<std::array<int, 2>, 3> neighbour_;
   mutable std::vector<double> send_[2], recv_[2];

@@ -3,6 +3,7 @@
 // oversubscribed). Each process also builds the whole-grid answer itself (the test grids are
 // small) and compares its own block with it.
 #include "parallel/block_layout.h"
+#include "parallel/gather.h"
 #include "parallel/halo.h"
 #include "solver/distributed_fft_poisson.h"
 #include "solver/distributed_pressure.h"
@@ -10,6 +11,7 @@
 
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
+#include "cfddem/void_fraction.h"
 
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -223,8 +225,8 @@ TEST(BlockLayout, RejectsWhatItCannotDivide)
   }
 }
 
-// fill: every halo entry inside the grid holds the value of the cell it mirrors (faces, edges
-// and corners), entries beyond the box keep what they had.
+// fill: every halo entry holds the value of the cell it mirrors (faces, edges and corners);
+// the local box lies within the grid (halos only towards neighbours).
 void check_fill(const Grid &g, const std::array<int, 3> &procs, int width, int ncomp)
 {
   const BlockLayout layout = lammps_like_layout(g, procs, width, true);
@@ -242,8 +244,9 @@ void check_fill(const Grid &g, const std::array<int, 3> &procs, int width, int n
   flow::for_each_index(L, [&](int i, int j, int k, std::size_t l) {
     const int gi = L.lo[0] + i, gj = L.lo[1] + j, gk = L.lo[2] + k;
     const bool inside = gi >= 0 && gj >= 0 && gk >= 0 && gi < g.nx() && gj < g.ny() && gk < g.nz();
+    if (!inside) ++wrong;
     for (int q = 0; q < ncomp; ++q) {
-      const double want = inside ? field_value(gi, gj, gk, q) : -1.0;
+      const double want = field_value(gi, gj, gk, q);
       if (v[ncomp * l + q] != want) ++wrong;
       ++checked;
     }
@@ -476,6 +479,105 @@ TEST(DistributedPressure, OtherSolversSayWhatRunsDistributed)
     FAIL() << "unknown name accepted";
   } catch (const ConfigError &e) {
     EXPECT_NE(std::string(e.what()).find("unknown pressure solver 'fftt'"), std::string::npos) << e.what();
+  }
+}
+
+// The coupler's own "divided" mapping run by each process on its local grid (block and halo)
+// for its own particles, then sum_to_owners: the solid fraction of every cell equals the
+// whole-grid mapping of all particles (2 mm spheres on the paper cell, many near the cuts).
+TEST(Halo, DividedVoidFractionOnBlocksEqualsTheWholeGridOne)
+{
+  const Grid g = paper_grid();
+  const std::array<int, 3> procs = paper_procs(world_size());
+  const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+  const Halo halo(layout, MPI_COMM_WORLD, 1);
+  const Grid lg = halo.local_grid();
+  if (world_size() == 1)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(lg.lo[a], g.lo[a]);
+      EXPECT_EQ(lg.hi[a], g.hi[a]);
+      EXPECT_EQ(lg.n[a], g.n[a]);
+    }
+  // Sub-domain of this process along x and y (the cuts of lammps_like_layout).
+  const std::array<int, 3> &me = layout.location(world_rank());
+  double sub_lo[2], sub_hi[2];
+  for (int a = 0; a < 2; ++a) {
+    auto cut = [&](int m) {
+      double f = static_cast<double>(m) / procs[a];
+      if (m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
+      return g.lo[a] + (g.hi[a] - g.lo[a]) * f;
+    };
+    sub_lo[a] = me[a] == 0 ? -1e30 : cut(me[a]);
+    sub_hi[a] = me[a] + 1 == procs[a] ? 1e30 : cut(me[a] + 1);
+  }
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int np = 4000;
+  std::vector<double> x_all(3 * np), r_all(np), x_own, r_own;
+  for (int p = 0; p < np; ++p) {
+    r_all[p] = 1e-3 * (0.9 + 0.2 * u(rng));
+    for (int a = 0; a < 2; ++a) x_all[3 * p + a] = g.lo[a] + (g.hi[a] - g.lo[a]) * u(rng);
+    x_all[3 * p + 2] = 0.001;
+    const double *x = &x_all[3 * p];
+    if (x[0] >= sub_lo[0] && x[0] < sub_hi[0] && x[1] >= sub_lo[1] && x[1] < sub_hi[1]) {
+      x_own.insert(x_own.end(), x, x + 3);
+      r_own.push_back(r_all[p]);
+    }
+  }
+  const auto model = make_void_fraction("divided");
+  ParticleCellWeights w_all, w_own;
+  std::vector<double> solid_all, solid_own;
+  model->map(g, np, x_all.data(), r_all.data(), w_all);
+  solid_fraction(g, w_all, r_all.data(), solid_all);
+  model->map(lg, static_cast<int>(r_own.size()), x_own.data(), r_own.data(), w_own);
+  solid_fraction(lg, w_own, r_own.data(), solid_own);
+  halo.sum_to_owners(solid_own.data());
+  std::vector<double> owned(halo.owned().size());
+  halo.to_owned(solid_own.data(), owned.data());
+  EXPECT_LT(block_difference(halo, owned, solid_all, g), 1e-13);
+}
+
+// A field gathered to one process from the blocks of one layout and scattered to the blocks
+// of another, on all processes or on fewer (a restart written on N processes read on M).
+TEST(Gather, WrittenOnOneLayoutReadOnAnother)
+{
+  const Grid g = paper_grid();
+  const int n = world_size(), rank = world_rank();
+  const BlockLayout written = lammps_like_layout(g, paper_procs(n), 1, true);
+  const flow::Box whole_cells{{0, 0, 0}, g.n};
+  for (int axis = -1; axis < 2; ++axis) {    // cells, then the faces along x and y
+    const flow::Box whole = axis < 0 ? whole_cells : parallel::face_box(whole_cells, axis);
+    auto box_of = [&](const BlockLayout &l, int r) {
+      return axis < 0 ? l.block(r) : parallel::face_box(l.block(r), axis);
+    };
+    auto values = [&](const flow::Box &b) {
+      std::vector<double> v(2 * b.size());
+      flow::for_each_index(b, [&](int i, int j, int k, std::size_t e) {
+        for (int q = 0; q < 2; ++q) v[2 * e + q] = field_value(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k, q);
+      });
+      return v;
+    };
+    const flow::Box mine = box_of(written, rank);
+    std::vector<double> file;
+    parallel::gather_to_root(MPI_COMM_WORLD, mine, values(mine).data(), 2, whole, file);
+    if (rank == 0) {
+      EXPECT_EQ(file, values(whole)) << "gathered field, axis " << axis;
+    } else {
+      EXPECT_TRUE(file.empty());
+    }
+    // Read on all processes divided along y instead, and on one process fewer.
+    for (int readers : {n, std::max(1, n - 1)}) {
+      MPI_Comm comm;
+      MPI_Comm_split(MPI_COMM_WORLD, rank < readers ? 0 : MPI_UNDEFINED, rank, &comm);
+      if (comm == MPI_COMM_NULL) continue;
+      const BlockLayout read = readers == n ? lammps_like_layout(g, {1, n, 1}, 1, false)
+                                            : BlockLayout::uniform(g, paper_procs(readers), 1);
+      const flow::Box b = box_of(read, rank);
+      std::vector<double> got(2 * b.size(), -1.0);
+      parallel::scatter_from_root(comm, b, got.data(), 2, whole, file);
+      EXPECT_EQ(got, values(b)) << "read on " << readers << " processes, axis " << axis;
+      MPI_Comm_free(&comm);
+    }
   }
 }
 
