@@ -54,9 +54,12 @@ DistributedFftPoisson::DistributedFftPoisson(const parallel::BlockLayout &layout
   block_ = layout.block(rank);
 
   // FFTW's arrays are row-major: its first (distributed) dimension is our slowest axis.
-  ptrdiff_t shape[3], local_rows = 0, local_start = 0;
+  // The forward transform leaves its output transposed (FFTW's first two dimensions swapped,
+  // distributed along the second), where the eigenvalues are applied, and the inverse starts
+  // from there: two of the four global transposes of the plain layout are not made.
+  ptrdiff_t shape[3], local_rows = 0, local_start = 0, t_rows = 0, t_start = 0;
   for (int d = 0; d < dims_; ++d) shape[d] = n_[dims_ - 1 - d];
-  const ptrdiff_t alloc = fftw_mpi_local_size(dims_, shape, comm, &local_rows, &local_start);
+  const ptrdiff_t alloc = fftw_mpi_local_size_transposed(dims_, shape, comm, &local_rows, &local_start, &t_rows, &t_start);
   slab_start_ = local_start;
   slab_rows_ = local_rows;
   // alloc counts the entries FFTW needs in the worst case of its transposes; twice that as a
@@ -67,8 +70,8 @@ DistributedFftPoisson::DistributedFftPoisson(const parallel::BlockLayout &layout
     const int a = dims_ - 1 - d;
     axis_kinds(bc[2 * a], bc[2 * a + 1], fk[d], ik[d]);
   }
-  forward_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, fk, planner_flags);
-  inverse_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, ik, planner_flags);
+  forward_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, fk, planner_flags | FFTW_MPI_TRANSPOSED_OUT);
+  inverse_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, ik, planner_flags | FFTW_MPI_TRANSPOSED_IN);
   CFDDEM_CHECK(forward_ && inverse_, SolverError, "pressure solver fft (distributed): FFTW could not plan the transforms");
 
   // 1 / (eigenvalue sum times the 2n per axis the transform pair multiplies by), per slab entry.
@@ -80,17 +83,17 @@ DistributedFftPoisson::DistributedFftPoisson(const parallel::BlockLayout &layout
     for (int k = 0; k < n_[a]; ++k)
       eig[a][k] = solver_kernels::laplacian_eigenvalue(bc[2 * a], bc[2 * a + 1], k, n_[a], g.h(a));
   }
-  std::array<int, 3> slab_n = n_;
-  slab_n[slab_axis_] = static_cast<int>(slab_rows_);
-  inverse_eigenvalue_.resize(static_cast<std::size_t>(slab_n[0]) * slab_n[1] * slab_n[2]);
+  // Transposed layout, row-major: FFTW's second dimension (x in 2D, y in 3D; this process's
+  // t_rows of it from t_start), then its first (y in 2D, z in 3D), then x in 3D.
+  const int outer = dims_ - 2, inner = dims_ - 1;    // our axes of FFTW's dimensions 1 and 0
+  const std::size_t rest = dims_ == 3 ? static_cast<std::size_t>(n_[0]) : 1;
+  inverse_eigenvalue_.resize(static_cast<std::size_t>(t_rows) * n_[inner] * rest);
   std::size_t e = 0;
-  for (int k = 0; k < slab_n[2]; ++k)
-    for (int j = 0; j < slab_n[1]; ++j)
-      for (int i = 0; i < slab_n[0]; ++i, ++e) {
-        int q[3] = {i, j, k};
-        q[slab_axis_] += static_cast<int>(slab_start_);
-        double lambda = 0;
-        for (int a = 0; a < dims_; ++a) lambda += eig[a][q[a]];
+  for (ptrdiff_t t = 0; t < t_rows; ++t)
+    for (int m = 0; m < n_[inner]; ++m)
+      for (std::size_t x = 0; x < rest; ++x, ++e) {
+        double lambda = eig[outer][t_start + t] + eig[inner][m];
+        if (dims_ == 3) lambda += eig[0][x];
         inverse_eigenvalue_[e] = lambda > 0 ? 1.0 / (lambda * norm) : 0.0;
       }
 

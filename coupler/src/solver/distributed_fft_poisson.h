@@ -1,7 +1,8 @@
 // L^-1 of the unit-coefficient Laplacian (fft_poisson.h) on a grid divided into blocks: the
 // residual of all blocks goes to FFTW's slab layout (rows of the slowest axis divided among
-// the processes, fftw_mpi_local_size), one MPI r2r transform per direction with the kinds of
-// each axis's pair of face conditions, a division by the eigenvalue sum per mode (the
+// the processes, fftw_mpi_local_size_transposed), one MPI r2r transform per direction with the
+// kinds of each axis's pair of face conditions (the forward one ending in FFTW's transposed
+// layout, the inverse one starting from it), a division by the eigenvalue sum per mode (the
 // constant mode removed when no face is Dirichlet), and back to the blocks.
 #ifndef CFDDEM_SOLVER_DISTRIBUTED_FFT_POISSON_H
 #define CFDDEM_SOLVER_DISTRIBUTED_FFT_POISSON_H
@@ -50,7 +51,7 @@ class DistributedFftPoisson {
   long slab_start_ = 0, slab_rows_ = 0;
   double *slab_ = nullptr;
   fftw_plan forward_ = nullptr, inverse_ = nullptr;
-  std::vector<double> inverse_eigenvalue_;    // per slab entry: 1/(lambda norm), 0 for the null mode
+  std::vector<double> inverse_eigenvalue_;    // per transposed entry: 1/(lambda norm), 0 for the null mode
   std::vector<Piece> send_, recv_;             // per process
   std::vector<int> send_count_, send_offset_, recv_count_, recv_offset_;
   std::vector<double> send_buf_, recv_buf_;

@@ -73,17 +73,41 @@ class BlockOperator {
                  who << ": the problem's grid differs from the block layout's");
   }
 
-  // y = A x (unit: c = 1 on every face) over the owned cells, from the owned x.
-  void apply(const PressureProblem &p, const double *x, double *y)
+  // The stencil of p as a table (per owned cell: its local index, the Dirichlet box-face term,
+  // and per face the interior weight c_f/h^2 and the neighbour's local index), which apply
+  // runs through; made once per set of coefficients.
+  void set_coefficients(const PressureProblem &p)
+  {
+    const std::size_t n = size(), nf = 2 * static_cast<std::size_t>(dims_);
+    cell_.resize(n);
+    boundary_.resize(n);
+    weight_.resize(nf * n);
+    neighbour_.resize(nf * n);
+    each_cell(p, false, [&](std::size_t c, std::size_t l, const double *w, const double *bd, const std::size_t *nb) {
+      cell_[c] = l;
+      double b = 0;
+      for (std::size_t f = 0; f < nf; ++f) {
+        b += w[f] * bd[f];
+        weight_[nf * c + f] = bd[f] == 0 ? w[f] * ih2_[f / 2] : 0.0;
+        neighbour_[nf * c + f] = nb[f];
+      }
+      boundary_[c] = b;
+    });
+  }
+  // y = A x over the owned cells, from the owned x (set_coefficients first).
+  void apply(const double *x, double *y)
   {
     halo_.to_local(x, local_.data());
     halo_.fill(local_.data());
-    each_cell(p, false, [&](std::size_t c, std::size_t l, const double *w, const double *bd, const std::size_t *nb) {
-      const double xc = local_[l];
-      double s = 0;
-      for (int f = 0; f < 2 * dims_; ++f) s += face_term(w[f], bd[f] == 0 ? ih2_[f / 2] : 0.0, bd[f], xc, local_[nb[f]]);
+    const std::size_t n = size(), nf = 2 * static_cast<std::size_t>(dims_);
+    const double *v = local_.data(), *w = weight_.data();
+    const std::size_t *nb = neighbour_.data();
+    for (std::size_t c = 0; c < n; ++c, w += nf, nb += nf) {
+      const double xc = v[cell_[c]];
+      double s = boundary_[c] * xc;
+      for (std::size_t f = 0; f < nf; ++f) s += w[f] * (xc - v[nb[f]]);
       y[c] = s;
-    });
+    }
   }
   // diag(A), or of the unit-coefficient operator.
   void diagonal(const PressureProblem &p, bool unit, double *d)
@@ -135,6 +159,8 @@ class BlockOperator {
   int dims_ = 2;
   double ih2_[3] = {0, 0, 0};
   std::vector<double> local_;
+  std::vector<std::size_t> cell_, neighbour_;
+  std::vector<double> boundary_, weight_;
 };
 
 double local_dot(const double *a, const double *b, std::size_t n)
@@ -176,6 +202,7 @@ class DistributedPcgSolver : public PressureSolver {
       }
     }
     op_.diagonal(*problem_, false, diag_.data());
+    op_.set_coefficients(*problem_);
     const std::size_t n = op_.size();
     if (kind_ == Preconditioner::Jacobi) {
       for (std::size_t c = 0; c < n; ++c) inverse_diag_[c] = 1.0 / diag_[c];
@@ -238,7 +265,7 @@ class DistributedPcgSolver : public PressureSolver {
     std::size_t size() const { return s.op_.size(); }
     double residual(const double *x, double *r)
     {
-      s.op_.apply(*s.problem_, x, r);
+      s.op_.apply(x, r);
       for (std::size_t c = 0; c < size(); ++c) r[c] = b[c] - r[c];
       return std::sqrt(s.dot(r, r));
     }
@@ -261,7 +288,7 @@ class DistributedPcgSolver : public PressureSolver {
     double first_direction(const double *z, double *p, double *q)
     {
       std::copy(z, z + size(), p);
-      s.op_.apply(*s.problem_, p, q);
+      s.op_.apply(p, q);
       return s.dot(p, q);
     }
     double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
@@ -270,7 +297,7 @@ class DistributedPcgSolver : public PressureSolver {
         x[c] += alpha * p[c];
         p[c] = z[c] + beta * p[c];
       }
-      s.op_.apply(*s.problem_, p, q);
+      s.op_.apply(p, q);
       return s.dot(p, q);
     }
     double residual_step(double alpha, const double *q, double *r)
@@ -336,7 +363,8 @@ void apply_distributed_pressure_operator(const PressureProblem &block_problem, c
 {
   BlockOperator op(layout, comm);
   op.check(block_problem, "distributed pressure operator");
-  op.apply(block_problem, x, y);
+  op.set_coefficients(block_problem);
+  op.apply(x, y);
 }
 
 PressureProblem block_problem(const PressureProblem &whole, const parallel::BlockLayout &layout, int rank)
