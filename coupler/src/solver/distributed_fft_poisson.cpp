@@ -62,9 +62,9 @@ DistributedFftPoisson::DistributedFftPoisson(const parallel::BlockLayout &layout
   const ptrdiff_t alloc = fftw_mpi_local_size_transposed(dims_, shape, comm, &local_rows, &local_start, &t_rows, &t_start);
   slab_start_ = local_start;
   slab_rows_ = local_rows;
-  // alloc counts the entries FFTW needs in the worst case of its transposes; twice that as a
-  // margin in case it counts complex numbers (it does for the DFTs).
-  slab_ = fftw_alloc_real(std::max<ptrdiff_t>(2 * alloc, 1));
+  // alloc: the real numbers this process's share needs in either layout (at least one, so that
+  // a process without rows still has a buffer to plan with).
+  slab_ = fftw_alloc_real(std::max<ptrdiff_t>(alloc, 1));
   fftw_r2r_kind fk[3], ik[3];
   for (int d = 0; d < dims_; ++d) {
     const int a = dims_ - 1 - d;
