@@ -374,9 +374,10 @@ TEST(DistributedPressure, FftPoissonEqualsTheWholeGridOne)
 {
   const PressureBC N = PressureBC::Neumann, D = PressureBC::Dirichlet;
   const std::array<std::pair<PressureBC, PressureBC>, 4> pairs{{{N, N}, {D, D}, {N, D}, {D, N}}};
-  for (const Grid &g : {paper_grid(), grid_3d()}) {
+  // The last grid has fewer rows than processes from 4 up: some hold no slab rows.
+  for (const Grid &g : {paper_grid(), grid_3d(), Grid({6, 3, 1}, {0, 0, 0}, {0.6, 0.3, 0.01})}) {
     const std::array<int, 3> procs = g.is2d() ? paper_procs(world_size()) : procs_3d(world_size());
-    const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
+    const BlockLayout layout = lammps_like_layout(g, procs, 1, g.nx() > 6);
     const Halo halo(layout, MPI_COMM_WORLD, 1);
     for (int px = 0; px < 4; ++px)
       for (int py = 0; py < 4; ++py) {
@@ -459,6 +460,7 @@ TEST(DistributedPressure, FftEqualsTheWholeGridSolve)
   check_solver("fft", paper_grid(), paper_procs(world_size()), kScene);
   check_solver("fft", paper_grid(), paper_procs(world_size()), kAllNeumann);
   check_solver("fft", grid_3d(), procs_3d(world_size()), kScene);
+  check_solver("fft", Grid({6, 3, 1}, {0, 0, 0}, {0.6, 0.3, 0.01}), paper_procs(world_size()), kScene);
 }
 
 TEST(DistributedPressure, OtherSolversSayWhatRunsDistributed)
