@@ -31,23 +31,29 @@ struct BatchCoeffs {
 
 constexpr int kBatchSize = 64;
 
-// The neighbor pairs of one neighbor list build, in list order, with their history (the
-// per-pair values of the history fix: touch flag, tangential displacement, bond state, root
-// guess). The pair style copies them in after each build and back before the history fix
-// needs them (migration, restart files, the end of a run).
+// The neighbor pairs of one neighbor list build with their history (the per-pair values of
+// the history fix: touch flag, tangential displacement, bond state, root guess). The pair
+// style copies them in after each build and back before the history fix needs them
+// (migration, restart files, the end of a run). The pairs that had history at the build come
+// first, then those that had none, each part in list order: bonded grains barely move, so the
+// second part stays apart until the next build, and its batches, where no pair touches, skip
+// the contact physics (the pair style tests them with their positions only). slot[q] is the
+// position of the q-th pair of the neighbor list.
 struct ContactList {
   std::vector<int> i, j;
   std::vector<double> touch;              // 1: the pair has history (touching or bonded)
   std::vector<double> h1, h2, h3;         // tangential displacement
   std::vector<double> bonded, guess;      // bond state (1/0), previous root (0: none)
+  std::vector<int> slot;                  // neighbor list order -> position here
+  std::size_t with_history = 0;           // pairs of the first part
 
   void resize(std::size_t n)
   {
-    for (std::vector<int> *a : {&i, &j}) a->resize(n);
+    for (std::vector<int> *a : {&i, &j, &slot}) a->resize(n);
     for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess}) a->resize(n);
   }
   std::size_t size() const { return i.size(); }
-  std::size_t bytes() const { return i.capacity() * (2 * sizeof(int) + 6 * sizeof(double)); }
+  std::size_t bytes() const { return i.capacity() * (3 * sizeof(int) + 6 * sizeof(double)); }
 };
 
 // The per-atom arrays the batch reads (x, v, omega: 3 values per atom).
@@ -135,6 +141,30 @@ __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms
     apart += (!touching & (touch[k] != 0.0)) ? 1 : 0;
   }
   return apart;
+}
+
+// Whether any of the pairs (ci[k], cj[k]), first <= k < n, touches or has history: the test of
+// batch_pairs from the positions and radii alone, for batches of pairs that were apart at the
+// last list build (when none is, the batch has nothing to compute).
+__attribute__((always_inline)) inline bool batch_any_contact(const BatchAtoms &a,
+                                                             const int *__restrict ci,
+                                                             const int *__restrict cj,
+                                                             const double *__restrict touch,
+                                                             int n, int first = 0)
+{
+  const double *__restrict x = a.x;
+  const double *__restrict radius = a.radius;
+  int any = 0;
+#pragma GCC ivdep
+  for (int k = first; k < n; k++) {
+    const std::ptrdiff_t i3 = 3 * static_cast<std::ptrdiff_t>(ci[k]);
+    const std::ptrdiff_t j3 = 3 * static_cast<std::ptrdiff_t>(cj[k]);
+    const double delx = x[i3] - x[j3], dely = x[i3 + 1] - x[j3 + 1], delz = x[i3 + 2] - x[j3 + 2];
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double radsum = radius[ci[k]] + radius[cj[k]];
+    any |= ((rsq < radsum * radsum) | (touch[k] != 0.0)) ? 1 : 0;
+  }
+  return any != 0;
 }
 
 // Distance, R*, overlap and, for bonded pairs, the root x = sqrt(a) of

@@ -120,6 +120,31 @@ CFDDEM_AVX2_INLINE int batch_pairs_avx2(Batch &b, const BatchAtoms &a, const int
   return apart;
 }
 
+// batch_any_contact (gran_jkr_bond_batch.h) four pairs at a time, with the distance formed as
+// batch_pairs_avx2 forms it (the same pairs touch).
+CFDDEM_AVX2_INLINE bool batch_any_contact_avx2(const BatchAtoms &a, const int *__restrict ci,
+                                               const int *__restrict cj,
+                                               const double *__restrict touch, int n)
+{
+  __m256d any = _mm256_setzero_pd();
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    const int *i = ci + k, *j = cj + k;
+    __m256d xi, yi, zi, xj, yj, zj;
+    gather3(a.x, i, xi, yi, zi);
+    gather3(a.x, j, xj, yj, zj);
+    const __m256d radsum = _mm256_add_pd(gather1(a.radius, i), gather1(a.radius, j));
+    const __m256d dx = _mm256_sub_pd(xi, xj), dy = _mm256_sub_pd(yi, yj);
+    const __m256d dz = _mm256_sub_pd(zi, zj);
+    const __m256d rsq = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dx, dx, _mm256_mul_pd(dy, dy)));
+    const __m256d touching = _mm256_cmp_pd(rsq, _mm256_mul_pd(radsum, radsum), _CMP_LT_OQ);
+    const __m256d had = _mm256_cmp_pd(_mm256_loadu_pd(touch + k), _mm256_setzero_pd(), _CMP_NEQ_UQ);
+    any = _mm256_or_pd(any, _mm256_or_pd(touching, had));
+  }
+  if (_mm256_movemask_pd(any) != 0) return true;
+  return k < n && batch_any_contact(a, ci, cj, touch, n, k);
+}
+
 // Adds the forces and torques of the batch's active pairs to the atoms, in batch order.
 template <bool NEWTON>
 CFDDEM_AVX2_INLINE void scatter_avx2(double *f, double *torque, int nlocal, const Batch &b,

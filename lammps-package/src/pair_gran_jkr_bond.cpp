@@ -863,10 +863,12 @@ __attribute__((optimize("no-tree-slp-vectorize"))) void PairGranJKRBond::compute
 }
 
 /* ----------------------------------------------------------------------
-   The paper's case. The walk over the neighbor list handles pairs apart (and bonds breaking)
-   as compute_kernel does and copies each touching pair into the batch; flush_batch computes
-   the batch and adds its forces in the order of the list, so the sums on each atom are
-   formed as in compute_kernel.
+   The paper's case. The walk over the contact list takes batches of consecutive pairs,
+   handles pairs apart (and bonds breaking) as compute_kernel does, computes the batch and
+   adds its forces in the order of the contact list: on each atom, the pairs that had history
+   at the last list build in the order of compute_kernel, then those that had none (which add
+   a force only once they touch). Batches of the second part where no pair touches or has
+   history are tested with the positions alone and skipped.
 ------------------------------------------------------------------------- */
 
 namespace {
@@ -901,25 +903,33 @@ template <int DAMPING, bool NEWTON> void PairGranJKRBond::compute_batched(int, i
   else batched_walk<DAMPING, NEWTON, false>();
 }
 
-// The pairs of the neighbor list in list order, with the history the history fix holds for
-// them (every neighbor pair: one not in contact now may come into contact before the next
-// build).
+// The pairs of the neighbor list with the history the history fix holds for them (every
+// neighbor pair: one not in contact now may come into contact before the next build); those
+// with history first, then the others, each in list order (ContactList).
 void PairGranJKRBond::build_contacts()
 {
   if (!contacts) contacts = std::make_unique<cfddem::gran::ContactList>();
   cfddem::gran::ContactList &cl = *contacts;
   const int inum = list->inum;
-  std::size_t np = 0;
-  for (int ii = 0; ii < inum; ii++) np += list->numneigh[list->ilist[ii]];
+  std::size_t np = 0, with_history = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *touch = fix_history->firstflag[i];
+    np += list->numneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) with_history += touch[jj] ? 1 : 0;
+  }
   cl.resize(np);
+  cl.with_history = with_history;
   const int nh = size_history;
-  std::size_t p = 0;
+  std::size_t q = 0, next_with = 0, next_without = with_history;
   for (int ii = 0; ii < inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
     const int *touch = fix_history->firstflag[i];
     const double *hist = fix_history->firstvalue[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++, p++) {
+    for (int jj = 0; jj < list->numneigh[i]; jj++, q++) {
+      const std::size_t p = touch[jj] ? next_with++ : next_without++;
+      cl.slot[q] = static_cast<int>(p);
       cl.i[p] = i;
       cl.j[p] = jlist[jj] & NEIGHMASK;
       cl.touch[p] = touch[jj] ? 1.0 : 0.0;
@@ -943,12 +953,13 @@ void PairGranJKRBond::sync_contact_history()
   if (!contacts_current) return;
   const cfddem::gran::ContactList &cl = *contacts;
   const int nh = size_history;
-  std::size_t p = 0;
+  std::size_t q = 0;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     int *touch = fix_history->firstflag[i];
     double *hist = fix_history->firstvalue[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++, p++) {
+    for (int jj = 0; jj < list->numneigh[i]; jj++, q++) {
+      const std::size_t p = cl.slot[q];
       touch[jj] = cl.touch[p] != 0.0 ? 1 : 0;
       hist[nh * jj] = cl.h1[p];
       hist[nh * jj + 1] = cl.h2[p];
@@ -1004,8 +1015,12 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
                                        atom->rmass, atom->mask, freeze_group_bit};
   cfddem::gran::ContactList &cl = *contacts;
   const int np = static_cast<int>(cl.size());
-  for (int p0 = 0; p0 < np; p0 += cfddem::gran::kBatchSize) {
-    const int n = std::min(cfddem::gran::kBatchSize, np - p0);
+  const int nw = static_cast<int>(cl.with_history);
+  for (int p0 = 0, n = 0; p0 < np; p0 += n) {
+    n = std::min(cfddem::gran::kBatchSize, (p0 < nw ? nw : np) - p0);
+    if (p0 >= nw && !cfddem::gran::batch_any_contact(atoms, cl.i.data() + p0, cl.j.data() + p0,
+                                                     cl.touch.data() + p0, n))
+      continue;
     const int apart = cfddem::gran::batch_pairs<DAMPING != DAMP_VELOCITY, FREEZE>(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
@@ -1026,8 +1041,12 @@ CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::b
                                atom->rmass, atom->mask, freeze_group_bit};
   gran::ContactList &cl = *contacts;
   const int np = static_cast<int>(cl.size());
-  for (int p0 = 0; p0 < np; p0 += gran::kBatchSize) {
-    const int n = std::min(gran::kBatchSize, np - p0);
+  const int nw = static_cast<int>(cl.with_history);
+  for (int p0 = 0, n = 0; p0 < np; p0 += n) {
+    n = std::min(gran::kBatchSize, (p0 < nw ? nw : np) - p0);
+    if (p0 >= nw && !gran::batch_any_contact_avx2(atoms, cl.i.data() + p0, cl.j.data() + p0,
+                                                  cl.touch.data() + p0, n))
+      continue;
     const int apart = gran::batch_pairs_avx2<DAMPING != DAMP_VELOCITY>(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
