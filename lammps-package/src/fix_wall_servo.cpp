@@ -11,6 +11,7 @@
 #include "group.h"
 #include "input.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 #include "variable.h"
 
@@ -295,6 +296,8 @@ std::string FixWallServo::face() const
 
 void FixWallServo::init()
 {
+  near_enabled_ = neighbor->dist_check != 0 && modify->find_fix_by_style("^adapt") < 0;
+  near_valid_ = false;
   if (!sigma_varname_.empty()) {
     sigma_var_ = input->variable->find(sigma_varname_.c_str());
     if (sigma_var_ < 0)
@@ -529,6 +532,7 @@ void FixWallServo::check_nothing_behind(bool at_setup)
 
 void FixWallServo::setup(int /*vflag*/)
 {
+  near_valid_ = false;    // atoms may have been moved, added or re-ordered since the last run
   check_opposite_gap(true);
   compute_wall_forces();
   check_nothing_behind(true);
@@ -616,6 +620,24 @@ void FixWallServo::compute_wall_forces()
   else compute_wall_forces<cfddem::gran::DAMPING_VISCOELASTIC>();
 }
 
+void FixWallServo::refresh_near()
+{
+  const double skin = neighbor->skin;
+  if (near_valid_ && near_build_ == neighbor->lastcall &&
+      std::fabs(position_ - near_position_) <= 0.5 * skin)
+    return;
+  const double *const *x = atom->x;
+  const double *radius = atom->radius;
+  const double normal = -side_;
+  const int nlocal = atom->nlocal;
+  near_.clear();
+  for (int i = 0; i < nlocal; ++i)
+    if ((x[i][axis_] - position_) * normal - radius[i] < skin) near_.push_back(i);
+  near_valid_ = true;
+  near_build_ = neighbor->lastcall;
+  near_position_ = position_;
+}
+
 template <int DAMPING> void FixWallServo::compute_wall_forces()
 {
   double **x = atom->x;
@@ -637,7 +659,10 @@ template <int DAMPING> void FixWallServo::compute_wall_forces()
   // Damping viscoelastic (eta_n0 a m) or tsuji (eta(e) sqrt(m 4/3 E* a), restitution e whatever E).
   namespace law = cfddem::gran;
   const double e43 = normal_.e43;
-  for (int i = 0; i < nlocal; ++i) {
+  if (near_enabled_) refresh_near();
+  const int count = near_enabled_ ? static_cast<int>(near_.size()) : nlocal;
+  for (int n = 0; n < count; ++n) {
+    const int i = near_enabled_ ? near_[n] : n;
     if (!(mask[i] & groupbit)) continue;
     const double gap = (x[i][axis_] - position_) * normal;
     const double overlap = radius[i] - gap;

@@ -97,6 +97,19 @@ class FixWallServo : public Fix {
   double stress_;    // Pa
   double target_;    // Pa
 
+  // The local atoms that can reach the wall before the next neighbor list build: those whose
+  // surface was within one skin of the wall when near_ was made (the atoms move at most half a
+  // skin between builds, and near_ is made again once the wall has moved half a skin, at every
+  // build and at every setup). The force loop visits only these, in atom order, as it would
+  // visit all. Off (every atom, each step) when the neighbor lists are not built on distance
+  // (neigh_modify check no) or a fix adapt may change radii within a run.
+  std::vector<int> near_;
+  bool near_enabled_ = false;
+  bool near_valid_ = false;
+  bigint near_build_ = -1;         // neighbor->lastcall when near_ was made
+  double near_position_ = 0.0;     // m, the wall position then
+  void refresh_near();
+
   double current_target();
   double current_area();
   void compute_wall_forces();

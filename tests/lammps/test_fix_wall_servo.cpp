@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <ostream>
 #include <regex>
 #include <string>
@@ -357,6 +358,61 @@ TEST(FixWallServo, RestartRestoresWallState)
                "fix wylo all wall/servo ylo 1000 particle 1e6 0.3\n");
   EXPECT_DOUBLE_EQ(lmp.fix_vector("wylo", 1), position);
   EXPECT_DOUBLE_EQ(lmp.fix_vector("wylo", 6), velocity);
+}
+
+// The force loop visits only the atoms that can reach the wall before the next neighbor list
+// build (the near list of the doc's Performance notes). A wall that travels many skins to a
+// row of spheres coming towards it (neighbor skin 0.2 mm, so the spheres trigger list builds
+// and the wall outruns the list it made 3 mm away) gives the same forces, positions and wall
+// state as the loop over every atom, which 'neigh_modify check no' selects.
+TEST(FixWallServo, NearListGivesTheForcesOfTheLoopOverEveryAtom)
+{
+  struct State {
+    std::vector<double> x, v;
+    double position, stress, contacts;
+  };
+  auto run = [](bool check) {
+    LammpsInstance lmp;
+    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+                 "region box block 0 0.02 0 0.02 0 0.002\ncreate_box 1 box\n"
+                 "create_atoms 1 single 0.004 0.003 0.001\n"
+                 "create_atoms 1 single 0.0045 0.007 0.001\n"
+                 "create_atoms 1 single 0.012 0.011 0.001\n"
+                 "create_atoms 1 single 0.005 0.015 0.001\n"
+                 "set atom * diameter 0.002\nset atom * density 2650\n"
+                 "neighbor 0.0002 bin\n" +
+                 std::string(check ? "" : "neigh_modify every 1 delay 0 check no\n") +
+                 "timestep 1e-5\nfix nve all nve/sphere\n"
+                 "velocity all set -0.05 0 0\n"
+                 "fix lo all wall/servo xlo 1000 particle 1e6 0.3 gain 2e-4 area 4e-5\n"
+                 "run 2500");
+    State s;
+    for (int tag = 1; tag <= 4; ++tag) {
+      const int i = lmp.local_index(tag);
+      for (int a = 0; a < 3; ++a) {
+        s.x.push_back(lmp.lmp()->atom->x[i][a]);
+        s.v.push_back(lmp.lmp()->atom->v[i][a]);
+      }
+    }
+    s.position = lmp.fix_vector("lo", 1);
+    s.stress = lmp.fix_vector("lo", 2);
+    s.contacts = lmp.fix_vector("lo", 7);
+    return s;
+  };
+  const State near = run(true), every = run(false);
+  std::cout << "wall at " << every.position << " m, stress " << every.stress << " Pa, contacts "
+            << every.contacts << ", sphere 1 vx " << every.v[0] << " m/s (near list: "
+            << near.position << ", " << near.stress << ", " << near.v[0] << ")\n";
+  // not vacuous: the wall came 3 mm and more and pushed the spheres back (they have left it)
+  ASSERT_GT(every.position, 0.002);
+  ASSERT_GT(every.v[0], 0.0);
+  EXPECT_EQ(near.position, every.position);
+  EXPECT_EQ(near.stress, every.stress);
+  EXPECT_EQ(near.contacts, every.contacts);
+  for (std::size_t k = 0; k < every.x.size(); ++k) {
+    EXPECT_EQ(near.x[k], every.x[k]) << k;
+    EXPECT_EQ(near.v[k], every.v[k]) << k;
+  }
 }
 
 TEST(FixWallServo, OneAndTwoRanksAgree)
