@@ -456,9 +456,13 @@ TEST(FixWallServo, ExtraSetupsAndRestartsMoveTheWallsAsOneRun)
     split = walls(lmp);
   }
   // The restart file keeps the atoms, the pair style and the walls' states; the fixes are
-  // defined again with the same IDs, as a user's continuation script does.
+  // defined again with the same IDs, as a user's continuation script does. pair_style
+  // granular is given again too: its read_restart (29 Sep 2021) leaves its history flags
+  // (tangential, rolling, twisting) unset, which only pair_style sets to 0, so the history
+  // size after the restart was whatever the heap held (valgrind: uninitialised values in
+  // PairGranular::init_style) and this test failed in about a third of its runs.
   std::string again = "read_restart " + file + "\ncomm_modify vel yes\n";
-  for (const std::string word : {"pair_coeff", "timestep", "fix "}) {
+  for (const std::string word : {"pair_style", "pair_coeff", "timestep", "fix "}) {
     for (std::size_t at = input.find(word); at != std::string::npos; at = input.find(word, at + 1))
       if (at == 0 || input[at - 1] == '\n') again += input.substr(at, input.find('\n', at) - at + 1);
   }
