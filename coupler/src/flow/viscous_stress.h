@@ -101,9 +101,16 @@ class ViscousStencil {
 // Inline: called per cell edge by the shear rate (viscosity.cpp) and the transposed part.
 inline double ViscousStencil::tangential_sign(Face bface, int a, const int fc[3]) const
 {
+  // u_a lives on faces along a: the face at fc[a] lies between the face cells fc[a] - 1 and
+  // fc[a] of bface; no-slip if either is (a patch edge is no-slip from both sides alike).
   int c[3] = {fc[0], fc[1], fc[2]};
-  if (c[a] >= g_.n[a]) c[a] = g_.n[a] - 1;
-  return (*noslip_)[static_cast<int>(bface)][face_cell_index(g_, bface, c)] ? -1.0 : 1.0;
+  const std::vector<char> &flags = (*noslip_)[static_cast<int>(bface)];
+  const int upper = fc[a] < g_.n[a] ? fc[a] : g_.n[a] - 1, lower = fc[a] > 0 ? fc[a] - 1 : 0;
+  c[a] = upper;
+  const bool above = flags[face_cell_index(g_, bface, c)] != 0;
+  c[a] = lower;
+  const bool below = flags[face_cell_index(g_, bface, c)] != 0;
+  return above || below ? -1.0 : 1.0;
 }
 
 inline double ViscousStencil::edge_derivative(const std::vector<double> &ua, int a, int b, const int fc[3]) const
