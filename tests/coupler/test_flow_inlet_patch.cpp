@@ -11,11 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include <memory>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
