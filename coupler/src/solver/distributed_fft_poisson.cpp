@@ -1,6 +1,7 @@
 #include "solver/distributed_fft_poisson.h"
 
 #include "solver/pressure_kernels.h"
+#include "solver/r2r_kinds.h"
 
 #include "cfddem/errors.h"
 
@@ -9,23 +10,6 @@
 namespace cfddem {
 
 namespace {
-
-// Forward and inverse r2r kinds of one axis's pair of face conditions (fft_poisson.h).
-void axis_kinds(PressureBC lo, PressureBC hi, fftw_r2r_kind &forward, fftw_r2r_kind &inverse)
-{
-  const bool dlo = lo == PressureBC::Dirichlet, dhi = hi == PressureBC::Dirichlet;
-  if (!dlo && !dhi) {
-    forward = FFTW_REDFT10;
-    inverse = FFTW_REDFT01;
-  } else if (dlo && dhi) {
-    forward = FFTW_RODFT10;
-    inverse = FFTW_RODFT01;
-  } else if (dlo) {
-    forward = inverse = FFTW_RODFT11;
-  } else {
-    forward = inverse = FFTW_REDFT11;
-  }
-}
 
 void init_fftw_mpi()
 {
@@ -68,7 +52,7 @@ DistributedFftPoisson::DistributedFftPoisson(const parallel::BlockLayout &layout
   fftw_r2r_kind fk[3], ik[3];
   for (int d = 0; d < dims_; ++d) {
     const int a = dims_ - 1 - d;
-    axis_kinds(bc[2 * a], bc[2 * a + 1], fk[d], ik[d]);
+    r2r_kinds(bc[2 * a], bc[2 * a + 1], fk[d], ik[d]);
   }
   forward_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, fk, planner_flags | FFTW_MPI_TRANSPOSED_OUT);
   inverse_ = fftw_mpi_plan_r2r(dims_, shape, slab_, slab_, comm, ik, planner_flags | FFTW_MPI_TRANSPOSED_IN);

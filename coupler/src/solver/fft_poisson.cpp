@@ -2,6 +2,7 @@
 
 #include "solver/pressure_internal.h"
 #include "solver/pressure_kernels.h"
+#include "solver/r2r_kinds.h"
 
 #include "cfddem/errors.h"
 
@@ -23,21 +24,6 @@
 namespace cfddem {
 
 namespace {
-void transform_kinds(PressureBC lo, PressureBC hi, fftw_r2r_kind &forward, fftw_r2r_kind &inverse)
-{
-  const bool dlo = lo == PressureBC::Dirichlet, dhi = hi == PressureBC::Dirichlet;
-  if (!dlo && !dhi) {
-    forward = FFTW_REDFT10;
-    inverse = FFTW_REDFT01;
-  } else if (dlo && dhi) {
-    forward = FFTW_RODFT10;
-    inverse = FFTW_RODFT01;
-  } else if (dlo) {
-    forward = inverse = FFTW_RODFT11;
-  } else {
-    forward = inverse = FFTW_REDFT11;
-  }
-}
 
 // FFTW planners by precision (the overload picks fftw_* or fftwf_*). Rows of n samples,
 // howmany of them, contiguous; r2c/c2r spectra of n/2+1, complex DFTs of n points.
@@ -121,7 +107,7 @@ FftPoisson::FftPoisson(const PressureProblem &problem, unsigned planner_flags, M
       continue;
     }
     const PressureBC lo = problem.bc[2 * a], hi = problem.bc[2 * a + 1];
-    transform_kinds(lo, hi, forward_[a], inverse_[a]);
+    r2r_kinds(lo, hi, forward_[a], inverse_[a]);
     eig[a].resize(g.n[a]);
     for (int k = 0; k < g.n[a]; ++k) eig[a][k] = solver_kernels::laplacian_eigenvalue(lo, hi, k, g.n[a], g.h(a));
     normalisation *= 2.0 * g.n[a];
