@@ -55,9 +55,10 @@ class Table(unittest.TestCase):
                 self.assertIn(word, err.getvalue())
 
 
-@unittest.skipIf(LMP is None and len(sys.argv) < 2, "needs LMP_CFDDEM")
 class EndToEnd(unittest.TestCase):
     def test_tiny_scan(self):
+        if LMP is None:
+            self.skipTest("no lmp_cfddem given")
         with tempfile.TemporaryDirectory() as tmp:
             png = os.path.join(tmp, "scaling.png")
             out = io.StringIO()
