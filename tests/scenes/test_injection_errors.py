@@ -30,9 +30,17 @@ BAD = [
     ("every", "2.5", "must be an integer >= 1"),
     ("dt", "-1e-5", "must be > 0 s"),
     ("fluid", "honey", "unknown fluid honey"),
-    ("confine", "triaxial", "unknown confine triaxial (use anisotropic or bonded)"),
-    ("n_load", "0", "must be an integer >= 1"),
     ("stage", "both", "unknown stage both"),
+]
+
+# The sample preparation's variables, checked by in.prepare (shared with the permeability
+# scene) when the preparation starts, before the box is made.
+BAD_PREPARE = [
+    ("confine", "triaxial", "unknown confine triaxial (use bonded or anisotropic)"),
+    ("n_load", "0", "must be an integer >= 1"),
+    ("n_load", "10.5", "must be an integer >= 1"),
+    ("rest_ke", "-1e-14", "must be > 0 J per particle, or 0 for rest_ke_ratio"),
+    ("rest_ke_ratio", "0", "must be > 0"),
 ]
 
 
@@ -57,6 +65,17 @@ class BadValues(unittest.TestCase):
                 self.assertIn("ERROR: in.injection: ", text)
                 self.assertIn(name, text)
                 self.assertIn(accepted, text)
+                self.assertNotIn("Created orthogonal box", text, "work started before the check")
+
+    def test_each_bad_preparation_value_is_refused_by_name(self):
+        for name, value, accepted in BAD_PREPARE:
+            with self.subTest(variable=name, value=value), tempfile.TemporaryDirectory() as tmp:
+                r = run([(name, value), ("stage", "prepare"), ("scale", "0.15")], tmp)
+                self.assertNotEqual(r.returncode, 0, f"{name} {value} was accepted")
+                text = r.stdout + r.stderr
+                line = next((l for l in text.splitlines() if l.startswith("ERROR: in.prepare: ")), "")
+                self.assertIn(name, line, text[-2000:])
+                self.assertIn(accepted, line)
                 self.assertNotIn("Created orthogonal box", text, "work started before the check")
 
     def test_bad_settle_to_rest_value_is_refused(self):

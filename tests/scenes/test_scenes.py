@@ -12,6 +12,7 @@ Reduced sizes (scale 0.15, about 1000 particles, 15 x 7 fluid cells); each well 
 a minute on 2 cores.
 """
 import math
+import re
 import os
 import subprocess
 import sys
@@ -64,11 +65,13 @@ COLS = ["v_p_inlet", "v_q_inlet", "v_q_outlet", "v_mu_max", "v_alpha_min", "v_bo
 # The same bonded sample injected on a finer fluid grid (cells 4.5 mm instead of 6 mm) for
 # 0.1 s. The inlet pressure is not grid-converged at this size (the wellbore mouth spans
 # about one cell, and the pressure near a line source grows as the cells shrink); measured
-# here, from t = 0.03 s on the 6 mm run gives 0.967..0.977 of the 4.5 mm run (2026-12-17, Tsuji
-# damping; 0.85..0.88 with the earlier viscoelastic damping; and a 9 mm run
-# 0.73..0.83). The band [0.75, 1.0] holds that with margin and fails when either run's
-# pressure changes by a factor the grid cannot explain.
-BAND = (0.75, 1.0)
+# here, from t = 0.03 s on the 6 mm run gives 0.974..1.003 of the 4.5 mm run (2026-12-18, the
+# sample loaded with sigma1 after bonding; 0.967..0.977 from the unbonded packing loaded with
+# sigma1, 0.85..0.88 with the earlier viscoelastic damping; and a 9 mm run 0.73..0.83). The two
+# runs' grains move apart once their fluids differ, so the ratio carries a per cent or so of
+# that besides the grid's effect. The band [0.75, 1.02] holds it with margin and fails when
+# either run's pressure changes by a factor the grid cannot explain.
+BAND = (0.75, 1.02)
 
 
 
@@ -112,6 +115,17 @@ class Injection(unittest.TestCase):
         for stage in ("settle", "relax"):
             self.assertIn(f"cfddem: rest {stage} after", self.text)
             self.assertNotIn(f"WARNING: {stage}: not at rest", self.text)
+        # the kinetic energy limit: 2.5e-6 of the elastic energy sigma3^2 V / E of a 2 mm grain
+        # (in.prepare's default, scale-free), and the energy and speed reached below the limits
+        limit = 2.5e-6 * SIGMA3 ** 2 * (math.pi * 0.002 ** 3 / 6) / 1e6
+        rows = re.findall(r"cfddem: rest \w+ after \d+ steps: wall speed (\S+) m/s \(limit (\S+)\), "
+                          r"kinetic energy (\S+) J per particle \(limit (\S+)\)", self.text)
+        self.assertEqual(len(rows), 2, "one rest line per stage")
+        for v, v_limit, ke, ke_limit in rows:
+            self.assertAlmostEqual(float(ke_limit) / limit, 1.0, delta=1e-9)
+            self.assertLess(float(ke), float(ke_limit))
+            self.assertLess(float(v), float(v_limit))
+            self.assertEqual(float(v_limit), 1e-5)
 
     def test_rows_finite_and_bounded(self):
         self.assertGreater(self.nrows, 10)
@@ -190,7 +204,7 @@ class Permeability(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             cls.log = run("permeability", tmp,
                           ["-var", "scale", "0.15", "-var", "n_compact", "8000",
-                           "-var", "n_settle", "2000", "-var", "n_fluid", "50"])
+                           "-var", "n_fluid", "50"])
         cls.nrows = fluid_rows(cls.log, ["v_q_inlet", "v_q_outlet", "v_p_inlet"])
         cls.r = permeability.analyse(cls.log)
         print(permeability.report(cls.r))

@@ -2,20 +2,23 @@
 """What each of the paper's studies implies about the regime, on the injection scene at the
 smallest scale that still reaches a fracture peak within a fraction of a second.
 
-inputs/injection/in.injection at scale 0.15 (about 1800-2200 bonded 2 mm particles), guar, a
-step start, injected fast enough (U 0.07 and 0.14 m/s) that the inlet pressure peaks and
-falls within 0.2 s; the scene's stop criterion ends each run once the pressure has stayed 10 %
-below its maximum for 0.03 s with bonds broken. Asserted from the runs, never from the paper's
-numbers:
+inputs/injection/in.injection at scale 0.15 (about 1800-2200 bonded 2 mm particles), the
+sample prepared at rest as the scene does by default (confine bonded), guar, a step start,
+injected fast enough (U 0.28 and 0.56 m/s) that the inlet pressure peaks and falls within
+0.05 s; the scene's stop criterion ends each run once the pressure has stayed 10 % below its
+maximum for 0.03 s with bonds broken. (At U 0.14 m/s this sample breaks a handful of bonds
+before a mild maximum and none after: no fracture peak; the unbonded packing loaded with
+sigma1 = 2 sigma3, the scene's former default, broke at half these speeds.) Asserted from
+the runs, never from the paper's numbers:
 
   Validation  (sigma3 500 and 1000 Pa): each run has a confirmed peak followed by a drop, and
               most of the bonds the injection broke broke after the peak (the breakage that
               follows fracture initiation, not a slow wear before it); the peak grows with
               sigma3 but less than in proportion (P_peak/sigma3 falls: the bonds' own strength
               adds a part that does not grow with the confining stress).
-  Rate        (U 0.07 and 0.14 m/s, one prepared sample): the same per run; the faster
+  Rate        (U 0.28 and 0.56 m/s, one prepared sample): the same per run; the faster
               injection peaks higher (the drag grows with the flux) and sooner.
-  Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.14 m/s): the injection breaks no bond, the
+  Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.28 m/s): the injection breaks no bond, the
               analysis finds no fracture peak (the bed's overshoot after the fluid's start is
               none) and the pressure stays a few per cent of sigma3, where the 1 MPa sample at
               the same speed fractures (Rate).
@@ -102,7 +105,7 @@ class Validation(StudyRuns, unittest.TestCase):
         cls.runs = {}
         for s3 in (500, 1000):
             sample = prepare(cls.tmp.name, f"s{s3}", "sigma3", s3)
-            cls.runs[f"sigma3 {s3}"] = inject(cls.tmp.name, f"s{s3}_U0.07", sample, 0.07,
+            cls.runs[f"sigma3 {s3}"] = inject(cls.tmp.name, f"s{s3}_U0.28", sample, 0.28,
                                               "sigma3", s3)
 
     def test_peak_grows_with_sigma3_less_than_in_proportion(self):
@@ -117,10 +120,10 @@ class Rate(StudyRuns, unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         sample = prepare(cls.tmp.name, "s1000")
-        cls.runs = {f"U {U}": inject(cls.tmp.name, f"U{U}", sample, U) for U in (0.07, 0.14)}
+        cls.runs = {f"U {U}": inject(cls.tmp.name, f"U{U}", sample, U) for U in (0.28, 0.56)}
 
     def test_the_faster_injection_peaks_higher_and_sooner(self):
-        slow, fast = self.runs["U 0.07"][0], self.runs["U 0.14"][0]
+        slow, fast = self.runs["U 0.28"][0], self.runs["U 0.56"][0]
         self.assertGreater(fast["P_peak"], slow["P_peak"])
         self.assertLess(fast["t_peak"], slow["t_peak"])
 
@@ -131,7 +134,7 @@ class Stiff(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         pairs = ("sigma3", 1e6, "E", 1e9)
         sample = prepare(cls.tmp.name, "stiff", *pairs)
-        cls.r, cls.log = inject(cls.tmp.name, "stiff_U0.14", sample, 0.14, *pairs,
+        cls.r, cls.log = inject(cls.tmp.name, "stiff_U0.28", sample, 0.28, *pairs,
                                 t_inject=0.03)
 
     @classmethod
