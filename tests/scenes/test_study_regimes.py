@@ -18,12 +18,16 @@ the runs, never from the paper's numbers:
               adds a part that does not grow with the confining stress).
   Rate        (U 0.28 and 0.56 m/s, one prepared sample): the same per run; the faster
               injection peaks higher (the drag grows with the flux) and sooner.
+  Fluids      (guar, Newtonian 3 Pa s, xanthan at U 0.28 m/s, one sample): guar and the
+              Newtonian fluid give fracture peaks, and the pressures order as the fluids'
+              viscosities at the inlet's shear rates: Newtonian > guar > xanthan (which at this
+              speed breaks no more bonds than guar; at this scale it breaks none).
   Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.28 m/s): the injection breaks no bond, the
               analysis finds no fracture peak (the bed's overshoot after the fluid's start is
               none) and the pressure stays a few per cent of sigma3, where the 1 MPa sample at
               the same speed fractures (Rate).
 
-Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...] [unittest options]
+Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Stiff ...] [unittest options]
 """
 import math
 import os
@@ -128,6 +132,28 @@ class Rate(StudyRuns, unittest.TestCase):
         self.assertLess(fast["t_peak"], slow["t_peak"])
 
 
+class Fluids(StudyRuns, unittest.TestCase):
+    """Guar, the Newtonian 3 Pa s fluid and xanthan at one speed (0.28 m/s) into one sample."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        sample = prepare(cls.tmp.name, "s1000")
+        cls.runs = {f: inject(cls.tmp.name, f, sample, 0.28, "fluid", f) for f in ("guar", "newtonian")}
+        # xanthan does not fracture this sample at this speed (below); a short run shows its level
+        cls.xanthan = inject(cls.tmp.name, "xanthan", sample, 0.28, "fluid", "xanthan", t_inject=0.06)
+
+    def test_the_more_viscous_fluid_takes_the_higher_pressure(self):
+        # At the inlet's shear rates (well above 10 1/s here) the viscosities order as
+        # Newtonian 3 Pa s > guar 11 gdot^-0.59 (3 Pa s at 9 1/s) > xanthan 4.78 gdot^-0.845
+        # (below guar's above 0.2 1/s): so do the pressures that drive the same flux.
+        newtonian, guar = self.runs["newtonian"][0], self.runs["guar"][0]
+        xanthan_max = self.xanthan[1].result("P_max")
+        self.assertGreater(newtonian["P_peak"], guar["P_peak"])
+        self.assertGreater(guar["P_peak"], xanthan_max)
+        self.assertLessEqual(self.xanthan[0]["bonds_broken"], guar["bonds_broken"])
+
+
 class Stiff(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -161,5 +187,5 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
         LMP = os.path.abspath(sys.argv.pop(1))
     if LMP is None:
-        sys.exit("usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Stiff ...]")
+        sys.exit("usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Stiff ...]")
     unittest.main()
