@@ -43,3 +43,12 @@ add_library(cfddem::coupler_internal ALIAS cfddem_coupler_internal)
 target_include_directories(cfddem_coupler_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cfddem_coupler_internal INTERFACE
   cfddem_coupler Eigen3::Eigen FFTW3::fftw3 FFTW3::fftw3f FFTW3::fftw3_mpi MPI::MPI_CXX)
+
+# The solver variants only the solver benchmark and the solver tests use (research/README.md):
+# built apart from the shipped library, never installed.
+file(GLOB CFDDEM_COUPLER_RESEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/research/*.cpp)
+add_library(cfddem_coupler_research STATIC ${CFDDEM_COUPLER_RESEARCH_SOURCES})
+add_library(cfddem::coupler_research ALIAS cfddem_coupler_research)
+target_include_directories(cfddem_coupler_research PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/research)
+target_link_libraries(cfddem_coupler_research PUBLIC cfddem::coupler_internal)
+target_compile_options(cfddem_coupler_research PRIVATE -Wall -Wextra)

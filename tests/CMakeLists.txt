@@ -29,7 +29,9 @@ file(GLOB _coupler_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupler/t
 foreach(src ${_coupler_tests})
   cfddem_add_gtest(coupler ${src})
   get_filename_component(name ${src} NAME_WE)
-  target_link_libraries(coupler_${name} PRIVATE cfddem::coupler_internal)
+  # the solver internals, and the benchmark's comparison variants (coupler/research) that
+  # the solver tests measure
+  target_link_libraries(coupler_${name} PRIVATE cfddem::coupler_research)
 endforeach()
 
 if(CFDDEM_BUILD_LAMMPS_PACKAGE)

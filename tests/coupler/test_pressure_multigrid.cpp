@@ -11,6 +11,7 @@
 
 #include "solver/multigrid.h"
 #include "solver/pcg_solvers.h"
+#include "solver_research.h"
 
 #include <gtest/gtest.h>
 
@@ -337,8 +338,9 @@ TEST(MgSolver, FftBetweenTwoCyclesIsNoBetterAtHighContrast)
   const Grid g({64, 64, 1}, {0, 0, 0}, {1, 1, 1});
   const PressureProblem p = make_problem(g, kSceneBC, Field::Blocky, 1e4);
   const std::vector<double> b = random_vector(g.cells(), 8);
-  MultigridPcgSolver plain({1e-10, 2000}),
-      hybrid({1e-10, 2000}, AggregationMultigrid::kAllBoxLevels, 1, MultigridPcgSolver::Hybrid::FftConstant);
+  MultigridPcgSolver plain({1e-10, 2000});
+  HybridMultigridPcgSolver hybrid({1e-10, 2000}, AggregationMultigrid::kAllBoxLevels, 1,
+                                  HybridMultigridPcgSolver::Hybrid::FftConstant);
   plain.set_operator(p);
   hybrid.set_operator(p);
   std::vector<double> x(g.cells(), 0.0), y(g.cells(), 0.0);
@@ -349,11 +351,11 @@ TEST(MgSolver, FftBetweenTwoCyclesIsNoBetterAtHighContrast)
 
 namespace {
 
-using Hybrid = MultigridPcgSolver::Hybrid;
+using Hybrid = HybridMultigridPcgSolver::Hybrid;
 
 std::unique_ptr<PressureSolver> hybrid_solver(Hybrid h, double tol = 1e-10)
 {
-  return std::make_unique<MultigridPcgSolver>(SolverOptions{tol, 500}, AggregationMultigrid::kAllBoxLevels, 1, h);
+  return std::make_unique<HybridMultigridPcgSolver>(SolverOptions{tol, 500}, AggregationMultigrid::kAllBoxLevels, 1, h);
 }
 
 int hybrid_iterations(Hybrid h, const PressureProblem &p, const std::string &label)

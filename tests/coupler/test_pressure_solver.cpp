@@ -11,6 +11,7 @@
 #include "solver/pcg_solvers.h"
 #include "solver/pressure_internal.h"
 #include "solver/pressure_kernels.h"
+#include "solver_research.h"
 
 #include <gtest/gtest.h>
 
@@ -697,7 +698,7 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
       // not turn it into 1/0 (0 * inf would be NaN).
       p.cx[static_cast<std::size_t>(g.nx())] = 0.0;
       std::vector<double> b = random_vector(g.cells(), 8);
-      FftPcgSolver solver({1e-10, 100}, FftPcgSolver::Scaling::Reciprocal, FFTW_ESTIMATE);
+      ReciprocalFftPcgSolver solver({1e-10, 100}, FFTW_ESTIMATE);
       solver.set_operator(p);
       std::vector<double> x;
       const SolveStats s = solver.solve(b, x);
@@ -712,7 +713,7 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
     // 2D: cz may be empty in one call and full in the next (the reciprocal copy follows it).
     const Grid g({16, 12, 1}, {0, 0, 0}, {1.6, 1.0, 1});
     PressureProblem p = make_problem(g, kSceneBC, blocky(g, 10.0));
-    FftPcgSolver solver({1e-10, 200}, FftPcgSolver::Scaling::Reciprocal, FFTW_ESTIMATE);
+    ReciprocalFftPcgSolver solver({1e-10, 200}, FFTW_ESTIMATE);
     const std::vector<double> b = random_vector(g.cells(), 9);
     for (std::size_t cz : {std::size_t(0), g.cells() * 2, std::size_t(0)}) {
       p.cz.assign(cz, 1.0);
@@ -727,9 +728,12 @@ TEST(PressureSolver, ReciprocalSandwichIsExactForConstantCoefficientsAndCutsIter
   const std::vector<double> b = random_vector(grid.cells(), 4);
   int its[2];
   for (int s = 0; s < 2; ++s) {
-    FftPcgSolver solver({1e-10, 5000}, s == 0 ? FftPcgSolver::Scaling::Constant : FftPcgSolver::Scaling::Reciprocal,
-                        FFTW_ESTIMATE);
-    its[s] = iterations_to_tol(solver, p, b, 1e-10);
+    std::unique_ptr<PressureSolver> solver;
+    if (s == 0)
+      solver = std::make_unique<FftPcgSolver>(SolverOptions{1e-10, 5000}, FftPcgSolver::Scaling::Constant, FFTW_ESTIMATE);
+    else
+      solver = std::make_unique<ReciprocalFftPcgSolver>(SolverOptions{1e-10, 5000}, FFTW_ESTIMATE);
+    its[s] = iterations_to_tol(*solver, p, b, 1e-10);
   }
   std::printf("fft iterations 64^2, contrast 100: constant %d, reciprocal %d\n", its[0], its[1]);
   EXPECT_LT(2 * its[1], its[0]);

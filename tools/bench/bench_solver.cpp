@@ -23,6 +23,7 @@
 #include "cfddem/pressure_solver.h"
 
 #include "solver/pcg_solvers.h"
+#include "solver_research.h"
 
 #include <algorithm>
 #include <chrono>
@@ -224,18 +225,18 @@ std::unique_ptr<PressureSolver> make_solver(const std::string &name, const Solve
   if (name == "eigen-jacobi") return make_eigen_jacobi_solver(so);
   if (name.rfind("mgb", 0) == 0) return std::make_unique<MultigridPcgSolver>(so, std::atoi(name.c_str() + 3));
   if (name == "mg") return std::make_unique<MultigridPcgSolver>(so);
-  using Hybrid = MultigridPcgSolver::Hybrid;
+  using Hybrid = HybridMultigridPcgSolver::Hybrid;
   const int all = AggregationMultigrid::kAllBoxLevels;
-  if (name == "fftmg") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::FftConstant);
-  if (name == "fftmg-bounded") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::FftBounded);
-  if (name == "mg2") return std::make_unique<MultigridPcgSolver>(so, all, 1, Hybrid::SecondCycle);
+  if (name == "fftmg") return std::make_unique<HybridMultigridPcgSolver>(so, all, 1, Hybrid::FftConstant);
+  if (name == "fftmg-bounded") return std::make_unique<HybridMultigridPcgSolver>(so, all, 1, Hybrid::FftBounded);
+  if (name == "mg2") return std::make_unique<HybridMultigridPcgSolver>(so, all, 1, Hybrid::SecondCycle);
   if (name == "fft-transform")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE, FftPoisson::Mode::Transform);
   if (name == "fft-r2r")
     return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Constant, FFTW_MEASURE,
                                           FftPoisson::Mode::Tridiagonal, FftPoisson::Transforms::R2r);
   if (name == "fft-diagonal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Diagonal);
-  if (name == "fft-reciprocal") return std::make_unique<FftPcgSolver>(so, FftPcgSolver::Scaling::Reciprocal);
+  if (name == "fft-reciprocal") return std::make_unique<ReciprocalFftPcgSolver>(so);
   return make_pressure_solver(name, so);
 }
 

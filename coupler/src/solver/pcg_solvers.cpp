@@ -141,11 +141,6 @@ void FftPcgSolver::prepare(bool first_call)
     unit_diag_.resize(n);
     solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
     if (scaling_ == Scaling::Diagonal) scale_.resize(n);
-    if (scaling_ == Scaling::Reciprocal) {
-      reciprocal_ = *problem_;
-      sandwich_in_.resize(n);
-      sandwich_mid_.resize(n);
-    }
     if (options_.deflation_block > 0) {
       deflation_ = std::make_unique<BlockDeflation>(*problem_, options_.deflation_block);
       az_.resize(n);
@@ -156,17 +151,6 @@ void FftPcgSolver::prepare(bool first_call)
   if (deflation_) deflation_->set_coefficients(*problem_);
   if (scaling_ == Scaling::Diagonal) {
     for (std::size_t c = 0; c < n; ++c) scale_[c] = std::sqrt(unit_diag_[c] / diag_[c]);
-  } else if (scaling_ == Scaling::Reciprocal) {
-    // Neumann boundary entries enter the stencil with a zero factor and may hold anything
-    // (zero included): 1 there, so that 0 * (1/0) cannot make a NaN.
-    // (cz may be empty or full in 2D and may change between calls: sized from the source.)
-    auto invert = [](const std::vector<double> &from, std::vector<double> &to) {
-      to.resize(from.size());
-      for (std::size_t f = 0; f < from.size(); ++f) to[f] = from[f] > 0 && std::isfinite(from[f]) ? 1.0 / from[f] : 1.0;
-    };
-    invert(problem_->cx, reciprocal_.cx);
-    invert(problem_->cy, reciprocal_.cy);
-    invert(problem_->cz, reciprocal_.cz);
   } else {
     double log_mean = 0;
     for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
@@ -174,20 +158,14 @@ void FftPcgSolver::prepare(bool first_call)
   }
 }
 
+double FftPcgSolver::smooth(const double *in, double *out)
+{
+  if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), in, out);
+  return poisson_->apply(in, out, inverse_cbar_);
+}
+
 double FftPcgSolver::precondition(const double *r, double *z)
 {
-  // Returns in.out.
-  auto smooth = [&](const double *in, double *out) {
-    if (scaling_ == Scaling::Diagonal) return poisson_->apply_scaled(scale_.data(), in, out);
-    if (scaling_ == Scaling::Constant) return poisson_->apply(in, out, inverse_cbar_);
-    // in.out = (L^-1 in).A(1/c)(L^-1 in) since L^-1 is symmetric (exactly in double; to float
-    // rounding with the float preconditioner, where CG uses the flexible beta): the stencil's dot.
-    double *w = sandwich_in_.data(), *v = sandwich_mid_.data();
-    poisson_->apply(in, w);
-    const double rz = solver_detail::apply_operator_dot(reciprocal_, w, v);
-    poisson_->apply(v, out);
-    return rz;
-  };
   if (!deflation_) return smooth(r, z);
   // Balancing form z = Q r + P^T M^-1 P r (P = I - A Q): symmetric positive definite for any
   // SPD M, so CG stays safe under round-off (the cheaper A-DEF2 form broke down on two-valued
@@ -215,77 +193,16 @@ bool FftPcgSolver::correct_start(const double *r, double *x)
   return true;
 }
 
-namespace {
-
-// Largest conductance of a face the operator uses (interior faces, Dirichlet boundary faces).
-double largest_face_coefficient(const PressureProblem &p)
-{
-  const Grid &g = p.grid;
-  const int n[3] = {g.nx(), g.ny(), g.nz()};
-  double largest = 0;
-  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) {
-    const std::vector<double> &c = a == 0 ? p.cx : a == 1 ? p.cy : p.cz;
-    int m[3] = {n[0], n[1], n[2]};
-    ++m[a];
-    const bool lo = p.bc[2 * a] == PressureBC::Dirichlet, hi = p.bc[2 * a + 1] == PressureBC::Dirichlet;
-    for (int k = 0; k < m[2]; ++k)
-      for (int j = 0; j < m[1]; ++j)
-        for (int i = 0; i < m[0]; ++i) {
-          const int f = a == 0 ? i : a == 1 ? j : k;
-          if ((f == 0 && !lo) || (f == n[a] && !hi)) continue;
-          largest = std::max(largest, c[i + static_cast<std::size_t>(m[0]) * (j + static_cast<std::size_t>(m[1]) * k)]);
-        }
-  }
-  return largest;
-}
-
-}    // namespace
-
 void MultigridPcgSolver::prepare(bool first_call)
 {
-  const std::size_t n = diag_.size();
-  if (first_call) {
-    mg_ = std::make_unique<AggregationMultigrid>(*problem_, box_levels_, smoothing_);
-    if (uses_fft()) {
-      poisson_ = std::make_unique<FftPoisson>(*problem_, FFTW_MEASURE, FftPoisson::Mode::Tridiagonal);
-      unit_diag_.resize(n);
-      solver_detail::unit_operator_diagonal(*problem_, unit_diag_.data());
-    }
-    if (hybrid_ != Hybrid::None) {
-      t_.resize(n);
-      u_.resize(n);
-    }
-  }
+  if (first_call) mg_ = std::make_unique<AggregationMultigrid>(*problem_, box_levels_, smoothing_);
   mg_->set_coefficients(*problem_);
-  if (hybrid_ == Hybrid::FftConstant) {
-    double log_mean = 0;
-    for (std::size_t c = 0; c < n; ++c) log_mean += std::log(diag_[c] / unit_diag_[c]);
-    fft_factor_ = std::exp(-log_mean / static_cast<double>(n));
-  } else if (hybrid_ == Hybrid::FftBounded) {
-    fft_factor_ = 1.0 / largest_face_coefficient(*problem_);
-  }
 }
 
 double MultigridPcgSolver::precondition(const double *r, double *z)
 {
-  const std::size_t n = diag_.size();
   mg_->apply(r, z);
-  if (hybrid_ != Hybrid::None) {
-    double *t = t_.data(), *u = u_.data();
-    auto residual = [&]() {
-      apply_pressure_operator(*problem_, z, t);
-      for (std::size_t c = 0; c < n; ++c) t[c] = r[c] - t[c];
-    };
-    if (uses_fft()) {
-      residual();
-      poisson_->apply(t, u, fft_factor_);
-      for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
-    }
-    residual();
-    mg_->apply(t, u);
-    for (std::size_t c = 0; c < n; ++c) z[c] += u[c];
-  }
-  return dot(r, z, n);
+  return dot(r, z, diag_.size());
 }
 
 }    // namespace cfddem

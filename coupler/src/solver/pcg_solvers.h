@@ -63,15 +63,12 @@ class JacobiPcgSolver : public PcgPressureSolver {
 //     cmin L <= A <= cmax L, kappa(M^-1 A) <= cmax / cmin for every grid: the iteration
 //     count does not grow with refinement. (CG does not depend on cbar; it only makes the
 //     preconditioner the exact inverse for constant coefficients.)
-//   Scaling::Reciprocal: M^-1 = L^-1 A(1/c) L^-1, A(1/c) the operator with the reciprocal
-//     face coefficients (same boundary conditions). Also exact for constant c (A(1/c) = L/c);
-//     2.2-2.9x fewer iterations than Constant, iterations growing slowly with the grid, but
-//     two FFT solves and a stencil per application: about as fast at 512^2 (README
-//     "The reciprocal sandwich"; benchmark comparison).
-//   Scaling::Diagonal: S = (D / D_L)^-1/2, so that S A S has the diagonal of L. Fewer
-//     iterations for smooth coefficients, but across a jump of c the scaled smooth modes jump
-//     too and kappa grows like 1/h (measured: README): kept for that comparison only.
-// All three are exact (one iteration) for constant coefficients.
+//   Scaling::Diagonal: S = (D / D_L)^-1/2, so that S A S has the diagonal of L: the scaling
+//     of the deflated form below. Without deflation it takes fewer iterations for smooth
+//     coefficients, but across a jump of c the scaled smooth modes jump too and kappa grows
+//     like 1/h (measured: README).
+// Both are exact (one iteration) for constant coefficients. (The benchmark's reciprocal
+// sandwich, coupler/research, derives from this class and replaces smooth().)
 // options.fft_precision = Single applies L^-1 in float (FftPoisson::Precision::Single) and
 // switches CG to the flexible beta, since float rounding leaves M^-1 slightly unsymmetric.
 // options.deflation_block = B > 0 adds the block coarse space of solver/deflation.h as the
@@ -79,7 +76,7 @@ class JacobiPcgSolver : public PcgPressureSolver {
 // products and two coarse solves per iteration), with the start x += Q (b - A x).
 class FftPcgSolver : public PcgPressureSolver {
  public:
-  enum class Scaling { Constant, Diagonal, Reciprocal };
+  enum class Scaling { Constant, Diagonal };
   explicit FftPcgSolver(const SolverOptions &options, Scaling scaling = Scaling::Constant,
                         unsigned planner_flags = FFTW_MEASURE, FftPoisson::Mode mode = FftPoisson::Mode::Tridiagonal,
                         FftPoisson::Transforms transforms = FftPoisson::Transforms::Dft)
@@ -94,39 +91,31 @@ class FftPcgSolver : public PcgPressureSolver {
   double precondition(const double *r, double *z) override;
   bool correct_start(const double *r, double *x) override;
   bool flexible() const override { return options_.fft_precision == FftPrecision::Single; }
+  // out = M^-1 in without the deflation (S L^-1 S); returns in.out.
+  virtual double smooth(const double *in, double *out);
+
+  std::unique_ptr<FftPoisson> poisson_;
 
  private:
   Scaling scaling_;
   unsigned planner_flags_;
   FftPoisson::Mode mode_;
   FftPoisson::Transforms transforms_;
-  std::unique_ptr<FftPoisson> poisson_;
   std::vector<double> unit_diag_, scale_;
   double inverse_cbar_ = 1;
-  // Scaling::Reciprocal: the problem with the face coefficients 1/c, and L^-1 r, A(1/c) L^-1 r.
-  PressureProblem reciprocal_;
-  std::vector<double> sandwich_in_, sandwich_mid_;
   std::unique_ptr<BlockDeflation> deflation_;
   std::vector<double> az_, qr_, pr_;
 };
 
 // PCG preconditioned by one K-cycle B of the aggregation multigrid of solver/multigrid.h
-// (Galerkin coarse levels built from the coefficients at every set_operator); flexible CG
-// because the K-cycle is nonlinear. The hybrids (benchmark comparisons, README "FFT with a
-// coefficient-following coarse correction") apply z = B r, z += H (r - A z), z += B (r - A z):
-//   Hybrid::None         z = B r only (the "mg" solver)
-//   Hybrid::FftConstant  H = (cbar L)^-1, fft's scaling: over-corrects the high-conductance
-//                        regions by up to c_max / cbar
-//   Hybrid::FftBounded   H = (c_max L)^-1, c_max the largest conductance of a used face: since
-//                        A <= c_max L, the step never increases the A-norm of the error
-//   Hybrid::SecondCycle  H = 0: two cycles per application, what FftBounded is measured against
-// (L: the unit-coefficient Laplacian inverted by FftPoisson).
+// (Galerkin coarse levels built from the coefficients at every set_operator), z = B r;
+// flexible CG because the K-cycle is nonlinear. (The benchmark's hybrids with an FFT
+// correction, coupler/research, derive from this class.)
 class MultigridPcgSolver : public PcgPressureSolver {
  public:
-  enum class Hybrid { None, FftConstant, FftBounded, SecondCycle };
   explicit MultigridPcgSolver(const SolverOptions &options, int box_levels = AggregationMultigrid::kAllBoxLevels,
-                              int smoothing = 1, Hybrid hybrid = Hybrid::None)
-      : PcgPressureSolver(options), box_levels_(box_levels), smoothing_(smoothing), hybrid_(hybrid)
+                              int smoothing = 1)
+      : PcgPressureSolver(options), box_levels_(box_levels), smoothing_(smoothing)
   {
   }
   std::string name() const override { return "mg"; }
@@ -136,21 +125,13 @@ class MultigridPcgSolver : public PcgPressureSolver {
   double precondition(const double *r, double *z) override;
   bool flexible() const override { return true; }
 
- private:
-  bool uses_fft() const { return hybrid_ == Hybrid::FftConstant || hybrid_ == Hybrid::FftBounded; }
-
-  int box_levels_, smoothing_;
-  Hybrid hybrid_;
   std::unique_ptr<AggregationMultigrid> mg_;
-  std::unique_ptr<FftPoisson> poisson_;
-  double fft_factor_ = 1;
-  std::vector<double> unit_diag_, t_, u_;
+
+ private:
+  int box_levels_, smoothing_;
 };
 
 std::unique_ptr<PressureSolver> make_eigen_ic_solver(const SolverOptions &options);
-// Eigen::ConjugateGradient with its DiagonalPreconditioner on the assembled matrix: the
-// Jacobi baseline of the solver benchmark (benchmark only, not a selectable name).
-std::unique_ptr<PressureSolver> make_eigen_jacobi_solver(const SolverOptions &options);
 
 }    // namespace cfddem
 
