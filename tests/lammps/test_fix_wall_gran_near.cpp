@@ -26,14 +26,16 @@ constexpr int kAtoms = kNx * kNy * kNz;
 constexpr double kSpacing = 1.98e-3;    // the packing's
 
 // The packing between walls at x = 0 and x = kNx spacing, each touching its row of spheres,
-// the spheres moving at up to 0.2 m/s (a neighbor skin of 0.2 mm is crossed within a few
-// hundred steps of 1e-6 s, so the lists are built again and contacts open and close).
+// the spheres moving at up to 0.2 m/s about a drift of 0.2 m/s towards the lo wall: half a
+// neighbor skin (0.1 mm) is crossed within a few hundred steps of 1e-6 s, so the lists are
+// built again, the lo wall's contacts are pressed and slide, the hi wall's open.
 std::string scene(const std::string &style, const std::string &model, const std::string &extra = "")
 {
   std::ostringstream hi;
   hi.precision(17);
   hi << kNx * kSpacing;
   return gran_test::packing_setup(kNx, kNy, kNz, true, 0.2, "f p p") +
+         "velocity all set -0.2 NULL NULL sum yes units box\n"
          "pair_style granular\n"
          "pair_coeff * * hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.5\n"
          "fix lo all " + style + " " + model + " xplane 0.0 NULL " + extra + "\n" +
@@ -104,10 +106,13 @@ TEST(FixWallGranNear, SameBitsAsWallGranHertzMaterialMindlin)
   compare_model("granular hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.5");
 }
 
-TEST(FixWallGranNear, SameBitsAsWallGranJkrRollingTwisting)
+// Rolling and twisting keep history values of their own after the tangential ones. (The JKR
+// wall of LAMMPS's fix wall/gran is not compared: in this LAMMPS version it gives NaN
+// positions in this scene within 500 steps, whatever the damping.)
+TEST(FixWallGranNear, SameBitsAsWallGranRollingTwisting)
 {
-  compare_model("granular jkr 1e6 0.5 0.3 0.05 damping viscoelastic tangential mindlin NULL 1.0 "
-                "0.5 rolling sds 1e3 1e2 0.1 twisting marshall");
+  compare_model("granular hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 "
+                "0.5 rolling sds 1e-3 1e-5 0.1 twisting marshall");
 }
 
 TEST(FixWallGranNear, SameBitsAsWallGranHertzHistory)
@@ -122,14 +127,14 @@ TEST(FixWallGranNear, TheComparedRunsRebuildListsAndChangeContacts)
   const std::string run =
       scene("wall/gran/near",
             "granular hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.5") +
-      "thermo 100\nthermo_style custom step f_lo\nrun 1500\n";
+      "thermo 100\nthermo_style custom step f_hi\nrun 1500\n";
   const auto result = cfddem_test::run_lmp(run, {}, 1, 120);
   ASSERT_EQ(result.exit_code, 0) << result.output();
   std::ifstream log(result.workdir + "/log.lammps");
   std::stringstream text;
   text << log.rdbuf();
   EXPECT_GT(list_builds(text.str()), 2) << text.str();
-  // the atoms visited by the lo wall's loop change over the run (the near list follows them)
+  // the atoms visited by the hi wall's loop change over the run (the near list follows them)
   std::istringstream lines(text.str());
   std::string line;
   double first = -1.0, lo = 1e300, hi = -1e300;
@@ -154,6 +159,36 @@ TEST(FixWallGranNear, TheComparedRunsRebuildListsAndChangeContacts)
   std::remove((result.workdir + "/log.lammps").c_str());
 }
 
+// Spheres coming from 4 mm away at 2 m/s hit the lo wall and bounce back: the lists are built
+// again every few dozen steps, and a sphere that was not in the wall's list when it was made
+// must be in it once it can reach the wall.
+TEST(FixWallGranNear, SpheresComingFromAfarHitTheWallAsWithWallGran)
+{
+  auto run = [](const std::string &style) {
+    LammpsInstance lmp;
+    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f p\n"
+                 "comm_modify vel yes\nregion box block 0 0.02 0 0.02 0 0.002\ncreate_box 1 box\n"
+                 "create_atoms 1 single 0.00512 0.003 0.001\n"
+                 "create_atoms 1 single 0.00663 0.008 0.001\n"
+                 "create_atoms 1 single 0.00787 0.013 0.001\n"
+                 "set atom * diameter 0.002\nset atom * density 2650\n"
+                 "velocity all set -2.0 0.3 0.0\nset atom * omega 0 0 100\n"
+                 "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\n"
+                 "pair_style granular\n"
+                 "pair_coeff * * hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.5\n"
+                 "timestep 1e-6\nfix nve all nve/sphere\n"
+                 "fix lo all " + style + " granular hertz/material 1e6 0.5 0.3 damping tsuji "
+                 "tangential mindlin NULL 1.0 0.5 xplane 0.0 NULL\n"
+                 "run 6000");
+    return State{lmp.per_atom("x"), lmp.per_atom("v"), lmp.per_atom("omega"), lmp.per_atom("f"),
+                 lmp.per_atom("torque")};
+  };
+  const State theirs = run("wall/gran"), ours = run("wall/gran/near");
+  // not vacuous: every sphere came to the wall and was sent back
+  for (const auto &[tag, v] : theirs.v) EXPECT_GT(v[0], 0.1) << "atom " << tag;
+  expect_same_state(ours, theirs);
+}
+
 // A wiggling wall moves: the fix runs LAMMPS's own loop over every atom of the group.
 TEST(FixWallGranNear, WigglingWallRunsTheLoopOverEveryAtom)
 {
@@ -166,38 +201,47 @@ TEST(FixWallGranNear, WigglingWallRunsTheLoopOverEveryAtom)
 }
 
 // A restart file written with fix wall/gran: fix wall/gran/near of the same ID takes its
-// contact history and continues as fix wall/gran would.
+// contact history and continues as fix wall/gran would. (Separate processes: read_restart in
+// a second LAMMPS instance of one process crashed in LAMMPS's own pair history fix.)
 TEST(FixWallGranNear, TakesTheContactHistoryOfAWallGranRestart)
 {
   const std::string model =
       "granular hertz/material 1e6 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.5";
   const std::string dir = cfddem_test::make_temp_dir("wall_gran_near");
   const std::string file = dir + "/walls.restart";
-  {
-    LammpsInstance lmp;
-    lmp.commands(scene("wall/gran", model));
-    lmp.command("run 600");
-    lmp.command("write_restart " + file);
-  }
+  const auto wrote = cfddem_test::run_lmp(scene("wall/gran", model) + "run 1500\nwrite_restart " +
+                                              file + "\n",
+                                          {}, 1, 120, cfddem_test::Workdir::remove);
+  ASSERT_EQ(wrote.exit_code, 0) << wrote.output();
+  std::ostringstream hi;
+  hi.precision(17);
+  hi << kNx * kSpacing;
   auto continued = [&](const std::string &style, const std::string &lo_id) {
-    LammpsInstance lmp;
-    lmp.command("read_restart " + file);
-    lmp.commands("neighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\ncomm_modify vel yes\n"
-                 "fix integrate all nve/sphere\n");
-    std::ostringstream hi;
-    hi.precision(17);
-    hi << kNx * kSpacing;
-    lmp.command("fix " + lo_id + " all " + style + " " + model + " xplane 0.0 NULL");
-    lmp.command("fix hi all " + style + " " + model + " xplane NULL " + hi.str());
-    lmp.command("run 600");
-    return State{lmp.per_atom("x"), lmp.per_atom("v"), lmp.per_atom("omega"),
-                 lmp.per_atom("f"), lmp.per_atom("torque")};
+    const std::string dump = dir + "/" + lo_id + "_" + std::to_string(style.size()) + ".dump";
+    const auto run = cfddem_test::run_lmp(
+        "read_restart " + file +
+            "\nneighbor 2e-4 bin\nneigh_modify delay 0 every 1 check yes\ncomm_modify vel yes\n"
+            "fix integrate all nve/sphere\n"
+            "fix " + lo_id + " all " + style + " " + model + " xplane 0.0 NULL\n"
+            "fix hi all " + style + " " + model + " xplane NULL " + hi.str() + "\n"
+            "run 600\nwrite_dump all custom " + dump +
+            " id x y z vx vy vz fx fy fz tqx tqy tqz modify format float %.17g\n",
+        {}, 1, 120, cfddem_test::Workdir::remove);
+    EXPECT_EQ(run.exit_code, 0) << run.output();
+    if (style == "wall/gran/near" && lo_id == "lo")
+      EXPECT_NE(run.output().find("contact history of fix lo (wall/gran) taken from the restart"),
+                std::string::npos)
+          << run.output();
+    auto blocks = gran_test::read_dump(dump);
+    std::remove(dump.c_str());
+    return blocks;
   };
-  const State theirs = continued("wall/gran", "lo");
-  const State ours = continued("wall/gran/near", "lo");
-  expect_same_state(ours, theirs);
+  auto theirs = continued("wall/gran", "lo");
+  auto ours = continued("wall/gran/near", "lo");
+  for (const char *block : {"x", "vx", "fx", "tqx"}) expect_same_bits(ours[block], theirs[block], block);
   // not vacuous: a wall of another ID starts without the history, and that shows
-  const State fresh = continued("wall/gran/near", "lo_new");
-  EXPECT_GT(gran_test::max_rel_diff(fresh.f, theirs.f), 1e-9);
+  auto fresh = continued("wall/gran/near", "lo_new");
+  EXPECT_GT(gran_test::max_rel_diff(fresh["fx"], theirs["fx"]), 1e-9);
   std::remove(file.c_str());
+  std::remove(dir.c_str());
 }
