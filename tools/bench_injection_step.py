@@ -5,7 +5,8 @@ Runs inputs/bench/in.injection_dem (the injection scene's DEM without the fluid,
 prepared bonded sample) or, with --coupled, inputs/bench/in.injection_timed (the whole
 injection step, fluid included), with each build in turn, --rounds times, and prints per run
 the CPU time per DEM step of LAMMPS's sections (`timer full`: the section's time times its
-%CPU, which leaves out the time other jobs held the core) and the whole loop (loop time times
+%CPU, which leaves out the time other jobs held the core; "Other", which has none, times the
+loop's) and the whole loop (loop time times
 "% CPU use"), then the before/after ratio of each section per round and of the fastest runs.
 Each build runs with its own input variables, so an older build can run the LAMMPS fixes
 (`-var dem_fixes lammps`) and the new one its own (`cfddem`).
@@ -89,8 +90,10 @@ def run_one(args, label, lmp, variables, env, work, index):
     steps = run["steps"]
     r = {"loop": run["loop_cpu"] / steps * 1e3, "wall": run["loop"] / steps * 1e3, "cpu": run["cpu"]}
     for s in SECTIONS:
+        # "Other" has no %CPU of its own: the loop's is taken
         t, pct = run["sections"].get(s, (0.0, None))
-        r[s] = t * (pct if pct is not None else 100.0) / 100.0 / steps * 1e3
+        share = pct if pct is not None else (run["cpu"] if run["cpu"] else 100.0)
+        r[s] = t * share / 100.0 / steps * 1e3
     r["rows"] = thermo_rows(text)
     return r
 
