@@ -15,6 +15,7 @@
 #include "force.h"
 #include "group.h"
 #include "update.h"
+#include "utils.h"
 
 #include <algorithm>
 #include <cstring>
@@ -53,6 +54,11 @@ int FixNVESphereSlab::setmask()
 
 void FixNVESphereSlab::init()
 {
+  // rRESPA would call the (empty) per-level integration of a Fix: refuse it rather than not
+  // integrate at all.
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix nve/sphere/slab: run_style {} is not supported (use run_style verlet)",
+               update->integrate_style);
   reset_dt();
   const double *radius = atom->radius;
   const int *mask = atom->mask;

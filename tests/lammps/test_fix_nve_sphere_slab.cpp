@@ -130,4 +130,13 @@ TEST(FixNVESphereSlab, InputErrorsNameTheProblem)
   EXPECT_NE(atomic.output().find("fix nve/sphere/slab: requires atom style sphere"),
             std::string::npos)
       << atomic.output();
+  const auto respa = cfddem_test::run_lmp(
+      gran_test::packing_setup(2, 2, 1, true) +
+          "pair_style granular\npair_coeff * * hertz/material 1e6 0.5 0.3 tangential linear_nohistory 0 0\n"
+          "unfix integrate\nfix slab all nve/sphere/slab\nrun_style respa 2 2\nrun 1\n",
+      {}, 1, 60, cfddem_test::Workdir::remove);
+  EXPECT_NE(respa.exit_code, 0);
+  EXPECT_NE(respa.output().find("fix nve/sphere/slab: run_style respa is not supported"),
+            std::string::npos)
+      << respa.output();
 }
