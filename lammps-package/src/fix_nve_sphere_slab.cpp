@@ -97,6 +97,24 @@ void FixNVESphereSlab::setup(int)
   clear_z_force();
 }
 
+namespace {
+
+// The half-step factors of atoms start .. start + count - 1: dtf/m for the velocity and
+// dtf/(I/(m r^2) m r^2) for the spin (I = 0.4 m r^2, a solid sphere), in a loop of their own so
+// that the divisions vectorise.
+void block_factors(int start, int count, double dtf, const double *radius, const double *rmass, double *kick,
+                   double *spin)
+{
+  const double dtfrotate = dtf / kInertia;
+  for (int k = 0; k < count; k++) {
+    const int i = start + k;
+    kick[k] = dtf / rmass[i];
+    spin[k] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+  }
+}
+
+}    // namespace
+
 void FixNVESphereSlab::initial_integrate(int)
 {
   const int n = owned_count();
@@ -111,16 +129,11 @@ void FixNVESphereSlab::initial_integrate(int)
   const int *mask = atom->mask;
   const bool every_atom = igroup == 0;    // group all: no mask test
   const double dtf = dtf_, dtv = dtv_;
-  const double dtfrotate = dtf / kInertia;
 
   double kick[kBlock], spin[kBlock];
   for (int start = 0; start < n; start += kBlock) {
     const int count = std::min(kBlock, n - start);
-    for (int k = 0; k < count; k++) {
-      const int i = start + k;
-      kick[k] = dtf / rmass[i];
-      spin[k] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    }
+    block_factors(start, count, dtf, radius, rmass, kick, spin);
     for (int k = 0; k < count; k++) {
       const int i = start + k;
       if (!every_atom && !(mask[i] & groupbit)) continue;
@@ -152,16 +165,11 @@ void FixNVESphereSlab::final_integrate()
   const int *mask = atom->mask;
   const bool every_atom = igroup == 0;
   const double dtf = dtf_;
-  const double dtfrotate = dtf / kInertia;
 
   double kick[kBlock], spin[kBlock];
   for (int start = 0; start < n; start += kBlock) {
     const int count = std::min(kBlock, n - start);
-    for (int k = 0; k < count; k++) {
-      const int i = start + k;
-      kick[k] = dtf / rmass[i];
-      spin[k] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    }
+    block_factors(start, count, dtf, radius, rmass, kick, spin);
     for (int k = 0; k < count; k++) {
       const int i = start + k;
       if (!every_atom && !(mask[i] & groupbit)) continue;
