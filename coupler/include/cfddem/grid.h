@@ -57,6 +57,20 @@ struct Grid {
     if (!(t >= 1.0)) return 0;
     return t >= n ? n - 1 : static_cast<int>(t);
   }
+  // cell_along with the division replaced by a product with inv_h = 1/h where that cannot
+  // change the cell: the two quotients differ by a few units in the last place, so unless t
+  // lies within 1e-13 (t + 1) of an integer (next to a cell face, or outside [0, 1e9)) both
+  // have the same integer part and the same comparisons; there the exact cell_along decides.
+  static int cell_along_fast(double x, double lo, double h, double inv_h, int n)
+  {
+    const double t = (x - lo) * inv_h;
+    if (t >= 0 && t < 1e9) {
+      const int k = static_cast<int>(t);
+      const double frac = t - k, margin = 1e-13 * (t + 1);
+      if (frac > margin && 1 - frac > margin) return k < 1 ? 0 : (k >= n ? n - 1 : k);
+    }
+    return cell_along(x, lo, h, n);
+  }
 };
 
 }    // namespace cfddem

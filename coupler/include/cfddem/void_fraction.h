@@ -29,6 +29,7 @@
 #include "cfddem/grid.h"
 #include "cfddem/model_info.h"
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -66,6 +67,9 @@ class VoidFractionModel {
 };
 
 std::vector<std::string> void_fraction_names();    // {"centre", "divided"}
+// The sample points of the divided model's 28 pieces on the unit sphere (scaled by the radius
+// and added to the centre; the mapping puts 1/28 of the volume in each one's cell).
+const std::array<std::array<double, 3>, 28> &divided_sample_points();
 const std::vector<ModelInfo> &void_fraction_models();    // their declarations (no parameters)
 // Unknown name -> ConfigError("unknown void fraction model 'x' (use centre or divided)").
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string &name);

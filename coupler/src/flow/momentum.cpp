@@ -1,6 +1,7 @@
 // The momentum predictor (momentum.h): assembly per component and its CG solve.
 #include "flow/momentum.h"
 
+#include "flow/momentum_kernels.h"
 #include "solver/krylov.h"
 
 #include <cmath>
@@ -11,39 +12,37 @@ namespace flow {
 
 namespace {
 
-// One component's system for krylov::conjugate_gradient: the assembled operator, Jacobi
-// preconditioning, plain passes over the vectors (sums in index order).
+// One component's system for krylov::conjugate_gradient: the assembled operator in one pass
+// (apply_face_stencil), Jacobi preconditioning by the reciprocal diagonal, and every sum as
+// four partial sums (momentum_kernels.h).
 struct MomentumSystem {
-  const MomentumPredictor &op;
-  int a;
+  const FaceStencil &op;
   std::size_t n;
-  const double *b, *diag;
+  const double *b, *inv_diag;
   double *ax;    // scratch for A x (none of the work vectors)
 
   std::size_t size() const { return n; }
   double residual(const double *x, double *r)
   {
-    op.apply(a, x, ax);
-    double rr = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      r[f] = b[f] - ax[f];
-      rr += r[f] * r[f];
-    }
-    return std::sqrt(rr);
+    apply_face_stencil(op, x, ax);
+    const double *bb = b, *axx = ax;
+    return std::sqrt(split_sum(n, [=](std::size_t f) {
+      r[f] = bb[f] - axx[f];
+      return r[f] * r[f];
+    }));
   }
   double precondition(const double *r, double *z)
   {
-    double rz = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      z[f] = r[f] / diag[f];
-      rz += r[f] * z[f];
-    }
-    return rz;
+    const double *id = inv_diag;
+    return split_sum(n, [=](std::size_t f) {
+      z[f] = r[f] * id[f];
+      return r[f] * z[f];
+    });
   }
   double first_direction(const double *z, double *p, double *q)
   {
     for (std::size_t f = 0; f < n; ++f) p[f] = z[f];
-    op.apply(a, p, q);
+    apply_face_stencil(op, p, q);
     return dot(p, q);
   }
   double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
@@ -52,17 +51,15 @@ struct MomentumSystem {
       x[f] += alpha * p[f];
       p[f] = z[f] + beta * p[f];
     }
-    op.apply(a, p, q);
+    apply_face_stencil(op, p, q);
     return dot(p, q);
   }
   double residual_step(double alpha, const double *q, double *r)
   {
-    double rr = 0;
-    for (std::size_t f = 0; f < n; ++f) {
+    return split_sum(n, [=](std::size_t f) {
       r[f] -= alpha * q[f];
-      rr += r[f] * r[f];
-    }
-    return rr;
+      return r[f] * r[f];
+    });
   }
   void add_scaled(double alpha, const double *p, double *x)
   {
@@ -70,9 +67,7 @@ struct MomentumSystem {
   }
   double dot(const double *u, const double *v) const
   {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) s += u[f] * v[f];
-    return s;
+    return split_sum(n, [=](std::size_t f) { return u[f] * v[f]; });
   }
   bool correct_start(const double *, double *) { return false; }
   bool flexible() const { return false; }
@@ -180,7 +175,18 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
   if (bnorm > 0)
     for (std::size_t f = 0; f < nf; ++f)
       if (!fixed[f]) x_[f] = x0[f];
-  MomentumSystem system{*this, a, nf, rhs_.data(), diag_.data(), ax_.data()};
+  FaceStencil op;
+  op.n = nf;
+  op.diag = diag_.data();
+  op.fixed = fixed.data();
+  for (int b = 0; b < 3; ++b) {
+    op.coef[b] = coef_[b].data();
+    const std::size_t st = grid_->layout[a].stride(b);
+    op.stride[b] = st < nf ? st : 0;    // one layer along b: no couplings (as ViscousStencil::apply)
+  }
+  inv_diag_.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) inv_diag_[f] = 1.0 / diag_[f];
+  MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};
   const krylov::Result res = krylov::conjugate_gradient(system, x_.data(), {r_.data(), z_.data(), d_.data(), q_.data()},
                                                         tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
   CFDDEM_CHECK(res.converged, SolverError,

@@ -6,7 +6,8 @@
 //       = rho alpha_f,old u_f/dt + (Kv)_f - alpha_f (grad p)_f + alpha_f div(mu (grad u_lag)^T)_f,
 //
 // divided by alpha_f and scaled by the face's control-volume fraction s: symmetric positive
-// definite, solved by the library's Jacobi-preconditioned CG (solver/krylov.h) to
+// definite, solved by the library's Jacobi-preconditioned CG (solver/krylov.h; its passes in
+// momentum_kernels.h) to
 // momentum_tol. Prescribed faces (walls, velocity inlets) keep their values; they enter the
 // neighbours' rows.
 #ifndef CFDDEM_FLOW_MOMENTUM_H
@@ -57,7 +58,7 @@ class MomentumPredictor {
   int maxiter_ = 0;
   // System of one component (rebuilt per pass): diagonal, couplings to the + neighbour along
   // each axis, right-hand side; CG work vectors.
-  std::vector<double> diag_, coef_[3], rhs_, r_, z_, d_, q_, x_, ax_;
+  std::vector<double> diag_, coef_[3], rhs_, r_, z_, d_, q_, x_, ax_, inv_diag_;
   // The lagged transposed part of div(tau) per face (layout[a]), per volume (N/m^3).
   std::vector<double> transposed_[3];
   std::vector<double> guess_[3];

@@ -36,7 +36,7 @@ class CentreMapping : public VoidFractionModel {
 constexpr int kPieces = 28;
 
 // Sample points of the 28 equal-volume pieces of a unit sphere (see the header).
-std::array<std::array<double, 3>, kPieces> divided_samples()
+std::array<std::array<double, 3>, kPieces> make_divided_samples()
 {
   const double phi = 0.5 * (1.0 + std::sqrt(5.0)), iphi = 1.0 / phi;
   std::vector<std::array<double, 3>> dirs;
@@ -70,15 +70,17 @@ std::array<std::array<double, 3>, kPieces> divided_samples()
 
 class DividedMapping : public VoidFractionModel {
  public:
-  DividedMapping() : samples_(divided_samples()) {}
+  DividedMapping() : samples_(divided_sample_points()) {}
   std::string name() const override { return "divided"; }
   void map(const Grid &g, int n, const double *x, const double *radius, ParticleCellWeights &w) const override
   {
     w.clear();
     w.offset.reserve(static_cast<std::size_t>(n) + 1);
-    // Grid::cell_of with the spacing computed once.
+    // Grid::cell_of with the spacing and its reciprocal computed once (cell_along_fast: the
+    // same cells, a division only next to a cell face).
     const double h[3] = {g.h(0), g.h(1), g.h(2)};
-    auto cell_of = [&](int a, double v) { return Grid::cell_along(v, g.lo[a], h[a], g.n[a]); };
+    const double inv_h[3] = {1.0 / h[0], 1.0 / h[1], 1.0 / h[2]};
+    auto cell_of = [&](int a, double v) { return Grid::cell_along_fast(v, g.lo[a], h[a], inv_h[a], g.n[a]); };
     std::array<std::size_t, kPieces> cells;
     std::array<int, kPieces> count;
     for (int p = 0; p < n; ++p) {
@@ -88,15 +90,46 @@ class DividedMapping : public VoidFractionModel {
       // sphere inside one cell is one entry of weight 28/28 = 1 without sampling, and only the
       // axes it crosses are sampled. Same entries and weights as sampling everything.
       int lo[3], hi[3];
-      bool inside = true;
+      bool inside = true, two_wide = true;
       for (int a = 0; a < 3; ++a) {
         lo[a] = cell_of(a, xp[a] - r);
         hi[a] = cell_of(a, xp[a] + r);
         inside = inside && lo[a] == hi[a];
+        two_wide = two_wide && hi[a] - lo[a] <= 1;
       }
       if (inside) {
         w.cell.push_back(g.index(lo[0], lo[1], lo[2]));
         w.weight.push_back(1.0);
+        w.offset.push_back(w.cell.size());
+        continue;
+      }
+      // At most two cells along each axis (the sphere is no wider than a cell): a sample's
+      // cell is lo or hi per axis, hi exactly when its quotient t = (x - lo)/h is >= hi. The
+      // test is taken on the product form for all samples without branches; unless one of
+      // them lies within 1e-13 (hi + 1) of the face (see Grid::cell_along_fast), those are
+      // cell_of's cells, counted in a 2 x 2 x 2 box; read in ascending (k, j, i) it gives the
+      // entries in ascending cell order. Next to a face: the general path below.
+      int corner_of[kPieces] = {};
+      bool near_face = !two_wide;
+      for (int a = 0; a < 3 && !near_face; ++a) {
+        if (lo[a] == hi[a]) continue;
+        const double face = hi[a], margin = 1e-13 * (face + 1);
+        int near = 0;
+        for (int i = 0; i < kPieces; ++i) {
+          const double t = (xp[a] + r * samples_[i][a] - g.lo[a]) * inv_h[a];
+          corner_of[i] |= (t >= face) << a;
+          near |= std::abs(t - face) <= margin;
+        }
+        near_face = near != 0;
+      }
+      if (!near_face) {
+        int box[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        for (int i = 0; i < kPieces; ++i) ++box[corner_of[i]];
+        for (int corner = 0; corner < 8; ++corner) {
+          if (box[corner] == 0) continue;
+          w.cell.push_back(g.index(lo[0] + (corner & 1), lo[1] + ((corner >> 1) & 1), lo[2] + ((corner >> 2) & 1)));
+          w.weight.push_back(double(box[corner]) / kPieces);
+        }
         w.offset.push_back(w.cell.size());
         continue;
       }
@@ -164,6 +197,12 @@ double stable_step(const Grid &g)
 }
 
 }    // namespace
+
+const std::array<std::array<double, 3>, 28> &divided_sample_points()
+{
+  static const std::array<std::array<double, 3>, 28> points = make_divided_samples();
+  return points;
+}
 
 std::vector<std::string> void_fraction_names() { return model_names(void_fraction_models()); }
 
