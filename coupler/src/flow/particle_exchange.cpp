@@ -11,22 +11,6 @@
 namespace cfddem {
 namespace flow {
 
-namespace {
-
-// Adds weight_e q to the NComp values of cell_e for the weight entries [e0, e1) of a particle.
-template <int NComp>
-inline void spread_terms(std::size_t e0, std::size_t e1, const double *weight, const std::size_t *cell, const double *q,
-                         double *cells)
-{
-  for (std::size_t e = e0; e < e1; ++e) {
-    const double we = weight[e];
-    double *dst = cells + NComp * cell[e];
-    for (int k = 0; k < NComp; ++k) dst[k] += we * q[k];
-  }
-}
-
-}    // namespace
-
 ParticleExchange::ParticleExchange(const CouplerConfig &config, const MacGrid &mac, const BoundaryConditions &conditions,
                                    const ViscousStencil &stencil, FlowFields &fields, const DragModel &drag_model,
                                    const Rheology &rheology_model, const VoidFractionModel &vf_model,
@@ -236,19 +220,6 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
   double *xc = scratch_cells.data();
   const double *vp = scratch_vp.data();
   const SolidTermSources sources = solid_terms ? solid_term_sources(dt) : SolidTermSources();
-  // The spreading loop with the component count as a constant for the scenes' counts (the
-  // same sums in the same order; the compiler unrolls it), a runtime count otherwise.
-  const auto spread = [&](std::size_t e0, std::size_t e1, const double *qi) {
-    switch (ncomp) {
-      case 7 + flow::kSolidComponents: spread_terms<7 + flow::kSolidComponents>(e0, e1, wt, wcell, qi, xc); break;
-      case 8 + flow::kSolidComponents: spread_terms<8 + flow::kSolidComponents>(e0, e1, wt, wcell, qi, xc); break;
-      default:
-        for (std::size_t e = e0; e < e1; ++e) {
-          double *dst = xc + ncomp * wcell[e];
-          for (int k = 0; k < ncomp; ++k) dst[k] += wt[e] * qi[k];
-        }
-    }
-  };
   for (std::size_t i = 0; i < n; ++i) {
     double qi[kMaxComp];
     double *qs = qi;
@@ -263,7 +234,11 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
       qs += ndrag;
     }
     if (solid_terms) solid_particle_terms(sources, i, vp[i], qs);
-    spread(woff[i], woff[i + 1], qi);
+    for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
+      const double we = wt[e];
+      double *dst = xc + ncomp * wcell[e];
+      for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
+    }
   }
   reduce(xc, ncomp * nc);    // the cell sums of every process's particles
   if (drag_on) {

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bitset>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 
 namespace cfddem {
@@ -105,30 +107,41 @@ class DividedMapping : public VoidFractionModel {
       }
       // At most two cells along each axis (the sphere is no wider than a cell): a sample's
       // cell is lo or hi per axis, hi exactly when its quotient t = (x - lo)/h is >= hi. The
-      // test is taken on the product form for all samples without branches; unless one of
-      // them lies within 1e-13 (hi + 1) of the face (see Grid::cell_along_fast), those are
-      // cell_of's cells, counted in a 2 x 2 x 2 box; read in ascending (k, j, i) it gives the
-      // entries in ascending cell order. Next to a face: the general path below.
-      int corner_of[kPieces] = {};
+      // test is taken on the product form for all samples without branches, as one bit per
+      // sample (bit i of upper[a]); unless one of them lies within 1e-13 (hi + 1) of the face
+      // (see Grid::cell_along_fast) those are cell_of's cells. The pieces in each of the 2 x 2
+      // x 2 cells are counted from the bits; read in ascending (k, j, i) they give the entries
+      // in ascending cell order. Next to a face: the general path below.
+      static_assert(kPieces <= 32, "one bit per piece");
+      constexpr std::uint32_t all = kPieces == 32 ? ~0u : (1u << kPieces) - 1;
+      std::uint32_t upper[3] = {0, 0, 0};
       bool near_face = !two_wide;
       for (int a = 0; a < 3 && !near_face; ++a) {
         if (lo[a] == hi[a]) continue;
         const double face = hi[a], margin = 1e-13 * (face + 1);
-        int near = 0;
+        std::uint32_t bits = 0, near = 0;
         for (int i = 0; i < kPieces; ++i) {
           const double t = (xp[a] + r * samples_[i][a] - g.lo[a]) * inv_h[a];
-          corner_of[i] |= (t >= face) << a;
-          near |= std::abs(t - face) <= margin;
+          bits |= static_cast<std::uint32_t>(t >= face) << i;
+          near |= static_cast<std::uint32_t>(std::abs(t - face) <= margin);
         }
+        upper[a] = bits;
         near_face = near != 0;
       }
       if (!near_face) {
-        int box[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-        for (int i = 0; i < kPieces; ++i) ++box[corner_of[i]];
         for (int corner = 0; corner < 8; ++corner) {
-          if (box[corner] == 0) continue;
+          std::uint32_t in = all;
+          for (int a = 0; a < 3; ++a) {
+            const bool up = (corner >> a) & 1;
+            if (lo[a] == hi[a])
+              in = up ? 0 : in;
+            else
+              in &= up ? upper[a] : ~upper[a];
+          }
+          const int pieces = std::bitset<32>(in).count();
+          if (pieces == 0) continue;
           w.cell.push_back(g.index(lo[0] + (corner & 1), lo[1] + ((corner >> 1) & 1), lo[2] + ((corner >> 2) & 1)));
-          w.weight.push_back(double(box[corner]) / kPieces);
+          w.weight.push_back(double(pieces) / kPieces);
         }
         w.offset.push_back(w.cell.size());
         continue;
