@@ -13,6 +13,17 @@ set_tests_properties(scenes_snapshot PROPERTIES TIMEOUT 120)
 add_test(NAME scenes_run_injection
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_run_injection.py)
 set_tests_properties(scenes_run_injection PROPERTIES TIMEOUT 60)
+# scenes_run_injection_resume: what run_injection.py runs on a rerun (the newer restart file,
+# a fresh run without the scene's state file, logs that stopped early), with a stand-in for
+# lmp_cfddem (no LAMMPS).
+add_test(NAME scenes_run_injection_resume
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_run_injection_resume.py)
+set_tests_properties(scenes_run_injection_resume PROPERTIES TIMEOUT 60)
+# scenes_peak_rules: the peak and fracture rules of tools/analysis/groups.py at their edges
+# (flat tops, equal first values, bonds breaking at the confirming row; no LAMMPS).
+add_test(NAME scenes_peak_rules
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_peak_rules.py)
+set_tests_properties(scenes_peak_rules PROPERTIES TIMEOUT 60)
 # scenes_accuracy_tool: the accuracy study's bookkeeping on hand-made data (no LAMMPS).
 add_test(NAME scenes_accuracy_tool
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_accuracy_tool.py)
