@@ -11,3 +11,8 @@ else()
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_bench_scaling.py)
   set_tests_properties(tools_bench_scaling PROPERTIES TIMEOUT 60)
 endif()
+# tools_bench_scaling_measure: the repeat bench_scaling.py keeps (least CPU time) and what it
+# reports of it, on canned measurements (no LAMMPS).
+add_test(NAME tools_bench_scaling_measure
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_bench_scaling_measure.py)
+set_tests_properties(tools_bench_scaling_measure PROPERTIES TIMEOUT 60)
