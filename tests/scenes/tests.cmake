@@ -74,6 +74,14 @@ if(TARGET lmp_cfddem)
   set_tests_properties(scenes_hardcases_stiff_long PROPERTIES TIMEOUT 400 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
 
+# The confinement of the sample's preparation (confine anisotropic and bonded, scale 0.1):
+# each wall's stress at the end of each stage is the target of that stage.
+if(TARGET lmp_cfddem)
+  add_test(NAME scenes_confine
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_confine.py $<TARGET_FILE:lmp_cfddem>)
+  set_tests_properties(scenes_confine PROPERTIES TIMEOUT 300 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+endif()
+
 # in.injection's run-control variables: bad values refused by name before any work.
 if(TARGET lmp_cfddem)
   add_test(NAME scenes_injection_errors
