@@ -7,7 +7,10 @@
 // pairs of grains side by side (one batch of ten: eight tested four at a time, two left over),
 // each pair closing head-on. Compared with the per-pair kernel (a second atom type with other
 // coefficients and no atoms selects it), which reads and writes the history fix's arrays at
-// every step, at several moments of a window in which no list is built.
+// every step, at several moments of a window in which no list is built. (The bond/form pass
+// makes the contact list again, so the bonded pairs are in its first part by then; these
+// tests were not seen failing with the skip test's history check removed, which that makes
+// harmless, but guard the forces of that path as a whole.)
 #include "helpers/gran_pair_helpers.h"
 
 #include "lammps.h"
