@@ -25,14 +25,7 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", ".."))  # the repository root: the `tools` package
 from tools.studies import run_injection  # noqa: E402
-
-
-def finished_log(t_inject, stopped_at, dt=1e-5):
-    """The lines of an injection log that ran to stopped_at of t_inject and ended."""
-    return (f"cfddem: param dt {dt} every 10\n"
-            f"cfddem: param stopped_at {stopped_at} t_inject {t_inject}\n"
-            "cfddem: result bonds intact 100 of 100 at the start of injection\n"
-            "Total wall time: 0:00:10\n")
+from test_run_injection import finished_log  # noqa: E402  (the hand-made log of a finished run)
 
 
 class StandIn:
