@@ -22,12 +22,14 @@ the runs, never from the paper's numbers:
               Newtonian fluid give fracture peaks, and the pressures order as the fluids'
               viscosities at the inlet's shear rates: Newtonian > guar > xanthan (which at this
               speed breaks no more bonds than guar; at this scale it breaks none).
+  Modulus     (E 1 MPa at sigma3 1000 Pa and 10 MPa at 1e4 Pa, U 0.28 m/s, 0.05 s): the stiffer
+              bed breaks fewer bonds and takes a smaller multiple of sigma3.
   Stiff       (E 1000 MPa, sigma3 1e6 Pa, U 0.28 m/s): the injection breaks no bond, the
               analysis finds no fracture peak (the bed's overshoot after the fluid's start is
               none) and the pressure stays a few per cent of sigma3, where the 1 MPa sample at
               the same speed fractures (Rate).
 
-Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Stiff ...] [unittest options]
+Usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Modulus|Stiff ...] [unittest options]
 """
 import math
 import os
@@ -154,6 +156,36 @@ class Fluids(StudyRuns, unittest.TestCase):
         self.assertLessEqual(self.xanthan[0]["bonds_broken"], guar["bonds_broken"])
 
 
+class Modulus(unittest.TestCase):
+    """E 1 MPa at sigma3 1000 Pa against E 10 MPa at sigma3 1e4 Pa (the paper raises sigma3
+    with E to keep the porosity), both injected at 0.28 m/s for 0.05 s."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.runs = {}
+        for E, s3 in ((1e6, 1000), (1e7, 1e4)):
+            pairs = ("sigma3", s3, "E", E)
+            sample = prepare(cls.tmp.name, f"E{E:g}", *pairs)
+            cls.runs[E] = inject(cls.tmp.name, f"E{E:g}_U0.28", sample, 0.28, *pairs, t_inject=0.05)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_the_stiffer_bed_breaks_less_and_takes_less_pressure_per_sigma3(self):
+        # Stiffer grains under ten times the confinement: the same bonds (their strength is the
+        # JKR pull-off, which does not depend on E) held by a stress ten times larger, so the
+        # same injection breaks fewer of them and its pressure is a smaller multiple of sigma3.
+        # (What it tells apart is the pair (E, sigma3) the paper changes together: seen failing
+        # with the injection's walls at sigma3 1000 Pa whatever the scene asks, 441 bonds
+        # against 32; the grains' E alone left at 1 MPa in the 1e4 Pa sample still passes.)
+        soft, stiff = self.runs[1e6], self.runs[1e7]
+        self.assertGreater(soft[0]["bonds_broken"], 0)
+        self.assertLess(stiff[0]["bonds_broken"], soft[0]["bonds_broken"])
+        self.assertLess(stiff[1].result("P_max") / 1e4, soft[1].result("P_max") / 1000.0)
+
+
 class Stiff(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -187,5 +219,5 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
         LMP = os.path.abspath(sys.argv.pop(1))
     if LMP is None:
-        sys.exit("usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Stiff ...]")
+        sys.exit("usage: test_study_regimes.py LMP_CFDDEM [Validation|Rate|Fluids|Modulus|Stiff ...]")
     unittest.main()

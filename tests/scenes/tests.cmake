@@ -105,7 +105,7 @@ endif()
 # (a drop after it, most broken bonds after it), its trends with sigma3, the rate and the
 # fluid's viscosity, and no fracture for the stiff grains. One entry per study so that they run side by side.
 if(TARGET lmp_cfddem)
-  foreach(study Validation Rate Fluids Stiff)
+  foreach(study Validation Rate Fluids Modulus Stiff)
     string(TOLOWER ${study} name)
     add_test(NAME scenes_study_${name}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_study_regimes.py
