@@ -3,7 +3,7 @@
 # has fewer cores.
 set(_target coupler_test_distributed_grid)
 add_executable(${_target} ${CMAKE_CURRENT_LIST_DIR}/mpi/test_distributed_grid.cpp)
-target_link_libraries(${_target} PRIVATE GTest::gtest cfddem::coupler_internal MPI::MPI_CXX)
+target_link_libraries(${_target} PRIVATE GTest::gtest cfddem::coupler_research MPI::MPI_CXX)
 set_target_properties(${_target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 foreach(_np 1 2 3 4)
   add_test(NAME coupler_distributed_grid_np${_np}

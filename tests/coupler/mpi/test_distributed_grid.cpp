@@ -9,6 +9,9 @@
 #include "solver/distributed_pressure.h"
 #include "solver/fft_poisson.h"
 
+#include "../pressure_test_helpers.h"
+#include "problem_fields.h"
+
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
 #include "cfddem/void_fraction.h"
@@ -27,6 +30,8 @@ using parallel::BlockLayout;
 using parallel::Halo;
 
 namespace {
+
+using pressure_test::random_vector;
 
 int world_size()
 {
@@ -61,16 +66,30 @@ std::array<int, 3> procs_3d(int n)
 // Processes placed on the grid in the order LAMMPS's MPI_Cart_create gives (z fastest), not x
 // fastest, and with cuts away from equal fractions where given: the layout must follow the
 // table, whatever it is.
+// Cut m (0 .. procs[a]) along axis a: equal fractions, or (uneven) the inner ones moved in turn
+// by +-0.185 of a block.
+double layout_cut(const Grid &g, const std::array<int, 3> &procs, int a, int m, bool uneven)
+{
+  double f = static_cast<double>(m) / procs[a];
+  if (uneven && m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
+  return g.lo[a] + (g.hi[a] - g.lo[a]) * f;
+}
+
+// The sub-domain of the process at location me along axis a, as LAMMPS gives it with the
+// uneven cuts: open towards the box faces at the first and last blocks.
+void sub_domain(const Grid &g, const std::array<int, 3> &procs, const std::array<int, 3> &me, int a, double &lo,
+                double &hi)
+{
+  lo = me[a] == 0 ? -1e30 : layout_cut(g, procs, a, me[a], true);
+  hi = me[a] + 1 == procs[a] ? 1e30 : layout_cut(g, procs, a, me[a] + 1, true);
+}
+
 BlockLayout lammps_like_layout(const Grid &g, const std::array<int, 3> &procs, int halo, bool uneven)
 {
   std::array<std::vector<double>, 3> cuts;
   for (int a = 0; a < 3; ++a) {
     cuts[a].resize(procs[a] + 1);
-    for (int m = 0; m <= procs[a]; ++m) {
-      double f = static_cast<double>(m) / procs[a];
-      if (uneven && m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
-      cuts[a][m] = g.lo[a] + (g.hi[a] - g.lo[a]) * f;
-    }
+    for (int m = 0; m <= procs[a]; ++m) cuts[a][m] = layout_cut(g, procs, a, m, uneven);
   }
   std::vector<std::array<int, 3>> location;
   for (int i = 0; i < procs[0]; ++i)
@@ -105,41 +124,6 @@ std::vector<double> block_of(const Halo &halo, const std::vector<double> &whole,
   std::vector<double> v(b.size());
   flow::for_each_index(
       b, [&](int i, int j, int k, std::size_t c) { v[c] = whole[g.index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k)]; });
-  return v;
-}
-
-// A blocky log-uniform coefficient field of the given contrast (blocks of 4 cells), like the
-// packed and open regions of a bed.
-PressureProblem blocky_problem(const Grid &g, const std::array<PressureBC, 6> &bc, double contrast, unsigned seed)
-{
-  PressureProblem p;
-  p.grid = g;
-  p.bc = bc;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  const int bx = (g.nx() + 4) / 4 + 1, by = (g.ny() + 4) / 4 + 1, bz = (g.nz() + 4) / 4 + 1;
-  std::vector<double> level(static_cast<std::size_t>(bx) * by * bz);
-  for (double &v : level) v = std::pow(contrast, u(rng));
-  std::vector<double> *c[3] = {&p.cx, &p.cy, &p.cz};
-  for (int a = 0; a < (g.is2d() ? 2 : 3); ++a) {
-    std::array<int, 3> n = g.n;
-    ++n[a];
-    c[a]->resize(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
-    std::size_t f = 0;
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i, ++f)
-          (*c[a])[f] = level[i / 4 + bx * (j / 4 + static_cast<std::size_t>(by) * (k / 4))];
-  }
-  return p;
-}
-
-std::vector<double> random_vector(std::size_t n, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> v(n);
-  for (double &x : v) x = u(rng);
   return v;
 }
 
@@ -273,15 +257,7 @@ void check_reverse_sum(const Grid &g, const std::array<int, 3> &procs)
   // Sub-domain of this process, from the cuts lammps_like_layout made.
   const std::array<int, 3> &me = layout.location(world_rank());
   std::array<double, 3> sub_lo, sub_hi;
-  for (int a = 0; a < 3; ++a) {
-    auto cut = [&](int m) {
-      double f = static_cast<double>(m) / procs[a];
-      if (m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
-      return g.lo[a] + (g.hi[a] - g.lo[a]) * f;
-    };
-    sub_lo[a] = me[a] == 0 ? -1e30 : cut(me[a]);
-    sub_hi[a] = me[a] + 1 == procs[a] ? 1e30 : cut(me[a] + 1);
-  }
+  for (int a = 0; a < 3; ++a) sub_domain(g, procs, me, a, sub_lo[a], sub_hi[a]);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
   const int np = 3000;
@@ -351,7 +327,7 @@ void check_operator(const Grid &g, const std::array<int, 3> &procs, const std::a
 {
   const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
   const Halo halo(layout, MPI_COMM_WORLD, 1);
-  const PressureProblem whole = blocky_problem(g, bc, 100, 3);
+  const PressureProblem whole = blocky_pressure_problem(g, bc, 100, 3);
   const std::vector<double> x = random_vector(g.cells(), 5);
   std::vector<double> y(g.cells());
   apply_pressure_operator(whole, x.data(), y.data());
@@ -410,7 +386,7 @@ void check_solver(const std::string &name, const Grid &g, const std::array<int, 
   SolverOptions options;
   options.tol = 1e-12;
   options.maxiter = 20000;
-  const PressureProblem whole = blocky_problem(g, bc, 100, 9);
+  const PressureProblem whole = blocky_pressure_problem(g, bc, 100, 9);
   const std::vector<double> b = random_vector(g.cells(), 13);
   std::unique_ptr<PressureSolver> serial = make_pressure_solver(name, options);
   serial->set_operator(whole);
@@ -503,15 +479,7 @@ TEST(Halo, DividedVoidFractionOnBlocksEqualsTheWholeGridOne)
   // Sub-domain of this process along x and y (the cuts of lammps_like_layout).
   const std::array<int, 3> &me = layout.location(world_rank());
   double sub_lo[2], sub_hi[2];
-  for (int a = 0; a < 2; ++a) {
-    auto cut = [&](int m) {
-      double f = static_cast<double>(m) / procs[a];
-      if (m > 0 && m < procs[a]) f += 0.37 / procs[a] * (m % 2 ? 1 : -1) * 0.5;
-      return g.lo[a] + (g.hi[a] - g.lo[a]) * f;
-    };
-    sub_lo[a] = me[a] == 0 ? -1e30 : cut(me[a]);
-    sub_hi[a] = me[a] + 1 == procs[a] ? 1e30 : cut(me[a] + 1);
-  }
+  for (int a = 0; a < 2; ++a) sub_domain(g, procs, me, a, sub_lo[a], sub_hi[a]);
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(0, 1);
   const int np = 4000;
