@@ -27,6 +27,18 @@ struct MovingWallCase {
   const char *face;    // xlo or xhi
 };
 
+// One 2 mm sphere at x in a 1 cm box, held (no time integration), under a servo wall on the
+// given face (sigma 1000 Pa, E 1e7, nu 0.3, damping 3e6 and the given options), run for steps.
+std::string one_sphere_run(const std::string &face, double x_particle, const std::string &options, int steps)
+{
+  return "units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+         "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
+         "create_atoms 1 single " + std::to_string(x_particle) + " 0.005 0.001\n"
+         "set atom * diameter 0.002\nset atom * density 2650\ntimestep 1e-6\n"
+         "fix w all wall/servo " + face +
+         " 1000 particle 1e7 0.3 damping 3e6 " + options + "\nrun " + std::to_string(steps) + " post no";
+}
+
 class MovingWall : public ::testing::TestWithParam<MovingWallCase> {};
 
 TEST_P(MovingWall, DampingActsOnTheWallSpeed)
@@ -52,13 +64,7 @@ TEST_P(MovingWall, DampingActsOnTheWallSpeed)
   // speed just chosen, which the damping term sees).
   for (const int steps : {60, 100, 200, 1000}) {
     LammpsInstance lmp;
-    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
-                 "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
-                 "create_atoms 1 single " + std::to_string(x_particle) + " 0.005 0.001\n"
-                 "set atom * diameter 0.002\nset atom * density 2650\ntimestep 1e-6\n"
-                 "fix w all wall/servo " + std::string(GetParam().face) +
-                 " 1000 particle 1e7 0.3 damping 3e6 gain 2e-4 area 4e-6 vmax 1\n"
-                 "run " + std::to_string(steps) + " post no");
+    lmp.commands(one_sphere_run(GetParam().face, x_particle, "gain 2e-4 area 4e-6 vmax 1", steps));
     double wall = high ? L : 0.0, v = speed_for(force_at(wall, 0.0)), force = 0.0;
     double damping_share = 0.0;    // the largest damping part of the wall force seen
     for (int k = 0; k < steps; ++k) {
@@ -104,13 +110,7 @@ TEST_P(MovingWall, GainAutoFollowsItsLaw)
   };
   for (const int steps : {150, 230, 400, 1500}) {
     LammpsInstance lmp;
-    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
-                 "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
-                 "create_atoms 1 single " + std::to_string(x_particle) + " 0.005 0.001\n"
-                 "set atom * diameter 0.002\nset atom * density 2650\ntimestep 1e-6\n"
-                 "fix w all wall/servo " + std::string(GetParam().face) +
-                 " 1000 particle 1e7 0.3 damping 3e6 area 4e-6 vmax 0.05\n"
-                 "run " + std::to_string(steps) + " post no");
+    lmp.commands(one_sphere_run(GetParam().face, x_particle, "area 4e-6 vmax 0.05", steps));
     double wall = high ? L : 0.0, v = next_speed(contact_at(wall, 0.0), 0.0);
     Contact c{0.0, 0.0, 0.0};
     int touched = -1;
