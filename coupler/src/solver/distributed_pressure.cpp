@@ -3,6 +3,7 @@
 #include "parallel/halo.h"
 #include "solver/distributed_fft_poisson.h"
 #include "solver/krylov.h"
+#include "solver/pcg_solve.h"
 #include "solver/pressure_kernels.h"
 
 #include "cfddem/errors.h"
@@ -229,32 +230,11 @@ class DistributedPcgSolver : public PressureSolver {
     for (std::size_t c = 0; c < n; ++c) bad += std::isfinite(b[c]) && std::isfinite(x[c]) ? 0.0 : 1.0;
     bad = op_.halo().sum(bad);
     CFDDEM_CHECK(bad == 0, SolverError, who << ": " << bad << " non-finite values in b or the initial x");
-    b_ = b;
-    if (singular_) {
-      project_zero_mean(b_);
-      project_zero_mean(x);
-    }
-    SolveStats stats;
-    const double bnorm = std::sqrt(dot(b_.data(), b_.data()));
-    if (bnorm == 0.0) {
-      x.assign(n, 0.0);
-      stats.converged = true;
-      stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      return stats;
-    }
-    const double tol = options_.tol, target = tol * bnorm;
-    System system{*this, b_.data()};
-    const krylov::Result res = krylov::conjugate_gradient(system, x.data(), {r_.data(), z_.data(), p_.data(), q_.data()},
-                                                          target, options_.maxiter, who, tol, bnorm);
-    if (singular_) project_zero_mean(x);
-    stats.iterations = res.iterations;
-    stats.residual = res.residual / bnorm;
-    stats.converged = res.converged;
-    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    CFDDEM_CHECK(stats.converged, SolverError,
-                 who << ": no convergence after " << stats.iterations << " iterations, residual " << stats.residual
-                     << " > tol " << tol);
-    return stats;
+    return solver_detail::projected_pcg_solve(
+        b, x, b_, singular_, [this](const double *u, const double *v) { return dot(u, v); },
+        [this](std::vector<double> &v) { project_zero_mean(v); },
+        [this](const double *rhs) { return System{*this, rhs}; }, {r_.data(), z_.data(), p_.data(), q_.data()},
+        options_, who, start);
   }
 
  private:

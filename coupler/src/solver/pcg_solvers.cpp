@@ -1,6 +1,7 @@
 #include "solver/pcg_solvers.h"
 
 #include "solver/krylov.h"
+#include "solver/pcg_solve.h"
 #include "solver/pressure_internal.h"
 
 #include "cfddem/errors.h"
@@ -82,34 +83,11 @@ SolveStats PcgPressureSolver::solve(const std::vector<double> &b, std::vector<do
   solver_detail::check_finite(name().c_str(), "b", b.data(), n);
   solver_detail::check_finite(name().c_str(), "initial x", x.data(), n);
 
-  b_ = b;
-  if (singular_) {
-    solver_detail::project_zero_mean(b_);
-    solver_detail::project_zero_mean(x);
-  }
-  SolveStats stats;
-  const double bnorm = std::sqrt(dot(b_.data(), b_.data(), n));
-  if (bnorm == 0.0) {
-    x.assign(n, 0.0);
-    stats.converged = true;
-    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return stats;
-  }
-  const double tol = options_.tol, target = tol * bnorm;
-  PressureSystem system{*this, A, n, b_.data()};
-  const krylov::Result res = krylov::conjugate_gradient(system, x.data(), {r_.data(), z_.data(), p_.data(), q_.data()},
-                                                        target, options_.maxiter, "pressure solver " + name(), tol, bnorm);
-  const int it = res.iterations;
-  const double rnorm = res.residual;
-  if (singular_) solver_detail::project_zero_mean(x);
-  stats.iterations = it;
-  stats.residual = rnorm / bnorm;
-  stats.converged = rnorm <= target;
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  CFDDEM_CHECK(stats.converged, SolverError,
-               "pressure solver " << name() << ": no convergence after " << it << " iterations, residual "
-                                  << stats.residual << " > tol " << tol);
-  return stats;
+  return solver_detail::projected_pcg_solve(
+      b, x, b_, singular_, [n](const double *u, const double *v) { return dot(u, v, n); },
+      [](std::vector<double> &v) { solver_detail::project_zero_mean(v); },
+      [&](const double *rhs) { return PressureSystem{*this, A, n, rhs}; }, {r_.data(), z_.data(), p_.data(), q_.data()},
+      options_, "pressure solver " + name(), start);
 }
 
 void JacobiPcgSolver::prepare(bool)
