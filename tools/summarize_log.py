@@ -6,9 +6,14 @@ thermo columns the scenes define: v_p_inlet (injection pressure, = f_<id>[1] of
 fix cfd/coupling), v_bonds_intact and v_bonds_broken (= c_<id>[1], c_<id>[2] of compute
 gran/bonds). In an injection scene's log v_bonds_broken counts the bonds broken by the
 injection from its start; the scene prints those broken before it, while the wellbore
-opened, as parameter bonds_broken_opening, and the summary reports both. The peak is
-groups.py's: a start-up spike is reported apart, and a maximum the run does not show the
-pressure fall from is "no peak within the run".
+opened, as parameter bonds_broken_opening, and the summary reports both.
+
+For an injection scene's log (its 'cfddem: param' lines give the fluid, the inlet, sigma3,
+E, k, phi_i, step0 and dt) the pressure lines are those of tools/analysis/groups.py: times
+from the start of the injection, the start-up spike reported apart, a maximum the run does
+not show the pressure fall from is "no peak within the run", a fall with every bond intact
+is no fracture peak, the first bond broken by the injection, P_peak/sigma3 and the groups.
+For any other log with v_p_inlet: the same peak rule on the raw Time column.
 """
 import argparse
 import os
@@ -16,8 +21,27 @@ import sys
 
 if not __package__:  # run as a script: the repository root on the path makes `tools` importable
     sys.path.insert(0, os.path.abspath(__file__).rsplit(os.sep + "tools" + os.sep, 1)[0])
+from tools.analysis import groups  # noqa: E402
 from tools.analysis.groups import PEAK_DROP, peak_analysis  # noqa: E402
-from tools.analysis.scene_log import parse_params, thermo_blocks  # noqa: E402
+from tools.analysis.scene_log import LogError, SceneLog, parse_params, thermo_blocks  # noqa: E402
+
+# What an injection scene's log gives for groups.py's analysis.
+SCENE_PARAMS = ("K", "n", "U", "l", "b", "sigma3", "E", "phi_i", "k", "step0", "dt")
+
+
+def scene_report(path, params):
+    """groups.py's report lines of an injection scene's log, None for another log."""
+    if not all(isinstance(params.get(name), float) for name in SCENE_PARAMS):
+        return None
+    try:
+        text = groups.report(groups.analyse(SceneLog(path)))
+    except (LogError, ValueError):
+        return None
+    lines = [line[len("groups: "):] if line.startswith("groups: ") else line
+             for line in text.splitlines()]
+    lines.append(f"(k = {params['k']:g} m^2 is the scene's value, not measured on this sample: "
+                 "tools/studies/study.py measures it with inputs/permeability)")
+    return lines
 
 
 def main(argv=None):
@@ -41,6 +65,12 @@ def main(argv=None):
             columns.setdefault(name, []).extend(r[i] for r in rows)
     steps = columns.get("Step", [])
     print(f"summary: {len(steps)} thermo rows, last step {int(steps[-1]) if steps else 0}")
+    params = parse_params(lines)
+    scene = scene_report(path, params) if "v_p_inlet" in columns else None
+    if scene is not None:
+        for line in scene:
+            print("summary: " + line)
+        return 0
     if "v_p_inlet" in columns:
         p = columns["v_p_inlet"]
         r = peak_analysis(p, columns.get("Time", steps))
@@ -53,7 +83,7 @@ def main(argv=None):
         else:
             print(f"summary: no peak within the run: highest injection pressure {r['value']:.6g} Pa "
                   f"at time {r['time']:.6g}, not followed by a {100 * PEAK_DROP:g} % fall")
-    opening = parse_params(lines).get("bonds_broken_opening")
+    opening = params.get("bonds_broken_opening")
     for name in ("v_bonds_intact", "v_bonds_broken"):
         if name in columns:
             line = f"summary: {name[2:].replace('_', ' ')} {int(columns[name][-1])}"

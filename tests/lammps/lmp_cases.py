@@ -8,8 +8,11 @@
                 a message (and writes no ./noinit);
   BondedShear   the DEM-only bonded shear scene, reduced (scale 0.5, about 220 particles),
                 runs to its end with servo walls, bonding and loading, and breaks bonds;
-  DemoShort     the demo of `tools/cfddem run` (fluid injection), 0.1 s, ends normally with
-                a positive peak or maximum injection pressure in its summary.
+  Demo          the demo of `tools/cfddem run` (the paper's base case at scale 0.15): its
+                stop criterion ends it once the peak is past, and its summary gives a
+                confirmed peak, after the first bond the injection broke, above sigma3;
+                with the injection cut to 0.05 s (before the peak) the summary says
+                "no peak within the run" instead.
 
 Usage: lmp_cases.py LMP_CFDDEM [CASE ...]   (default: all)
 """
@@ -83,13 +86,23 @@ class BondedShear(unittest.TestCase):
         self.assertRegex(text, r"summary: bonds broken [1-9]", text)
 
 
-class DemoShort(unittest.TestCase):
-    def test_demo_injection_ends_with_a_pressure(self):
-        text = demo_summary(self, "in.demo", ["-var", "t_inject", "0.1"])
-        m = re.search(r"summary: (peak|no peak within the run: highest) injection pressure "
-                      r"([0-9.eE+-]+) Pa", text)
+class Demo(unittest.TestCase):
+    def test_demo_runs_to_its_peak(self):
+        text = demo_summary(self, "in.demo", [])
+        m = re.search(r"summary: peak injection pressure P_peak = ([0-9.eE+-]+) Pa at t = "
+                      r"([0-9.eE+-]+) s \(past", text)
         self.assertIsNotNone(m, text)
-        self.assertGreater(float(m.group(2)), 0.0)
+        t_break = re.search(r"summary: first bond broken by the injection: t = ([0-9.eE+-]+) s", text)
+        self.assertIsNotNone(t_break, text)
+        # a fracture peak: bonds break before it, and the fluid holds more than the confinement
+        self.assertLess(float(t_break.group(1)), float(m.group(2)), text)
+        self.assertGreater(float(m.group(1)), 1000.0, text)      # sigma3 of the demo, Pa
+        self.assertRegex(text, r"summary: regime \(from the run\): fracture", text)
+
+    def test_demo_cut_before_its_peak_has_none(self):
+        text = demo_summary(self, "in.demo", ["-var", "t_inject", "0.05"])
+        self.assertRegex(text, r"summary: no peak within the run: the pressure is highest at "
+                         r"t = 0.05 s", text)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,8 @@ set_tests_properties(lammps_library_example_c lammps_library_example_py PROPERTI
 
 # ---- lmp_cfddem end to end in small cases (tests/lammps/lmp_cases.py, one entry each) ------
 # -h lists our styles; -restart2data of a bonded sample; the DEM-only bonded shear scene
-# reduced breaks bonds; the demo injection shortened ends with a positive pressure.
-foreach(_case Help Restart2data BondedShear DemoShort)
+# reduced breaks bonds; the demo runs to its peak (and, cut short, reports none).
+foreach(_case Help Restart2data BondedShear Demo)
   string(TOLOWER ${_case} _name)
   add_test(NAME lammps_lmp_${_name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/lmp_cases.py ${_lmp} ${_case})
