@@ -211,6 +211,73 @@ class Progress(unittest.TestCase):
             self.assertGreater(os.path.getsize(path), 1000)
 
 
+class MapOfTables(unittest.TestCase):
+    """study.py map --tables: the map of the cases in study tables of several scales."""
+
+    @staticmethod
+    def row(case, P, ok, regime, mech, inv_pi1, tau2, running=False):
+        return {"case": case, "U": 0.1, "t_end": 0.5, "P_peak": P, "confirmed": ok,
+                "t_peak": 0.1, "t_first_break": 0.01, "bonds": 3, "regime": regime,
+                "mechanism": mech, "reach": 0.01, "angle": 5.0, "ratio": P / 1000.0,
+                "k": 8e-9, "k_steady": True, "k_paper": 2.23e-8, "inv_Pi1": inv_pi1,
+                "Pi2": 0.5, "tau2": tau2, "paper": "p, with a comma", "finished": not running}
+
+    def write(self, tmp, name, rows):
+        stem = os.path.join(tmp, name)
+        study.write_table(stem + ".md", stem + ".csv", "t", rows, "n")
+        return stem + ".csv"
+
+    def test_rows_of_two_scales_and_a_shared_case(self):
+        r = self.row
+        with tempfile.TemporaryDirectory() as tmp:
+            a = self.write(tmp, "rate_scale0.15_similar", [
+                r("guar_U0.003_s1000_E1e6", 4593.4, True, "fracture", "grain displacement", 0.4894, 4.218e-8),
+                r("guar_U0.0005_s1500_E1e6", 4374.5, False, "fracture", "infiltration", None, 2e-8)])
+            b = self.write(tmp, "fluids_scale0.15_similar", [     # the shared case again
+                r("guar_U0.003_s1000_E1e6", 4593.4, True, "fracture", "grain displacement", 0.4894, 4.218e-8)])
+            c = self.write(tmp, "modulus_scale0.5_similar", [     # same name, another scale
+                r("guar_U0.003_s1000_E1e6", 2750.5, True, "fracture", None, 0.0128, 7.4e-9),
+                r("xanthan_U0.003_s1e6_E1e9", 16000.0, False, "no fracture", None, None, 4e-11, True)])
+            rows = study.map_rows([a, b, c])
+            self.assertEqual([(x["case"], x["scale"]) for x in rows],
+                             [("guar_U0.003_s1000_E1e6", 0.15), ("guar_U0.0005_s1500_E1e6", 0.15),
+                              ("guar_U0.003_s1000_E1e6", 0.5), ("xanthan_U0.003_s1e6_E1e9", 0.5)])
+            self.assertEqual([x["fluid"] for x in rows], ["guar", "guar", "guar", "xanthan"])
+            # the mechanism and "(running)" dropped: the regime plot_map fills by
+            self.assertEqual([x["regime"] for x in rows],
+                             ["fracture", "fracture", "fracture", "no fracture"])
+            self.assertEqual([x["confirmed"] for x in rows], [True, False, True, False])
+            self.assertEqual([x["P_peak"] for x in rows], [4593.4, 4374.5, 2750.5, 16000.0])
+            self.assertEqual([x["inv_Pi1"] for x in rows], [0.4894, None, 0.0128, None])
+            self.assertEqual(rows[0]["tau2"], 4.218e-8)
+            self.assertEqual(study.table_scale("/x/validation_scale0.15_similar.csv"), 0.15)
+            self.assertEqual(study.table_scale("/x/rate_scale1e-05.csv"), 1e-5)
+            self.assertEqual(study.table_scale("/x/rate_similar.csv"), 1.0)
+            # the command: a table and the figure, the cases without 1/Pi1 marked off the map
+            out = os.path.join(tmp, "map")
+            r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "studies", "study.py"),
+                                "map", "--tables", a, b, c, "--out", out],
+                               capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            md = read(os.path.join(out, "map_tables.md"))
+            self.assertIn("| guar_U0.003_s1000_E1e6 | 0.5 | fracture | 2750.5 | 0.0128 | 0.5 | 7.4e-09 | yes |", md)
+            self.assertIn("| guar_U0.0005_s1500_E1e6 | 0.15 | fracture | 4374.5 > | - | 0.5 | 2e-08 | no |", md)
+            self.assertEqual(md.count("| guar_U0.003_s1000_E1e6 | 0.15 |"), 1)
+            self.assertGreater(os.path.getsize(os.path.join(out, "map_tables_map.png")), 1000)
+            # bad use: a clear error naming the option
+            for extra, word in ((["--tables", os.path.join(tmp, "rate_scale0.15_similar.md")], "column"),
+                                (["--tables", os.path.join(tmp, "none.csv")], "none.csv")):
+                r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "studies", "study.py"),
+                                    "map", "--out", out] + extra, capture_output=True, text=True, timeout=120)
+                self.assertNotEqual(r.returncode, 0)
+                self.assertIn("--tables", r.stderr)
+                self.assertIn(word, r.stderr)
+            r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "studies", "study.py"),
+                                "rate", "--tables", a, "--out", out], capture_output=True, text=True, timeout=120)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("--tables is for the map study only", r.stderr)
+
+
 class EndToEnd(unittest.TestCase):
     def test_two_cases_at_once_with_their_own_permeability(self):
         if LMP is None:

@@ -14,7 +14,9 @@ STUDY is one of (the paper's section 3 and its parameters):
                 1000 MPa (1e6 Pa) (45 s)
   permeability  the permeability of every sample the other studies use (paper Table 2)
   map           no runs: the fracture-initiation map (1/Pi1 against tau2) and one table of
-                every finished case in --out
+                every finished case in --out; with --tables CSV ..., of the cases in these
+                study tables instead (several scales and --out folders on one map:
+                map_tables.md, .csv and _map.png in --out)
 Each injection case is tools/studies/run_injection.py in a folder of its own (the bonded
 sample prepared once, restart files at intervals): a rerun of the same command continues the
 cases that were interrupted and reuses the finished ones, also across studies (a case shared
@@ -53,6 +55,7 @@ import argparse
 import csv
 import math
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -619,6 +622,62 @@ def plot_peaks(path, study, title, rows):
     plt.close(fig)
 
 
+def table_scale(path):
+    """The scale of a study table from its file name as main() writes it
+    (<study>_scale<s>[_similar].csv; scale 1 has no _scale part)."""
+    m = re.search(r"_scale([0-9.]+(?:e-?[0-9]+)?)(?:_similar)?\.csv$", os.path.basename(path))
+    return float(m.group(1)) if m else 1.0
+
+
+def map_rows(paths):
+    """The map's rows read back from study tables (.csv as write_table writes them), of one
+    or several scales and --out folders: case, fluid, scale, regime ('fracture' or 'no
+    fracture', the mechanism dropped), P_peak, confirmed, inv_Pi1, Pi2, tau2 ('-' read as
+    None) and table (the file). A case found in several tables of one scale (a case shared
+    by two studies) is kept once; the same case name at another scale is another case."""
+    def number(text):
+        return None if text.strip() in ("", "-") else float(text)
+    rows, seen = [], set()
+    for path in paths:
+        scale = table_scale(path)
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in ("case", "P_peak (Pa)", "regime", "1/Pi1", "Pi2", "tau2")
+                       if c not in (reader.fieldnames or [])]
+            if missing:
+                raise ValueError(f"{path}: not a study table (no column {', '.join(missing)})")
+            for t in reader:
+                if (scale, t["case"]) in seen:
+                    continue
+                seen.add((scale, t["case"]))
+                peak = t["P_peak (Pa)"].strip()
+                regime = t["regime"].replace(" (running)", "").split(",")[0].strip()
+                rows.append({"case": t["case"], "fluid": t["case"].split("_")[0], "scale": scale,
+                             "regime": None if regime == "-" else regime,
+                             "P_peak": number(peak.rstrip(">")), "confirmed": not peak.endswith(">"),
+                             "inv_Pi1": number(t["1/Pi1"]), "Pi2": number(t["Pi2"]),
+                             "tau2": number(t["tau2"]), "table": path})
+    return rows
+
+
+def write_map_table(path_md, path_csv, rows, note):
+    """The combined map's table: one line per case of map_rows, the groups it is drawn with."""
+    cols = ["case", "scale", "regime", "P_peak (Pa)", "1/Pi1", "Pi2", "tau2", "on the map"]
+    body = [[r["case"], f"{r['scale']:g}", r["regime"] or "-",
+             g(r["P_peak"], ".5g") + ("" if r["confirmed"] else " >"), g(r["inv_Pi1"]),
+             g(r["Pi2"]), g(r["tau2"]), "yes" if r["inv_Pi1"] is not None else "no"]
+            for r in rows]
+    with open(path_md, "w") as f:
+        f.write(f"# The fracture-initiation map of several study tables\n\n{note}\n\n")
+        f.write("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n")
+        for line in body:
+            f.write("| " + " | ".join(line) + " |\n")
+    with open(path_csv, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        w.writerows(body)
+
+
 def study_cases(name):
     """([(case, duration T in s)], title) of a study; permeability and map: every case of
     the studies once, each with its own study's T."""
@@ -672,6 +731,9 @@ def main(argv=None):
                     help="do not measure k (Pi1 and Pi2 are then left out)")
     ap.add_argument("--progress", type=float, default=60.0, help="s between progress lines")
     ap.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
+    ap.add_argument("--tables", nargs="+", metavar="CSV",
+                    help="map only: draw the map of the cases in these study tables (.csv, "
+                         "of any scales and --out folders) instead of the cases in --out")
     args = ap.parse_args(argv)
     for name, value, ok in (("--scale", args.scale, args.scale > 0),
                             ("--jobs", args.jobs, args.jobs >= 1), ("--np", args.np, args.np >= 1),
@@ -684,6 +746,27 @@ def main(argv=None):
         ap.error("--t-inject must be > 0")
     args.out = os.path.abspath(args.out)
 
+    if args.tables:
+        if args.study != "map":
+            ap.error(f"--tables is for the map study only, not {args.study}")
+        try:
+            rows = map_rows(args.tables)
+        except (OSError, ValueError) as e:
+            ap.error(f"--tables: {e}")
+        os.makedirs(args.out, exist_ok=True)
+        stem = os.path.join(args.out, "map_tables")
+        note = ("Made by `tools/studies/study.py " + " ".join(sys.argv[1:] if argv is None else argv)
+                + "`: every case of the tables once (scale from each table's name). A case "
+                "without a peak within its run ('>' on P_peak) or without a measured k has no "
+                "1/Pi1 and is not on the map.")
+        write_map_table(stem + ".md", stem + ".csv", rows, note)
+        plot_map(stem + "_map.png", "Fracture-initiation map of " + ", ".join(
+            sorted({f"scale {r['scale']:g}" for r in rows})), [
+            dict(r, case=f"{r['case']} (s {r['scale']:g})") for r in rows])
+        with open(stem + ".md") as f:
+            print(f.read())
+        print(f"study: wrote {stem}.md, .csv, _map.png")
+        return 0
     if args.U is not None and args.U <= 0:
         ap.error("--U must be > 0")
     pairs, title = study_cases(args.study)
