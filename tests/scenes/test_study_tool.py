@@ -195,6 +195,14 @@ class Progress(unittest.TestCase):
             study.plot_peaks(path, "rate", "t", rows)
             self.assertGreater(os.path.getsize(path), 1000)
 
+    def test_pressure_axis_leaves_the_start_up_spike_out(self):
+        rows = [{"P_peak": 2652.0}, {"P_peak": 1797.0}, {"P_peak": None}]
+        # a spike of 85000 Pa above peaks of 2652 and 1797 Pa: the axis ends at 1.25 x 2652
+        self.assertAlmostEqual(study.pressure_top(rows, 85000.0), 3315.0, places=9)
+        # histories that stay below that: the axis is left to matplotlib
+        self.assertIsNone(study.pressure_top(rows, 3000.0))
+        self.assertIsNone(study.pressure_top([{"P_peak": None}], 85000.0))
+
     def test_groups_figure_data(self):
         # Pi1 = 1/(1/Pi1); Pi1/Pi2 = P_peak/sigma3; rows without a peak or without k left out
         rows = [{"fluid": "guar", "sigma3": 1000.0, "Pi2": 0.5, "inv_Pi1": 1.0 / 1.875},

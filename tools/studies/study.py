@@ -466,21 +466,39 @@ def write_table(path_md, path_csv, title, rows, note):
         w.writerows(body)
 
 
+def pressure_top(rows, highest):
+    """Top of the pressure figure's axis, or None to leave it to matplotlib: 1.25 times the
+    largest P_peak of the rows (groups.py's maximum after the start-up) when the histories
+    reach above that (highest, their largest value): the start-up spike of the first fluid
+    steps, up to 30 times the peak in the xanthan scenes, would flatten every curve."""
+    peaks = [r["P_peak"] for r in rows if r.get("P_peak") is not None]
+    if not peaks or max(peaks) <= 0:
+        return None
+    top = 1.25 * max(peaks)
+    return top if highest > top else None
+
+
 def plot_pressure(path, title, rows):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4.5))
+    highest = -math.inf
     for r in rows:
         log = SceneLog(*r["logs"])
         t, p = log.time(), log.column("v_p_inlet")
+        highest = max([highest] + [v for v in p if v == v])     # NaN left out
         line, = ax.plot(t, p, lw=1, label=r["case"])
         ax.plot([r["t_peak"]], [r["P_peak"]], "o", color=line.get_color(),
                 mfc=line.get_color() if r["confirmed"] else "none")
         if r["t_first_break"] is not None:
             ax.axvline(r["t_first_break"], color=line.get_color(), lw=0.6, ls=":")
+    top = pressure_top(rows, highest)
+    if top is not None:
+        ax.set_ylim(top=top)
     ax.set_xlabel("injection time (s)")
-    ax.set_ylabel("inlet pressure (Pa)")
+    ax.set_ylabel("inlet pressure (Pa)" + ("" if top is None else
+                  f" (start-up spike, up to {highest:.3g} Pa, off the scale)"))
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
