@@ -483,11 +483,13 @@ def plot_pressure(path, title, rows):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    highest = -math.inf
+    highest, lowest = -math.inf, 0.0
     for r in rows:
         log = SceneLog(*r["logs"])
         t, p = log.time(), log.column("v_p_inlet")
-        highest = max([highest] + [v for v in p if v == v])     # NaN left out
+        finite = [v for v in p if v == v]                          # NaN left out
+        highest = max([highest] + finite)
+        lowest = min([lowest] + finite)
         line, = ax.plot(t, p, lw=1, label=r["case"])
         ax.plot([r["t_peak"]], [r["P_peak"]], "o", color=line.get_color(),
                 mfc=line.get_color() if r["confirmed"] else "none")
@@ -495,15 +497,15 @@ def plot_pressure(path, title, rows):
             ax.axvline(r["t_first_break"], color=line.get_color(), lw=0.6, ls=":")
     top = pressure_top(rows, highest)
     if top is not None:
-        ax.set_ylim(top=top)
+        ax.set_ylim(lowest - 0.05 * (top - lowest), top)
     ax.set_xlabel("injection time (s)")
-    ax.set_ylabel("inlet pressure (Pa)" + ("" if top is None else
-                  f" (start-up spike, up to {highest:.3g} Pa, off the scale)"))
+    ax.set_ylabel("inlet pressure (Pa)")
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.text(0.01, 0.01, "filled: peak past; hollow: no peak within the run; dotted: first "
-             "bond broken by the injection", fontsize=6)
+             "bond broken by the injection" + ("" if top is None else
+             f"; the start-up spike (up to {highest:.3g} Pa) is off the scale"), fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
