@@ -46,7 +46,7 @@ P_peak, sigma3 and k with the paper's U and wellbore size).
 
 Outputs in --out: one folder per case (scale_<s>_<setting>[_similar]/<case>/) and per
 permeability sample; <study>.md and <study>.csv (the table), <study>_pressure.png (the
-pressure histories), <study>_peaks.png (the peaks against the study's variable: P_peak/sigma3
+pressure histories; the start-up spike off the scale when it would flatten them), <study>_peaks.png (the peaks against the study's variable: P_peak/sigma3
 against sigma3 for validation, P_peak against U or E, the paper's stated peaks beside them),
 <study>_map.png, and for validation <study>_groups.png (Pi1 against Pi2, the paper's Fig. 5). While cases run, a progress line per running case
 every --progress s: simulated time, pressure, bonds broken by the injection, time left.
