@@ -23,6 +23,12 @@
 // processes before each solve, and the per-particle outputs exist for the own particles only.
 // Between steps the particles may change process or order; the per-particle history the next
 // step needs then travels with them (particle_history / set_particle_history).
+//
+// The grid can also be divided among the processes (grid_division "distributed", the
+// Coupler(config, CouplerComm) constructor of cfddem/coupler_mpi.h): each process then holds
+// only its block of cells with a halo of neighbouring cells (grid_part()), maps its own
+// particles there, and the halo exchanges and sums over the processes replace the whole-grid
+// Reduction; the fields give the process's part.
 #ifndef CFDDEM_COUPLER_H
 #define CFDDEM_COUPLER_H
 
@@ -46,7 +52,10 @@ namespace cfddem {
 //      Coupler::describe_models(), PvdWriter::keep_earlier (the index of a run continued
 //      from a restart file) and PvdWriter::add replacing a snapshot of a time already
 //      recorded; version 2 programs compile unchanged.
-constexpr int kCouplerApiVersion = 3;
+//   4: the grid divided among processes: CouplerConfig::grid_division and blocks,
+//      Coupler(config, CouplerComm) (cfddem/coupler_mpi.h), Coupler::grid_part(); version 3
+//      programs compile unchanged.
+constexpr int kCouplerApiVersion = 4;
 
 // Sums over the processes that share one fluid (a parallel DEM code implements it, e.g. with
 // MPI_Allreduce). sum() replaces values[0, n) on every process by their sum over all processes
@@ -80,6 +89,20 @@ const char *boundary_type_name(BoundaryCondition::Type t);    // "wall/noslip", 
 // U = 1e30 would otherwise only surface later as particles flung to non-finite positions.
 constexpr double kMaxInletVelocity = 1e3;     // m/s
 constexpr double kMaxInletPressure = 1e10;    // Pa, |P|
+
+// How a grid divided among processes is cut (grid_division "distributed"), following the DEM
+// code's domain decomposition (LAMMPS: comm->procgrid, the sub-domain bounds, comm->myloc):
+// procs processes per axis (their product the number of processes; procs[2] = 1 on a
+// quasi-2D grid), cuts[a] the procs[a] + 1 increasing coordinates (m) of the sub-domain
+// boundaries along a (the first and last may lie anywhere: cells beyond them go to the first
+// and last block), location[r] the process-grid position of the process of rank r (every
+// process passes the same table). A cell belongs to the block whose sub-domain holds its
+// centre. Empty cuts: equal fractions of the box; empty location: x fastest.
+struct GridBlocks {
+  std::array<int, 3> procs{1, 1, 1};
+  std::array<std::vector<double>, 3> cuts;
+  std::vector<std::array<int, 3>> location;
+};
 
 struct CouplerConfig {
   Grid grid;
@@ -127,6 +150,24 @@ struct CouplerConfig {
   // reproduces power-law plane Poiseuille flow across the gap exactly (coupler/README.md).
   bool hele_shaw = false;
   double gap = 0;
+  // "replicated" (default): every process holds the whole grid (one process, or particles
+  // divided among processes with a Reduction). "distributed": each process holds its block of
+  // the grid as blocks cuts it (needs the Coupler(config, CouplerComm) constructor; the
+  // pressure solvers "fft" and "jacobi"; smooth_length 0).
+  std::string grid_division = "replicated";
+  GridBlocks blocks;
+};
+
+// The processes that share a divided grid (defined in cfddem/coupler_mpi.h: an MPI
+// communicator).
+struct CouplerComm;
+
+// The part of the grid a process holds: the whole grid when replicated.
+struct GridPart {
+  Grid local;                       // the grid the fields are laid on (cells, coordinates)
+  std::array<int, 3> offset{};      // global cell index of its cell (0, 0, 0)
+  std::array<int, 3> owned_lo{};    // global index of the first cell of the process's own block
+  std::array<int, 3> owned_n{};     // its cells per axis (the rest of local are halo cells)
 };
 
 // The models a Coupler built, each as it describes itself (name, law, the values it was built
@@ -182,12 +223,20 @@ class Coupler {
   // and kMaxInletPressure; a grid whose fields fit in the machine's memory, checked before
   // allocating: the message gives the memory needed). Throws ConfigError.
   explicit Coupler(const CouplerConfig &config);
+  // A grid divided among the processes of comm (config.grid_division "distributed"; every
+  // process constructs its Coupler together with the same configuration). Everything of the
+  // fluid is then collective: advance(), set_particles() is per process (its own particles,
+  // within one cell of its block), and the diagnostics (inlet_pressure(), face_flow(), ...)
+  // are sums over the processes that every process must call together. The fields
+  // (pressure(), face_velocity(), ...) are laid on grid_part().local.
+  Coupler(const CouplerConfig &config, const CouplerComm &comm);
   ~Coupler();
   Coupler(const Coupler &) = delete;
   Coupler &operator=(const Coupler &) = delete;
 
   const CouplerConfig &config() const;
-  const Grid &grid() const;
+  const Grid &grid() const;               // the whole grid
+  const GridPart &grid_part() const;      // the part of it this process holds
 
   // Particles in any fixed order (the LAMMPS fix sorts by atom tag). Arrays are copied.
   // x, v: 3n (m, m/s); radius: n (m); mass: n (kg), used for the exact-exponential drag
@@ -309,7 +358,8 @@ class Coupler {
   const MomentumExchange &momentum_exchange() const;
   double time() const;    // fluid time (s), sum of dt
 
-  // Fields: cell-centred (cells() values, index i + nx (j + ny k)).
+  // Fields: cell-centred (cells() values, index i + nx (j + ny k)); on a divided grid those
+  // of grid_part().local.
   const std::vector<double> &void_fraction() const;
   const std::vector<double> &pressure() const;       // Pa
   const std::vector<double> &viscosity() const;      // Pa s
@@ -322,16 +372,27 @@ class Coupler {
   // ---- restart ----
   // Everything the next advance() needs (u, p, alpha and its history, mu, time, drag
   // coefficients of the current particles), so a restarted run continues bit-identically.
-  // load_state checks the grid matches (ConfigError otherwise).
+  // load_state checks the grid matches (ConfigError otherwise). On a divided grid both are
+  // collective and the state is the whole grid's, the same vector on every process (a state
+  // saved on N processes, divided or replicated, loads on M); the per-particle values must
+  // then be the DEM code's (set_particle_history; ConfigError otherwise).
   void save_state(std::vector<double> &state) const;
   void load_state(const std::vector<double> &state);
 
   // ---- output ----
-  // VTK ImageData (.vti, ASCII) with cell data alpha, u (vector), p, mu, gammadot.
+  // VTK ImageData (.vti, ASCII) with cell data alpha, u (vector), p, mu, gammadot. On a
+  // divided grid collective: the fields are gathered and the process of rank 0 writes the
+  // whole grid's file.
   void write_vtk(const std::string &path) const;
 
  private:
+  void save_divided_state(std::vector<double> &state) const;
+  void load_divided_state(const std::vector<double> &state);
+
+ public:
   struct Impl;
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 

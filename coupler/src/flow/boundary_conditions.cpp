@@ -83,8 +83,12 @@ BoundaryConditions::BoundaryConditions(const MacGrid &grid, FaceConditions *bc) 
           if (c.patch_axis >= 0) {
             const int pa = c.patch_axis;
             const int ip = pa == m1 ? j1 : j2;
-            frac = overlap_fraction(g.lo[pa] + ip * grid.h[pa], g.lo[pa] + (ip + 1) * grid.h[pa], c.patch_lo,
-                                    c.patch_hi);
+            // Cell bounds from the whole grid's corner and index (the same numbers for the
+            // part of a divided grid as for the whole one: a patch end on a cell face stays
+            // there).
+            const Grid &w = grid.whole;
+            const int iw = ip + grid.offset[pa];
+            frac = overlap_fraction(w.lo[pa] + iw * w.h(pa), w.lo[pa] + (iw + 1) * w.h(pa), c.patch_lo, c.patch_hi);
           }
           const std::size_t q = j1 + static_cast<std::size_t>(g.n[m1]) * j2;
           inlet_frac_[fi][q] = frac;
@@ -112,9 +116,8 @@ bool BoundaryConditions::is_inlet(Face f) const
   return type(f) == BC::InletVelocity || type(f) == BC::InletPressure;
 }
 
-void BoundaryConditions::set_value(Face f, double value)
+void BoundaryConditions::set_value(BoundaryCondition &bc, Face f, double value)
 {
-  BC &bc = (*bc_)[static_cast<int>(f)];
   CFDDEM_CHECK(bc.type == BC::InletVelocity || bc.type == BC::InletPressure, ConfigError,
                "set_inlet_value: face " << face_name(f) << " has no inlet");
   CFDDEM_CHECK(std::isfinite(value), ConfigError, "set_inlet_value: value on " << face_name(f) << " must be finite");

@@ -46,7 +46,9 @@ class BoundaryConditions {
   bool velocity_inlet(Face f) const { return type(f) == BoundaryCondition::InletVelocity; }
   PressureBC pressure_bc(Face f) const { return pressure_given(f) ? PressureBC::Dirichlet : PressureBC::Neumann; }
   // Changes the value of an inlet (ConfigError if f has none or value is out of range).
-  void set_value(Face f, double value);
+  void set_value(Face f, double value) { set_value((*bc_)[static_cast<int>(f)], f, value); }
+  // The same on the condition bc of face f.
+  static void set_value(BoundaryCondition &bc, Face f, double value);
 
   // Faces of layout[a] whose velocity is prescribed (walls and velocity inlets): 1, else 0.
   const std::vector<char> &fixed(int a) const { return fixed_[a]; }

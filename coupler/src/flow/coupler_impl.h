@@ -15,6 +15,9 @@
 #include "flow/particle_exchange.h"
 #include "flow/pressure_step.h"
 #include "flow/viscous_stress.h"
+#include "parallel/halo.h"
+
+#include <mpi.h>
 
 #include <memory>
 #include <vector>
@@ -22,9 +25,20 @@
 namespace cfddem {
 
 struct Coupler::Impl {
-  explicit Impl(const CouplerConfig &c);
+  // comm: the processes of a divided grid (nullptr: replicated).
+  Impl(const CouplerConfig &c, const CouplerComm *comm);
+  ~Impl();
 
-  CouplerConfig cfg;                       // checked; the inlet values change (set_inlet_value)
+  // A divided grid: the duplicated communicator (first: whole's initialisation sets it) and
+  // this process's block with its halo.
+  MPI_Comm comm = MPI_COMM_NULL;
+  CouplerConfig whole;                     // as given, checked; the inlet values change (set_inlet_value)
+  std::unique_ptr<parallel::Halo> halo;
+  // What the parts run on: whole, or on a divided grid the same with grid the local part
+  // (Halo::local_grid()) and the faces of the local box inside the whole box slip walls (the
+  // halo refills make them harmless; mac_grid.h).
+  CouplerConfig cfg;
+  GridPart part;
   flow::MacGrid grid;                      // geometry: cell and face boxes
   flow::BoundaryConditions bcs;            // every question about a box face
   std::unique_ptr<Rheology> rheology;
@@ -43,6 +57,13 @@ struct Coupler::Impl {
   // speed from u_eval, the velocity the pass's beta and mu were evaluated at.
   bool picard_converged(const std::vector<double> (&u_eval)[3]) const;
 };
+
+namespace flow {
+// A divided grid's whole field on every process (restart.cpp): the owned entries of each
+// process's values (its part's cells, axis < 0, or faces along axis; ncomp per entry) gathered
+// on rank 0 (parallel/gather.h) and broadcast. Collective.
+std::vector<double> whole_field(const Coupler::Impl &m, const std::vector<double> &values, int axis, int ncomp = 1);
+}    // namespace flow
 
 }    // namespace cfddem
 

@@ -1,8 +1,12 @@
 // cfddem::Coupler's diagnostics after advance(): flows through the box faces, inlet and mean
-// pressures, solver statistics, bounds and counters (coupler/README.md, "Using it").
+// pressures, solver statistics, bounds and counters (coupler/README.md, "Using it"). On a
+// divided grid each sums (or takes the bound over) the cells and faces this process owns, over
+// the processes: collective.
 #include "flow/coupler_impl.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace cfddem {
 
@@ -15,22 +19,24 @@ double Coupler::face_flow(Face f) const
   const int ia = face_is_high(f) ? m.grid.g.n[a] : 0;
   const double sign = face_is_high(f) ? 1.0 : -1.0;
   double q = 0;
-  for (int k = 0; k < L.n[2]; ++k)
-    for (int j = 0; j < L.n[1]; ++j)
-      for (int i = 0; i < L.n[0]; ++i) {
-        const int idx[3] = {i, j, k};
-        if (idx[a] != ia) continue;
-        const std::size_t fi = L.index(i, j, k);
-        q += m.fields.af[a][fi] * m.fields.u[a][fi];
-      }
-  return sign * q * m.grid.face_area(a);
+  if (m.grid.box_face(f))
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          const int idx[3] = {i, j, k};
+          if (idx[a] != ia) continue;
+          const std::size_t fi = L.index(i, j, k);
+          if (!m.grid.owns_face(a, fi)) continue;
+          q += m.fields.af[a][fi] * m.fields.u[a][fi];
+        }
+  return sign * m.grid.sum(q) * m.grid.face_area(a);
 }
 
 double Coupler::inlet_flow() const
 {
   double q = 0;
   for (int fi = 0; fi < kNumFaces; ++fi) {
-    const auto t = impl_->bcs[static_cast<Face>(fi)].type;
+    const auto t = impl_->whole.bc[fi].type;    // the whole box's (a part's own may be a cut)
     if (t == BoundaryCondition::InletVelocity || t == BoundaryCondition::InletPressure)
       q -= face_flow(static_cast<Face>(fi));
   }
@@ -41,7 +47,7 @@ double Coupler::outlet_flow() const
 {
   double q = 0;
   for (int fi = 0; fi < kNumFaces; ++fi)
-    if (impl_->bcs[static_cast<Face>(fi)].type == BoundaryCondition::Outlet) q += face_flow(static_cast<Face>(fi));
+    if (impl_->whole.bc[fi].type == BoundaryCondition::Outlet) q += face_flow(static_cast<Face>(fi));
   return q;
 }
 
@@ -49,7 +55,8 @@ double Coupler::inlet_pressure() const
 {
   const Impl &m = *impl_;
   for (int fi = 0; fi < kNumFaces; ++fi) {
-    const BoundaryCondition &bc = m.bcs[static_cast<Face>(fi)];
+    // The first inlet of the whole box (every process takes the same face).
+    const BoundaryCondition &bc = m.whole.bc[fi];
     if (bc.type != BoundaryCondition::InletVelocity && bc.type != BoundaryCondition::InletPressure) continue;
     const Face f = static_cast<Face>(fi);
     const int a = face_axis(f);
@@ -58,19 +65,21 @@ double Coupler::inlet_pressure() const
     // weighted by the inflow fraction of each face cell; a pressure inlet: its cells.
     const std::vector<double> &pf = m.bcs.inlet_face_pressure(Face(fi));
     const bool on_face = bc.type == BoundaryCondition::InletVelocity && pf.size() == m.bcs.inlet_fraction(Face(fi)).size();
-    double sum = 0, wsum = 0;
-    for (int k = 0; k < m.grid.g.nz(); ++k)
+    double sum[2] = {0, 0};
+    double &wsum = sum[1];
+    for (int k = 0; k < m.grid.g.nz() && m.grid.box_face(f); ++k)
       for (int j = 0; j < m.grid.g.ny(); ++j)
         for (int i = 0; i < m.grid.g.nx(); ++i) {
           const int idx[3] = {i, j, k};
-          if (idx[a] != ia) continue;
+          if (idx[a] != ia || !m.grid.owns_cell(m.grid.g.index(i, j, k))) continue;
           const double wgt = bc.type == BoundaryCondition::InletVelocity
                                  ? m.bcs.inlet_fraction(Face(fi))[m.grid.face_cells_index(f, i, j, k)]
                                  : 1.0;
-          sum += wgt * (on_face ? pf[m.grid.face_cells_index(f, i, j, k)] : m.fields.p[m.grid.g.index(i, j, k)]);
+          sum[0] += wgt * (on_face ? pf[m.grid.face_cells_index(f, i, j, k)] : m.fields.p[m.grid.g.index(i, j, k)]);
           wsum += wgt;
         }
-    return wsum > 0 ? sum / wsum : 0.0;
+    m.grid.sum(sum, 2);
+    return wsum > 0 ? sum[0] / wsum : 0.0;
   }
   return 0.0;
 }
@@ -78,20 +87,24 @@ double Coupler::inlet_pressure() const
 double Coupler::mean_pressure(const std::array<double, 3> &lo, const std::array<double, 3> &hi) const
 {
   const Impl &m = *impl_;
-  double sum = 0;
-  long count = 0;
+  // Cell centres from the whole grid's corner (the same numbers on every division).
+  const Grid &w = m.grid.whole;
+  const std::array<int, 3> &o = m.grid.offset;
+  double sum[2] = {0, 0};
   for (int k = 0; k < m.grid.g.nz(); ++k)
     for (int j = 0; j < m.grid.g.ny(); ++j)
       for (int i = 0; i < m.grid.g.nx(); ++i) {
-        const double c[3] = {m.grid.g.centre(0, i), m.grid.g.centre(1, j), m.grid.g.centre(2, k)};
+        if (!m.grid.owns_cell(m.grid.g.index(i, j, k))) continue;
+        const double c[3] = {w.centre(0, i + o[0]), w.centre(1, j + o[1]), w.centre(2, k + o[2])};
         bool in = true;
         for (int a = 0; a < 3; ++a) in = in && c[a] >= lo[a] && c[a] <= hi[a];
         if (!in) continue;
-        sum += m.fields.p[m.grid.g.index(i, j, k)];
-        ++count;
+        sum[0] += m.fields.p[m.grid.g.index(i, j, k)];
+        sum[1] += 1;
       }
-  CFDDEM_CHECK(count > 0, ConfigError, "mean_pressure: no cell centre lies in the given box");
-  return sum / count;
+  m.grid.sum(sum, 2);
+  CFDDEM_CHECK(sum[1] > 0, ConfigError, "mean_pressure: no cell centre lies in the given box");
+  return sum[0] / sum[1];
 }
 
 const SolveStats &Coupler::last_solve() const { return impl_->pressure.stats(); }
@@ -101,6 +114,25 @@ double Coupler::pressure_coefficient_contrast() const
   const PressureProblem &problem = m.pressure.problem();
   const std::vector<double> *cs[3] = {&problem.cx, &problem.cy, &problem.cz};
   double lo = 0, hi = 0;
+  if (m.grid.divided()) {
+    // The owned block's faces (distributed_pressure.h), the box's Neumann faces left out.
+    const flow::Box &b = m.halo->owned();
+    for (int a = 0; a < m.grid.dims; ++a) {
+      flow::Box faces = b;
+      ++faces.n[a];
+      const bool dlo = problem.bc[2 * a] == PressureBC::Dirichlet, dhi = problem.bc[2 * a + 1] == PressureBC::Dirichlet;
+      flow::for_each_index(faces, [&](int i, int j, int k, std::size_t q) {
+        const int at[3] = {i, j, k}, gi = b.lo[a] + at[a];
+        if ((gi == 0 && !dlo) || (gi == m.grid.whole.n[a] && !dhi)) return;
+        const double v = (*cs[a])[q];
+        lo = (lo == 0 || v < lo) ? v : lo;
+        hi = std::max(hi, v);
+      });
+    }
+    lo = m.grid.min(lo > 0 ? lo : std::numeric_limits<double>::infinity());
+    hi = m.grid.max(hi);
+    return std::isfinite(lo) && lo > 0 ? hi / lo : 1.0;
+  }
   for (int a = 0; a < m.grid.dims; ++a)
     for (std::size_t f = 0; f < cs[a]->size(); ++f) {
       if (m.bcs.fixed(a)[f]) continue;    // Neumann boundary faces: not part of the operator
@@ -112,15 +144,19 @@ double Coupler::pressure_coefficient_contrast() const
 }
 double Coupler::max_viscosity() const
 {
+  const flow::MacGrid &g = impl_->grid;
   double mx = 0;
-  for (double v : impl_->fields.mu) mx = std::max(mx, v);
-  return mx;
+  for (std::size_t c = 0; c < impl_->fields.mu.size(); ++c)
+    if (g.owns_cell(c)) mx = std::max(mx, impl_->fields.mu[c]);
+  return g.max(mx);
 }
 double Coupler::min_void_fraction() const
 {
+  const flow::MacGrid &g = impl_->grid;
   double mn = 1;
-  for (double v : impl_->fields.alpha) mn = std::min(mn, v);
-  return mn;
+  for (std::size_t c = 0; c < impl_->fields.alpha.size(); ++c)
+    if (g.owns_cell(c)) mn = std::min(mn, impl_->fields.alpha[c]);
+  return g.min(mn);
 }
 long Coupler::void_fraction_clips() const { return impl_->particles.clips; }
 long Coupler::particles_outside() const { return impl_->particles.outside; }

@@ -56,6 +56,8 @@ void Coupler::advance(double dt)
     p_old = f.p;
   }
   f.face_void_fractions(m.grid);    // alpha is fixed over the step; mu changes per pass
+  m.grid.fill_faces(f.af);
+  m.grid.fill_faces(f.afold);
   particles.start_gradient();
   m.bcs.save_inlet_velocities(f.u);
   if (m.cfg.force_drag)
@@ -66,12 +68,15 @@ void Coupler::advance(double dt)
     // takes the slip from ucell, likewise. Later passes then restart from the old state.
     t0 = Clock::now();
     flow::shear_rate_and_viscosity(m.grid, m.viscous, *m.rheology, m.cfg, f, m.counters);
+    m.grid.fill_cells(f.mu.data());
+    m.grid.fill_cells(f.gamma.data());
     if (pass > 0) {
       m.momentum.set_pass_velocity(f.u);
       for (int a = 0; a < dims; ++a) f.u[a] = u_old[a];
       f.p = p_old;
     }
     f.face_viscosity(m.grid);
+    m.grid.fill_faces(f.muf);
     m.bcs.apply_inlet_values(f.u, f.af);
     // 3. Exchange coefficients (and the solid flux sums of the implicit continuity).
     particles.drag_coefficients(dt, pass == 0);
@@ -84,6 +89,7 @@ void Coupler::advance(double dt)
     if (m.pressure.implicit()) particles.solid_flux_coefficients(dt);
     m.pressure.project(dt, f, particles.solid, m.counters.pressure_iterations);
     m.grid.cell_velocity(f.u, f.ucell);
+    m.grid.fill_cells(f.ucell, 3);
     m.timers.pressure += seconds_since(t0);
     // Converged when this pass moved the velocity little from the one beta and mu were
     // evaluated at (the old velocity in pass 0, the previous pass's later).
@@ -129,11 +135,13 @@ bool Coupler::Impl::picard_converged(const std::vector<double> (&u_eval)[3]) con
   for (int a = 0; a < grid.dims; ++a) {
     const std::vector<double> &un = fields.u[a], &ue = u_eval[a];
     for (std::size_t f = 0; f < un.size(); ++f) {
+      if (!grid.owns_face(a, f)) continue;
       change = std::max(change, std::abs(un[f] - ue[f]));
       speed = std::max(speed, std::abs(un[f]));
     }
   }
-  return change <= cfg.picard_tol * speed;
+  // The largest over the processes of a divided grid (every process then takes the same turn).
+  return grid.max(change) <= cfg.picard_tol * grid.max(speed);
 }
 
 }    // namespace cfddem

@@ -1,5 +1,14 @@
 // Geometry of the staggered (MAC) grid: the cell box, one face box per velocity component and
 // the index maps between them. Every part of the fluid step reads it; none changes it.
+//
+// On a grid divided among processes (CouplerConfig::grid_division "distributed") g is the
+// process's part, parallel::Halo::local_grid(): its owned block grown by the halo layers, on
+// which the whole-grid kernels run unchanged (a side towards a neighbouring block is treated
+// by them as a wall, which spoils at most the outermost halo layer of what they compute). The
+// parts then refill the halo of every field they compute (fill_cells, fill_faces: the owners'
+// values), use only the rows of the owned cells and faces, and sum over the processes (sum,
+// max, min). A face belongs to the block of the cell above it along its axis (the box's high
+// face to the block below it).
 #ifndef CFDDEM_FLOW_MAC_GRID_H
 #define CFDDEM_FLOW_MAC_GRID_H
 
@@ -11,11 +20,16 @@
 #include <vector>
 
 namespace cfddem {
+namespace parallel {
+class Halo;
+}
 namespace flow {
 
 struct MacGrid {
   MacGrid() = default;
   explicit MacGrid(const Grid &grid);
+  // The part of a divided grid: grid is halo->local_grid() (halo kept by pointer).
+  MacGrid(const Grid &grid, const parallel::Halo *halo);
 
   Grid g;
   int dims = 3;                 // 2 when nz == 1: no z velocity, no z derivatives
@@ -24,6 +38,40 @@ struct MacGrid {
   Box cells;                    // the cell box
   FaceLayout layout[3];         // the face box of each velocity component
   std::vector<std::size_t> face_column[3];    // per face of layout[a]: its cell with coordinate a = 0
+
+  // ---- the grid divided among processes (nullptr / empty when replicated) ----
+  const parallel::Halo *halo = nullptr;
+  Grid whole;                    // the whole grid (g when replicated)
+  std::array<int, 3> offset{};   // global index of cell 0 of g
+  std::vector<char> own_cell, own_face[3];    // 1 on the cells and faces this process owns
+  bool divided() const { return halo != nullptr; }
+  // Whether box face f of g is a face of the whole box (always when replicated).
+  bool box_face(Face f) const;
+  bool owns_cell(std::size_t c) const { return !halo || own_cell[c]; }
+  bool owns_face(int a, std::size_t f) const { return !halo || own_face[a][f]; }
+  // The halo entries of a cell field (ncomp per cell) or a face field of axis a get the
+  // owners' values (no-ops when replicated). Collective.
+  void fill_cells(double *v, int ncomp = 1) const;
+  void fill_cells(std::vector<double> &v, int ncomp = 1) const { fill_cells(v.data(), ncomp); }
+  void fill_faces(int a, double *v) const;
+  void fill_faces(int a, std::vector<double> &v) const
+  {
+    if (!v.empty()) fill_faces(a, v.data());
+  }
+  void fill_faces(std::vector<double> (&v)[3]) const
+  {
+    for (int a = 0; a < dims; ++a) fill_faces(a, v[a]);
+  }
+  // Over the processes (the value itself when replicated). Collective.
+  double sum(double v) const;
+  void sum(double *v, int n) const;
+  double max(double v) const;
+  double min(double v) const;
+
+ private:
+  mutable std::vector<double> fill_scratch_;
+
+ public:
 
   // Index into the per-face-cell arrays of box face f (face_cell_index) of cell (i, j, k).
   int face_cells_index(Face f, int i, int j, int k) const
@@ -44,7 +92,7 @@ struct MacGrid {
   void cell_velocity(const std::vector<double> (&u)[3], std::vector<double> &uc) const;
 };
 
-inline MacGrid::MacGrid(const Grid &grid) : g(grid)
+inline MacGrid::MacGrid(const Grid &grid) : g(grid), whole(grid)
 {
   dims = g.is2d() ? 2 : 3;
   for (int a = 0; a < 3; ++a) h[a] = g.h(a);
@@ -65,6 +113,13 @@ inline MacGrid::MacGrid(const Grid &grid) : g(grid)
           face_column[a][L.index(i, j, k)] = g.index(c[0], c[1], c[2]);
         }
   }
+}
+
+inline bool MacGrid::box_face(Face f) const
+{
+  if (!halo) return true;
+  const int a = face_axis(f);
+  return face_is_high(f) ? offset[a] + g.n[a] == whole.n[a] : offset[a] == 0;
 }
 
 inline void MacGrid::cells_to_faces(int a, const double *cell_values, int ncomp, int comp,

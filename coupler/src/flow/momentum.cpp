@@ -73,6 +73,85 @@ struct MomentumSystem {
   bool flexible() const { return false; }
 };
 
+// The same system on the part of a divided grid (mac_grid.h): the rows of the faces this
+// process owns, the others kept at zero in r, z and q; the halo of each vector the operator
+// takes is refilled from the owners first; every sum is over the processes. The iterates are
+// those of the whole-grid CG up to the order of the sums.
+struct DividedMomentumSystem {
+  const FaceStencil &op;
+  std::size_t n;
+  const double *b, *inv_diag;
+  double *ax;
+  const MacGrid &grid;
+  int axis;
+  const char *own;
+
+  std::size_t size() const { return n; }
+  void apply(double *x, double *y)
+  {
+    grid.fill_faces(axis, x);
+    apply_face_stencil(op, x, y);
+    for (std::size_t f = 0; f < n; ++f)
+      if (!own[f]) y[f] = 0;
+  }
+  double residual(double *x, double *r)
+  {
+    apply(x, ax);
+    double s = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      r[f] = own[f] ? b[f] - ax[f] : 0.0;
+      s += r[f] * r[f];
+    }
+    return std::sqrt(grid.sum(s));
+  }
+  double precondition(const double *r, double *z)
+  {
+    double s = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      z[f] = r[f] * inv_diag[f];
+      s += r[f] * z[f];
+    }
+    return grid.sum(s);
+  }
+  double first_direction(const double *z, double *p, double *q)
+  {
+    for (std::size_t f = 0; f < n; ++f) p[f] = z[f];
+    apply(p, q);
+    return dot(p, q);
+  }
+  double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+  {
+    for (std::size_t f = 0; f < n; ++f) {
+      x[f] += alpha * p[f];
+      p[f] = z[f] + beta * p[f];
+    }
+    apply(p, q);
+    return dot(p, q);
+  }
+  double residual_step(double alpha, const double *q, double *r)
+  {
+    double s = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      r[f] -= alpha * q[f];
+      s += r[f] * r[f];
+    }
+    return grid.sum(s);
+  }
+  void add_scaled(double alpha, const double *p, double *x)
+  {
+    for (std::size_t f = 0; f < n; ++f) x[f] += alpha * p[f];
+  }
+  // One of the two vectors is zero off the owned faces (q, r or z).
+  double dot(const double *u, const double *v) const
+  {
+    double s = 0;
+    for (std::size_t f = 0; f < n; ++f) s += own[f] ? u[f] * v[f] : 0.0;
+    return grid.sum(s);
+  }
+  bool correct_start(const double *, double *) { return false; }
+  bool flexible() const { return false; }
+};
+
 }    // namespace
 
 MomentumPredictor::MomentumPredictor(const MacGrid &grid, const BoundaryConditions &bcs,
@@ -113,6 +192,7 @@ void MomentumPredictor::predict(double dt, FlowFields &f, long &iterations)
     transposed_[a].assign(m.layout[a].size(), 0.0);
     viscous_->add_transposed(a, f.mu.data(), f.muf[a], u_lag, bcs_->fixed(a), transposed_[a]);
   }
+  // (On a divided grid only the owned rows are used: each from filled fields, no refill.)
   for (int a = 0; a < m.dims; ++a) {
     for_each_face(m.layout[a], [&](int, int, int, std::size_t fc) {
       double Af = rho_ * f.af[a][fc] / dt + f.K[a][fc];
@@ -163,12 +243,13 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
   for (std::size_t f = 0; f < nf; ++f)
     if (fixed[f]) x_[f] = x[f];
   apply(a, x_.data(), q_.data());
+  const MacGrid &m = *grid_;
   double bnorm = 0;
   for (std::size_t f = 0; f < nf; ++f) {
-    rhs_[f] = fixed[f] ? 0.0 : rhs_[f] - q_[f];
+    rhs_[f] = fixed[f] || !m.owns_face(a, f) ? 0.0 : rhs_[f] - q_[f];
     bnorm += rhs_[f] * rhs_[f];
   }
-  bnorm = std::sqrt(bnorm);
+  bnorm = std::sqrt(m.sum(bnorm));
   // The unknown rows from the guess (0 for a zero right-hand side).
   x_.assign(nf, 0.0);
   const std::vector<double> &x0 = guess_[a].size() == nf ? guess_[a] : x;
@@ -186,14 +267,21 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
   }
   inv_diag_.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) inv_diag_[f] = 1.0 / diag_[f];
-  MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};
-  const krylov::Result res = krylov::conjugate_gradient(system, x_.data(), {r_.data(), z_.data(), d_.data(), q_.data()},
-                                                        tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
+  const krylov::Work work{r_.data(), z_.data(), d_.data(), q_.data()};
+  krylov::Result res;
+  if (m.divided()) {
+    DividedMomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data(), m, a, m.own_face[a].data()};
+    res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
+  } else {
+    MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};
+    res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
+  }
   CFDDEM_CHECK(res.converged, SolverError,
                name_[a] << ": no convergence after " << res.iterations << " iterations, residual "
                          << res.residual / bnorm << " > tol " << tol_);
   for (std::size_t f = 0; f < nf; ++f)
     if (!fixed[f]) x[f] = x_[f];
+  m.fill_faces(a, x);
   return res.iterations;
 }
 

@@ -4,6 +4,8 @@
 #include "flow/particle_exchange.h"
 
 #include "cfddem/particle_forces.h"
+#include "models/smoothing.h"
+#include "parallel/halo.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +20,25 @@ ParticleExchange::ParticleExchange(const CouplerConfig &config, const MacGrid &m
     : cfg(config), grid(mac), bcs(conditions), viscous(stencil), fl(fields), drag(&drag_model),
       rheology(&rheology_model), vfmodel(&vf_model), counters(step_counters), implicit(config.continuity == "implicit")
 {
+}
+
+void ParticleExchange::reduce_cells(double *values, int ncomp) const
+{
+  if (grid.divided()) {
+    grid.halo->sum_to_owners(values, ncomp);
+    grid.halo->fill(values, ncomp);
+  } else {
+    reduce(values, static_cast<std::size_t>(ncomp) * grid.g.cells());
+  }
+}
+
+void ParticleExchange::smooth(std::vector<double> &field) const
+{
+  if (!grid.divided()) {
+    smooth_field(grid.g, cfg.smooth_length, field);
+    return;
+  }
+  smooth_field(grid.g, cfg.smooth_length, field, [this](std::vector<double> &v) { grid.fill_cells(v); });
 }
 
 void ParticleExchange::set_particles(int n, const double *x, const double *v, const double *radius, const double *mass,
@@ -61,13 +82,28 @@ void ParticleExchange::set_particles(int n, const double *x, const double *v, co
   // Centres outside the grid box are mapped into the nearest edge cell: counted, so the caller
   // can tell (a box that moved, particles that left it).
   long n_outside = 0;
+  const Grid &box = grid.whole;
   for (int i = 0; i < n; ++i) {
     bool in = true;
-    for (int a = 0; a < 3; ++a) in = in && x[3 * i + a] >= grid.g.lo[a] && x[3 * i + a] <= grid.g.hi[a];
+    for (int a = 0; a < 3; ++a) in = in && x[3 * i + a] >= box.lo[a] && x[3 * i + a] <= box.hi[a];
     if (!in) ++n_outside;
   }
+  if (grid.divided()) {
+    // The own particles must map into this process's cells and halo: centres within one cell
+    // of the block (their weights then reach at most the outer halo layer).
+    for (int i = 0; i < n; ++i)
+      for (int a = 0; a < grid.dims; ++a) {
+        const bool lo_cut = !grid.box_face(static_cast<Face>(2 * a)), hi_cut = !grid.box_face(static_cast<Face>(2 * a + 1));
+        const double xa = x[3 * i + a];
+        CFDDEM_CHECK_PARTICLE((!lo_cut || xa >= grid.g.lo[a] + grid.h[a]) && (!hi_cut || xa <= grid.g.hi[a] - grid.h[a]),
+                              i, "position " << xa << " m along axis " << a << " lies more than one cell outside this "
+                                             << "process's block [" << grid.g.lo[a] + 2 * grid.h[a] << ", "
+                                             << grid.g.hi[a] - 2 * grid.h[a] << "] m (grid distributed: give each "
+                                             << "process the particles of its sub-domain)");
+      }
+  }
   outside_local = n_outside;
-  if (!reduction) outside = n_outside;
+  if (!shared()) outside = n_outside;
   if (n != np) {
     positions_changed = true;
     beta_eff.clear();
@@ -93,11 +129,11 @@ void ParticleExchange::set_particles(int n, const double *x, const double *v, co
 
 void ParticleExchange::agree_on_step()
 {
-  if (reduction) {
+  if (shared()) {
     // What every process must agree on before the step: whether any particle moved (all remap
     // together), the particle count and those outside the grid.
     double shared[3] = {need_map ? 1.0 : 0.0, static_cast<double>(np), static_cast<double>(outside_local)};
-    reduction->sum(shared, 3);
+    reduce(shared, 3);
     need_map = shared[0] > 0;
     np_total = static_cast<long>(shared[1]);
     outside = static_cast<long>(shared[2]);
@@ -118,10 +154,17 @@ void ParticleExchange::map_particles()
   vfmodel->map(grid.g, np, px.data(), pr.data(), w);
   std::vector<double> solid_volume, mapped;
   solid_fraction(grid.g, w, pr.data(), solid_volume);
-  reduce(solid_volume.data(), solid_volume.size());
-  smooth_field(grid.g, cfg.smooth_length, solid_volume);
+  reduce_cells(solid_volume.data(), 1);
+  smooth(solid_volume);
   const VoidFractionResult r = void_fraction_from_solid(grid.g, solid_volume, cfg.alpha_min, mapped);
   clips = r.clipped;
+  if (grid.divided()) {
+    // The owned cells' clips over the processes (the rule of void_fraction_from_solid).
+    double own = 0;
+    for (std::size_t c = 0; c < mapped.size(); ++c)
+      if (grid.owns_cell(c) && 1 - solid_volume[c] < cfg.alpha_min) ++own;
+    clips = static_cast<long>(grid.sum(own));
+  }
   // The first mapping has no history: the bed is there from the start, d(alpha)/dt = 0.
   fl.alpha_prev = mapped_once ? fl.alpha : mapped;
   fl.alpha = mapped;
@@ -240,7 +283,7 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
       for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
     }
   }
-  reduce(xc, ncomp * nc);    // the cell sums of every process's particles
+  reduce_cells(xc, ncomp);    // the cell sums of every process's particles
   if (drag_on) {
     counters.drag_evaluations += np;
     kcell.resize(4 * nc);
@@ -271,6 +314,9 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
       grid.cells_to_faces(a, dc.data(), 3, a, fdc);
       for (std::size_t f = 0; f < fdc.size(); ++f) fl.Kv[a][f] += fl.K[a][f] * u_start[a][f] - fdc[f];
     }
+    grid.fill_faces(fl.K);
+    grid.fill_faces(fl.Kv);
+    if (hold_gradp) grid.fill_faces(fl.phf);
   }
   if (solid_terms) {
     const int first = ndrag;
@@ -337,6 +383,8 @@ void ParticleExchange::start_gradient()
   if (gface_now[0].empty() || gradp_cell.empty()) {
     face_gradients(fl.p, gface_now);
     cell_gradient(gface_now, gradp_cell);
+    grid.fill_faces(gface_now);
+    grid.fill_cells(gradp_cell, 3);
   }
   for (int a = 0; a < 3; ++a) std::swap(gface_old[a], gface_now[a]);
 }
@@ -429,23 +477,26 @@ void ParticleExchange::drag_exchange(double dt)
   for (int i = 0; i < np; ++i)
     for (int k = 0; k < 3; ++k) exchange.to_particles[k] += dt * fd[3 * i + k];
   reduce(exchange.to_particles.data(), 3);
+  // The fluid side over the faces (cells) this process owns, summed over a divided grid.
   for (int a = 0; a < grid.dims; ++a) {
     double sum = 0;
     const bool held_gp = fl.gradp_held();
     for_each_face(grid.layout[a], [&](int i, int j, int k, std::size_t f) {
+      if (!grid.owns_face(a, f)) return;
       const int idx[3] = {i, j, k};
       const double s = flow::face_volume_fraction(idx[a], grid.g.n[a]);
       double d = fl.K[a][f] * fl.u[a][f] - fl.Kv[a][f];
       if (held_gp && fl.phf[a][f] != 0) d += fl.phf[a][f] * (gface_now[a][f] - gface_old[a][f]);
       sum += s * d;
     });
-    exchange.from_fluid[a] = dt * grid.vol * sum;
+    exchange.from_fluid[a] = dt * grid.vol * grid.sum(sum);
   }
   if (grid.dims == 2) {
     // No z momentum on a quasi-2D grid: the fluid is at rest across the gap.
     double sum = 0;
-    for (std::size_t c = 0; c < grid.g.cells(); ++c) sum -= kcell[4 * c + 3];
-    exchange.from_fluid[2] = dt * grid.vol * sum;
+    for (std::size_t c = 0; c < grid.g.cells(); ++c)
+      if (grid.owns_cell(c)) sum -= kcell[4 * c + 3];
+    exchange.from_fluid[2] = dt * grid.vol * grid.sum(sum);
   }
 }
 
@@ -455,6 +506,8 @@ void ParticleExchange::force_fields()
   if (cfg.force_gradp) {
     face_gradients(fl.p, gface_now);
     cell_gradient(gface_now, gradp_cell);
+    grid.fill_faces(gface_now);
+    grid.fill_cells(gradp_cell, 3);
   }
   if (cfg.force_viscous) {
     // div(tau) at the faces (the full tensor, viscous_stress.h), averaged to cell centres
@@ -478,6 +531,7 @@ void ParticleExchange::force_fields()
             divtau_cell[3 * c + a] = count ? sum / count : 0.0;
           }
     }
+    grid.fill_cells(divtau_cell, 3);
   }
 }
 

@@ -47,12 +47,23 @@ struct ParticleExchange {
   bool implicit;    // cfg.continuity == "implicit"
   bool implicit_continuity() const { return implicit; }
 
-  // Sums over processes (Coupler::set_reduction); nullptr: one process.
+  // Sums over processes (Coupler::set_reduction); nullptr: one process (or a divided grid,
+  // whose sums go over its communicator: MacGrid::sum).
   Reduction *reduction = nullptr;
+  bool shared() const { return reduction || grid.divided(); }
   void reduce(double *values, std::size_t n) const
   {
-    if (reduction) reduction->sum(values, n);
+    if (grid.divided())
+      grid.sum(values, static_cast<int>(n));
+    else if (reduction)
+      reduction->sum(values, n);
   }
+  // A cell field of the own particles' contributions (ncomp per cell) summed over the
+  // processes: by the Reduction over the whole grid, or on a divided grid the halo deposits
+  // added into their owners' cells and the sums refilled into the halo.
+  void reduce_cells(double *values, int ncomp) const;
+  // smooth_field over cfg.smooth_length, the halo refilled after each sweep on a divided grid.
+  void smooth(std::vector<double> &field) const;
 
   // Coupler::set_particles: checks (ConfigError naming the particle) and keeps the arrays.
   void set_particles(int n, const double *x, const double *v, const double *radius, const double *mass,

@@ -19,6 +19,7 @@
 #include "flow/fields.h"
 #include "flow/solid_flux.h"
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -29,8 +30,12 @@ class PressureStep {
  public:
   PressureStep() = default;
   // grid and bcs are kept by pointer (they must outlive this); the solver is made from
-  // cfg.solver and cfg.solver_options (ConfigError for an unknown name).
-  PressureStep(const MacGrid &grid, const BoundaryConditions &bcs, const CouplerConfig &cfg);
+  // cfg.solver and cfg.solver_options (ConfigError for an unknown name). On a divided grid
+  // (grid.divided()) the solver is the distributed one (make_distributed_pressure_solver) on
+  // the whole box with its pressure conditions box_bc, given the conductances of the owned
+  // block's faces; dp is refilled in the halo, and the norms are sums over the processes.
+  PressureStep(const MacGrid &grid, const BoundaryConditions &bcs, const CouplerConfig &cfg,
+               const std::array<PressureBC, kNumFaces> &box_bc);
 
   // Solves for dp from f (u*, A, phi_h, the void fractions) and the solid flux of the pass
   // (implicit continuity only), corrects f.u and f.p; adds the solver's iterations.
@@ -56,7 +61,9 @@ class PressureStep {
   PressureProblem problem_;
   SolveStats stats_;
   double rhs_norm_ = 0, residual_ = 0;
-  std::vector<double> b_, dp_;
+  std::vector<double> b_, dp_, dp_owned_;
+  std::vector<std::size_t> owned_cells_;    // divided: the local index of each owned cell, owned() order
+  std::vector<std::size_t> block_faces_[3];    // divided: the local index of each face of the owned block
 };
 
 }    // namespace flow

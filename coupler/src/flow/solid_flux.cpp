@@ -44,7 +44,7 @@ void ParticleExchange::solid_flux_coefficients(double dt)
     s.cfield.resize(nc);
     for (int k = 0; k < kComp; ++k) {
       for (std::size_t c = 0; c < nc; ++c) s.cfield[c] = s.cq[kComp * c + k];
-      smooth_field(grid.g, cfg.smooth_length, s.cfield);
+      smooth(s.cfield);
       for (std::size_t c = 0; c < nc; ++c) s.cq[kComp * c + k] = s.cfield[c];
     }
   }
@@ -80,6 +80,9 @@ void ParticleExchange::solid_flux_coefficients(double dt)
           if (start_u) s.q[a][f] -= s.g[a][f] * u_start[a][f];
           if (start_g) s.q[a][f] += s.mob[a][f] * gface_old[a][f];
         }
+    grid.fill_faces(a, s.g[a]);
+    grid.fill_faces(a, s.q[a]);
+    grid.fill_faces(a, s.mob[a]);
   }
 }
 

@@ -1,5 +1,6 @@
 // Void-fraction mappings, clipping and smoothing (see cfddem/void_fraction.h).
 #include "cfddem/void_fraction.h"
+#include "models/smoothing.h"
 
 #include "cfddem/errors.h"
 
@@ -279,6 +280,12 @@ int smooth_field_sweeps(const Grid &g, double length)
 
 void smooth_field(const Grid &g, double length, std::vector<double> &field)
 {
+  smooth_field(g, length, field, std::function<void(std::vector<double> &)>());
+}
+
+void smooth_field(const Grid &g, double length, std::vector<double> &field,
+                  const std::function<void(std::vector<double> &)> &after_sweep)
+{
   const int sweeps = smooth_field_sweeps(g, length);
   if (sweeps == 0) return;
   CFDDEM_CHECK(field.size() == g.cells(), SolverError,
@@ -304,6 +311,7 @@ void smooth_field(const Grid &g, double length, std::vector<double> &field)
             field[c + stride] -= flux;
           }
     }
+    if (after_sweep) after_sweep(field);
   }
 }
 

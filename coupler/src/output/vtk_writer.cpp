@@ -1,6 +1,7 @@
 // VTK XML output of the coupler: ImageData (.vti, ASCII) snapshots and a .pvd time-series
 // index (ParaView opens the .pvd as one dataset with a time axis).
 #include "cfddem/coupler.h"
+#include "flow/coupler_impl.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +50,25 @@ std::string xml_escape(const std::string &s)
 
 void Coupler::write_vtk(const std::string &path) const
 {
+  // A divided grid: the whole fields on every process (collective), written by rank 0.
+  const Impl &m = *impl_;
+  std::vector<double> fields[5];
+  if (m.halo) {
+    fields[0] = flow::whole_field(m, void_fraction(), -1);
+    fields[1] = flow::whole_field(m, cell_velocity(), -1, 3);
+    fields[2] = flow::whole_field(m, pressure(), -1);
+    fields[3] = flow::whole_field(m, viscosity(), -1);
+    fields[4] = flow::whole_field(m, shear_rate(), -1);
+    int rank = 0;
+    MPI_Comm_rank(m.comm, &rank);
+    if (rank != 0) return;
+  } else {
+    fields[0] = void_fraction();
+    fields[1] = cell_velocity();
+    fields[2] = pressure();
+    fields[3] = viscosity();
+    fields[4] = shear_rate();
+  }
   std::ofstream os(path);
   CFDDEM_CHECK(os.good(), ConfigError, "write_vtk: cannot open '" << path << "' for writing");
   const Grid &g = grid();
@@ -60,11 +80,11 @@ void Coupler::write_vtk(const std::string &path) const
      << "\">\n"
      << "    <Piece Extent=\"0 " << g.nx() << " 0 " << g.ny() << " 0 " << g.nz() << "\">\n"
      << "      <CellData Scalars=\"p\" Vectors=\"u\">\n";
-  write_array(os, "alpha", 1, void_fraction());
-  write_array(os, "u", 3, cell_velocity());
-  write_array(os, "p", 1, pressure());
-  write_array(os, "mu", 1, viscosity());
-  write_array(os, "gammadot", 1, shear_rate());
+  write_array(os, "alpha", 1, fields[0]);
+  write_array(os, "u", 3, fields[1]);
+  write_array(os, "p", 1, fields[2]);
+  write_array(os, "mu", 1, fields[3]);
+  write_array(os, "gammadot", 1, fields[4]);
   os << "      </CellData>\n"
      << "    </Piece>\n"
      << "  </ImageData>\n"
