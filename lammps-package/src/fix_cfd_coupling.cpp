@@ -11,12 +11,18 @@
 // per-atom arrays that migrate with the atoms and go into restart files. Global outputs (the
 // total fluid force, bound hits, particles outside the grid, the run indicators) are reduced
 // over the ranks. One rank makes no reductions.
+//
+// With 'grid ... division distributed' the grid is divided too: each rank's coupler holds the
+// block of cells of its sub-domain (comm->procgrid, the split fractions, every rank's myloc)
+// with a halo, maps its own atoms there, and the halo exchanges and sums over the ranks of
+// the coupler replace the Reduction (cfddem/coupler_mpi.h).
 #include "fix_cfd_coupling.h"
 
 #include "fix_cfd_coupling_options.h"
 #include "style_registry.h"
 
 #include "cfddem/coupler.h"
+#include "cfddem/coupler_mpi.h"
 #include "cfddem/drag.h"
 #include "cfddem/errors.h"
 #include "cfddem/particle_forces.h"
@@ -152,7 +158,9 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
 
   parse(narg, arg);
 
-  if (comm->nprocs > 1) reduction_.reset(new MpiReduction(world));
+  const bool divided = config_->grid_division == "distributed";
+  if (comm->nprocs > 1 && !divided) reduction_.reset(new MpiReduction(world));
+  if (divided) config_->blocks = blocks_of_ranks();
   try {
     make_coupler();
   } catch (const std::exception &e) {
@@ -183,9 +191,40 @@ FixCfdCoupling::FixCfdCoupling(LAMMPS *lmp, int narg, char **arg) :
 // at once that it need not keep it.
 void FixCfdCoupling::make_coupler()
 {
-  coupler_.reset(new cfddem::Coupler(*config_));
-  coupler_->set_reduction(reduction_.get());
+  if (config_->grid_division == "distributed") {
+    coupler_.reset(new cfddem::Coupler(*config_, cfddem::CouplerComm{world}));
+  } else {
+    coupler_.reset(new cfddem::Coupler(*config_));
+    coupler_->set_reduction(reduction_.get());
+  }
   coupler_->set_particle_history(nullptr);
+}
+
+// The ranks' sub-domains as blocks of the fluid grid (grid division distributed): the process
+// grid, the cuts from the split fractions over the box, every rank's place on the process grid.
+cfddem::GridBlocks FixCfdCoupling::blocks_of_ranks()
+{
+  if (comm->layout == Comm::LAYOUT_TILED)
+    config_error("grid", "division distributed needs sub-domains on a grid of ranks (comm_style brick), "
+                         "not a tiled (rcb) decomposition; or use division replicated");
+  cfddem::GridBlocks b;
+  const double *split[3] = {comm->xsplit, comm->ysplit, comm->zsplit};
+  for (int a = 0; a < 3; ++a) {
+    b.procs[a] = comm->procgrid[a];
+    // The fluid has box faces, not periodic seams: an atom wrapped across a periodic boundary
+    // would land in another rank's block.
+    if (b.procs[a] > 1 && domain->periodicity[a])
+      config_error("grid", fmt::format("division distributed cannot divide the periodic axis {} among {} "
+                                       "ranks (an atom wrapped across its boundary leaves its rank's block): "
+                                       "use processors with 1 along {}, or division replicated",
+                                       kAxisNames[a], b.procs[a], kAxisNames[a]));
+    for (int m = 0; m <= b.procs[a]; ++m)
+      b.cuts[a].push_back(domain->boxlo[a] + split[a][m] * domain->prd[a]);
+  }
+  std::vector<int> loc(3 * static_cast<size_t>(comm->nprocs));
+  MPI_Allgather(comm->myloc, 3, MPI_INT, loc.data(), 3, MPI_INT, world);
+  for (int r = 0; r < comm->nprocs; ++r) b.location.push_back({loc[3 * r], loc[3 * r + 1], loc[3 * r + 2]});
+  return b;
 }
 
 bool FixCfdCoupling::uses_history() const { return config_->continuity == "implicit" && !frozen_; }
@@ -249,6 +288,14 @@ void FixCfdCoupling::init()
                update->dt);
   const std::string box = box_problem(domain);
   if (!box.empty()) error->all(FLERR, "fix cfd/coupling {}: {}", id, box);
+  if (config_->grid_division == "distributed") {
+    const cfddem::GridBlocks now = blocks_of_ranks();
+    const cfddem::GridBlocks &was = coupler_->config().blocks;
+    if (now.procs != was.procs || now.cuts != was.cuts || now.location != was.location)
+      error->all(FLERR, "fix cfd/coupling {}: grid division distributed: the ranks' sub-domains changed since the "
+                        "fix was defined (balance or processors): define the fix again after changing them",
+                 id);
+  }
   if (update->whichflag == 2)
     error->all(FLERR, "fix cfd/coupling {} does not take part in minimize (the fluid has no "
                       "energy to minimise): unfix it before minimize and define it again after",
@@ -353,8 +400,14 @@ void FixCfdCoupling::print_summary()
     }
     bcs += "\n";
   }
+  const cfddem::GridBlocks &blocks = coupler_->config().blocks;
+  const std::string division =
+      c.grid_division == "distributed"
+          ? fmt::format("fluid grid divided among {} rank(s) as their sub-domains ({} x {} x {} blocks)",
+                        comm->nprocs, blocks.procs[0], blocks.procs[1], blocks.procs[2])
+          : fmt::format("fluid grid replicated on each of {} rank(s)", comm->nprocs);
   utils::logmesg(lmp,
-                 "fix cfd/coupling {} (group {}): fluid grid replicated on each of {} rank(s), "
+                 "fix cfd/coupling {} (group {}): {}, "
                  "particles divided among them\n"
                  "  coupling: fluid every {} steps, dt_CFD = {} s; forces held between fluid steps\n"
                  "  grid: {} x {} x {} cells of {:.6g} x {:.6g} x {:.6g} m{}\n"
@@ -369,7 +422,7 @@ void FixCfdCoupling::print_summary()
                  "  hele-shaw gap friction: {}; particles {}\n"
                  "  boundaries:\n{}"
                  "  vtk: {}\n",
-                 id, group->names[igroup], comm->nprocs, every_, every_ * update->dt, g.nx(),
+                 id, group->names[igroup], division, every_, every_ * update->dt, g.nx(),
                  g.ny(), g.nz(), g.h(0), g.h(1), g.h(2), g.is2d() ? " (2D solve, nz = 1)" : "",
                  c.density, models.rheology, c.drag, forces,
                  c.force_buoyancy ? fmt::format(" (g = {} {} {} m/s^2)", c.gravity[0], c.gravity[1],
@@ -915,10 +968,18 @@ void FixCfdCoupling::warn_outside()
 
 void FixCfdCoupling::write_vtk_snapshot()
 {
-  if (comm->me != 0) return;
   const std::string file = fmt::format("{}_{}.vti", vtk_prefix_, update->ntimestep);
+  // A divided grid gathers its fields on every rank's call (rank 0 writes the file).
+  if (config_->grid_division == "distributed") {
+    try {
+      coupler_->write_vtk(file);
+    } catch (const std::exception &e) {
+      error->one(FLERR, "fix cfd/coupling vtk: cannot write {}: {}", file, e.what());
+    }
+  }
+  if (comm->me != 0) return;
   try {
-    coupler_->write_vtk(file);
+    if (config_->grid_division != "distributed") coupler_->write_vtk(file);
     const size_t slash = file.find_last_of('/');
     pvd_->add(coupler_->time(), slash == std::string::npos ? file : file.substr(slash + 1));
     pvd_->write();
@@ -966,7 +1027,8 @@ double FixCfdCoupling::compute_vector(int n)
 }
 
 /* ---------------------------------------------------------------------- */
-// Restart: the replicated fluid state (identical on all ranks, rank 0 writes it), the
+// Restart: the fluid state (replicated: identical on all ranks; divided: the whole grid's,
+// gathered on every rank's call; rank 0 writes it), the
 // coupling clock, the member count and the diagnostics; the per-atom forces, interval state,
 // particle history and last positions go with the atoms.
 

@@ -19,6 +19,7 @@
 namespace cfddem {
 class Coupler;
 struct CouplerConfig;
+struct GridBlocks;
 class PvdWriter;
 class Reduction;
 }    // namespace cfddem
@@ -99,7 +100,8 @@ class FixCfdCoupling : public Fix {
   bool history_in_place() const;  // the per-atom history array is the coupler's (group all)
   void store_history();           // the coupler's particle history into the per-atom array
   void scatter_forces();
-  void make_coupler();            // coupler_ from config_, with the ranks' reduction
+  void make_coupler();            // coupler_ from config_, with the ranks' reduction or communicator
+  cfddem::GridBlocks blocks_of_ranks();    // the sub-domains as blocks (grid division distributed)
   void write_vtk_snapshot();
   void check_box() const;                    // the box is still the one the grid was built on
   void warn_outside();

@@ -276,11 +276,14 @@ const std::vector<Option> &options()
                  "the fluid advances every N DEM steps, dt_CFD = N dt",
                  [](const Given &g, Settings &s, const Box &) { s.every = g.values[0].integer; }});
 
-    t.push_back({"grid", {integer("nx", 1, INT_MAX), integer("ny", 1, INT_MAX), integer("nz", 1, INT_MAX)}, {},
-                 false, {}, false, true, "(required)",
-                 "cells per axis over the simulation box; nz = 1 solves 2D",
+    const Word division{"D", Kind::Choice, "", ValueRange::any(), {"replicated", "distributed"}, "division", nullptr};
+    t.push_back({"grid", {integer("nx", 1, INT_MAX), integer("ny", 1, INT_MAX), integer("nz", 1, INT_MAX)},
+                 {{"division", {division}, defaults.grid_division}}, false, {}, false, true, "(required)",
+                 "cells per axis over the simulation box; nz = 1 solves 2D. division: replicated, every rank "
+                 "holds the whole grid; distributed, each rank the block of its sub-domain (see Parallel runs)",
                  [](const Given &g, Settings &s, const Box &) {
                    for (int a = 0; a < 3; ++a) s.cells[a] = g.values[a].integer;
+                   for (const auto &[word, values] : g.pairs) s.config.grid_division = values[0].text;
                  }});
 
     t.push_back({"density", {real("RHO", "kg/m^3", ValueRange::positive())}, {}, false, {}, false, false,

@@ -65,7 +65,7 @@ const BadInput kBadInputs[] = {
     // Integers are range-checked in full, never wrapped (4294967297 would be 1 in 32 bits).
     {"EveryWraps", "every 4294967297 grid 4 2 2 outlet xlo",
      "fix cfd/coupling every: N must be an integer in [1, 2147483647], got '4294967297'"},
-    {"NoGrid", "every 10 outlet xlo", "keyword 'grid nx ny nz' is required"},
+    {"NoGrid", "every 10 outlet xlo", "keyword 'grid nx ny nz [division D]' is required"},
     // Two fluids on the same particles would apply the drag twice.
     {"TwoFixesOneGroup", "every 10 grid 4 2 2 outlet xlo\nfix cfd2 all cfd/coupling every 10 grid 4 2 2 outlet xlo",
      "fix cfd/coupling cfd and cfd2 both couple"},
@@ -96,8 +96,8 @@ const BadInput kBadInputs[] = {
      "mean 'xanthan'?"},
     // Too many values: the number is not taken for a keyword.
     {"GridTooManyValues", "every 10 grid 4 2 2 2 outlet xlo",
-     "fix cfd/coupling grid: '2' is not a keyword, and 'grid nx ny nz' takes no more values"},
-    {"GridMissing", "every 10 grid 4 2", "fix cfd/coupling grid: missing nz (expected 'grid nx ny nz')"},
+     "fix cfd/coupling grid: '2' is not a keyword, and 'grid nx ny nz [division D]' takes no more values"},
+    {"GridMissing", "every 10 grid 4 2", "fix cfd/coupling grid: missing nz (expected 'grid nx ny nz [division D]')"},
     {"UnknownKeyword", "every 10 grid 4 2 2 outlet xlo colour red",
      "unknown keyword 'colour' (use grid, density, rheology"},
     {"DensityZero", "every 10 grid 4 2 2 outlet xlo density 0",

@@ -198,7 +198,7 @@ TEST(FixCfdCouplingOptionsParse, WrongCountOfWordsNamesTheKeywordAndItsForm)
 {
   auto [kw, message] = failure("every 10 outlet xlo grid 4 2");
   EXPECT_EQ(kw, "grid");
-  EXPECT_EQ(message, "missing nz (expected 'grid nx ny nz')");
+  EXPECT_EQ(message, "missing nz (expected 'grid nx ny nz [division D]')");
 
   std::tie(kw, message) = failure(kGood + "rheology powerlaw 11");
   EXPECT_EQ(kw, "rheology");
@@ -210,7 +210,7 @@ TEST(FixCfdCouplingOptionsParse, WrongCountOfWordsNamesTheKeywordAndItsForm)
 
   std::tie(kw, message) = failure("every 10 grid 4 2 2 7 outlet xlo");
   EXPECT_EQ(kw, "grid");
-  EXPECT_EQ(message, "'7' is not a keyword, and 'grid nx ny nz' takes no more values");
+  EXPECT_EQ(message, "'7' is not a keyword, and 'grid nx ny nz [division D]' takes no more values");
 
   std::tie(kw, message) = failure(kGood + "density 1000 1200");
   EXPECT_EQ(kw, "density");
@@ -224,7 +224,17 @@ TEST(FixCfdCouplingOptionsParse, WrongCountOfWordsNamesTheKeywordAndItsForm)
   EXPECT_EQ(kw, "");
   EXPECT_NE(message.find("expected 'fix ID group cfd/coupling every N keyword values ...'"), std::string::npos);
   std::tie(kw, message) = failure("every 10 outlet xlo");
-  EXPECT_EQ(message, "keyword 'grid nx ny nz' is required");
+  EXPECT_EQ(message, "keyword 'grid nx ny nz [division D]' is required");
+}
+
+TEST(FixCfdCouplingOptionsParse, GridDivisionIsReplicatedOrDistributed)
+{
+  EXPECT_EQ(parse_line(kGood).config.grid_division, "replicated");
+  EXPECT_EQ(parse_line("every 10 grid 4 2 2 division distributed outlet xlo").config.grid_division,
+            "distributed");
+  auto [kw, message] = failure("every 10 grid 4 2 2 division split outlet xlo");
+  EXPECT_EQ(kw, "grid");
+  EXPECT_NE(message.find("replicated or distributed"), std::string::npos) << message;
 }
 
 TEST(FixCfdCouplingOptionsParse, ValuesOutOfRangeStateTheRange)

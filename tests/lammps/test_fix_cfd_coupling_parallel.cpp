@@ -367,3 +367,81 @@ TEST(FixCfdCouplingParallel, ReorderedParticlesThatDidNotMoveAreRemapped)
     expect_same(unsorted, sorted, "held bed re-sorted on " + std::to_string(nprocs) + " rank(s)", 4, 4, 17);
   }
 }
+
+namespace {
+
+// The falling scene on a grid of 6 x 12 cells (so that 4 ranks stacked along y each get 3
+// rows of cells), replicated or divided among the ranks (grid ... division distributed).
+std::string falling_on_grid(int steps, bool divided, const std::string &tail = "")
+{
+  std::string text = falling_scene(steps, tail);
+  const std::string grid = "grid 6 6 1";
+  text.replace(text.find(grid), grid.size(), divided ? "grid 6 12 1 division distributed" : "grid 6 12 1");
+  return text;
+}
+
+}    // namespace
+
+// The grid divided among the ranks (each rank's coupler holds the block of its sub-domain):
+// the same fields, per-atom forces and global vector as the replicated grid on one rank, on 1
+// to 4 ranks, with atoms migrating between the ranks' blocks.
+TEST(FixCfdCouplingParallel, DividedGridOnOneToFourRanksEqualsReplicated)
+{
+  const RunOutput replicated = run_falling(falling_on_grid(400, false), 1);
+  ASSERT_EQ(replicated.forces.size(), 9u);
+  ASSERT_EQ(replicated.fields.size(), 5u);
+  ASSERT_EQ(replicated.vector_rows.size(), 41u);
+  for (int nprocs : {1, 2, 3, 4}) {
+    const RunOutput divided = run_falling(falling_on_grid(400, true), nprocs);
+    EXPECT_NE(divided.log.find("fluid grid divided among " + std::to_string(nprocs) + " rank(s)"), std::string::npos)
+        << divided.log;
+    expect_same(replicated, divided, "grid divided among " + std::to_string(nprocs) + " rank(s)", 9, 5, 41);
+  }
+}
+
+// A restart written with the grid divided on N ranks continues on M, divided or replicated,
+// as the uninterrupted replicated run.
+TEST(FixCfdCouplingParallel, DividedRestartOnAnotherRankCountContinuesTheRun)
+{
+  const RunOutput straight = run_falling(on_group(falling_on_grid(200, false)), 1);
+  ASSERT_EQ(straight.forces.size(), 5u);
+  struct Case {
+    int n, m;
+    bool divided_after;
+  };
+  for (const Case &c : {Case{2, 3, true}, Case{4, 1, false}}) {
+    const std::string file = cfddem_test::make_temp_dir("cfd_divided_restart_") + "/r.restart";
+    const auto first =
+        cfddem_test::run_lmp(on_group(falling_on_grid(100, true, "write_restart " + file + "\n")), {}, c.n, 240);
+    ASSERT_EQ(first.exit_code, 0) << first.output();
+    std::string styles = kFallingStyles;
+    const std::string grid = "grid 6 6 1";
+    styles.replace(styles.find(grid), grid.size(), c.divided_after ? "grid 6 12 1 division distributed" : "grid 6 12 1");
+    const auto second =
+        cfddem_test::run_lmp(on_group(std::string(kFallingHead) + "read_restart " + file + "\n" + styles + "run 100\n"),
+                             {}, c.m, 240);
+    ASSERT_EQ(second.exit_code, 0) << second.output();
+    RunOutput pieces = read_output(first.workdir, first.output());
+    const RunOutput rest = read_output(second.workdir, second.output());
+    for (const auto &[step, rows] : rest.forces) pieces.forces[step] = rows;
+    for (const auto &[step, fields] : rest.fields) pieces.fields[step] = fields;
+    for (const auto &row : rest.vector_rows)
+      if (row[0] > 100) pieces.vector_rows.push_back(row);
+    expect_same(straight, pieces,
+                "restart written divided on " + std::to_string(c.n) + " rank(s), read " +
+                    (c.divided_after ? "divided" : "replicated") + " on " + std::to_string(c.m),
+                5, 3, 21);
+  }
+}
+
+// What the divided grid refuses, by keyword: a solver that needs the whole grid.
+TEST(FixCfdCouplingParallel, DividedGridRefusesAWholeGridSolver)
+{
+  std::string text = falling_on_grid(10, true);
+  const std::string inlet = "inlet xhi";
+  text.replace(text.find(inlet), inlet.size(), "solver mg inlet xhi");
+  const auto result = cfddem_test::run_lmp(text, {}, 2, 240);
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.output().find("solver 'mg' does not run on grid distributed (use fft or jacobi"), std::string::npos)
+      << result.output();
+}
