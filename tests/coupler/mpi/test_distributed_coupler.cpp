@@ -288,6 +288,10 @@ void run_against_replicated(bool three_d, bool uneven, int steps, bool small = f
       EXPECT_NEAR(ed.from_fluid[a], ew.from_fluid[a], 1e-10 * ref) << "axis " << a << " " << when;
     }
     EXPECT_LE(part.continuity_residual(), 1e-9 * part.pressure_rhs_norm() + 1e-300) << when;
+    EXPECT_NEAR(part.pressure_rhs_norm(), whole.pressure_rhs_norm(), 1e-10 * whole.pressure_rhs_norm()) << when;
+    EXPECT_NEAR(part.pressure_coefficient_contrast(), whole.pressure_coefficient_contrast(),
+                1e-10 * whole.pressure_coefficient_contrast())
+        << when;
     // The particles move by the forces each side gave them.
     move(s.all, fw);
     move(own, fd);
