@@ -123,6 +123,32 @@ TEST(PairGranJkrBondContactList, ContactsFormAndBondsBreakBetweenListBuilds)
   expect_same(after[0], after[1], "after 150 steps without a list build");
 }
 
+// The 4 x 4 x 2 block (boundary f f f), its upper layer sheared along x at 0.5 m/s over the
+// lower one: the tangential force of the contacts between the layers grows to the Coulomb limit
+// within some 20 steps (unbonded: F_crit = |F_ne|) or 60 (bonded, F_crit = |F_ne + 2 F_pulloff|),
+// and they slide from then on, while the contacts within each layer do not. The batched kernel
+// takes the Coulomb limit only for its sliding pairs (batch_forces_where_sliding).
+TEST(PairGranJkrBondContactList, SlidingContactsHeldAtTheCoulombLimit)
+{
+  for (const bool bonded : {false, true}) {
+    State after[2];
+    for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
+      LammpsInstance lmp;
+      lmp.commands(setup(4, 4, 2, true, 1e-3, "f f f", k) + "neighbor 4e-4 bin\n" +
+                   "compute bonds all gran/bonds\n" +
+                   "thermo_style custom step c_bonds[1] c_bonds[2]\n" +
+                   (bonded ? "pair_modify bond/form yes\n" : "") + "run 0\n" +
+                   "group upper id 17:32\n"
+                   "velocity upper set 0.5 NULL NULL sum yes units box\n");
+      lmp.command("run 150 pre no post no");
+      after[int(k)] = state(lmp);
+    }
+    if (bonded) EXPECT_GT(after[0].intact, 0.0) << "no bond";
+    expect_same(after[0], after[1],
+                std::string(bonded ? "bonded" : "unbonded") + ", sheared 150 steps");
+  }
+}
+
 // A 6 x 6 x 3 periodic packing drifting at 1 m/s along x (0.5 along y) with a 0.1 mm skin:
 // the lists are built again every 50 steps or so while atoms cross the periodic faces.
 std::string drift(Kernel kernel)
