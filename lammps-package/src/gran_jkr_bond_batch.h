@@ -83,8 +83,6 @@ struct alignas(64) Batch {
   double fx[kBatchSize], fy[kBatchSize], fz[kBatchSize];
   double ti1[kBatchSize], ti2[kBatchSize], ti3[kBatchSize];
   double tj1[kBatchSize], tj2[kBatchSize], tj3[kBatchSize];
-  // batch_forces() without the Coulomb limit: 1 for the active pairs that slide
-  double sliding[kBatchSize];
 };
 
 // The atoms' data of pairs (ci[k], cj[k]), first <= k < n, and whether they touch. Returns the number
@@ -217,13 +215,9 @@ __attribute__((always_inline)) inline int batch_contact_radius(Batch &b,
 
 // Forces and torques of the batch from the contact radii; advances the tangential history of
 // the active pairs when UPDATE (not during setup); stores the roots as the next guesses and
-// the touch flags (1 for the active pairs, 0 for the others). Returns the number of active
-// pairs that slide (tangential trial force beyond the Coulomb limit). With LIMIT false the
-// limit is left out (spring.h) and the sliding pairs are marked in b.sliding, their history
-// left as it was: the result is that of LIMIT true for every other pair
-// (batch_forces_where_sliding takes the sliding ones again).
-template <int DAMPING, bool UPDATE, bool LIMIT = true>
-__attribute__((always_inline)) inline int batch_forces(Batch &b, double *__restrict h1,
+// the touch flags (1 for the active pairs, 0 for the others).
+template <int DAMPING, bool UPDATE>
+__attribute__((always_inline)) inline void batch_forces(Batch &b, double *__restrict h1,
                                                         double *__restrict h2,
                                                         double *__restrict h3,
                                                         const double *__restrict bonded,
@@ -231,7 +225,6 @@ __attribute__((always_inline)) inline int batch_forces(Batch &b, double *__restr
                                                         double *__restrict touch, int n,
                                                         const BatchCoeffs c)
 {
-  int sliding = 0;
 #pragma GCC ivdep
   for (int k = 0; k < n; k++) {
     const double rinv = 1.0 / b.r[k];
@@ -244,15 +237,12 @@ __attribute__((always_inline)) inline int batch_forces(Batch &b, double *__restr
     const double wr[3] = {b.wr1[k], b.wr2[k], b.wr3[k]};
     double s[3] = {h1[k], h2[k], h3[k]};
     double fs[3];
-    const bool slides = c.laws.tangential.force<UPDATE, true, LIMIT>(
-        nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step, c.frame_epsilon, s, fs);
+    c.laws.tangential.force<UPDATE, true>(nrm, vr, vn, wr, nf.a, nf.damp, nf.fncrit, c.step,
+                                    c.frame_epsilon, s, fs);
     const bool active = b.active[k] != 0.0;
-    sliding += (active & slides) ? 1 : 0;
-    if (!LIMIT) b.sliding[k] = (active & slides) ? 1.0 : 0.0;
-    const bool advance = LIMIT ? active : (active & !slides);
-    h1[k] = advance ? s[0] : h1[k];
-    h2[k] = advance ? s[1] : h2[k];
-    h3[k] = advance ? s[2] : h3[k];
+    h1[k] = active ? s[0] : h1[k];
+    h2[k] = active ? s[1] : h2[k];
+    h3[k] = active ? s[2] : h3[k];
     guess[k] = b.xs[k];
     touch[k] = b.active[k];
 
@@ -269,72 +259,6 @@ __attribute__((always_inline)) inline int batch_forces(Batch &b, double *__restr
     b.tj1[k] = -arm_j * tor[0];
     b.tj2[k] = -arm_j * tor[1];
     b.tj3[k] = -arm_j * tor[2];
-  }
-  return sliding;
-}
-
-// batch_forces, with the Coulomb limit's maths (a square root and two divisions per pair) only
-// for the pairs that slide (about 1 % of the pairs of the paper's bonded cell, but in about
-// half of its batches): the batch is computed without the limit, then its sliding pairs again
-// with it (their history is left as it was by the first pass), in a batch of their own (redo)
-// whose results replace theirs. The same results as batch_forces in every bit: the same operations for the
-// pairs that do not slide, batch_forces itself for those that do (padded to a multiple of 4
-// pairs with copies of the last, so that they take the vector loop's full iterations).
-template <int DAMPING, bool UPDATE>
-__attribute__((always_inline)) inline void batch_forces_where_sliding(
-    Batch &b, Batch &redo, double *__restrict h1, double *__restrict h2, double *__restrict h3,
-    const double *__restrict bonded, double *__restrict guess, double *__restrict touch, int n,
-    const BatchCoeffs c)
-{
-  batch_forces<DAMPING, UPDATE, false>(b, h1, h2, h3, bonded, guess, touch, n, c);
-  int which[kBatchSize];
-  int m = 0;
-  for (int k = 0; k < n; k++)
-    if (b.sliding[k] != 0.0) which[m++] = k;
-  if (m == 0) return;
-  for (const int last = which[m - 1]; m % 4 != 0 && m < kBatchSize;) which[m++] = last;
-  double rh1[kBatchSize], rh2[kBatchSize], rh3[kBatchSize], rbonded[kBatchSize];
-  double rguess[kBatchSize], rtouch[kBatchSize];
-  for (int t = 0; t < m; t++) {
-    const int k = which[t];
-    redo.dx[t] = b.dx[k];
-    redo.dy[t] = b.dy[k];
-    redo.dz[t] = b.dz[k];
-    redo.radi[t] = b.radi[k];
-    redo.radj[t] = b.radj[k];
-    redo.vr1[t] = b.vr1[k];
-    redo.vr2[t] = b.vr2[k];
-    redo.vr3[t] = b.vr3[k];
-    redo.wr1[t] = b.wr1[k];
-    redo.wr2[t] = b.wr2[k];
-    redo.wr3[t] = b.wr3[k];
-    redo.mnum[t] = b.mnum[k];
-    redo.mden[t] = b.mden[k];
-    redo.active[t] = b.active[k];
-    redo.r[t] = b.r[k];
-    redo.reff[t] = b.reff[k];
-    redo.delta[t] = b.delta[k];
-    redo.xs[t] = b.xs[k];
-    rh1[t] = h1[k];
-    rh2[t] = h2[k];
-    rh3[t] = h3[k];
-    rbonded[t] = bonded[k];
-  }
-  batch_forces<DAMPING, UPDATE, true>(redo, rh1, rh2, rh3, rbonded, rguess, rtouch, m, c);
-  for (int t = 0; t < m; t++) {
-    const int k = which[t];
-    h1[k] = rh1[t];
-    h2[k] = rh2[t];
-    h3[k] = rh3[t];
-    b.fx[k] = redo.fx[t];
-    b.fy[k] = redo.fy[t];
-    b.fz[k] = redo.fz[t];
-    b.ti1[k] = redo.ti1[t];
-    b.ti2[k] = redo.ti2[t];
-    b.ti3[k] = redo.ti3[t];
-    b.tj1[k] = redo.tj1[t];
-    b.tj2[k] = redo.tj2[t];
-    b.tj3[k] = redo.tj3[t];
   }
 }
 

@@ -408,7 +408,6 @@ void PairGranJKRBond::init_style()
   const int newton = force->newton_pair ? 1 : 0;
   if (uniform_contact >= 0 && !rolling && !twisting) {
     if (!batch) batch = std::make_unique<cfddem::gran::Batch>();
-    if (!sliding_batch) sliding_batch = std::make_unique<cfddem::gran::Batch>();
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
     const int avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 1 : 0;
@@ -1086,11 +1085,9 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batch_physics(int p0
   const double *bonded = cl.bonded.data() + p0;
   double *touch = cl.touch.data() + p0;
   if (!update->setupflag)
-    cfddem::gran::batch_forces_where_sliding<DAMPING, true>(b, *sliding_batch, h1, h2, h3, bonded,
-                                                            guess, touch, n, coeffs);
+    cfddem::gran::batch_forces<DAMPING, true>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
   else
-    cfddem::gran::batch_forces_where_sliding<DAMPING, false>(b, *sliding_batch, h1, h2, h3,
-                                                             bonded, guess, touch, n, coeffs);
+    cfddem::gran::batch_forces<DAMPING, false>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
 }
 
 // Adds the forces and torques of the active pairs of the batch at p0 to the atoms, in order.

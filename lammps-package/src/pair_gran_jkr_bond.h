@@ -149,7 +149,6 @@ class PairGranJKRBond : public Pair {
   static std::array<Kernel, sizeof...(I)> batched_table(std::index_sequence<I...>);
   int uniform_contact = -1;    // index into contact when all type pairs in use share one
   std::unique_ptr<cfddem::gran::Batch> batch;
-  std::unique_ptr<cfddem::gran::Batch> sliding_batch;    // a batch's sliding pairs, again
   // The batched kernel's pairs and their history; built from the neighbor list and the history
   // fix after each list build (contacts_current: it still indexes the current lists; LAMMPS
   // resets neighbor->ncalls at each run's setup, so builds are counted by the history fix).

@@ -13,11 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
-#include <iomanip>
-#include <random>
 #include <sstream>
-#include <utility>
+#include <iomanip>
 
 namespace {
 
@@ -174,97 +171,6 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
   EXPECT_NEAR(h2[6], -b.fy[6] / kt, 1e-12 * std::fabs(h2[6]));
   EXPECT_EQ(guess[1], b.xs[1]);    // the roots are the next step's guesses
   EXPECT_NEAR(b.tj3[6], b.ti3[6], 1e-15 * std::fabs(b.ti3[6]));
-}
-
-// batch_forces_where_sliding computes a batch without the Coulomb limit and its sliding pairs
-// again with it: every output the same bits as batch_forces. Batches of 61 pairs in contact
-// (bonded and not, moving, with stored tangential displacement under the limit): one with no
-// sliding pair, one where pair 40 slides (large stored displacement), one where pair 40 would
-// slide but is out of contact (inactive), one where pairs 3, 17, 40, 41 and 60 slide.
-TEST(JkrKernels, ForcesWithoutTheLimitWhereNoPairSlidesAreThoseOfTheFullLoop)
-{
-  using namespace cfddem::gran;
-  PairLaws laws;
-  laws.normal.e_eff = kEeff;
-  laws.normal.e43 = 4.0 / 3.0 * kEeff;
-  laws.normal.kr_unit = std::sqrt(kPi * kGamma / kEeff);
-  laws.normal.kr4_e = 4.0 * std::sqrt(kPi * kGamma / kEeff) * kEeff;
-  laws.normal.shift_unit = 6.0 * kPi * kGamma;
-  laws.eta = 0.3;
-  laws.tangential = {8.0 * kEeff, 1.0, 0.5};
-  const BatchCoeffs c{laws, 1e-5, 1e-10};
-  constexpr int n = 61;    // not a multiple of the vector width
-  struct Hist {
-    double h1[n], h2[n], h3[n], bonded[n], guess[n], touch[n];
-  };
-  const int slides[] = {3, 17, 40, 41, 60};
-  for (int variant = 0; variant < 4; variant++) {
-    std::mt19937 gen(12345);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    Batch b{};
-    Hist h{};
-    for (int k = 0; k < n; k++) {
-      const double delta = (0.5 + 0.4 * u(gen)) * pulloff();
-      const double nx = u(gen), ny = u(gen), nz = u(gen);
-      const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-      const double r = 2.0 * kRadius - delta;
-      b.dx[k] = r * nx / len;
-      b.dy[k] = r * ny / len;
-      b.dz[k] = r * nz / len;
-      b.rsq[k] = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k] + b.dz[k] * b.dz[k];
-      b.radi[k] = b.radj[k] = kRadius;
-      b.vr1[k] = 1e-3 * u(gen);
-      b.vr2[k] = 1e-3 * u(gen);
-      b.vr3[k] = 1e-3 * u(gen);
-      b.wr1[k] = 1e-3 * u(gen);
-      b.wr2[k] = 1e-3 * u(gen);
-      b.wr3[k] = 1e-3 * u(gen);
-      b.mnum[k] = 1.0;
-      b.mden[k] = 2.0;
-      b.active[k] = 1.0;
-      h.bonded[k] = k % 5 == 3 ? 0.0 : 1.0;
-      h.touch[k] = 1.0;
-      // a stored displacement well under the limit (about 1e-3 of the JKR contact radius)
-      h.h1[k] = 1e-8 * u(gen);
-      h.h2[k] = 1e-8 * u(gen);
-      h.h3[k] = 1e-8 * u(gen);
-    }
-    if (variant >= 1) h.h2[40] = 1e-3;    // far beyond the limit: pair 40 slides
-    if (variant == 2) b.active[40] = 0.0;  // ... but is out of contact
-    if (variant == 3)
-      for (int k : slides) h.h1[k] = -1e-3;
-    batch_contact_radius(b, h.bonded, h.guess, n, c);
-    for (int k = 0; k < n; k++)
-      if (b.unsettled[k] != 0.0) b.xs[k] = laws.normal.bonded_root(b.reff[k], b.delta[k], 0.0);
-    Batch full = b, skip = b, redo{};
-    Hist hf = h, hs = h;
-    const int sliding =
-        batch_forces<2, true>(full, hf.h1, hf.h2, hf.h3, hf.bonded, hf.guess, hf.touch, n, c);
-    EXPECT_EQ(sliding, variant == 1 ? 1 : variant == 3 ? 5 : 0) << variant;
-    batch_forces_where_sliding<2, true>(skip, redo, hs.h1, hs.h2, hs.h3, hs.bonded, hs.guess,
-                                        hs.touch, n, c);
-    using Column = double[kBatchSize];
-    // the pairs the pair style uses: the active ones (history is kept for all)
-    const auto same = [&](const char *what, const double *a, const double *e, bool all) {
-      for (int k = 0; k < n; k++)
-        if (all || full.active[k] != 0.0)
-          EXPECT_EQ(std::memcmp(&a[k], &e[k], sizeof(double)), 0)
-              << what << "[" << k << "] " << a[k] << " " << e[k] << " variant " << variant;
-    };
-    const std::pair<const char *, Column Batch::*> outs[] = {
-        {"fx", &Batch::fx},   {"fy", &Batch::fy},   {"fz", &Batch::fz},
-        {"ti1", &Batch::ti1}, {"ti2", &Batch::ti2}, {"ti3", &Batch::ti3},
-        {"tj1", &Batch::tj1}, {"tj2", &Batch::tj2}, {"tj3", &Batch::tj3}};
-    for (const auto &[what, column] : outs) same(what, skip.*column, full.*column, false);
-    same("h1", hs.h1, hf.h1, true);
-    same("h2", hs.h2, hf.h2, true);
-    same("h3", hs.h3, hf.h3, true);
-    same("guess", hs.guess, hf.guess, true);
-    same("touch", hs.touch, hf.touch, true);
-    if (variant == 1) EXPECT_LT(hf.h2[40], 1e-4);    // the sliding pair's history held at the limit
-    if (variant == 3)
-      for (int k : slides) EXPECT_GT(hf.h1[k], -1e-4) << k;
-  }
 }
 
 TEST(PairGranJkrBond, BondedNormalForceIsJkrInCompressionAndTension)

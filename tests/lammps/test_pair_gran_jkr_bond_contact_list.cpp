@@ -126,8 +126,8 @@ TEST(PairGranJkrBondContactList, ContactsFormAndBondsBreakBetweenListBuilds)
 // The 4 x 4 x 2 block (boundary f f f), its upper layer sheared along x at 0.5 m/s over the
 // lower one: the tangential force of the contacts between the layers grows to the Coulomb limit
 // within some 20 steps (unbonded: F_crit = |F_ne|) or 60 (bonded, F_crit = |F_ne + 2 F_pulloff|),
-// and they slide from then on, while the contacts within each layer do not. The batched kernel
-// takes the Coulomb limit only for its sliding pairs (batch_forces_where_sliding).
+// and they slide from then on, while the contacts within each layer do not: the batched
+// kernel's Coulomb limit (and the history reset at it) against the per-pair kernel's.
 TEST(PairGranJkrBondContactList, SlidingContactsHeldAtTheCoulombLimit)
 {
   for (const bool bonded : {false, true}) {

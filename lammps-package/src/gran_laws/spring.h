@@ -12,11 +12,7 @@
 // Steps 1-2 only when UPDATE (not during setup). With VECTOR both sides of every choice are
 // computed and one is selected, so that a loop over contacts has no branch and vectorises;
 // without, the rotation and the limit are computed only where they apply (a contact seen one
-// at a time). Both forms give the same result. With LIMIT false, step 4 is left out: the
-// result is that of LIMIT true for a contact that does not slide, and the return value says
-// whether it does (the caller then takes the contact again with the limit, from the stored
-// displacement it had before). The batched kernel takes its batches that way and computes the
-// limit only for those where a contact slides.
+// at a time). Both forms give the same result.
 #ifndef CFDDEM_GRAN_LAWS_SPRING_H
 #define CFDDEM_GRAN_LAWS_SPRING_H
 
@@ -30,9 +26,8 @@ enum SpringAtRest { AT_REST_NO_FORCE = 0, AT_REST_LIMITED = 1 };
 // s: stored displacement (N values, updated), n: contact normal (3 values, read when N = 3),
 // v: relative velocity of the law (N), step: time step (s), k: stiffness, c: damping
 // coefficient, fcrit: the Coulomb limit, frame_epsilon: see step 1; force: F (N values).
-// Returns whether the trial force is beyond the limit (the contact slides).
-template <int N, int AT_REST, bool UPDATE, bool VECTOR, bool LIMIT = true>
-__attribute__((always_inline)) inline bool history_spring(double *s, const double *n,
+template <int N, int AT_REST, bool UPDATE, bool VECTOR>
+__attribute__((always_inline)) inline void history_spring(double *s, const double *n,
                                                           const double *v, double step, double k,
                                                           double c, double fcrit,
                                                           double frame_epsilon, double *force)
@@ -60,7 +55,7 @@ __attribute__((always_inline)) inline bool history_spring(double *s, const doubl
     fsq += force[d] * force[d];
   }
   const bool slide = fsq > fcrit * fcrit;
-  if (LIMIT && (VECTOR || slide)) {
+  if (VECTOR || slide) {
     double stored_sum = 0.0;
     for (int d = 0; d < N; d++) stored_sum += std::fabs(s[d]);
     const bool stored = AT_REST == AT_REST_LIMITED || stored_sum != 0.0;
@@ -74,7 +69,6 @@ __attribute__((always_inline)) inline bool history_spring(double *s, const doubl
       s[d] = reset ? -(force[d] + c * v[d]) * k_inv : s[d];
     }
   }
-  return slide;
 }
 
 }    // namespace gran

@@ -86,10 +86,9 @@ struct Mindlin {
 
   // The kernel: contact normal n, relative velocity vr = v_i - v_j and its normal part vn,
   // wr = R_i w_i + R_j w_j, contact radius a, normal damping coefficient damp_n, F_crit;
-  // s the stored displacement (3, updated); fs the force on i (3). Returns whether the contact
-  // slides; LIMIT false leaves the Coulomb limit out (spring.h).
-  template <bool UPDATE, bool VECTOR, bool LIMIT = true>
-  __attribute__((always_inline)) inline bool force(const double *n, const double *vr, double vn,
+  // s the stored displacement (3, updated); fs the force on i (3).
+  template <bool UPDATE, bool VECTOR>
+  __attribute__((always_inline)) inline void force(const double *n, const double *vr, double vn,
                                                    const double *wr, double a, double damp_n,
                                                    double fncrit, double step,
                                                    double frame_epsilon, double *s,
@@ -98,8 +97,8 @@ struct Mindlin {
     const double vt[3] = {vr[0] - n[0] * vn - (n[2] * wr[1] - n[1] * wr[2]),
                           vr[1] - n[1] * vn - (n[0] * wr[2] - n[2] * wr[0]),
                           vr[2] - n[2] * vn - (n[1] * wr[0] - n[0] * wr[1])};
-    return history_spring<3, AT_REST_NO_FORCE, UPDATE, VECTOR, LIMIT>(
-        s, n, vt, step, stiffness(a), damping(damp_n), mu * fncrit, frame_epsilon, fs);
+    history_spring<3, AT_REST_NO_FORCE, UPDATE, VECTOR>(s, n, vt, step, stiffness(a), damping(damp_n),
+                                                mu * fncrit, frame_epsilon, fs);
   }
 };
 
