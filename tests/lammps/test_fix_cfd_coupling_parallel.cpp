@@ -182,6 +182,19 @@ RunOutput read_output(const std::string &dir, const std::string &log)
   return out;
 }
 
+// The outputs of a run to step 100 (first) and of its continuation from a restart file
+// written there (second), as one run: the continuation's rows replace the first's from step 100.
+RunOutput continued_run(const cfddem_test::RunResult &first, const cfddem_test::RunResult &second)
+{
+  RunOutput pieces = read_output(first.workdir, first.output());
+  const RunOutput rest = read_output(second.workdir, second.output());
+  for (const auto &[step, rows] : rest.forces) pieces.forces[step] = rows;
+  for (const auto &[step, fields] : rest.fields) pieces.fields[step] = fields;
+  for (const auto &row : rest.vector_rows)
+    if (row[0] > 100) pieces.vector_rows.push_back(row);
+  return pieces;
+}
+
 RunOutput run_falling(const std::string &input, int nprocs)
 {
   const auto result = cfddem_test::run_lmp(input, {}, nprocs, 240);
@@ -320,16 +333,12 @@ TEST(FixCfdCouplingParallel, RestartOnAnotherRankCountContinuesTheRun)
         on_group(std::string(kFallingHead) + "read_restart " + file + "\n" + kFallingStyles + "run 100\n");
     const auto second = cfddem_test::run_lmp(again, {}, m, 240);
     ASSERT_EQ(second.exit_code, 0) << second.output();
-    RunOutput pieces = read_output(first.workdir, first.output());
-    const RunOutput rest = read_output(second.workdir, second.output());
-    for (const auto &[step, rows] : rest.forces) pieces.forces[step] = rows;
-    for (const auto &[step, fields] : rest.fields) pieces.fields[step] = fields;
-    for (const auto &row : rest.vector_rows)
-      if (row[0] > 100) pieces.vector_rows.push_back(row);
+    const RunOutput pieces = continued_run(first, second);
     expect_same(straight, pieces, "restart written on " + std::to_string(n) + " rank(s), read on " +
                                       std::to_string(m),
                 5, 3, 21);
     // The step of the restart itself: the vector restored as it was written.
+    const RunOutput rest = read_output(second.workdir, second.output());
     ASSERT_FALSE(rest.vector_rows.empty());
     EXPECT_EQ(rest.vector_rows.front()[0], 100);
   }
@@ -421,12 +430,7 @@ TEST(FixCfdCouplingParallel, DividedRestartOnAnotherRankCountContinuesTheRun)
         cfddem_test::run_lmp(on_group(std::string(kFallingHead) + "read_restart " + file + "\n" + styles + "run 100\n"),
                              {}, c.m, 240);
     ASSERT_EQ(second.exit_code, 0) << second.output();
-    RunOutput pieces = read_output(first.workdir, first.output());
-    const RunOutput rest = read_output(second.workdir, second.output());
-    for (const auto &[step, rows] : rest.forces) pieces.forces[step] = rows;
-    for (const auto &[step, fields] : rest.fields) pieces.fields[step] = fields;
-    for (const auto &row : rest.vector_rows)
-      if (row[0] > 100) pieces.vector_rows.push_back(row);
+    const RunOutput pieces = continued_run(first, second);
     expect_same(straight, pieces,
                 "restart written divided on " + std::to_string(c.n) + " rank(s), read " +
                     (c.divided_after ? "divided" : "replicated") + " on " + std::to_string(c.m),

@@ -8,6 +8,7 @@
 #include "cfddem/coupler.h"
 #include "cfddem/coupler_mpi.h"
 #include "cfddem/errors.h"
+#include "mpi_world.h"
 
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -26,19 +27,8 @@ using namespace cfddem;
 
 namespace {
 
-int world_size()
-{
-  int n = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
-int world_rank()
-{
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
+using mpi_test::world_rank;
+using mpi_test::world_size;
 
 // The process grids LAMMPS picks for the paper cell (1, 2x1, 3x1, 2x2), and 3D ones that cut z.
 std::array<int, 3> procs_2d(int n) { return n == 4 ? std::array<int, 3>{2, 2, 1} : std::array<int, 3>{n, 1, 1}; }

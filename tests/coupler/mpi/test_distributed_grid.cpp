@@ -11,6 +11,7 @@
 
 #include "../pressure_test_helpers.h"
 #include "problem_fields.h"
+#include "mpi_world.h"
 
 #include "cfddem/errors.h"
 #include "cfddem/pressure_solver.h"
@@ -33,19 +34,8 @@ namespace {
 
 using pressure_test::random_vector;
 
-int world_size()
-{
-  int n = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
-int world_rank()
-{
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
+using mpi_test::world_rank;
+using mpi_test::world_size;
 
 // The process grid LAMMPS picks for the paper cell (0.6 x 0.3 x 0.002 m): 1, 2x1, 3x1, 2x2.
 std::array<int, 3> paper_procs(int n)
