@@ -44,16 +44,17 @@ struct ContactList {
   std::vector<double> touch;              // 1: the pair has history (touching or bonded)
   std::vector<double> h1, h2, h3;         // tangential displacement
   std::vector<double> bonded, guess;      // bond state (1/0), previous root (0: none)
+  std::vector<double> reff, meff;         // R* and m* of the pair, at the list build
   std::vector<int> slot;                  // neighbor list order -> position here
   std::size_t with_history = 0;           // pairs of the first part
 
   void resize(std::size_t n)
   {
     for (std::vector<int> *a : {&i, &j, &slot}) a->resize(n);
-    for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess}) a->resize(n);
+    for (std::vector<double> *a : {&touch, &h1, &h2, &h3, &bonded, &guess, &reff, &meff}) a->resize(n);
   }
   std::size_t size() const { return i.size(); }
-  std::size_t bytes() const { return i.capacity() * (3 * sizeof(int) + 6 * sizeof(double)); }
+  std::size_t bytes() const { return i.capacity() * (3 * sizeof(int) + 8 * sizeof(double)); }
 };
 
 // The per-atom arrays the batch reads (x, v, omega: 3 values per atom).
@@ -66,7 +67,8 @@ struct BatchAtoms {
 // One batch of consecutive pairs of the contact list. Filled by batch_pairs, then the loops.
 struct alignas(64) Batch {
   // batch_pairs(): separation x_i - x_j, its square, radii, relative velocity v_i - v_j,
-  // R_i w_i + R_j w_j, effective mass as numerator and denominator, 1 for pairs in contact
+  // R_i w_i + R_j w_j, effective mass as numerator and denominator (only with MASS; the pair
+  // style takes m* from the contact list, set at the list build), 1 for pairs in contact
   // (the pair style also sets it for bonded pairs within the pull-off distance)
   double dx[kBatchSize], dy[kBatchSize], dz[kBatchSize], rsq[kBatchSize];
   double radi[kBatchSize], radj[kBatchSize];
@@ -177,13 +179,14 @@ __attribute__((always_inline)) inline bool batch_any_contact(const BatchAtoms &a
 __attribute__((always_inline)) inline int batch_contact_radius(Batch &b,
                                                                const double *__restrict bonded_in,
                                                                const double *__restrict guess,
+                                                               const double *__restrict reff_list,
                                                                int n, const BatchCoeffs c)
 {
   int unsettled = 0;
 #pragma GCC ivdep
   for (int k = 0; k < n; k++) {
     const Overlap o = overlap_of(b.rsq[k], b.radi[k], b.radj[k]);
-    const double reff = o.r_eff;
+    const double reff = reff_list[k];
     const double rd = o.delta * reff;
     const double kr2 = 2.0 * c.laws.normal.kr_unit * reff;
     const double x0 = guess[k];
@@ -222,7 +225,8 @@ __attribute__((always_inline)) inline void batch_forces(Batch &b, double *__rest
                                                         double *__restrict h3,
                                                         const double *__restrict bonded,
                                                         double *__restrict guess,
-                                                        double *__restrict touch, int n,
+                                                        double *__restrict touch,
+                                                        const double *__restrict meff, int n,
                                                         const BatchCoeffs c)
 {
 #pragma GCC ivdep
@@ -233,7 +237,7 @@ __attribute__((always_inline)) inline void batch_forces(Batch &b, double *__rest
     const double vr[3] = {b.vr1[k], b.vr2[k], b.vr3[k]};
     const double vn = vr[0] * nrm[0] + vr[1] * nrm[1] + vr[2] * nrm[2];
     const NormalForce nf = normal_force<DAMPING, true>(c.laws, b.reff[k], delta, bonded[k] != 0.0,
-                                                       b.xs[k], vn, b.mnum[k] / b.mden[k]);
+                                                       b.xs[k], vn, meff[k]);
     const double wr[3] = {b.wr1[k], b.wr2[k], b.wr3[k]};
     double s[3] = {h1[k], h2[k], h3[k]};
     double fs[3];

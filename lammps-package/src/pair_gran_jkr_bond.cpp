@@ -443,6 +443,9 @@ void PairGranJKRBond::init_style()
 
   const int ifreeze = modify->find_fix_by_style("^freeze");
   freeze_group_bit = ifreeze < 0 ? 0 : modify->fix[ifreeze]->groupbit;
+  // a fix adapt may change radii and masses between two list builds: the batched kernel then
+  // forms R* and m* of its pairs again at every step
+  constants_per_step = modify->find_fix_by_style("^adapt") >= 0;
 
   // largest radius present per type: sets the cutoffs (as in pair granular) and, through
   // init_one, the ghost cutoff, also right after read_restart
@@ -940,9 +943,38 @@ void PairGranJKRBond::build_contacts()
       cl.guess[p] = hist[nh * jj + guess_index];
     }
   }
+  set_pair_constants(0, np);
   contacts_current = true;
   contacts_newer = false;
 }
+
+// R* and m* of the contact list's pairs p0 <= p < p1 from the atoms' radii and masses (m*: the
+// other mass when one atom is in the fix freeze group), as batch_pairs formed them at every
+// step: r_i r_j/(r_i + r_j) and m_i m_j/(m_i + m_j).
+void PairGranJKRBond::set_pair_constants(std::size_t p0, std::size_t p1)
+{
+  cfddem::gran::ContactList &cl = *contacts;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  for (std::size_t p = p0; p < p1; p++) {
+    const int i = cl.i[p], j = cl.j[p];
+    const double radi = radius[i], radj = radius[j];
+    cl.reff[p] = radi * radj / (radi + radj);
+    const double mi = rmass[i], mj = rmass[j];
+    double num = mi * mj, den = mi + mj;
+    if (freeze_group_bit) {
+      const bool frozen_i = (mask[i] & freeze_group_bit) != 0;
+      const bool frozen_j = (mask[j] & freeze_group_bit) != 0;
+      num = frozen_i ? mj : num;
+      den = frozen_i ? 1.0 : den;
+      num = frozen_j ? mi : num;
+      den = frozen_j ? 1.0 : den;
+    }
+    cl.meff[p] = num / den;
+  }
+}
+
 
 void PairGranJKRBond::sync_contact_history()
 {
@@ -1021,7 +1053,8 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
     if (p0 >= nw && !cfddem::gran::batch_any_contact(atoms, cl.i.data() + p0, cl.j.data() + p0,
                                                      cl.touch.data() + p0, n))
       continue;
-    const int apart = cfddem::gran::batch_pairs<DAMPING != DAMP_VELOCITY, FREEZE>(
+    if (constants_per_step) set_pair_constants(p0, p0 + n);
+    const int apart = cfddem::gran::batch_pairs<false, FREEZE>(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
     batch_physics<DAMPING>(p0, n);
@@ -1047,7 +1080,8 @@ CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::b
     if (p0 >= nw && !gran::batch_any_contact_avx2(atoms, cl.i.data() + p0, cl.j.data() + p0,
                                                   cl.touch.data() + p0, n))
       continue;
-    const int apart = gran::batch_pairs_avx2<DAMPING != DAMP_VELOCITY>(
+    if (constants_per_step) set_pair_constants(p0, p0 + n);
+    const int apart = gran::batch_pairs_avx2<false>(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
     batch_physics<DAMPING>(p0, n);
@@ -1069,7 +1103,7 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batch_physics(int p0
   double *guess = cl.guess.data() + p0;
   // pairs whose warm start did not settle, or that have none: as compute_kernel
   const bool unsettled =
-      cfddem::gran::batch_contact_radius(b, cl.bonded.data() + p0, guess, n, coeffs) > 0;
+      cfddem::gran::batch_contact_radius(b, cl.bonded.data() + p0, guess, cl.reff.data() + p0, n, coeffs) > 0;
   for (int k = 0; unsettled && k < n; k++) {
     if (b.unsettled[k] == 0.0) continue;
     // Two centres at one point have no contact normal (the forces would be NaN).
@@ -1085,9 +1119,9 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batch_physics(int p0
   const double *bonded = cl.bonded.data() + p0;
   double *touch = cl.touch.data() + p0;
   if (!update->setupflag)
-    cfddem::gran::batch_forces<DAMPING, true>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
+    cfddem::gran::batch_forces<DAMPING, true>(b, h1, h2, h3, bonded, guess, touch, cl.meff.data() + p0, n, coeffs);
   else
-    cfddem::gran::batch_forces<DAMPING, false>(b, h1, h2, h3, bonded, guess, touch, n, coeffs);
+    cfddem::gran::batch_forces<DAMPING, false>(b, h1, h2, h3, bonded, guess, touch, cl.meff.data() + p0, n, coeffs);
 }
 
 // Adds the forces and torques of the active pairs of the batch at p0 to the atoms, in order.

@@ -108,6 +108,7 @@ class PairGranJKRBond : public Pair {
   template <bool NEWTON>
   void tally_batch(int p0, int n);
   void build_contacts();
+  void set_pair_constants(std::size_t p0, std::size_t p1);
   void release_apart(int p0, int n);
   template <class NormalOf>
   bool interacts(int i, int j, double rsq, double radi, double radj, NormalOf normal_of,
@@ -135,6 +136,7 @@ class PairGranJKRBond : public Pair {
   int size_history = 0, roll_index = 0, twist_index = 0, bond_index = 0, guess_index = 0;
   int bond_form_pending = 0;
   int freeze_group_bit = 0;
+  bool constants_per_step = false;    // R*, m* of the contact list formed at every step (fix adapt)
   int rayleigh_warned = 0;
 
   std::vector<uint64_t> broken_keys;    // sorted, replicated on all ranks

@@ -137,14 +137,16 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
   Batch b{};
   // the pair history, as the contact list holds it
   double bonded[n], guess[n], touch[n], h1[n] = {}, h2[n] = {}, h3[n] = {};
+  // R* and m* of each pair, as the contact list holds them
+  double reff[n], meff[n];
   for (int k = 0; k < n; k++) {
     const double delta = ratios[k] * pulloff();
     const double r = 2.0 * kRadius - delta;
     b.dx[k] = r;
     b.rsq[k] = r * r;
     b.radi[k] = b.radj[k] = kRadius;
-    b.mnum[k] = 1.0;
-    b.mden[k] = 2.0;
+    reff[k] = kRadius * kRadius / (2.0 * kRadius);
+    meff[k] = 0.5;
     b.active[k] = 1.0;
     bonded[k] = k < 7 ? 1.0 : 0.0;
     touch[k] = 1.0;
@@ -153,10 +155,10 @@ TEST(JkrKernels, BatchLoopsMatchTheClosedForms)
     guess[k] = k == 1 ? 0.0 : exact * (1.0 + 1e-4);
   }
   h2[6] = 1.0;    // far beyond the Coulomb limit: slides
-  batch_contact_radius(b, bonded, guess, n, c);
+  batch_contact_radius(b, bonded, guess, reff, n, c);
   EXPECT_EQ(b.unsettled[1], 1.0);
   b.xs[1] = std::sqrt(jkr_test::contact_radius(ratios[1] * pulloff(), kReff, kEeff, kGamma));
-  batch_forces<2, true>(b, h1, h2, h3, bonded, guess, touch, n, c);
+  batch_forces<2, true>(b, h1, h2, h3, bonded, guess, touch, meff, n, c);
   for (int k = 0; k < n; k++) {
     const double delta = ratios[k] * pulloff();
     const double f_ref = k < 7 ? jkr_force(delta) : hertz_of(delta);

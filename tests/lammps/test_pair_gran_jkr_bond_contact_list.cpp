@@ -149,6 +149,34 @@ TEST(PairGranJkrBondContactList, SlidingContactsHeldAtTheCoulombLimit)
   }
 }
 
+// Radii and masses that change between two list builds (fix adapt setting every diameter to
+// 2 mm and growing it by 2 % over 150 steps, masses with them; a skin of 0.4 mm: no list build in the run). The
+// batched kernel keeps R* and m* of its pairs from the list build; with a fix adapt present it
+// must form them again at every step, as the per-pair kernel does.
+TEST(PairGranJkrBondContactList, RadiiGrownByFixAdaptBetweenListBuilds)
+{
+  for (const bool bonded : {false, true}) {
+    State after[2];
+    for (Kernel k : {Kernel::Batched, Kernel::PerPair}) {
+      std::string s = setup(4, 4, 2, true, 1e-3, "f f f", k);
+      const std::string style = "atom_style sphere\n";
+      s.replace(s.find(style), style.size(), "atom_style sphere 1\n");    // radii may change
+      LammpsInstance lmp;
+      lmp.commands(s + "neighbor 4e-4 bin\n" + "compute bonds all gran/bonds\n" +
+                   "thermo_style custom step c_bonds[1] c_bonds[2]\n" +
+                   (bonded ? "pair_modify bond/form yes\n" : "") + "run 0\n" +
+                   "variable dnew equal 2.0e-3*(1.0+0.02*elapsed/150)\n"
+                   "fix grow all adapt 1 atom diameter v_dnew\n");
+      lmp.command("run 150");
+      after[int(k)] = state(lmp);
+      EXPECT_EQ(after[int(k)].builds, after[0].builds) << name(k) << ": list builds";
+    }
+    if (bonded) EXPECT_GT(after[0].intact, 0.0) << "no bond";
+    expect_same(after[0], after[1],
+                std::string(bonded ? "bonded" : "unbonded") + ", diameters grown 2 % in 150 steps");
+  }
+}
+
 // A 6 x 6 x 3 periodic packing drifting at 1 m/s along x (0.5 along y) with a 0.1 mm skin:
 // the lists are built again every 50 steps or so while atoms cross the periodic faces.
 std::string drift(Kernel kernel)
