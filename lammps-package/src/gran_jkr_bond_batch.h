@@ -59,22 +59,19 @@ struct ContactList {
 
 // The per-atom arrays the batch reads (x, v, omega: 3 values per atom).
 struct BatchAtoms {
-  const double *x, *v, *omega, *radius, *rmass;
-  const int *mask;
-  int freeze_bit;
+  const double *x, *v, *omega, *radius;
 };
 
 // One batch of consecutive pairs of the contact list. Filled by batch_pairs, then the loops.
 struct alignas(64) Batch {
   // batch_pairs(): separation x_i - x_j, its square, radii, relative velocity v_i - v_j,
-  // R_i w_i + R_j w_j, effective mass as numerator and denominator (only with MASS; the pair
-  // style takes m* from the contact list, set at the list build), 1 for pairs in contact
+  // R_i w_i + R_j w_j, 1 for pairs in contact (R* and m* are the contact list's, set at the
+  // list build)
   // (the pair style also sets it for bonded pairs within the pull-off distance)
   double dx[kBatchSize], dy[kBatchSize], dz[kBatchSize], rsq[kBatchSize];
   double radi[kBatchSize], radj[kBatchSize];
   double vr1[kBatchSize], vr2[kBatchSize], vr3[kBatchSize];
   double wr1[kBatchSize], wr2[kBatchSize], wr3[kBatchSize];
-  double mnum[kBatchSize], mden[kBatchSize];
   double active[kBatchSize];
   // contact_radius(): distance, R*, overlap, sqrt of the JKR contact radius (the guess for
   // unbonded pairs), and 1 where the warm start did not settle (the caller solves those) or
@@ -90,7 +87,6 @@ struct alignas(64) Batch {
 // The atoms' data of pairs (ci[k], cj[k]), first <= k < n, and whether they touch. Returns the number
 // of pairs that have history (touch) but no longer touch: the caller decides whether those
 // still interact (bonded within the pull-off distance) or are released.
-template <bool MASS, bool FREEZE>
 __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms &a,
                                                       const int *__restrict ci,
                                                       const int *__restrict cj,
@@ -101,7 +97,6 @@ __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms
   const double *__restrict v = a.v;
   const double *__restrict omega = a.omega;
   const double *__restrict radius = a.radius;
-  const double *__restrict rmass = a.rmass;
   int apart = 0;
 #pragma GCC ivdep
   for (int k = first; k < n; k++) {
@@ -122,21 +117,6 @@ __attribute__((always_inline)) inline int batch_pairs(Batch &b, const BatchAtoms
     b.wr1[k] = radi * omega[i3] + radj * omega[j3];
     b.wr2[k] = radi * omega[i3 + 1] + radj * omega[j3 + 1];
     b.wr3[k] = radi * omega[i3 + 2] + radj * omega[j3 + 2];
-    if (MASS) {
-      // m* = mi mj/(mi + mj), or the other mass if one particle is frozen
-      const double mi = rmass[ci[k]], mj = rmass[cj[k]];
-      double num = mi * mj, den = mi + mj;
-      if (FREEZE) {
-        const bool frozen_i = (a.mask[ci[k]] & a.freeze_bit) != 0;
-        const bool frozen_j = (a.mask[cj[k]] & a.freeze_bit) != 0;
-        num = frozen_i ? mj : num;
-        den = frozen_i ? 1.0 : den;
-        num = frozen_j ? mi : num;
-        den = frozen_j ? 1.0 : den;
-      }
-      b.mnum[k] = num;
-      b.mden[k] = den;
-    }
     const double radsum = radi + radj;
     const bool touching = rsq < radsum * radsum;
     b.active[k] = touching ? 1.0 : 0.0;

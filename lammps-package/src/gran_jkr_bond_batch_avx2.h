@@ -68,9 +68,7 @@ CFDDEM_AVX2_INLINE void sub3(double *a, int i, const __m256d &v)
   _mm_store_sd(p + 2, _mm_sub_sd(_mm_load_sd(p + 2), _mm256_extractf128_pd(v, 1)));
 }
 
-// batch_pairs (gran_jkr_bond_batch.h) four pairs at a time, without frozen atoms (the caller
-// takes batch_pairs for those).
-template <bool MASS>
+// batch_pairs (gran_jkr_bond_batch.h) four pairs at a time.
 CFDDEM_AVX2_INLINE int batch_pairs_avx2(Batch &b, const BatchAtoms &a, const int *__restrict ci,
                                         const int *__restrict cj, const double *__restrict touch,
                                         int n)
@@ -99,11 +97,6 @@ CFDDEM_AVX2_INLINE int batch_pairs_avx2(Batch &b, const BatchAtoms &a, const int
     _mm256_store_pd(b.vr1 + k, _mm256_sub_pd(vi1, vj1));
     _mm256_store_pd(b.vr2 + k, _mm256_sub_pd(vi2, vj2));
     _mm256_store_pd(b.vr3 + k, _mm256_sub_pd(vi3, vj3));
-    if (MASS) {
-      const __m256d mi = gather1(a.rmass, i), mj = gather1(a.rmass, j);
-      _mm256_store_pd(b.mnum + k, _mm256_mul_pd(mi, mj));
-      _mm256_store_pd(b.mden + k, _mm256_add_pd(mi, mj));
-    }
     __m256d wi1, wi2, wi3, wj1, wj2, wj3;
     gather3(a.omega, i, wi1, wi2, wi3);
     gather3(a.omega, j, wj1, wj2, wj3);
@@ -116,7 +109,7 @@ CFDDEM_AVX2_INLINE int batch_pairs_avx2(Batch &b, const BatchAtoms &a, const int
     const __m256d had = _mm256_cmp_pd(_mm256_loadu_pd(touch + k), _mm256_setzero_pd(), _CMP_NEQ_UQ);
     apart += __builtin_popcount(_mm256_movemask_pd(_mm256_andnot_pd(touching, had)));
   }
-  if (k < n) apart += batch_pairs<MASS, false>(b, a, ci, cj, touch, n, k);
+  if (k < n) apart += batch_pairs(b, a, ci, cj, touch, n, k);
   return apart;
 }
 

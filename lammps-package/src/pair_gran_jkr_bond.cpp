@@ -892,18 +892,16 @@ using cfddem::gran::BatchCoeffs;
 template <int DAMPING, bool NEWTON>
 CFDDEM_TARGET_AVX2 void PairGranJKRBond::compute_batched_avx2(int, int)
 {
-  if (freeze_group_bit) batched_walk<DAMPING, NEWTON, true>();
 #if defined(__x86_64__) || defined(__i386__)
-  else batched_walk_rows<DAMPING, NEWTON>();
+  batched_walk_rows<DAMPING, NEWTON>();
 #else
-  else batched_walk<DAMPING, NEWTON, false>();
+  batched_walk<DAMPING, NEWTON>();
 #endif
 }
 
 template <int DAMPING, bool NEWTON> void PairGranJKRBond::compute_batched(int, int)
 {
-  if (freeze_group_bit) batched_walk<DAMPING, NEWTON, true>();
-  else batched_walk<DAMPING, NEWTON, false>();
+  batched_walk<DAMPING, NEWTON>();
 }
 
 // The pairs of the neighbor list with the history the history fix holds for them (every
@@ -1039,12 +1037,11 @@ bool PairGranJKRBond::prepare_contacts()
   return true;
 }
 
-template <int DAMPING, bool NEWTON, bool FREEZE>
+template <int DAMPING, bool NEWTON>
 __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
 {
   if (!prepare_contacts()) return;
-  const cfddem::gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
-                                       atom->rmass, atom->mask, freeze_group_bit};
+  const cfddem::gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius};
   cfddem::gran::ContactList &cl = *contacts;
   const int np = static_cast<int>(cl.size());
   const int nw = static_cast<int>(cl.with_history);
@@ -1054,7 +1051,7 @@ __attribute__((always_inline)) inline void PairGranJKRBond::batched_walk()
                                                      cl.touch.data() + p0, n))
       continue;
     if (constants_per_step) set_pair_constants(p0, p0 + n);
-    const int apart = cfddem::gran::batch_pairs<false, FREEZE>(
+    const int apart = cfddem::gran::batch_pairs(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
     batch_physics<DAMPING>(p0, n);
@@ -1070,8 +1067,7 @@ CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::b
 {
   if (!prepare_contacts()) return;
   namespace gran = cfddem::gran;
-  const gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius,
-                               atom->rmass, atom->mask, freeze_group_bit};
+  const gran::BatchAtoms atoms{atom->x[0], atom->v[0], atom->omega[0], atom->radius};
   gran::ContactList &cl = *contacts;
   const int np = static_cast<int>(cl.size());
   const int nw = static_cast<int>(cl.with_history);
@@ -1081,7 +1077,7 @@ CFDDEM_TARGET_AVX2 __attribute__((always_inline)) inline void PairGranJKRBond::b
                                                   cl.touch.data() + p0, n))
       continue;
     if (constants_per_step) set_pair_constants(p0, p0 + n);
-    const int apart = gran::batch_pairs_avx2<false>(
+    const int apart = gran::batch_pairs_avx2(
         *batch, atoms, cl.i.data() + p0, cl.j.data() + p0, cl.touch.data() + p0, n);
     if (apart) release_apart(p0, n);
     batch_physics<DAMPING>(p0, n);

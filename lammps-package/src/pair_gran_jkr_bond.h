@@ -94,9 +94,9 @@ class PairGranJKRBond : public Pair {
   void compute_batched(int eflag, int vflag);
   template <int DAMPING, bool NEWTON>
   void compute_batched_avx2(int eflag, int vflag);
-  template <int DAMPING, bool NEWTON, bool FREEZE>
+  template <int DAMPING, bool NEWTON>
   void batched_walk();
-  // the AVX2 build without frozen atoms: gather and scatter through per-atom rows
+  // the AVX2 build: gather and scatter through per-atom rows
   // (gran_jkr_bond_batch_avx2.h)
   template <int DAMPING, bool NEWTON>
   void batched_walk_rows();
