@@ -26,29 +26,39 @@ from tools.analysis.groups import PEAK_DROP, peak_analysis  # noqa: E402
 from tools.analysis.scene_log import LogError, SceneLog, parse_params, thermo_blocks  # noqa: E402
 
 # What an injection scene's log gives for groups.py's analysis.
-SCENE_PARAMS = ("K", "n", "U", "l", "b", "sigma3", "E", "phi_i", "k", "step0", "dt")
+SCENE_PARAMS = ("K", "n", "U", "l", "b", "sigma3", "E", "phi_i", "step0", "dt")
 
 
-def scene_report(path, params):
-    """groups.py's report lines of an injection scene's log, None for another log."""
+def scene_report(path, params, k=None):
+    """groups.py's report lines of an injection scene's log (k: the permeability measured on
+    its sample, or None), None for another log."""
     if not all(isinstance(params.get(name), float) for name in SCENE_PARAMS):
         return None
     try:
-        text = groups.report(groups.analyse(SceneLog(path)))
+        text = groups.report(groups.analyse(SceneLog(path), k=k))
     except (LogError, ValueError):
         return None
-    lines = [line[len("groups: "):] if line.startswith("groups: ") else line
-             for line in text.splitlines()]
-    lines.append(f"(k = {params['k']:g} m^2 is the scene's value, not measured on this sample: "
-                 "tools/studies/study.py measures it with inputs/permeability)")
-    return lines
+    return [line[len("groups: "):] if line.startswith("groups: ") else line
+            for line in text.splitlines()]
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("log", nargs="?", default="log.lammps",
                         help="the LAMMPS log of a cfddem scene (default: log.lammps)")
-    path = parser.parse_args(argv).log
+    parser.add_argument("--perm-log", help="the log of inputs/permeability/in.permeability run "
+                        "on a sample like the injection's: its k gives Pi1 and Pi2")
+    args = parser.parse_args(argv)
+    path = args.log
+    k = None
+    if args.perm_log:
+        from tools.analysis import permeability
+        try:
+            k = permeability.analyse(SceneLog(args.perm_log))["k"]
+        except (LogError, OSError, ValueError) as e:
+            print(f"summary: no permeability from {args.perm_log}: {e}", file=sys.stderr)
+            return 1
+        print(f"summary: permeability of the sample k = {k:.6g} m^2 ({args.perm_log})")
     try:
         with open(path, errors="replace") as f:
             lines = f.readlines()
@@ -66,7 +76,7 @@ def main(argv=None):
     steps = columns.get("Step", [])
     print(f"summary: {len(steps)} thermo rows, last step {int(steps[-1]) if steps else 0}")
     params = parse_params(lines)
-    scene = scene_report(path, params) if "v_p_inlet" in columns else None
+    scene = scene_report(path, params, k) if "v_p_inlet" in columns else None
     if scene is not None:
         for line in scene:
             print("summary: " + line)

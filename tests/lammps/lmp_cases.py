@@ -10,8 +10,9 @@
                 runs to its end with servo walls, bonding and loading, and breaks bonds;
   Demo          the demo of `tools/cfddem run` (the paper's base case at scale 0.15): its
                 stop criterion ends it once the peak is past, and its summary gives a
-                confirmed peak, after the first bond the injection broke, above sigma3;
-                with the injection cut to 0.05 s (before the peak) the summary says
+                confirmed peak, after the first bond the injection broke, above sigma3,
+                and Pi1, Pi2 with the permeability `tools/cfddem run` measured first on a
+                sample prepared the same way; with the injection cut to 0.05 s (before the peak) the summary says
                 "no peak within the run" instead.
 
 Usage: lmp_cases.py LMP_CFDDEM [CASE ...]   (default: all)
@@ -86,9 +87,29 @@ class BondedShear(unittest.TestCase):
         self.assertRegex(text, r"summary: bonds broken [1-9]", text)
 
 
+def cfddem_run(test, extra):
+    """`tools/cfddem run` of the demo with the build of LMP as it is (no build step), in a
+    fresh folder: what it prints."""
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, CFDDEM_BUILD_DIR=os.path.dirname(LMP), CFDDEM_OUT=tmp,
+                   CFDDEM_NO_BUILD="1")
+        r = subprocess.run([os.path.join(ROOT, "tools", "cfddem"), "run"] + extra, env=env,
+                           capture_output=True, text=True, timeout=280)
+        test.assertEqual(r.returncode, 0, (r.stdout + r.stderr)[-3000:])
+        test.assertTrue(os.path.exists(os.path.join(tmp, "permeability", "log.lammps")))
+        return "\n".join(line for line in r.stdout.splitlines()
+                         if line.startswith(("summary:", "cfddem:")))
+
+
 class Demo(unittest.TestCase):
     def test_demo_runs_to_its_peak(self):
-        text = demo_summary(self, "in.demo", [])
+        text = cfddem_run(self, ["-screen", "none"])
+        # Pi1 and Pi2 from the permeability measured on the demo's sample first, not Table 2's
+        k = re.search(r"cfddem: permeability k = ([0-9.eE+-]+) m\^2", text)
+        self.assertIsNotNone(k, text)
+        self.assertNotAlmostEqual(float(k.group(1)) / 2.23e-8, 1.0, places=2)
+        self.assertIn(f"k = {float(k.group(1)):.6g} m^2 (measured on the sample)", text)
+        self.assertRegex(text, r"summary: Pi1 = [0-9.eE+-]+  1/Pi1 = [0-9.eE+-]+  Pi2 = ", text)
         m = re.search(r"summary: peak injection pressure P_peak = ([0-9.eE+-]+) Pa at t = "
                       r"([0-9.eE+-]+) s \(past", text)
         self.assertIsNotNone(m, text)

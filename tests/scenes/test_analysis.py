@@ -270,7 +270,7 @@ class Logs(unittest.TestCase):
 
     def test_injection_log(self):
         log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
-        r = groups.analyse(log)
+        r = groups.analyse(log, k=1e-8)     # the permeability measured on the sample
         self.assertEqual(r["P_peak"], 5000.0)
         self.assertAlmostEqual(r["t_peak"], 0.002, places=15)   # time since t0
         self.assertAlmostEqual(r["ratio"], 5.0, places=12)
@@ -287,6 +287,34 @@ class Logs(unittest.TestCase):
         self.assertIsNone(r["startup"])                          # the pressure starts rising
         self.assertAlmostEqual(r["t_first_break"], 0.002, places=15)   # 10 broken at that row
         self.assertEqual(log.params["fluid"], "guar")
+
+    def test_groups_need_the_measured_permeability(self):
+        # The paper's Table 2 k (2.23e-8 m^2 at E 1 MPa, sigma3 1000 Pa) is printed for
+        # comparison and never used for Pi1 or Pi2, nor is the log's old-style 'k' parameter
+        # (the scene's default before it asked for a measured one): without a measured k the
+        # groups are not given. Measured 4e-8 (here, or from the scene's k_measured):
+        # (4e-8)^1.5/1e-8 = 8e-4, sqrt = 0.028284271247461905, Pi1 = 500 x that.
+        log = SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG))
+        r = groups.analyse(log)
+        self.assertTrue(r["peak_confirmed"])
+        for key in ("Pi1", "Pi2", "inv_Pi1", "paper_criterion_fracture", "k"):
+            self.assertIsNone(r[key], key)
+        self.assertEqual(r["k_scene"], 2.23e-8)
+        self.assertAlmostEqual(r["ratio"], 5.0, places=12)       # P_peak/sigma3 needs no k
+        self.assertAlmostEqual(r["tau2"], 6e-9, delta=1e-22)     # nor does tau2 (mu from gdot)
+        text = groups.report(r)
+        self.assertIn("k: not measured on this sample, the paper's Table 2 k = 2.23e-08 m^2 for "
+                      "comparison", text)
+        self.assertIn("Pi1, 1/Pi1, Pi2: - (they need k measured on this sample", text)
+        self.assertIn("- (no 1/Pi1 without a measured k)", text)
+        self.assertNotIn("groups: Pi1 = ", text)
+        r = groups.analyse(log, k=4e-8)
+        self.assertAlmostEqual(r["Pi1"], 500 * 0.028284271247461905, places=10)
+        self.assertIn("k = 4e-08 m^2 (measured on the sample)", groups.report(r))
+        measured = INJECTION_LOG.replace("cfddem: param phi_i 0.6",
+                                         "cfddem: param k_measured 4e-8\ncfddem: param phi_i 0.6")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.km", measured)))
+        self.assertAlmostEqual(r["Pi1"], 500 * 0.028284271247461905, places=10)
 
     def test_continued_run_replaces_the_rows_after_its_restart(self):
         # The first run was killed in its block at step 130 (no Loop line); its continuation
@@ -317,7 +345,7 @@ class Logs(unittest.TestCase):
         above = above.replace("cfddem: param phi_i 0.6", "cfddem: param bonds_broken_opening 30 phi_i 0.6")
         # The pressure falls 20 % after its maximum but no bond broke: no fracture peak (the
         # bed's response to the fluid's start), so no 1/Pi1 and no criterion side either.
-        r = groups.analyse(SceneLog(write(self.tmp.name, "log.above", above)))
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.above", above)), k=1e-8)
         self.assertAlmostEqual(r["tau2"], 6e-4, delta=1e-15)
         self.assertFalse(r["peak_confirmed"])
         self.assertTrue(r["peak_without_breakage"])
@@ -346,12 +374,12 @@ class Logs(unittest.TestCase):
                              and line.split()[0].isdigit() else line
                              for line in above.splitlines()) + "\n"
         no_bonds = no_bonds.replace(" v_bonds_intact v_bonds_broken", "")
-        r = groups.analyse(SceneLog(write(self.tmp.name, "log.nob", no_bonds)))
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.nob", no_bonds)), k=1e-8)
         self.assertTrue(r["peak_confirmed"])
         self.assertTrue(r["paper_criterion_fracture"])
         self.assertIsNone(r["regime"])
 
-        r = groups.analyse(SceneLog(write(self.tmp.name, "log.below", INJECTION_LOG)))
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.below", INJECTION_LOG)), k=1e-8)
         self.assertFalse(r["paper_criterion_fracture"])
         self.assertEqual(r["regime"], "fracture")
         self.assertIn("regime (from the run): fracture, 50 bonds broken by the injection",
@@ -361,7 +389,7 @@ class Logs(unittest.TestCase):
         # the last row rises to 6000 Pa: the maximum is at the end, a lower bound only
         rising = INJECTION_LOG.replace("     400        0.004         4000 ",
                                        "     400        0.004         6000 ")
-        r = groups.analyse(SceneLog(write(self.tmp.name, "log.rise", rising)))
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.rise", rising)), k=1e-8)
         self.assertFalse(r["peak_confirmed"])
         self.assertEqual((r["P_peak"], r["P_max"]), (6000.0, 6000.0))
         for key in ("ratio", "Pi1", "inv_Pi1", "paper_criterion_fracture"):
@@ -396,9 +424,13 @@ class Logs(unittest.TestCase):
         # Christopher-Middleman shear rate 0.78 U/sqrt(k (1 - phi_i)) = 0.78e-4/sqrt(0.4e-8)
         # = 1.2333 1/s; mu = 10 * 1.2333^-0.5 = 9.0045 Pa s.
         text = INJECTION_LOG.replace("v_gdot_inlet", "v_other")
-        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", text)))
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", text)), k=1e-8)
         self.assertAlmostEqual(r["mu"], 10 * (0.78e-4 / (0.4e-8) ** 0.5) ** -0.5, places=10)
         self.assertIn("estimate", r["mu_source"])
+        # without a measured k the estimate takes Table 2's (2.23e-8 m^2) and says so
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", text)))
+        self.assertAlmostEqual(r["mu"], 10 * (0.78e-4 / (2.23e-8 * 0.4) ** 0.5) ** -0.5, places=10)
+        self.assertIn("with the paper's Table 2 k", r["mu_source"])
 
     def test_permeability_log(self):
         r = permeability.analyse(SceneLog(write(self.tmp.name, "log.perm", PERM_LOG)))

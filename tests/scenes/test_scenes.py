@@ -92,7 +92,9 @@ class Injection(unittest.TestCase):
         cls.has_columns = all(c in cls.log.columns for c in COLS)
         if cls.has_columns:
             cls.nrows = fluid_rows(cls.log, COLS + ["Time"])
-            cls.r = groups.analyse(cls.log)
+            # the groups' arithmetic on a real log (k: the scene's sample is not measured
+            # here; Table 2's value stands in for the one the permeability scene would give)
+            cls.r = groups.analyse(cls.log, k=2.23e-8)
             print(groups.report(cls.r))
         cls.files = {f: os.path.exists(os.path.join(tmp, f)) for f in ("bonded.restart", "fluid.pvd")}
         cls.fine = None

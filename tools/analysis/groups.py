@@ -5,11 +5,13 @@ Formulas (Kazidenov & Amanbek, eqs 11-13 and the tau2 equation):
   Pi1  = (P_peak / K) (k^(3/2) / Q)^n
   Pi2  = (sigma3 / K) (k^(3/2) / Q)^n
   tau2 = mu' v / (l E),  mu' = mu phi_i
-with Q = U l b the volumetric injection rate (m^3/s), k the permeability (m^2) of a
-permeability run at the same sigma3 and E, mu the power-law viscosity K gammadot^(n-1)
-at the solver's shear rate averaged over the inlet cells at the time of the peak
-pressure, phi_i the mean 3D solid fraction of the sample before injection, v = U and
-l the inlet length.
+with Q = U l b the volumetric injection rate (m^3/s); k the permeability (m^2) measured on
+a sample prepared like the run's (the permeability scene at the same scale, sigma3 and E:
+--k or --perm-log here, or the scene's -var k, log parameter k_measured); the paper's Table 2
+value is printed beside it for comparison and never used for Pi1 or Pi2, which are not
+given without a measured k; mu the power-law viscosity K gammadot^(n-1) at the solver's
+shear rate averaged over the inlet cells at the time of the peak pressure; phi_i the mean
+3D solid fraction of the sample before injection; v = U and l the inlet length.
 
 The peak is reported honestly (peak_analysis): the start-up spike of the first fluid steps
 (the pressure falling from its first row to a first minimum: the fluid's inertia against
@@ -29,7 +31,7 @@ and drawn on the map (plot_map.py); it never sets the label.
 
 Usage: groups.py LOG [--k K_M2 | --perm-log PERM_LOG] [--mu MU]
 Needs the thermo column v_p_inlet and the scene's 'cfddem: param' lines (K n U l b
-sigma3 E phi_i; k unless given). The inlet viscosity: see inlet_viscosity(), or --mu.
+sigma3 E phi_i). The inlet viscosity: see inlet_viscosity(), or --mu.
 """
 import argparse
 import math
@@ -214,16 +216,26 @@ def analyse(log, k=None, mu=None):
     K, n = log.param("K"), log.param("n")
     U, l, b = log.param("U"), log.param("l"), log.param("b")
     sigma3, E, phi_i = log.param("sigma3"), log.param("E"), log.param("phi_i")
-    k = k if k is not None else log.param("k")
+    # the permeability measured on the sample: given here, or passed to the scene (-var k);
+    # the paper's Table 2 value only for comparison and the inlet viscosity's last-resort
+    # estimate, never for Pi1 or Pi2
+    if k is None and isinstance(log.params.get("k_measured"), float):
+        k = log.params["k_measured"]
+    from tools.analysis.permeability import paper_value
+    k_scene = paper_value(log.param("E"), log.param("sigma3"))
     Q = flow_rate(U, l, b)
     mu_source = "--mu"
     if mu is None:
-        mu, mu_source = inlet_viscosity(log, row, t_peak, K, n, U, k, phi_i)
+        mu, mu_source = inlet_viscosity(log, row, t_peak, K, n, U,
+                                        k if k is not None else k_scene, phi_i)
+        if k is None and mu_source.startswith("estimate"):
+            mu_source += " with the paper's Table 2 k"
     result = {
         "P_peak": p_peak, "t_peak": t_peak, "sigma3": sigma3, "ratio": p_peak / sigma3,
-        "K": K, "n": n, "k": k, "Q": Q, "U": U, "l": l, "E": E, "phi_i": phi_i,
-        "mu": mu, "mu_source": mu_source,
-        "Pi1": pi_group(p_peak, K, n, k, Q), "Pi2": pi_group(sigma3, K, n, k, Q),
+        "K": K, "n": n, "k": k, "k_scene": k_scene, "Q": Q, "U": U, "l": l, "E": E,
+        "phi_i": phi_i, "mu": mu, "mu_source": mu_source,
+        "Pi1": pi_group(p_peak, K, n, k, Q) if k is not None else None,
+        "Pi2": pi_group(sigma3, K, n, k, Q) if k is not None else None,
         "tau2": tau2(mu, phi_i, U, l, E),
     }
     # the injection's rows: those with an inlet pressure (earlier blocks have no such column)
@@ -232,9 +244,12 @@ def analyse(log, k=None, mu=None):
     result["peak_confirmed"] = pk["confirmed"]
     result["t_confirmed"] = pk["t_confirmed"]
     result["startup"] = pk["startup"]
-    if pk["confirmed"]:
+    if pk["confirmed"] and k is not None:
         result["inv_Pi1"] = 1.0 / result["Pi1"] if result["Pi1"] > 0 else float("inf")
         result["paper_criterion_fracture"] = paper_criterion(result["inv_Pi1"], result["tau2"])
+    elif pk["confirmed"]:
+        result["inv_Pi1"] = None      # no measured k: no Pi1
+        result["paper_criterion_fracture"] = None
     else:
         # no peak within the run: the maximum is only a lower bound of P_peak, so the groups
         # built on P_peak are not given (Pi2 and tau2 do not use it)
@@ -280,11 +295,19 @@ def report(r):
     lines += [
         (f"P_peak/sigma3 = {r['ratio']:.4g} (sigma3 = {r['sigma3']:.6g} Pa)" if r["ratio"] is not None
          else f"P_peak/sigma3: - (no peak; sigma3 = {r['sigma3']:.6g} Pa)"),
-        f"Q = {r['Q']:.6g} m^3/s, k = {r['k']:.6g} m^2, K = {r['K']:.6g} Pa s^n, n = {r['n']:.4g}",
+        f"Q = {r['Q']:.6g} m^3/s, "
+        + (f"k = {r['k']:.6g} m^2 (measured on the sample)" if r["k"] is not None
+           else "k: not measured on this sample")
+        + (f", the paper's Table 2 k = {r['k_scene']:.6g} m^2 for comparison"
+           if r.get("k_scene") is not None else "")
+        + f", K = {r['K']:.6g} Pa s^n, n = {r['n']:.4g}",
         f"mu at inlet = {r['mu']:.6g} Pa s ({r['mu_source']}), phi_i = {r['phi_i']:.4g}",
-        (f"Pi1 = {r['Pi1']:.6g}  1/Pi1 = {r['inv_Pi1']:.6g}" if r["Pi1"] is not None
-         else "Pi1: -  1/Pi1: - (no peak)")
-        + f"  Pi2 = {r['Pi2']:.6g}  tau2 = {r['tau2']:.6g}",
+        (f"Pi1 = {r['Pi1']:.6g}  1/Pi1 = {r['inv_Pi1']:.6g}  Pi2 = {r['Pi2']:.6g}"
+         if r["Pi1"] is not None and r.get("inv_Pi1") is not None
+         else f"Pi1: -  1/Pi1: - (no peak)  Pi2 = {r['Pi2']:.6g}" if r["Pi2"] is not None
+         else "Pi1, 1/Pi1, Pi2: - (they need k measured on this sample: --k or --perm-log with "
+              "a run of inputs/permeability/in.permeability at the same scale, sigma3 and E)")
+        + f"  tau2 = {r['tau2']:.6g}",
     ]
     if r.get("regime"):
         lines.append(f"regime (from the run): {r['regime']}, {int(r['bonds_broken'])} bonds broken "
@@ -299,7 +322,8 @@ def report(r):
     side = r["paper_criterion_fracture"]
     lines.append(f"paper's criterion (fracture above 1/Pi1 = {THRESHOLD_INV_PI1} and tau2 = "
                  f"{THRESHOLD_TAU2:g}), for comparison only: "
-                 + ("- (no 1/Pi1 without a peak)" if side is None
+                 + (("- (no 1/Pi1 without a peak)" if r["k"] is not None
+                     else "- (no 1/Pi1 without a measured k)") if side is None
                     else "fracture" if side else "no fracture"))
     return "\n".join("groups: " + s for s in lines)
 
@@ -308,7 +332,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("log", nargs="+", help="log.lammps of an injection run, then the logs of "
                     "its continuations from restart files (-var continue yes), in order")
-    ap.add_argument("--k", type=float, help="permeability (m^2); default: the log's 'k' parameter")
+    ap.add_argument("--k", type=float, help="permeability (m^2) measured on the run's sample; without it "
+                    "(or --perm-log) Pi1 and Pi2 are not given")
     ap.add_argument("--perm-log", help="log.lammps of a permeability run to take k from")
     ap.add_argument("--mu", type=float, help="inlet viscosity (Pa s) instead of the log's")
     args = ap.parse_args(argv)

@@ -6,7 +6,8 @@ One point per injection run (groups.py computes its numbers). A point's fill is 
 own regime: filled when the injection broke bonds (counted from its start), hollow when
 it broke none, grey when the log has no bond counts. The paper's criterion, fracture
 initiation above 1/Pi1 = 0.06 and tau2 = 2e-7, is only drawn: its two threshold lines and
-the region above both, shaded. A run without a peak within it has no 1/Pi1 and is left out
+the region above both, shaded. A run without a peak within it, or without a measured k
+(--k, --perm-log, or the scene's -var k), has no 1/Pi1 and is left out
 (named on the output line).
 """
 import argparse
@@ -32,8 +33,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+")
     ap.add_argument("-o", "--output", default="map.png")
-    ap.add_argument("--k", type=float)
-    ap.add_argument("--perm-log")
+    ap.add_argument("--k", type=float, help="permeability (m^2) measured on the runs' sample")
+    ap.add_argument("--perm-log", help="log of a permeability run to take k from")
     ap.add_argument("--y", choices=("inv_pi1", "pi2"), default="inv_pi1")
     args = ap.parse_args(argv)
     try:
@@ -46,6 +47,10 @@ def main(argv=None):
         print(f"plot_map: error: {e}", file=sys.stderr)
         return 1
     key = "inv_Pi1" if args.y == "inv_pi1" else "Pi2"
+    if k is None and all(r[key] is None for r in results):
+        print("plot_map: error: no run has a measured permeability in its log (-var k): pass "
+              "--k or --perm-log with the permeability of the runs' sample", file=sys.stderr)
+        return 1
     left_out = [p for p, r in zip(args.logs, results) if r[key] is None]
     results = [r for r in results if r[key] is not None]
     fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -70,7 +75,7 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(args.output, dpi=120)
     print(f"plot_map: wrote {args.output} ({len(results)} runs)"
-          + (f"; left out without a peak within the run: {', '.join(left_out)}" if left_out else ""))
+          + (f"; left out without a peak within the run or a measured k: {', '.join(left_out)}" if left_out else ""))
     return 0
 
 

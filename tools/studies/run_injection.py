@@ -97,7 +97,7 @@ def main(argv=None):
                     metavar=("NAME", "VALUE"))
     ap.add_argument("--k", type=float,
                     help="permeability (m^2) measured on this sample (inputs/permeability) for Pi1 "
-                         "and Pi2; default: the scene's value, the paper's Table 2")
+                         "and Pi2; without it they are not given")
     args = ap.parse_args(argv)
     if args.k is not None and not args.k > 0:
         ap.error(f"--k must be > 0 (m^2), got {args.k}")
@@ -137,9 +137,8 @@ def main(argv=None):
         logs = injection_logs(args.out)
     log = SceneLog(*logs)
     if args.k is None:
-        print(f"run_injection: Pi1 and Pi2 below use k = {log.param('k'):g} m^2, the scene's value "
-              "(the paper's Table 2); pass --k with the permeability measured on this sample "
-              "(inputs/permeability; tools/studies/study.py does so for its cases)")
+        print("run_injection: no Pi1 or Pi2 below without the permeability of this sample: pass "
+              "--k with it (inputs/permeability; tools/studies/study.py does so for its cases)")
     print(groups.report(groups.analyse(log, k=args.k)))
     return 0
 

@@ -348,7 +348,7 @@ def analyse_case(args, c, folder):
         return None
     log = SceneLog(*logs)
     k, steady = measured_k(args, c)
-    r = groups.analyse(log, k=k if k is not None else log.param("k"))
+    r = groups.analyse(log, k=k)
     frac = fracture.diagnose(folder, *fracture.mouth_of(log))
     row = {"case": case_name(c), "fluid": c["fluid"], "U": log.param("U"), "U_case": c["U"],
            "sigma3": c["sigma3"],
