@@ -12,7 +12,9 @@ For an injection scene's log (its 'cfddem: param' lines give the fluid, the inle
 E, k, phi_i, step0 and dt) the pressure lines are those of tools/analysis/groups.py: times
 from the start of the injection, the start-up spike reported apart, a maximum the run does
 not show the pressure fall from is "no peak within the run", a fall with every bond intact
-is no fracture peak, the first bond broken by the injection, P_peak/sigma3 and the groups.
+is no fracture peak, the first bond broken by the injection, P_peak/sigma3 and the groups,
+then, when the run's folder holds its particle dumps, tools/analysis/fracture.py's
+diagnostics (the broken zone, the cavity at the wellbore and its mechanism, the fractures).
 For any other log with v_p_inlet: the same peak rule on the raw Time column.
 """
 import argparse
@@ -40,6 +42,18 @@ def scene_report(path, params, k=None):
         return None
     return [line[len("groups: "):] if line.startswith("groups: ") else line
             for line in text.splitlines()]
+
+
+def fracture_lines(path):
+    """tools/analysis/fracture.py's diagnostics of the run whose log is `path` (its folder's
+    particle dumps, the first and the last of the injection), [] when it has too few."""
+    from tools.analysis import fracture
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        d = fracture.diagnose(folder, *fracture.mouth_of(SceneLog(path)))
+    except (LogError, OSError, ValueError, KeyError):
+        return []
+    return fracture.report_lines(d) if d is not None else []
 
 
 def main(argv=None):
@@ -79,6 +93,8 @@ def main(argv=None):
     scene = scene_report(path, params, k) if "v_p_inlet" in columns else None
     if scene is not None:
         for line in scene:
+            print("summary: " + line)
+        for line in fracture_lines(path):
             print("summary: " + line)
         return 0
     if "v_p_inlet" in columns:

@@ -12,7 +12,8 @@
                 stop criterion ends it once the peak is past, and its summary gives a
                 confirmed peak, after the first bond the injection broke, above sigma3,
                 and Pi1, Pi2 with the permeability `tools/cfddem run` measured first on a
-                sample prepared the same way; with the injection cut to 0.05 s (before the peak) the summary says
+                sample prepared the same way, and the fracture diagnostics of its dumps
+                (mechanism: grain displacement); with the injection cut to 0.05 s (before the peak) the summary says
                 "no peak within the run" instead.
 
 Usage: lmp_cases.py LMP_CFDDEM [CASE ...]   (default: all)
@@ -110,6 +111,11 @@ class Demo(unittest.TestCase):
         self.assertNotAlmostEqual(float(k.group(1)) / 2.23e-8, 1.0, places=2)
         self.assertIn(f"k = {float(k.group(1)):.6g} m^2 (measured on the sample)", text)
         self.assertRegex(text, r"summary: Pi1 = [0-9.eE+-]+  1/Pi1 = [0-9.eE+-]+  Pi2 = ", text)
+        # the diagnostics from its dumps: guar displaces the grains at the wellbore (the paper's
+        # mechanism for guar; the cleared share is well above the 0.25 that separates it from
+        # infiltration)
+        self.assertRegex(text, r"summary: fracture: grain-free cavity .* mechanism grain "
+                         r"displacement", text)
         m = re.search(r"summary: peak injection pressure P_peak = ([0-9.eE+-]+) Pa at t = "
                       r"([0-9.eE+-]+) s \(past", text)
         self.assertIsNotNone(m, text)

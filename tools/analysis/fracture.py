@@ -269,6 +269,27 @@ def mouth_of(log):
             0.5 * log.param("l"))
 
 
+def report_lines(d):
+    """The diagnostics of diagnose() as lines of text, each starting with 'fracture'."""
+    ang = "-" if d["angle"] is None else f"{d['angle']:.3g} deg"
+    el = "-" if d["elongation"] is None else f"{d['elongation']:.3g}"
+    op = "-" if d["opened"] is None else f"{d['opened']:.3g}"
+    lines = [
+        f"fracture: {d['count']} particles lost bonds between {os.path.basename(d['first'])} "
+        f"and {os.path.basename(d['last'])}; reach {d['reach']:.4g} m from the wellbore wall, "
+        f"direction {ang} from x, elongation {el}",
+        f"fracture: grain-free cavity at the wellbore {d['cavity_first']:.4g} -> "
+        f"{d['cavity_last']:.4g} m^2 (growth {d['cavity_growth']:.4g} m^2), {op} of the broken "
+        f"zone cleared: mechanism {d['mechanism'] or '-'}",
+        f"fracture: {len(d['fractures'])} fracture(s) from the wellbore, broken area "
+        f"{d['broken_area']:.4g} m^2, {d['isolated']} particle(s) in isolated breaks"]
+    for k, f in enumerate(d["fractures"], 1):
+        lines.append(f"fracture {k}: length {f['length']:.4g} m, {f['angle']:.3g} deg from x "
+                     f"(0: perpendicular to sigma3), width {f['width']:.3g} m, area "
+                     f"{f['area']:.4g} m^2, {f['count']} particles")
+    return lines
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                      epilog="See the module docstring for the quantities.")
@@ -283,21 +304,8 @@ def main(argv=None):
     if d is None:
         print(f"fracture: {folder} has fewer than two atoms.*.dump files", file=sys.stderr)
         return 1
-    ang = "-" if d["angle"] is None else f"{d['angle']:.3g} deg"
-    el = "-" if d["elongation"] is None else f"{d['elongation']:.3g}"
-    op = "-" if d["opened"] is None else f"{d['opened']:.3g}"
-    print(f"fracture: {d['count']} particles lost bonds between {os.path.basename(d['first'])} "
-          f"and {os.path.basename(d['last'])}; reach {d['reach']:.4g} m from the wellbore wall, "
-          f"direction {ang} from x, elongation {el}")
-    print(f"fracture: grain-free cavity at the wellbore {d['cavity_first']:.4g} -> "
-          f"{d['cavity_last']:.4g} m^2 (growth {d['cavity_growth']:.4g} m^2), {op} of the broken "
-          f"zone cleared: mechanism {d['mechanism'] or '-'}")
-    print(f"fracture: {len(d['fractures'])} fracture(s) from the wellbore, broken area "
-          f"{d['broken_area']:.4g} m^2, {d['isolated']} particle(s) in isolated breaks")
-    for k, f in enumerate(d["fractures"], 1):
-        print(f"fracture {k}: length {f['length']:.4g} m, {f['angle']:.3g} deg from x "
-              f"(0: perpendicular to sigma3), width {f['width']:.3g} m, area {f['area']:.4g} m^2, "
-              f"{f['count']} particles")
+    for line in report_lines(d):
+        print(line)
     return 0
 
 
