@@ -234,6 +234,29 @@ class Formulas(unittest.TestCase):
         r = groups.peak_analysis([100.0, 300.0, 500.0, 490.0, 475.0], t)
         self.assertEqual((r["value"], r["time"], r["confirmed"], r["t_confirmed"]), (500.0, 2.0, True, 4.0))
 
+    def test_first_fracture_peak_of_a_breakdown_then_a_higher_rise(self):
+        t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
+        # a rise to 1000, a fall to 900 (10 %) with bonds broken by then, a rise to 1200 at the end
+        p = [200.0, 600.0, 1000.0, 960.0, 900.0, 1000.0, 1100.0, 1200.0]
+        b = [0.0, 0.0, 0.0, 2.0, 5.0, 6.0, 6.0, 7.0]
+        self.assertEqual(groups.first_fracture_peak(p, t, b),
+                         {"value": 1000.0, "time": 2.0, "t_confirmed": 4.0})
+        self.assertFalse(groups.peak_analysis(p, t)["confirmed"])     # the maximum is at the end
+        # the same fall with every bond intact until t = 5: passed over (the bed's response), the
+        # running maximum kept; the first fall with bonds broken is at t = 5 from 1000 Pa
+        p2 = [200.0, 600.0, 1000.0, 900.0, 900.0, 940.0, 1100.0, 1200.0]
+        b2 = [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0]
+        self.assertEqual(groups.first_fracture_peak(p2, t, b2),
+                         {"value": 1000.0, "time": 2.0, "t_confirmed": 5.0})
+        # bonds counted from the first row (broken before the injection do not count)
+        b3 = [4.0, 4.0, 4.0, 4.0, 4.0, 4.0, 4.0, 4.0]
+        self.assertIsNone(groups.first_fracture_peak(p2, t, b3))
+        self.assertEqual(groups.first_fracture_peak(p2, t)["t_confirmed"], 3.0)   # no bond counts
+        # only 4 % below: no fall yet
+        self.assertIsNone(groups.first_fracture_peak([100.0, 1000.0, 960.0, 1100.0], t[:4]))
+        # the start-up spike is not a peak either
+        self.assertEqual(groups.first_fracture_peak([5000.0, 300.0, 800.0, 700.0], t[:4])["value"], 800.0)
+
     def test_startup_spike_is_not_the_peak(self):
         # 5000 Pa at the first fluid step, falling to 300 Pa, then the real rise to 2000 Pa
         # and a fall to 1500 Pa: the peak is 2000 Pa at t = 5, the spike is reported apart.
@@ -315,6 +338,23 @@ class Logs(unittest.TestCase):
                                          "cfddem: param k_measured 4e-8\ncfddem: param phi_i 0.6")
         r = groups.analyse(SceneLog(write(self.tmp.name, "log.km", measured)))
         self.assertAlmostEqual(r["Pi1"], 500 * 0.028284271247461905, places=10)
+
+    def test_first_fracture_peak_reported_beside_a_later_higher_peak(self):
+        # INJECTION_LOG's 5000 Pa peak, preceded by a breakdown at 3000 Pa (t = 0.002) that
+        # fell to 2500 Pa (t = 0.003) with 10 bonds broken, then a rise to 5000 and a fall.
+        text = INJECTION_LOG.replace(
+            "     300        0.003         5000            4          490           10\n",
+            "     300        0.003         2500            4          490           10\n"
+            "     350        0.0035        5000            4          480           20\n")
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.bd", text)), k=1e-8)
+        self.assertEqual((r["P_peak"], r["peak_confirmed"]), (5000.0, True))
+        self.assertEqual(r["first_peak"]["value"], 3000.0)
+        self.assertAlmostEqual(r["first_peak"]["time"], 0.001, places=12)
+        self.assertIn("first fracture peak (breakdown) 3000 Pa at t = 0.001 s", groups.report(r))
+        # without the breakdown the first fracture peak is the peak: not reported apart
+        r = groups.analyse(SceneLog(write(self.tmp.name, "log.inj", INJECTION_LOG)), k=1e-8)
+        self.assertIsNone(r["first_peak"])
+        self.assertNotIn("first fracture peak", groups.report(r))
 
     def test_continued_run_replaces_the_rows_after_its_restart(self):
         # The first run was killed in its block at step 130 (no Loop line); its continuation

@@ -20,7 +20,10 @@ after it is the peak only once the run shows the pressure fall 5 % below it, wit
 broken by the injection by then when the log counts bonds (a fall with every bond intact is
 the bed's response to the fluid's start, not fracture); otherwise the report says "no peak
 within the run" (or "no fracture peak"), gives the maximum as a lower bound and no group
-built on P_peak (P_peak/sigma3, Pi1, 1/Pi1; Pi2 and tau2 do not use it).
+built on P_peak (P_peak/sigma3, Pi1, 1/Pi1; Pi2 and tau2 do not use it). When the run shows
+an earlier maximum that the pressure fell 5 % from with bonds broken, and then rose above
+(a breakdown, a fall, a second rise), that first fracture peak is reported beside it
+(first_fracture_peak); P_peak stays the largest pressure.
 
 The run's regime comes from the run itself: "fracture" when the injection broke bonds
 (column v_bonds_broken counted from the start of injection, the first injection row;
@@ -189,6 +192,31 @@ def inlet_viscosity(log, row, t_peak, K, n, U=None, k=None, phi_i=None):
     raise LogError(f"{log.path}: no inlet viscosity (v_mu_inlet, v_gdot_inlet, vtk); pass --mu")
 
 
+def first_fracture_peak(values, times, broken=None, drop=PEAK_DROP):
+    """The first maximum the run shows the pressure fall from (breakdown): scanning from the
+    end of the start-up transient, the running maximum at the first row where the pressure is
+    (1 - drop) of it or below, with bonds broken by the injection by that row when `broken`
+    (the v_bonds_broken values, same rows) is given; a fall with every bond intact is passed
+    over and the running maximum kept. A dict of value, time, t_confirmed, or None when the
+    run shows no such fall. It differs from peak_analysis's peak when the pressure later rose
+    above it (a breakdown, a fall, then a rise to a higher level, e.g. as the bed compacts)."""
+    skip = set(startup_rows(values))
+    best = None
+    start = None
+    for i, p in enumerate(values):
+        if i in skip or math.isnan(p):
+            continue
+        if broken is not None and start is None and not math.isnan(broken[i]):
+            start = broken[i]
+        if best is None or p > values[best]:
+            best = i
+            continue
+        if p <= (1.0 - drop) * values[best]:
+            if broken is None or (start is not None and broken[i] > start):
+                return {"value": values[best], "time": times[best], "t_confirmed": times[i]}
+    return None
+
+
 def fracture_peak(log, p=None, times=None):
     """peak_analysis of the run's inlet pressure, with the fracture rule: when the log counts
     bonds, the fall after the maximum must come with bonds broken by the injection by the time
@@ -264,6 +292,9 @@ def analyse(log, k=None, mu=None):
     if opening is not None:
         result["bonds_broken_opening"] = opening
     result["regime"] = run_regime(broken)
+    first = first_fracture_peak(p, times, log.columns.get("v_bonds_broken"))
+    # reported apart only when it is not the peak above (the pressure rose above it later)
+    result["first_peak"] = first if first and abs(first["time"] - t_peak) > 1e-12 else None
     result["t_first_break"] = first_break_time(log, rows, times)
     return result
 
@@ -284,6 +315,12 @@ def report(r):
                 f"{100 * PEAK_DROP:g} % below it since; no P_peak-based groups (P_peak/sigma3, "
                 "Pi1, 1/Pi1)")
     lines = [head]
+    fp = r.get("first_peak")
+    if fp:
+        lines.append(f"first fracture peak (breakdown) {fp['value']:.6g} Pa at t = {fp['time']:.6g} s: "
+                     f"{100 * PEAK_DROP:g} % below it by t = {fp['t_confirmed']:.6g} s with bonds "
+                     f"broken, then the pressure rose above it (to {r['P_peak']:.6g} Pa at t = "
+                     f"{r['t_peak']:.6g} s)")
     if r.get("startup"):
         t0 = r["startup"][1] if abs(r["startup"][1]) > 1e-12 else 0.0    # round-off of t - t0
         lines.append(f"start-up spike {r['startup'][0]:.6g} Pa at t = {t0:.6g} s "
