@@ -42,8 +42,10 @@ constexpr double kMaxStepFraction = 0.02;
 // Restart record: a tag that no wall coordinate takes (records without it hold only the
 // position and speed), then the format version.
 constexpr double kRestartTag = -1.0e300;
-constexpr double kRestartVersion = 1.0;
-constexpr int kRestartSize = 9;
+// Version 2 adds the damping-weighted speed of the contacts at the last force evaluation
+// (follow yes); version 1 records (9 values) are still read.
+constexpr double kRestartVersion = 2.0;
+constexpr int kRestartSize = 11;
 
 // x rounded down to 4 significant digits: a limit suggested in a message that passes the
 // check it comes from.
@@ -541,7 +543,20 @@ void FixWallServo::setup(int /*vflag*/)
   // The forces were cleared and are computed again; the velocity for the next move was chosen
   // after the previous force evaluation (or comes from the restart file) and is kept. Chosen
   // again here from the same state, it would change with every setup (a "run 0", a restart).
-  if (!velocity_chosen_) update_velocity();
+  if (!velocity_chosen_) {
+    update_velocity();
+    remember_damped_speed();
+  }
+}
+
+// The damping-weighted speed of this force evaluation becomes the previous one of the next
+// (follow yes; it is summed only then, so an evaluation with follow no leaves none). The setup
+// of a later run keeps the one of the last step, which belongs to the half-step velocities the
+// run continues with, as it keeps the speed chosen there.
+void FixWallServo::remember_damped_speed()
+{
+  damp_speed_prev_ = damp_speed_;
+  damp_speed_prev_valid_ = follow_;
 }
 
 void FixWallServo::post_force(int /*vflag*/)
@@ -569,6 +584,7 @@ void FixWallServo::post_force(int /*vflag*/)
   check_damping_step();
   check_fixed_gain();
   update_velocity();
+  remember_damped_speed();
 }
 
 double FixWallServo::current_target()
@@ -654,8 +670,8 @@ template <int DAMPING> void FixWallServo::compute_wall_forces()
   const double wall_speed = hold_ ? 0.0 : velocity_;    // along the normal
 
   // force, stiffness, damping, contacts, centres behind the wall, contacts damped past the step,
-  // the stiffness-weighted speed of the contacts
-  double local[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // the stiffness- and the damping-weighted speeds of the contacts
+  double local[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double dt = update->dt;
   // The normal and damping laws of pair gran/jkr/bond (gran_laws/) for a sphere against a plane,
   // the limit of a sphere of infinite radius and mass: R* = R and m* = m of the particle.
@@ -682,10 +698,14 @@ template <int DAMPING> void FixWallServo::compute_wall_forces()
     local[3] += 1.0;
     if (gap < 0.0) local[4] += 1.0;
     if (c * dt > rmass[i]) local[5] += 1.0;
-    if (follow_) local[6] += 2.0 * estar_ * a * v[i][axis_] * normal;    // N/s: sum k_i v_i (into the sample)
+    if (follow_) {
+      const double speed = v[i][axis_] * normal;    // into the sample
+      local[6] += 2.0 * estar_ * a * speed;         // N/s: sum k_i v_i
+      local[7] += c * speed;                        // N: sum c_i v_i
+    }
   }
-  double global[7];
-  MPI_Allreduce(local, global, 7, MPI_DOUBLE, MPI_SUM, world);
+  double global[8];
+  MPI_Allreduce(local, global, 8, MPI_DOUBLE, MPI_SUM, world);
   force_ = global[0];
   stiffness_ = global[1];
   damping_sum_ = global[2];
@@ -693,6 +713,7 @@ template <int DAMPING> void FixWallServo::compute_wall_forces()
   nbehind_ = global[4];
   noverdamped_ = global[5];
   stiff_speed_ = global[6];
+  damp_speed_ = global[7];
   area_ = current_area();
   stress_ = force_ / area_;
   target_ = current_target();
@@ -719,7 +740,11 @@ void FixWallServo::update_velocity()
     // V by a stress error V k dt/(alpha A), first order in dt (11 % of sigma1 at dt 2e-5 s for a
     // bed compacting at 0.17 m/s), and damps the sample's motion as a dashpot of k dt/alpha,
     // which settles prepared samples; follow yes is its dt -> 0 limit at every dt.
-    speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_ + stiff_speed_ * update->dt) /
+    // follow yes also predicts the change of the contacts' damping force -sum c_i v_i from the
+    // particles' speeds: by as much as in the last step. Taken as unchanged, it left a stress
+    // error c a dt/alpha behind a sample accelerating at a, first order in dt again.
+    speed = (alpha_ * error_stress * area_ + damping_sum_ * velocity_ + stiff_speed_ * update->dt +
+             (follow_ && damp_speed_prev_valid_ ? damp_speed_ - damp_speed_prev_ : 0.0)) /
         (stiffness_ * update->dt + damping_sum_);
   else
     speed = error_stress > 0.0 ? vmax_used_ : (error_stress < 0.0 ? -vmax_used_ : 0.0);
@@ -753,6 +778,18 @@ int FixWallServo::modify_param(int narg, char **arg)
     if (hold_) velocity_ = 0.0;
     return 2;
   }
+  if (std::strcmp(arg[0], "follow") == 0) {
+    // Takes effect at the next choice of the wall speed (the setup of a run keeps the one
+    // chosen after the last force evaluation).
+    if (narg < 2) error->all(FLERR, "fix_modify {} follow: needs yes or no", id);
+    if (std::strcmp(arg[1], "yes") == 0)
+      follow_ = true;
+    else if (std::strcmp(arg[1], "no") == 0)
+      follow_ = false;
+    else
+      bad_value("fix_modify follow", arg[1], "yes or no");
+    return 2;
+  }
   if (std::strcmp(arg[0], "sigma") == 0) {
     if (narg < 2) error->all(FLERR, "fix_modify {} sigma: needs a stress in Pa or v_name", id);
     if (std::strncmp(arg[1], "v_", 2) == 0 && arg[1][2] != '\0') {
@@ -782,7 +819,9 @@ void FixWallServo::write_restart(FILE *fp)
                                       velocity_,
                                       sigma_varname_.empty() ? sigma_target_ : -1.0,
                                       hold_ ? 1.0 : 0.0,
-                                      gain_};
+                                      gain_,
+                                      damp_speed_prev_,
+                                      damp_speed_prev_valid_ ? 1.0 : 0.0};
   const int size = sizeof(state);
   std::fwrite(&size, sizeof(int), 1, fp);
   std::fwrite(state, sizeof(double), kRestartSize, fp);
@@ -815,6 +854,10 @@ void FixWallServo::restart(char *buf)
     if ((state[7] != 0.0) != hold_) changes += state[7] != 0.0 ? "; was held" : "; was not held";
     if (state[8] != gain_)
       changes += state[8] > 0.0 ? fmt::format("; gain was {:.4g}", state[8]) : "; gain was auto";
+    if (state[1] >= 2.0) {
+      damp_speed_prev_ = state[9];
+      damp_speed_prev_valid_ = state[10] != 0.0;
+    }
   } else if (me0) {
     error->warning(FLERR,
                    "fix wall/servo {}: the restart record has no face (older format): the "

@@ -93,6 +93,11 @@ class FixWallServo : public Fix {
   double stiffness_;    // N/m, sum of the contact tangent stiffnesses
   double damping_sum_;  // kg/s, sum of the contact damping coefficients
   double stiff_speed_ = 0.0;    // N/s, sum of k_i v_i over the contacts (v_i along the normal; follow yes)
+  double damp_speed_ = 0.0;     // N, sum of c_i v_i over the contacts (follow yes)
+  // sum c_i v_i of the previous force evaluation in a run (follow yes: the predicted change of
+  // the damping force); valid once there was one
+  double damp_speed_prev_ = 0.0;
+  bool damp_speed_prev_valid_ = false;
   double ncontact_;
   double nbehind_;    // particles of the group whose centre is on the outer side of the wall
   double noverdamped_;    // contacts whose damping coefficient c has c dt > m
@@ -128,6 +133,7 @@ class FixWallServo : public Fix {
   void check_nothing_behind(bool at_setup);
   void check_damping_step();
   void update_velocity();
+  void remember_damped_speed();
   [[noreturn]] void bad_value(const std::string &keyword, const std::string &value,
                               const std::string &accepted);
   double parse_number(const std::string &keyword, const char *value,

@@ -1,7 +1,9 @@
 // fix wall/servo: the Hertz wall force against its closed form, the servo on a packing
 // (settles within 2 % of SIGMA, no growing oscillation for E = 1 MPa and 1000 MPa, stress
 // transmitted to the opposite held wall), a wall following a moving sample at its target,
-// vmax auto independent of the time step, restart of the wall state, and 1 vs 2 MPI ranks.
+// the order in dt of the servo behind an accelerating sample (follow yes second order, follow no
+// first), vmax auto independent of the time step, restart of the wall state (split runs with
+// follow no and yes), fix_modify follow, and 1 vs 2 MPI ranks.
 #include "helpers/lammps_runner.h"
 
 #include "atom.h"
@@ -12,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <ostream>
@@ -205,6 +208,86 @@ TEST(FixWallServo, GainAutoFollowsAMovingSample)
     EXPECT_NEAR(lmp.fix_vector("w", 6), vx, 1e-3 * vx) << "dt " << dt;
     EXPECT_NEAR(lmp.fix_vector("w", 2), 1000.0, 1.0) << "dt " << dt;
   }
+}
+
+// The order in dt of the servo behind a sample that accelerates: a sphere pulled away from the
+// wall by a constant net force m a0 on top of the target load, from rest, at the equilibrium
+// overlap of the target load. With a wall that held its target stress exactly, v(T) = a0 T.
+// follow yes: the stress error is k a0 dt^2/alpha (the contact speed taken as that of the last
+// step), second order, also with wall damping since the damping force's change is predicted
+// from the contacts' speeds (left out, the error was c a0 dt/alpha: ratio 2.1 on halving dt,
+// seen 7.8e-2, 3.5e-2, 1.6e-2 with tsuji 0.5). follow no: the stress error V k dt/alpha, first
+// order (a sphere 1000 times denser, so that this dashpot k dt/alpha stays a small error over
+// T; at the grains' density it stops the sphere, the test GainAutoFollowsAMovingSample).
+double accelerating_sphere_error(double dt, bool follow, const std::string &damping, double rho)
+{
+  const double R = 0.001, T = 0.02, a0 = 2.0, load = 1000.0 * 0.01 * 0.002;    // N on 2e-5 m^2
+  const double estar = effective_modulus(1e6, 0.3, 1e6, 0.3);
+  const double overlap = std::pow(load / (4.0 / 3.0 * estar * std::sqrt(R)), 2.0 / 3.0);
+  const double mass = rho * 4.0 / 3.0 * kPi * R * R * R;
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", 0.003 - R + overlap);
+  const std::string position = buf;
+  std::snprintf(buf, sizeof(buf), "%.17g", -load + mass * a0);
+  const std::string pull = buf;
+  LammpsInstance lmp;
+  lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+               "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
+               "create_atoms 1 single 0.003 0.005 0.001\n"
+               "set atom * diameter 0.002\nset atom * density " + std::to_string(rho) + "\n"
+               "timestep " + std::to_string(dt) + "\n"
+               "fix w all wall/servo xlo 1000 particle 1e6 0.3 position " + position +
+               " vmax 0.5 damping " + damping + " follow " + (follow ? "yes" : "no") + "\n"
+               "fix pull all addforce " + pull + " 0 0\nfix nve all nve/sphere\n"
+               "run " + std::to_string(static_cast<int>(std::lround(T / dt))));
+  const double vx = lmp.lmp()->atom->v[lmp.local_index(1)][0];
+  EXPECT_GT(lmp.fix_vector("w", 7), 0.0) << "the sphere left the wall: the test would be vacuous";
+  return (vx - a0 * T) / (a0 * T);
+}
+
+TEST(FixWallServo, FollowIsSecondOrderInTheTimeStepBehindAnAcceleratingSample)
+{
+  for (const std::string damping : {"0", "tsuji 0.5"}) {
+    std::vector<double> err;
+    for (const double dt : {2e-5, 1e-5, 5e-6}) err.push_back(accelerating_sphere_error(dt, true, damping, 2650.0));
+    // seen -2.32e-2, -5.92e-3, -1.49e-3 (damping 0); -2.33e-2, -5.94e-3, -1.49e-3 (tsuji 0.5)
+    for (std::size_t k = 0; k + 1 < err.size(); ++k) {
+      const double ratio = err[k] / err[k + 1];
+      EXPECT_GT(ratio, 3.6) << "damping " << damping << ", errors " << err[k] << ", " << err[k + 1];
+      EXPECT_LT(ratio, 4.4) << "damping " << damping << ", errors " << err[k] << ", " << err[k + 1];
+    }
+    EXPECT_LT(std::abs(err.back()), 2e-3) << "damping " << damping;
+  }
+  std::vector<double> err;
+  for (const double dt : {2e-5, 1e-5, 5e-6}) err.push_back(accelerating_sphere_error(dt, false, "tsuji 0.5", 2650e3));
+  // seen -1.17e-2, -5.91e-3, -2.97e-3: first order
+  for (std::size_t k = 0; k + 1 < err.size(); ++k) {
+    const double ratio = err[k] / err[k + 1];
+    EXPECT_GT(ratio, 1.8) << "follow no, errors " << err[k] << ", " << err[k + 1];
+    EXPECT_LT(ratio, 2.2) << "follow no, errors " << err[k] << ", " << err[k + 1];
+  }
+}
+
+// fix_modify ID follow yes after the fix was defined moves the wall as `follow yes` given at its
+// definition (the injection scene switches its prepared walls this way).
+TEST(FixWallServo, FixModifyFollowIsTheKeyword)
+{
+  auto run = [](bool modify) {
+    LammpsInstance lmp;
+    lmp.commands("units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+                 "region box block 0 0.01 0 0.01 0 0.002\ncreate_box 1 box\n"
+                 "create_atoms 1 single 0.003 0.005 0.001\n"
+                 "set atom * diameter 0.002\nset atom * density 2650\ntimestep 1e-5\n"
+                 "fix w all wall/servo xlo 1000 particle 1e6 0.3 position 0.00209 damping tsuji 0.5" +
+                 std::string(modify ? "\nfix_modify w follow yes" : " follow yes") + "\n"
+                 "fix pull all addforce -0.0199 0 0\nfix nve all nve/sphere\n"
+                 "velocity all set 0.05 0 0\nrun 1000");
+    return std::vector<double>{lmp.fix_vector("w", 1), lmp.fix_vector("w", 6),
+                               lmp.lmp()->atom->v[lmp.local_index(1)][0]};
+  };
+  const std::vector<double> given = run(false), modified = run(true);
+  ASSERT_GT(given[2], 0.04) << "the wall did not follow the sphere: the test would be vacuous";
+  EXPECT_EQ(modified, given);
 }
 
 // vmax auto is a speed of the material: the same at any time step (a wall without contacts
@@ -419,9 +502,21 @@ TEST(FixWallServo, NearListGivesTheForcesOfTheLoopOverEveryAtom)
 // without them: the setup of a run computes the wall forces (they were cleared) but keeps the
 // velocity chosen after the last force evaluation; choosing it again from the same forces
 // would move the wall differently at every setup.
-TEST(FixWallServo, ExtraSetupsAndRestartsMoveTheWallsAsOneRun)
+// The same with follow yes, whose damping predictor takes the contacts' damping-weighted speed of
+// the last step from before the setup (and from the restart file).
+class SplitRuns : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SplitRuns, ExtraSetupsAndRestartsMoveTheWallsAsOneRun)
 {
-  const std::string input = packing_input({"soft", 1e6, 1000.0, 2e-5});
+  std::string input = packing_input({"soft", 1e6, 1000.0, 2e-5});
+  if (GetParam()) {
+    // follow yes at the end of every wall/servo line
+    for (std::size_t at = input.find("wall/servo"); at != std::string::npos; at = input.find("wall/servo", at + 1)) {
+      const std::size_t end = input.find('\n', at);
+      input.insert(end, " follow yes");
+    }
+    ASSERT_NE(input.find("follow yes"), std::string::npos);
+  }
   auto walls = [](LammpsInstance &lmp) {
     return std::vector<double>{lmp.fix_vector("wxlo", 1), lmp.fix_vector("wxlo", 6),
                                lmp.fix_vector("wylo", 1), lmp.fix_vector("wylo", 6),
@@ -479,6 +574,11 @@ TEST(FixWallServo, ExtraSetupsAndRestartsMoveTheWallsAsOneRun)
     EXPECT_NEAR(restarted[k], one[k], 1e-9 * scale) << "value " << k << " (restarted run)";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(FixWallServo, SplitRuns, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool> &info) {
+                           return std::string(info.param ? "FollowYes" : "FollowNo");
+                         });
 
 TEST(FixWallServo, OneAndTwoRanksAgree)
 {

@@ -48,6 +48,11 @@ if(TARGET lmp_cfddem)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_continue.py
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_injection_continue PROPERTIES TIMEOUT 600 ENVIRONMENT "${CFDDEM_TEST_ENV}")
+  # The peak pressure at dt 5e-5 s as at 1.25e-5 s (the servo walls follow the sample).
+  add_test(NAME scenes_injection_dt
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_injection_dt.py
+                   $<TARGET_FILE:lmp_cfddem>)
+  set_tests_properties(scenes_injection_dt PROPERTIES TIMEOUT 600 ENVIRONMENT "${CFDDEM_TEST_ENV}")
 endif()
 
 # --- hard cases ------------------------------------------------------------------------
