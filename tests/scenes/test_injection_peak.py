@@ -2,8 +2,9 @@
 """The injection scene run to its fracture peak and stopped by its stop criterion.
 
 The reduced scene at scale 0.15 (about 2150 bonded particles, sigma3 1000 Pa, guar, a step
-start) injected at U = 7e-2 m/s, fast enough that the inlet pressure peaks within a tenth of
-a second and falls while bonds break. Asserted from the run itself, never from the paper's
+start) injected at U = 0.1431 m/s, fast enough that the inlet pressure peaks within a tenth of
+a second and falls while bonds break (at 7e-2 m/s, used before, it levels off about 10 % below
+its peak, 9.3-9.9 % with the servo walls following the sample: too close to the criterion). Asserted from the run itself, never from the paper's
 numbers: the run stops by the criterion (the pressure stayed 10 % below its running maximum
 for a whole window with bonds broken) before the end of t_inject; the analysis finds a
 confirmed peak (a maximum followed by a 5 % drop), apart from the start-up spike of the step
@@ -38,7 +39,7 @@ class InjectionPeak(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         tmp = cls.tmp.name
         log_path = os.path.join(tmp, "log.lammps")
-        pairs = [("scale", "0.15"), ("U", "0.07"), ("t_inject", str(T_INJECT)),
+        pairs = [("scale", "0.15"), ("U", "0.1431"), ("t_inject", str(T_INJECT)),
                  ("stop_drop", "0.1"), ("stop_hold", "0.03"), ("dump_every", "1000000000")]
         injection_scene.run(LMP, tmp, pairs + list(zip(EXTRA[1::3], EXTRA[2::3])))
         cls.log = SceneLog(log_path)
