@@ -256,7 +256,8 @@ def xanthan_rest(lmp, extra=(), mutation=False):
 # same coupling interval T, compared at equal fluid times. DT_PAIR holds (dt_fluid, every).
 DT_PAIR = ((5e-6, 20), (2e-5, 5))     # T = 1e-4 s
 DT_FLUID_STEPS = 20                   # 2 ms of fluid time
-DT_TOLERANCE = 0.02                   # relative, second half (seen 0.6 %; 13-47 % with the defect)
+DT_TOLERANCE = 0.02                   # relative, second half (seen 0.29 %, 0.6 % before the servo
+                                      # predicted its damping force; 13-47 % with the defect)
 
 
 def xanthan_dt(lmp):
