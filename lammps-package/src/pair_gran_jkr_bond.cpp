@@ -487,21 +487,22 @@ void PairGranJKRBond::check_time_step()
   double dt_rayleigh;
   MPI_Allreduce(&dt_min, &dt_rayleigh, 1, MPI_DOUBLE, MPI_MIN, world);
   // Two limits, one warning: above 0.3 of the Rayleigh step the contacts may be unstable;
-  // above 0.1 a bonded bed loses accuracy (the injection scene's peak pressure was 3.4 % low
-  // at 0.177 and within 0.05 % at 0.089 of it, docs/accuracy.md).
+  // above 0.2 a bonded bed's accuracy is not established (the injection scene's peak pressure
+  // was within 0.35 % of the paper's step at 0.177 of it and 16 % off at 0.355, with the
+  // servo walls following the sample; docs/accuracy.md).
   if (dt_rayleigh < 1e300 && update->dt > 0.3 * dt_rayleigh) {
     if (comm->me == 0)
       error->warning(FLERR, "pair gran/jkr/bond: timestep {} s exceeds 0.3 of the Rayleigh "
                             "time step {} s (smallest particle); contacts may be unstable",
                      update->dt, dt_rayleigh);
     rayleigh_warned = 1;
-  } else if (dt_rayleigh < 1e300 && update->dt > 0.1 * dt_rayleigh) {
+  } else if (dt_rayleigh < 1e300 && update->dt > 0.2 * dt_rayleigh) {
     if (comm->me == 0)
-      error->warning(FLERR, "pair gran/jkr/bond: timestep {} s exceeds 0.1 of the Rayleigh "
+      error->warning(FLERR, "pair gran/jkr/bond: timestep {} s exceeds 0.2 of the Rayleigh "
                             "time step {} s (smallest particle); bonded beds lose accuracy above "
-                            "it (a bonded bed's injection peak pressure was 3 % low at 0.18 of it, "
-                            "within 0.1 % at 0.09); {} s or less keeps it",
-                     update->dt, dt_rayleigh, 0.1 * dt_rayleigh);
+                            "it (a bonded bed's injection peak pressure was within 0.35 % of a "
+                            "fine step at 0.18 of it, 16 % off at 0.36); {} s or less keeps it",
+                     update->dt, dt_rayleigh, 0.2 * dt_rayleigh);
     rayleigh_warned = 1;
   }
 }

@@ -108,17 +108,17 @@ TEST(PairGranJkrBondErrors, RayleighWarningOnceAboveThreshold)
   const auto first = warned.output().find(text);
   EXPECT_NE(first, std::string::npos) << warned.output();
   EXPECT_EQ(warned.output().find(text, first + 1), std::string::npos) << "printed more than once";
-  const std::string accuracy = "exceeds 0.1 of the Rayleigh time step";
+  const std::string accuracy = "exceeds 0.2 of the Rayleigh time step";
   EXPECT_EQ(warned.output().find(accuracy), std::string::npos) << "one warning: " << warned.output();
-  // 5e-5 s (0.17 of it): stable, but the accuracy warning, once
-  const auto coarse = cfddem_test::run_lmp(base(pair, "run 1\n", "5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
+  // 6.5e-5 s (0.22 of it): stable, but the accuracy warning, once
+  const auto coarse = cfddem_test::run_lmp(base(pair, "run 1\n", "6.5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
   EXPECT_EQ(coarse.exit_code, 0) << coarse.output();
   EXPECT_EQ(coarse.output().find(text), std::string::npos) << coarse.output();
   const auto at = coarse.output().find(accuracy);
   EXPECT_NE(at, std::string::npos) << coarse.output();
   EXPECT_EQ(coarse.output().find(accuracy, at + 1), std::string::npos) << "printed more than once";
-  // 2.5e-5 s (0.086 of it): neither
-  const auto quiet = cfddem_test::run_lmp(base(pair, "", "2.5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
+  // 5e-5 s (0.17 of it, the recommended step): neither
+  const auto quiet = cfddem_test::run_lmp(base(pair, "", "5e-5"), {}, 1, 120, cfddem_test::Workdir::remove);
   EXPECT_EQ(quiet.exit_code, 0) << quiet.output();
   EXPECT_EQ(quiet.output().find(text), std::string::npos) << quiet.output();
   EXPECT_EQ(quiet.output().find(accuracy), std::string::npos) << quiet.output();

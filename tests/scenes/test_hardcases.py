@@ -376,12 +376,12 @@ LONG_CASES = {"stiff_long": stiff_long}
 
 
 # --coarse: every case at the coarser setting the accuracy study recommends (docs/accuracy.md):
-# the DEM step 0.089 of the grains' Rayleigh step where that is coarser than the input's, and
+# the DEM step 0.177 of the grains' Rayleigh step where that is coarser than the input's, and
 # a coupling interval COARSE_INTERVAL_FACTOR times the input's, over the same fluid time
 # (n_fluid divided by the factor). CASE_DEFAULTS: each case's input defaults (every, n_fluid,
 # dt in s, E in Pa); the grains are the paper's 2 mm spheres of 2650 kg/m^3, nu 0.3.
 COARSE_INTERVAL_FACTOR = 5
-COARSE_DT_FRACTION = 0.089
+COARSE_DT_FRACTION = 0.177
 CASE_DEFAULTS = {"stiff": (10, 150, 1e-6, 1e9), "xanthan_rest": (10, 60, 1e-5, 1e6),
                  "high_rate": (10, 100, 1e-5, 1e6), "alpha_bounds": (10, 60, 1e-5, 1e6),
                  "crossing": (10, 60, 1e-5, 1e6)}

@@ -40,11 +40,11 @@ class Settings(unittest.TestCase):
             return math.pi * 1e-3 * math.sqrt(2650 * 2 * 1.3 / E) / (0.1631 * 0.3 + 0.8766)
         self.assertAlmostEqual(study.rayleigh_step(1e6), rayleigh(1e6), delta=1e-18)
         guar = study.case("guar", 5e-4, 1000, 1e6)
-        self.assertEqual(study.dem_step(guar, "recommended"), 2.5e-5)
+        self.assertEqual(study.dem_step(guar, "recommended"), 5e-5)
         self.assertEqual(study.dem_step(guar, "paper"), 1e-5)
         stiff = study.case("newtonian", 3e-3, 1e4, 1e7)
         self.assertEqual(study.dem_step(stiff, "recommended"),
-                         float(f"{0.089 * rayleigh(1e7):.2g}"))
+                         float(f"{0.177 * rayleigh(1e7):.2g}"))
         self.assertEqual(study.dem_step(stiff, "paper"), 1e-6)
         # xanthan keeps the paper's step whatever is asked
         self.assertEqual(study.dem_step(study.case("xanthan", 5e-4, 1000, 1e6), "recommended"),
@@ -80,11 +80,11 @@ class Settings(unittest.TestCase):
         c = study.case("guar", 1.4e-3, 1000, 1e6)
         folder, cmd, t_end = study.injection_job(args, c, 90.0)
         # the folder names the setting: a changed recommendation never reuses old cases
-        self.assertEqual(folder, "/o/scale_0.25_dtR0.089_every20/guar_U0.0014_s1000_E1e6")
+        self.assertEqual(folder, "/o/scale_0.25_dtR0.177_every10/guar_U0.0014_s1000_E1e6")
         self.assertEqual(t_end, 90.0)
         words = " ".join(cmd)
         for piece in ("--var U 0.0014", "--var sigma3 1000", "--var E 1e+06",
-                      "--inject-var dt 2.5e-05", "--inject-var every 20",
+                      "--inject-var dt 5e-05", "--inject-var every 10",
                       "--inject-var t_inject 90", "--inject-var stop_drop 0.1"):
             self.assertIn(piece, words)
         args.similar = True
@@ -304,7 +304,7 @@ class EndToEnd(unittest.TestCase):
             for s3 in (1000, 1500):
                 perm = permeability.analyse(SceneLog(os.path.join(
                     tmp, "scale_0.15", f"perm_s{s3}_E1e6", "log.lammps")))
-                inj = os.path.join(tmp, "scale_0.15_dtR0.089_every20", f"guar_U0.07_s{s3}_E1e6")
+                inj = os.path.join(tmp, "scale_0.15_dtR0.177_every10", f"guar_U0.07_s{s3}_E1e6")
                 log = SceneLog(*study.injection_logs(inj))
                 g = groups.analyse(log, k=perm["k"])
                 # the table's Pi2 is the one of the measured k, not of Table 2's (the runs are

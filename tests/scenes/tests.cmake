@@ -66,7 +66,7 @@ if(TARGET lmp_cfddem)
                    $<TARGET_FILE:lmp_cfddem>)
   set_tests_properties(scenes_hardcases PROPERTIES TIMEOUT 300
                        ENVIRONMENT "${CFDDEM_TEST_ENV};MPIEXEC=${MPIEXEC_EXECUTABLE}")
-  # The five cases at the coarser setting the accuracy study recommends (DEM step 0.089 of the
+  # The five cases at the coarser setting the accuracy study recommends (DEM step 0.177 of the
   # Rayleigh step where coarser than the input's, coupling interval 5 x).
   add_test(NAME scenes_hardcases_coarse
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/test_hardcases.py

@@ -31,8 +31,8 @@ value is printed beside it and never used in its place. A case's regime is read 
 tools/analysis/fracture.py); the paper's thresholds are only drawn on the map.
 
 Settings (--accuracy): `recommended` (default) is what docs/accuracy.md found within 2 % of
-the paper's settings on P_peak: dt = 0.089 of the Rayleigh step (2.5e-5 s at E = 1 MPa) and
-every 20 (a coupling interval of 5e-4 s at 1 MPa), for guar and the Newtonian fluid; xanthan
+the paper's settings on P_peak: dt = 0.177 of the Rayleigh step (5e-5 s at E = 1 MPa) and
+every 10 (a coupling interval of 5e-4 s at 1 MPa), for guar and the Newtonian fluid; xanthan
 keeps the paper's setting (not priced for it). `paper` is dt 1e-5 s (1e-6 s above E = 1 MPa), every 10.
 The case folders carry the setting in their name (scale_<s>_<dt fraction>_every<N> or
 scale_<s>_paper), so a changed recommendation never reuses cases run at another setting.
@@ -73,9 +73,10 @@ FLUID_N = {"guar": 0.41, "xanthan": 0.1547, "newtonian": 1.0}
 # Sphere of the paper's Table 1 (in.sample): radius (m), density (kg/m^3), Poisson's ratio.
 RADIUS, RHO, NU = 1e-3, 2650.0, 0.3
 # The recommended setting (docs/accuracy.md): the DEM step as a fraction of the Rayleigh step
-# (2.5e-5 s at E = 1 MPa; 0.177 was 3 % low on P_peak) and DEM steps per fluid step.
-RECOMMENDED_DT_FRACTION = 0.089
-RECOMMENDED_EVERY = 20
+# (5e-5 s at E = 1 MPa: within 0.35 % of the paper's step on P_peak with the servo walls
+# following the sample) and DEM steps per fluid step.
+RECOMMENDED_DT_FRACTION = 0.177
+RECOMMENDED_EVERY = 10
 PAPER_EVERY = 10
 
 
