@@ -10,10 +10,21 @@
 // of 6 mm, 20000 grains). Each process gets the grains of its x-slab of the box (the
 // sub-domain a DEM code would give it). Per configuration: the wall time per step, the largest
 // over the processes, median over the repeats; the ratios are between numbers of this run.
+// Then per configuration the phases of the step (CouplerTimers, wall ms per step, and the
+// iterations per step of the momentum CG and the pressure solve) and the MPI traffic per step.
+//
+// Per rank (the divided grid on all processes of the run): the rank's owned and halo cells,
+// its particles, the point-to-point messages it sent (count and kB per step), the collective
+// calls it made (count and kB it contributed), and its CPU time per step
+// (CLOCK_THREAD_CPUTIME_ID: meaningful when the ranks are oversubscribed, where wall time is
+// not), split into the CPU time inside MPI calls (which includes the polling of a rank that
+// waits) and the rest, the rank's own work. The MPI calls are counted by wrappers of this
+// program (the MPI profiling interface): they see the coupler's and FFTW's calls.
 #include "cfddem/coupler.h"
 #include "cfddem/coupler_mpi.h"
 
 #include <mpi.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +36,41 @@
 #include <vector>
 
 namespace {
+
+double thread_cpu_seconds()
+{
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// What this process's MPI calls did since the last reset (the wrappers below add to it).
+struct MpiTraffic {
+  double messages = 0;         // point-to-point messages sent (to a real process)
+  double message_bytes = 0;
+  double collectives = 0;      // collective calls
+  double collective_bytes = 0; // what this process contributed to them
+  double cpu_seconds = 0;      // CPU time inside the calls
+};
+MpiTraffic traffic;
+
+int type_bytes(MPI_Datatype t)
+{
+  int s = 0;
+  PMPI_Type_size(t, &s);
+  return s;
+}
+
+struct InMpi {
+  double t0 = thread_cpu_seconds();
+  ~InMpi() { traffic.cpu_seconds += thread_cpu_seconds() - t0; }
+};
+
+void count_collective(double bytes)
+{
+  ++traffic.collectives;
+  traffic.collective_bytes += bytes;
+}
 
 struct Particles {
   std::vector<double> x, v, r, m;
@@ -104,14 +150,25 @@ struct AllreduceSum : cfddem::Reduction {
   }
 };
 
-// Seconds per step on the k processes of comm (the largest over them), median of repeat runs.
-double seconds_per_step(const Scene &s, MPI_Comm comm, int k, bool divided, int steps, int repeat,
-                        double &p_inlet)
+// One configuration's figures per step: the wall time (the largest over the processes), this
+// process's phases, iterations, MPI traffic and CPU time, and its share of the grid.
+struct Figures {
+  double wall = 0;
+  double phases[4] = {0, 0, 0, 0};    // mapping, momentum, pressure, forces (CouplerTimers, wall s)
+  double momentum_iterations = 0, pressure_iterations = 0, picard_passes = 0;
+  MpiTraffic mpi;                     // per step
+  double cpu = 0;                     // s per step, this thread
+  long owned_cells = 0, halo_cells = 0, particles = 0;
+  double p_inlet = 0;
+};
+
+// The figures of steps steps on the k processes of comm, from the repeat of median wall time.
+Figures run(const Scene &s, MPI_Comm comm, int k, bool divided, int steps, int repeat)
 {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   const Particles own = slab(s, rank, k);
-  std::vector<double> times;
+  std::vector<Figures> runs;
   for (int rep = 0; rep < repeat; ++rep) {
     cfddem::CouplerConfig c = s.cfg;
     AllreduceSum sum(comm);
@@ -132,18 +189,156 @@ double seconds_per_step(const Scene &s, MPI_Comm comm, int k, bool divided, int 
     };
     step();    // the first step builds plans and starts from rest: not timed
     MPI_Barrier(comm);
-    const double t0 = MPI_Wtime();
+    const cfddem::CouplerTimers t_before = fluid->timers();
+    const cfddem::CouplerCounters c_before = fluid->counters();
+    traffic = MpiTraffic();
+    const double cpu0 = thread_cpu_seconds(), t0 = MPI_Wtime();
     for (int i = 0; i < steps; ++i) step();
-    double t = (MPI_Wtime() - t0) / steps;
-    MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, comm);
-    times.push_back(t);
-    p_inlet = fluid->inlet_pressure();
+    Figures r;
+    r.wall = (MPI_Wtime() - t0) / steps;
+    r.cpu = (thread_cpu_seconds() - cpu0) / steps;
+    r.mpi = traffic;
+    r.mpi.messages /= steps;
+    r.mpi.collectives /= steps;
+    r.mpi.message_bytes /= steps;
+    r.mpi.collective_bytes /= steps;
+    r.mpi.cpu_seconds /= steps;
+    MPI_Allreduce(MPI_IN_PLACE, &r.wall, 1, MPI_DOUBLE, MPI_MAX, comm);
+    const cfddem::CouplerTimers &t = fluid->timers();
+    const double before[4] = {t_before.mapping, t_before.momentum, t_before.pressure, t_before.forces};
+    const double after[4] = {t.mapping, t.momentum, t.pressure, t.forces};
+    for (int q = 0; q < 4; ++q) r.phases[q] = (after[q] - before[q]) / steps;
+    const cfddem::CouplerCounters &cn = fluid->counters();
+    r.momentum_iterations = static_cast<double>(cn.momentum_iterations - c_before.momentum_iterations) / steps;
+    r.pressure_iterations = static_cast<double>(cn.pressure_iterations - c_before.pressure_iterations) / steps;
+    r.picard_passes = static_cast<double>(cn.picard_passes - c_before.picard_passes) / steps;
+    const cfddem::GridPart &part = fluid->grid_part();
+    r.owned_cells = static_cast<long>(part.owned_n[0]) * part.owned_n[1] * part.owned_n[2];
+    r.halo_cells = static_cast<long>(part.local.cells()) - r.owned_cells;
+    r.particles = own.size();
+    r.p_inlet = fluid->inlet_pressure();
+    runs.push_back(r);
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(runs.begin(), runs.end(), [](const Figures &a, const Figures &b) { return a.wall < b.wall; });
+  return runs[runs.size() / 2];
+}
+
+// The per-rank table of a divided run on all processes (rank 0 prints).
+void print_rank_table(const Figures &mine, MPI_Comm comm)
+{
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int nv = 10;
+  const double row[nv] = {static_cast<double>(mine.owned_cells), static_cast<double>(mine.halo_cells),
+                          static_cast<double>(mine.particles), static_cast<double>(mine.mpi.messages),
+                          mine.mpi.message_bytes / 1e3, static_cast<double>(mine.mpi.collectives),
+                          mine.mpi.collective_bytes / 1e3, 1e3 * mine.cpu, 1e3 * mine.mpi.cpu_seconds,
+                          1e3 * (mine.cpu - mine.mpi.cpu_seconds)};
+  std::vector<double> all(static_cast<std::size_t>(nv) * size);
+  MPI_Gather(row, nv, MPI_DOUBLE, all.data(), nv, MPI_DOUBLE, 0, comm);
+  if (rank != 0) return;
+  std::printf("    per rank, per fluid step (CPU time of the rank's thread; \"in MPI\" includes waiting):\n");
+  std::printf("    | rank | owned cells | halo cells | particles | messages | msg kB | collectives | coll kB | CPU ms "
+              "| in MPI ms | outside MPI ms |\n");
+  double sum[nv] = {0};
+  for (int r = 0; r < size; ++r) {
+    const double *v = &all[static_cast<std::size_t>(nv) * r];
+    for (int q = 0; q < nv; ++q) sum[q] += v[q];
+    std::printf("    | %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f | %.2f | %.2f | %.2f |\n", r, v[0], v[1], v[2],
+                v[3], v[4], v[5], v[6], v[7], v[8], v[9]);
+  }
+  std::printf("    | sum | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f | %.2f | %.2f | %.2f |\n", sum[0], sum[1], sum[2],
+              sum[3], sum[4], sum[5], sum[6], sum[7], sum[8], sum[9]);
 }
 
 }    // namespace
+
+// The MPI profiling interface: these definitions take the place of the library's for every
+// caller in the process (the coupler, FFTW), count, and call the PMPI_ entry points.
+extern "C" {
+int MPI_Sendrecv(const void *sb, int sc, MPI_Datatype st, int dest, int stag, void *rb, int rc, MPI_Datatype rt,
+                 int src, int rtag, MPI_Comm comm, MPI_Status *status)
+{
+  InMpi in;
+  if (dest != MPI_PROC_NULL) {
+    ++traffic.messages;
+    traffic.message_bytes += static_cast<double>(sc) * type_bytes(st);
+  }
+  return PMPI_Sendrecv(sb, sc, st, dest, stag, rb, rc, rt, src, rtag, comm, status);
+}
+int MPI_Send(const void *b, int c, MPI_Datatype t, int dest, int tag, MPI_Comm comm)
+{
+  InMpi in;
+  if (dest != MPI_PROC_NULL) {
+    ++traffic.messages;
+    traffic.message_bytes += static_cast<double>(c) * type_bytes(t);
+  }
+  return PMPI_Send(b, c, t, dest, tag, comm);
+}
+int MPI_Recv(void *b, int c, MPI_Datatype t, int src, int tag, MPI_Comm comm, MPI_Status *status)
+{
+  InMpi in;
+  return PMPI_Recv(b, c, t, src, tag, comm, status);
+}
+int MPI_Allreduce(const void *sb, void *rb, int c, MPI_Datatype t, MPI_Op op, MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(static_cast<double>(c) * type_bytes(t));
+  return PMPI_Allreduce(sb, rb, c, t, op, comm);
+}
+int MPI_Bcast(void *b, int c, MPI_Datatype t, int root, MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(static_cast<double>(c) * type_bytes(t));
+  return PMPI_Bcast(b, c, t, root, comm);
+}
+int MPI_Allgather(const void *sb, int sc, MPI_Datatype st, void *rb, int rc, MPI_Datatype rt, MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(static_cast<double>(sc) * type_bytes(st));
+  return PMPI_Allgather(sb, sc, st, rb, rc, rt, comm);
+}
+int MPI_Allgatherv(const void *sb, int sc, MPI_Datatype st, void *rb, const int *rc, const int *displs,
+                   MPI_Datatype rt, MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(static_cast<double>(sc) * type_bytes(st));
+  return PMPI_Allgatherv(sb, sc, st, rb, rc, displs, rt, comm);
+}
+int MPI_Alltoall(const void *sb, int sc, MPI_Datatype st, void *rb, int rc, MPI_Datatype rt, MPI_Comm comm)
+{
+  InMpi in;
+  int size = 1;
+  PMPI_Comm_size(comm, &size);
+  count_collective(static_cast<double>(sc) * size * type_bytes(st));
+  return PMPI_Alltoall(sb, sc, st, rb, rc, rt, comm);
+}
+int MPI_Alltoallv(const void *sb, const int *sc, const int *sd, MPI_Datatype st, void *rb, const int *rc,
+                  const int *rd, MPI_Datatype rt, MPI_Comm comm)
+{
+  InMpi in;
+  int size = 1;
+  PMPI_Comm_size(comm, &size);
+  double n = 0;
+  for (int r = 0; r < size; ++r) n += sc[r];
+  count_collective(n * type_bytes(st));
+  return PMPI_Alltoallv(sb, sc, sd, st, rb, rc, rd, rt, comm);
+}
+int MPI_Gatherv(const void *sb, int sc, MPI_Datatype st, void *rb, const int *rc, const int *displs,
+                MPI_Datatype rt, int root, MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(static_cast<double>(sc) * type_bytes(st));
+  return PMPI_Gatherv(sb, sc, st, rb, rc, displs, rt, root, comm);
+}
+int MPI_Barrier(MPI_Comm comm)
+{
+  InMpi in;
+  count_collective(0);
+  return PMPI_Barrier(comm);
+}
+}
 
 int main(int argc, char **argv)
 {
@@ -171,13 +366,22 @@ int main(int argc, char **argv)
       MPI_Comm sub;
       MPI_Comm_split(MPI_COMM_WORLD, rank < k ? 0 : MPI_UNDEFINED, rank, &sub);
       for (int d = 0; d < 2; ++d) {
-        double p = 0, t = 0;
-        if (sub != MPI_COMM_NULL) t = seconds_per_step(s, sub, k, d == 1, steps, repeat, p);
-        MPI_Bcast(&t, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-        per[q][d] = t;
-        if (rank == 0)
+        Figures fig;
+        if (sub != MPI_COMM_NULL) fig = run(s, sub, k, d == 1, steps, repeat);
+        MPI_Bcast(&fig.wall, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+        per[q][d] = fig.wall;
+        if (rank == 0) {
+          const double *ph = fig.phases;
           std::printf("  %-40s %d process(es) %-11s %9.2f ms per step (p_inlet %.6g Pa)\n", s.name, k,
-                      d ? "distributed" : "replicated", 1e3 * t, p);
+                      d ? "distributed" : "replicated", 1e3 * fig.wall, fig.p_inlet);
+          std::printf("    rank 0: mapping %.2f, momentum %.2f, pressure %.2f, forces %.2f ms; %.1f Picard passes, "
+                      "%.1f momentum and %.1f pressure iterations; %.0f messages (%.1f kB), %.0f collectives "
+                      "(%.1f kB); CPU %.2f ms, %.2f in MPI\n",
+                      1e3 * ph[0], 1e3 * ph[1], 1e3 * ph[2], 1e3 * ph[3], fig.picard_passes, fig.momentum_iterations,
+                      fig.pressure_iterations, fig.mpi.messages, fig.mpi.message_bytes / 1e3, fig.mpi.collectives,
+                      fig.mpi.collective_bytes / 1e3, 1e3 * fig.cpu, 1e3 * fig.mpi.cpu_seconds);
+        }
+        if (d == 1 && k == size && sub != MPI_COMM_NULL) print_rank_table(fig, sub);
       }
       if (sub != MPI_COMM_NULL) MPI_Comm_free(&sub);
       MPI_Barrier(MPI_COMM_WORLD);

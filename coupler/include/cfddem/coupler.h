@@ -194,7 +194,7 @@ struct CouplerCounters {
   long remaps = 0;                  // void-fraction mappings done
   long remaps_skipped = 0;          // steps that reused the previous mapping
   long drag_evaluations = 0;        // DragModel::beta calls
-  long shear_rate_evaluations = 0;  // cells whose shear rate was computed (non-Newtonian only)
+  long shear_rate_evaluations = 0;  // cells whose shear rate was computed (non-Newtonian only; this process's own)
   long gradp_evaluations = 0;       // per-particle pressure-gradient force kernel calls
   long viscous_evaluations = 0;     // per-particle viscous force kernel calls
   long buoyancy_evaluations = 0;    // per-particle buoyancy kernel calls
@@ -339,7 +339,9 @@ class Coupler {
   // are mapped into the nearest edge cell and get its fluid (a DEM code with periodic axes
   // passes positions wrapped into the box, so only particles really outside count).
   long particles_outside() const;
-  long rheology_clamped_low() const;          // viscosity evaluations at gamma_min (total)
+  // Viscosity evaluations at gamma_min (total over the steps; on a divided grid over the
+  // whole grid's cells, the same on every process and for every division).
+  long rheology_clamped_low() const;
   long rheology_clamped_high() const;         // ... at gamma_max (total)
   long drag_slip_floor_hits() const;         // drag evaluations at the slip floor (total; DragModel)
   long drag_cap_hits() const;                // ... at the shear-rate cap (total)

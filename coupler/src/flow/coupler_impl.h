@@ -52,6 +52,9 @@ struct Coupler::Impl {
   mutable CouplerCounters counters;
   flow::ParticleExchange particles;        // particles, mapping, drag, forces, solid flux
   double t = 0;                            // fluid time (s)
+  // The rheology's shear-rate bound hits (low, high) over the whole grid: each process counts
+  // the cells it owns, and advance() sums a step's hits over the processes.
+  long clamped[2] = {0, 0};
 
   // Picard stop test after a pass: the velocity moved by at most picard_tol of the largest
   // speed from u_eval, the velocity the pass's beta and mu were evaluated at.

@@ -160,8 +160,8 @@ double Coupler::min_void_fraction() const
 }
 long Coupler::void_fraction_clips() const { return impl_->particles.clips; }
 long Coupler::particles_outside() const { return impl_->particles.outside; }
-long Coupler::rheology_clamped_low() const { return impl_->rheology->clamped_low; }
-long Coupler::rheology_clamped_high() const { return impl_->rheology->clamped_high; }
+long Coupler::rheology_clamped_low() const { return impl_->clamped[0]; }
+long Coupler::rheology_clamped_high() const { return impl_->clamped[1]; }
 long Coupler::drag_slip_floor_hits() const { return impl_->drag->floor_hits; }
 long Coupler::drag_cap_hits() const { return impl_->drag->cap_hits; }
 double Coupler::continuity_residual() const { return impl_->pressure.continuity_residual(); }

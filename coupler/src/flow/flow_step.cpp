@@ -49,6 +49,7 @@ void Coupler::advance(double dt)
   m.timers.mapping += seconds_since(t0);
 
   // The old state, which every Picard pass starts from.
+  const long clamped_before[2] = {m.rheology->clamped_low, m.rheology->clamped_high};
   const int passes = nonlinear() ? m.cfg.picard_passes : 1;
   std::vector<double> u_old[3], p_old;
   if (passes > 1) {
@@ -107,6 +108,13 @@ void Coupler::advance(double dt)
         break;
       }
     }
+  }
+  if (!m.rheology->newtonian()) {
+    // This step's bound hits over the processes (each counted the cells it owns).
+    double hits[2] = {static_cast<double>(m.rheology->clamped_low - clamped_before[0]),
+                      static_cast<double>(m.rheology->clamped_high - clamped_before[1])};
+    m.grid.sum(hits, 2);
+    for (int b = 0; b < 2; ++b) m.clamped[b] += std::lround(hits[b]);
   }
   m.bcs.inlet_face_pressures(dt, m.cfg.density, f.u, f.af, f.afold, f.A, f.Kv, f.p);
   m.counters.last_picard_passes = pass;

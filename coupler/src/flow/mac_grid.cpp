@@ -19,6 +19,10 @@ MacGrid::MacGrid(const Grid &grid, const parallel::Halo *part_halo) : MacGrid(gr
   vol = whole.cell_volume();
   const Box &local = halo->local(), &owned = halo->owned();
   offset = local.lo;
+  for (int a = 0; a < 3; ++a) {
+    own_lo[a] = owned.lo[a] - offset[a];
+    own_n[a] = owned.n[a];
+  }
   auto inside = [&](int b, int gi) { return gi >= owned.lo[b] && gi < owned.lo[b] + owned.n[b]; };
   own_cell.assign(cells.size(), 0);
   for_each_index(cells, [&](int i, int j, int k, std::size_t c) {

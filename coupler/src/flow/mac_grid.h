@@ -44,6 +44,9 @@ struct MacGrid {
   Grid whole;                    // the whole grid (g when replicated)
   std::array<int, 3> offset{};   // global index of cell 0 of g
   std::vector<char> own_cell, own_face[3];    // 1 on the cells and faces this process owns
+  // The owned cells as an index range of g: from own_lo, own_n per axis (all of g when
+  // replicated), for the kernels that compute only the owned cells and refill the halo.
+  std::array<int, 3> own_lo{}, own_n{};
   bool divided() const { return halo != nullptr; }
   // Whether box face f of g is a face of the whole box (always when replicated).
   bool box_face(Face f) const;
@@ -98,6 +101,7 @@ inline MacGrid::MacGrid(const Grid &grid) : g(grid), whole(grid)
   for (int a = 0; a < 3; ++a) h[a] = g.h(a);
   vol = g.cell_volume();
   cells.n = g.n;
+  own_n = g.n;
   for (int a = 0; a < 3; ++a) {
     layout[a] = face_layout(g, a);
     const std::size_t nf = a < dims ? layout[a].size() : 0;

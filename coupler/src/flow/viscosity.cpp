@@ -16,9 +16,12 @@ void shear_rate_and_viscosity(const MacGrid &grid, const ViscousStencil &viscous
   const std::vector<double>(&u)[3] = fl.u;
   if (rheology.newtonian()) return;
   const double gap_factor = hele_shaw_shear_factor(rheology.index());
-  for (int k = 0; k < g.nz(); ++k)
-    for (int j = 0; j < g.ny(); ++j)
-      for (int i = 0; i < g.nx(); ++i) {
+  // The owned cells only (all of them when replicated): the caller refills the halo, and the
+  // rheology's bound hits count each cell of the whole grid once whatever the division.
+  const std::array<int, 3> &lo = grid.own_lo, &n = grid.own_n;
+  for (int k = lo[2]; k < lo[2] + n[2]; ++k)
+    for (int j = lo[1]; j < lo[1] + n[1]; ++j)
+      for (int i = lo[0]; i < lo[0] + n[0]; ++i) {
         const int c[3] = {i, j, k};
         const std::size_t cell = g.index(i, j, k);
         double two_dd = 0;
@@ -64,7 +67,7 @@ void shear_rate_and_viscosity(const MacGrid &grid, const ViscousStencil &viscous
         fl.gamma[cell] = std::sqrt(two_dd);
         fl.mu[cell] = rheology.viscosity(fl.gamma[cell]);
       }
-  counters.shear_rate_evaluations += static_cast<long>(g.cells());
+  counters.shear_rate_evaluations += static_cast<long>(n[0]) * n[1] * n[2];
 }
 }    // namespace flow
 }    // namespace cfddem

@@ -14,7 +14,9 @@
 namespace cfddem {
 namespace flow {
 
-// fl.gamma and fl.mu from fl.u (and fl.ucell for the gap shear); nothing for a Newtonian fluid.
+// fl.gamma and fl.mu from fl.u (and fl.ucell for the gap shear) on the cells this process owns
+// (grid.own_lo, own_n: every cell when replicated); the halo cells keep their values until the
+// caller refills them (MacGrid::fill_cells). Nothing for a Newtonian fluid.
 void shear_rate_and_viscosity(const MacGrid &grid, const ViscousStencil &viscous, const Rheology &rheology,
                               const CouplerConfig &cfg, FlowFields &fl, CouplerCounters &counters);
 

@@ -269,6 +269,13 @@ void run_against_replicated(bool three_d, bool uneven, int steps, bool small = f
     EXPECT_EQ(part.counters().last_picard_passes, whole.counters().last_picard_passes) << when;
     EXPECT_EQ(part.particles_outside(), whole.particles_outside()) << when;
     EXPECT_EQ(part.void_fraction_clips(), whole.void_fraction_clips()) << when;
+    // The shear-rate bound hits count each cell of the whole grid once (not the halo cells),
+    // and the processes' own shear rates add up to the whole grid's.
+    EXPECT_EQ(part.rheology_clamped_low(), whole.rheology_clamped_low()) << when;
+    EXPECT_EQ(part.rheology_clamped_high(), whole.rheology_clamped_high()) << when;
+    double evaluations = static_cast<double>(part.counters().shear_rate_evaluations);
+    MPI_Allreduce(MPI_IN_PLACE, &evaluations, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    EXPECT_EQ(static_cast<long>(evaluations), whole.counters().shear_rate_evaluations) << when;
     EXPECT_DOUBLE_EQ(part.min_void_fraction(), whole.min_void_fraction()) << when;
     EXPECT_NEAR(part.max_viscosity(), whole.max_viscosity(), 1e-10 * whole.max_viscosity()) << when;
     const MomentumExchange &ed = part.momentum_exchange(), &ew = whole.momentum_exchange();
@@ -289,6 +296,8 @@ void run_against_replicated(bool three_d, bool uneven, int steps, bool small = f
   // The scene is not at rest: the pressure built up and the Picard loop ran.
   EXPECT_GT(std::abs(whole.inlet_pressure()), 0.0);
   EXPECT_GT(whole.counters().picard_passes, steps);
+  // The bound counters had something to count: the fluid at rest in the first pass.
+  EXPECT_GT(whole.rheology_clamped_low(), 0);
   if (me == 0)
     std::printf("[          ] %s%s%s, %d processes: largest relative difference %.3g over %d steps\n",
                 three_d ? "3D" : "2D", uneven ? " uneven cuts" : "", small ? " 6 x 12 along y" : "", np, worst, steps);
