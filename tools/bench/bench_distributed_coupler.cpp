@@ -2,12 +2,15 @@
 // sums by MPI_Allreduce) against the grid divided among the processes (grid_division
 // "distributed"), on 1 process and on all processes of the run, in one invocation:
 //
-//   mpirun -np 2 build/tools/bench_distributed_coupler [--steps N] [--repeat R] [--only 2d|3d]
+//   mpirun -np 2 build/tools/bench_distributed_coupler [--steps N] [--repeat R] [--only 2d|3d|bed]
+//                                                      [--division replicated|distributed]
 //
 // Scenes: the paper's cell (grid 100 x 50 x 1 over 0.6 x 0.3 x 0.002 m, 45000 grains of 2 mm,
 // the injection scene's fluid: guar, drag + gradp + viscous, implicit continuity, divided void
 // fraction with a 4 mm smoothing, fft tol 1e-8, two Picard passes) and a 3D grid (40^3 cells
-// of 6 mm, 20000 grains). Each process gets the grains of its x-slab of the box (the
+// of 6 mm, 20000 grains); with --only bed, the scene of inputs/bench/in.bench_3d (a block of
+// 120 x 120 x 20 grains on a simple cubic lattice, grid 40 x 40 x 6 over 0.24 x 0.24 x 0.0418 m,
+// inlet 1 mm/s). Each process gets the grains of its x-slab of the box (the
 // sub-domain a DEM code would give it). Per configuration: the wall time per step, the largest
 // over the processes, median over the repeats; the ratios are between numbers of this run.
 // Then per configuration the phases of the step (CouplerTimers, wall ms per step, and the
@@ -83,20 +86,30 @@ struct Scene {
   Particles all;
 };
 
-Scene make_scene(bool three_d)
+enum class SceneKind { Cell2d, Grid3d, Bed3d };
+
+Scene make_scene(SceneKind kind)
 {
   Scene s;
-  s.name = three_d ? "3D grid 40 x 40 x 40, 20000 grains" : "paper cell 100 x 50 x 1, 45000 grains";
+  const bool three_d = kind != SceneKind::Cell2d;
   cfddem::CouplerConfig &c = s.cfg;
-  c.grid = three_d ? cfddem::Grid({40, 40, 40}, {0, 0, 0}, {0.24, 0.24, 0.24})
-                   : cfddem::Grid({100, 50, 1}, {0, 0, 0}, {0.6, 0.3, 0.002});
+  if (kind == SceneKind::Cell2d) {
+    s.name = "paper cell 100 x 50 x 1, 45000 grains";
+    c.grid = cfddem::Grid({100, 50, 1}, {0, 0, 0}, {0.6, 0.3, 0.002});
+  } else if (kind == SceneKind::Grid3d) {
+    s.name = "3D grid 40 x 40 x 40, 20000 grains";
+    c.grid = cfddem::Grid({40, 40, 40}, {0, 0, 0}, {0.24, 0.24, 0.24});
+  } else {
+    s.name = "3D bed 40 x 40 x 6, 288000 grains";
+    c.grid = cfddem::Grid({40, 40, 6}, {0, 0, 0}, {0.24, 0.24, 0.0418});
+  }
   c.rheology = cfddem::RheologyParams{"guar", 0, 0, 1};
   c.drag = "powerlaw";
   c.force_drag = c.force_gradp = c.force_viscous = true;
   using BC = cfddem::BoundaryCondition;
   BC inlet;
   inlet.type = BC::InletVelocity;
-  inlet.value = 3e-3;
+  inlet.value = kind == SceneKind::Bed3d ? 1e-3 : 3e-3;
   inlet.patch_axis = 1;
   inlet.patch_lo = 0.45 * c.grid.hi[1];
   inlet.patch_hi = 0.55 * c.grid.hi[1];
@@ -106,18 +119,38 @@ Scene make_scene(bool three_d)
   c.bc[int(cfddem::Face::YHi)].type = BC::Outlet;
   c.void_fraction = "divided";
   c.smooth_length = 0.004;
-  const int n = three_d ? 20000 : 45000;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u01(0, 1);
   const double radius = 1e-3, mass = 2650 * 4.0 / 3.0 * M_PI * radius * radius * radius;
-  for (int i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) {
-      const double lo = c.grid.lo[a] + radius, hi = c.grid.hi[a] - radius;
-      s.all.x.push_back(three_d || a < 2 ? lo + (hi - lo) * u01(rng) : 0.001);
-      s.all.v.push_back(three_d || a < 2 ? 1e-3 * (u01(rng) - 0.5) : 0.0);
-    }
+  auto add = [&](const double *x, const double *v) {
+    s.all.x.insert(s.all.x.end(), x, x + 3);
+    s.all.v.insert(s.all.v.end(), v, v + 3);
     s.all.r.push_back(radius);
     s.all.m.push_back(mass);
+  };
+  if (kind == SceneKind::Bed3d) {
+    // inputs/bench/in.bench_3d: the simple cubic lattice of spacing 1.99 mm from the origin, the
+    // points at least a radius from every face (120 x 120 x 20 grains).
+    const double a = 0.00199;
+    for (int k = 0; k < 20; ++k)
+      for (int j = 0; j < 120; ++j)
+        for (int i = 0; i < 120; ++i) {
+          const double x[3] = {(i + 1) * a, (j + 1) * a, (k + 1) * a};
+          double v[3];
+          for (double &w : v) w = 1e-3 * (u01(rng) - 0.5);
+          add(x, v);
+        }
+    return s;
+  }
+  const int n = three_d ? 20000 : 45000;
+  for (int i = 0; i < n; ++i) {
+    double x[3], v[3];
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c.grid.lo[a] + radius, hi = c.grid.hi[a] - radius;
+      x[a] = three_d || a < 2 ? lo + (hi - lo) * u01(rng) : 0.001;
+      v[a] = three_d || a < 2 ? 1e-3 * (u01(rng) - 0.5) : 0.0;
+    }
+    add(x, v);
   }
   return s;
 }
@@ -344,11 +377,12 @@ int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
   int steps = 5, repeat = 3, size = 1, rank = 0;
-  std::string only;
+  std::string only, division;    // division: replicated or distributed only (for a profiler)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--division")) division = argv[i + 1];
   }
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -356,9 +390,11 @@ int main(int argc, char **argv)
     std::printf("fluid step cost, replicated vs distributed grid (%d steps timed, median of %d; largest over "
                 "the processes)\n",
                 steps, repeat);
-  for (bool three_d : {false, true}) {
-    if ((only == "2d" && three_d) || (only == "3d" && !three_d)) continue;
-    const Scene s = make_scene(three_d);
+  for (SceneKind kind : {SceneKind::Cell2d, SceneKind::Grid3d, SceneKind::Bed3d}) {
+    const char *key = kind == SceneKind::Cell2d ? "2d" : (kind == SceneKind::Grid3d ? "3d" : "bed");
+    // Default: the paper cell and the 3D grid; --only picks one (bed: in.bench_3d's scene).
+    if (only.empty() ? kind == SceneKind::Bed3d : only != key) continue;
+    const Scene s = make_scene(kind);
     double per[2][2] = {{0, 0}, {0, 0}};    // [1 or all processes][replicated, distributed]
     const int counts[2] = {1, size};
     for (int q = 0; q < (size > 1 ? 2 : 1); ++q) {
@@ -366,6 +402,7 @@ int main(int argc, char **argv)
       MPI_Comm sub;
       MPI_Comm_split(MPI_COMM_WORLD, rank < k ? 0 : MPI_UNDEFINED, rank, &sub);
       for (int d = 0; d < 2; ++d) {
+        if ((division == "replicated" && d == 1) || (division == "distributed" && d == 0)) continue;
         Figures fig;
         if (sub != MPI_COMM_NULL) fig = run(s, sub, k, d == 1, steps, repeat);
         MPI_Bcast(&fig.wall, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);

@@ -57,6 +57,13 @@ struct SolverOptions {
   // (input and output in double); it is then not exactly symmetric and the CG uses the
   // flexible (Polak-Ribiere) beta. Measured speed and iterations: coupler/src/solver/README.md.
   FftPrecision fft_precision = FftPrecision::Double;
+  // "fft" on a divided grid (grid_division "distributed") only: up to this many cells of the
+  // whole grid, the preconditioner is applied to the whole residual on every process (the
+  // blocks gathered by one MPI_Allgatherv per iteration, then the whole-grid fast Poisson
+  // solve, the same on every process); above it, FFTW's MPI transforms on slabs (two
+  // all-to-all redistributions and FFTW's transposes per iteration, the transform work
+  // divided). 0: always the slabs. The iterates are the same to round-off either way.
+  long fft_gather_cells = 32768;
 };
 
 struct SolveStats {

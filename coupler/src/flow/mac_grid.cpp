@@ -19,6 +19,7 @@ MacGrid::MacGrid(const Grid &grid, const parallel::Halo *part_halo) : MacGrid(gr
   vol = whole.cell_volume();
   const Box &local = halo->local(), &owned = halo->owned();
   offset = local.lo;
+  alone_ = halo->layout().processes() == 1;
   for (int a = 0; a < 3; ++a) {
     own_lo[a] = owned.lo[a] - offset[a];
     own_n[a] = owned.n[a];
@@ -30,6 +31,8 @@ MacGrid::MacGrid(const Grid &grid, const parallel::Halo *part_halo) : MacGrid(gr
     own_cell[c] = inside(0, gi[0]) && inside(1, gi[1]) && inside(2, gi[2]);
   });
   for (int a = 0; a < dims; ++a) {
+    face_of_cell_[a].resize(cells.size());
+    for_each_index(cells, [&](int i, int j, int k, std::size_t c) { face_of_cell_[a][c] = layout[a].index(i, j, k); });
     own_face[a].assign(layout[a].size(), 0);
     for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
       const int gi[3] = {i + offset[0], j + offset[1], k + offset[2]};
@@ -51,15 +54,11 @@ void MacGrid::fill_cells(double *v, int ncomp) const
 
 void MacGrid::fill_faces(int a, double *v) const
 {
-  if (!halo) return;
+  if (!halo || alone_) return;    // no neighbour: no halo to fill
   // Face i along a is the low face of cell i: the faces of the cells of the local box are
   // refilled as a cell field (the owner of a face is the owner of that cell).
   const FaceLayout &L = layout[a];
-  std::vector<double> &scratch = fill_scratch_;
-  scratch.resize(cells.size());
-  for_each_index(cells, [&](int i, int j, int k, std::size_t c) { scratch[c] = v[L.index(i, j, k)]; });
-  halo->fill(scratch.data(), 1);
-  for_each_index(cells, [&](int i, int j, int k, std::size_t c) { v[L.index(i, j, k)] = scratch[c]; });
+  halo->fill_mapped(v, face_of_cell_[a].data());
   // The last layer along a: the outermost face of a halo (never read), or the box's high face,
   // whose entries beside a tangential neighbour are that neighbour's: refilled as the high face
   // of the cells below it (their owners hold it, and the first pass made every other entry right).
@@ -68,6 +67,8 @@ void MacGrid::fill_faces(int a, double *v) const
   for (int b = 0; b < dims; ++b)
     if (b != a) tangential = tangential || halo->layout().procs()[b] > 1;
   if (!tangential) return;
+  std::vector<double> &scratch = fill_scratch_;
+  scratch.resize(cells.size());
   const bool top = box_face(static_cast<Face>(2 * a + 1));
   const std::size_t up = L.stride(a);
   for_each_index(cells, [&](int i, int j, int k, std::size_t c) { scratch[c] = v[L.index(i, j, k) + up]; });

@@ -73,6 +73,8 @@ struct MacGrid {
 
  private:
   mutable std::vector<double> fill_scratch_;
+  bool alone_ = false;    // a divided grid of one process
+  std::vector<std::size_t> face_of_cell_[3];    // per axis: the face below each cell (fill_faces)
 
  public:
 

@@ -73,45 +73,49 @@ struct MomentumSystem {
   bool flexible() const { return false; }
 };
 
-// The same system on the part of a divided grid (mac_grid.h): the rows of the faces this
-// process owns, the others kept at zero in r, z and q; the halo of each vector the operator
-// takes is refilled from the owners first; every sum is over the processes. The iterates are
-// those of the whole-grid CG up to the order of the sums.
+// The same system on the part of a divided grid (mac_grid.h): the operator's rows off the faces
+// this process owns are zero (op.fixed marks them with the prescribed faces), so r, z and q stay
+// zero there and the sums need no mask; the halo of each vector the operator takes is refilled
+// from the owners first; every sum is over the processes. r.r and the next r.z are summed in one
+// reduction (residual_step computes z = M^-1 r with them, precondition then returns the sum).
+// The iterates are those of the whole-grid CG up to the order of the sums.
 struct DividedMomentumSystem {
   const FaceStencil &op;
   std::size_t n;
   const double *b, *inv_diag;
-  double *ax;
+  double *ax, *zw;    // scratch for A x; the loop's z (krylov::Work::z)
   const MacGrid &grid;
   int axis;
-  const char *own;
+  double rz_next = 0;
+  bool have_rz = false;
 
   std::size_t size() const { return n; }
   void apply(double *x, double *y)
   {
     grid.fill_faces(axis, x);
     apply_face_stencil(op, x, y);
-    for (std::size_t f = 0; f < n; ++f)
-      if (!own[f]) y[f] = 0;
   }
   double residual(double *x, double *r)
   {
     apply(x, ax);
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      r[f] = own[f] ? b[f] - ax[f] : 0.0;
-      s += r[f] * r[f];
-    }
-    return std::sqrt(grid.sum(s));
+    const double *bb = b, *axx = ax;
+    have_rz = false;
+    return std::sqrt(grid.sum(split_sum(n, [=](std::size_t f) {
+      r[f] = bb[f] - axx[f];
+      return r[f] * r[f];
+    })));
   }
   double precondition(const double *r, double *z)
   {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      z[f] = r[f] * inv_diag[f];
-      s += r[f] * z[f];
+    if (have_rz && z == zw) {
+      have_rz = false;
+      return rz_next;
     }
-    return grid.sum(s);
+    const double *id = inv_diag;
+    return grid.sum(split_sum(n, [=](std::size_t f) {
+      z[f] = r[f] * id[f];
+      return r[f] * z[f];
+    }));
   }
   double first_direction(const double *z, double *p, double *q)
   {
@@ -130,23 +134,29 @@ struct DividedMomentumSystem {
   }
   double residual_step(double alpha, const double *q, double *r)
   {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      r[f] -= alpha * q[f];
-      s += r[f] * r[f];
-    }
-    return grid.sum(s);
+    const double *id = inv_diag;
+    double *z = zw;
+    double s[2] = {split_sum(n,
+                             [=](std::size_t f) {
+                               r[f] -= alpha * q[f];
+                               return r[f] * r[f];
+                             }),
+                   split_sum(n, [=](std::size_t f) {
+                     z[f] = r[f] * id[f];
+                     return r[f] * z[f];
+                   })};
+    grid.sum(s, 2);
+    rz_next = s[1];
+    have_rz = true;
+    return s[0];
   }
   void add_scaled(double alpha, const double *p, double *x)
   {
     for (std::size_t f = 0; f < n; ++f) x[f] += alpha * p[f];
   }
-  // One of the two vectors is zero off the owned faces (q, r or z).
   double dot(const double *u, const double *v) const
   {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) s += own[f] ? u[f] * v[f] : 0.0;
-    return grid.sum(s);
+    return grid.sum(split_sum(n, [=](std::size_t f) { return u[f] * v[f]; }));
   }
   bool correct_start(const double *, double *) { return false; }
   bool flexible() const { return false; }
@@ -270,7 +280,12 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
   const krylov::Work work{r_.data(), z_.data(), d_.data(), q_.data()};
   krylov::Result res;
   if (m.divided()) {
-    DividedMomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data(), m, a, m.own_face[a].data()};
+    // Rows without an equation here: the prescribed faces and those another process owns.
+    zero_rows_.resize(nf);
+    for (std::size_t f = 0; f < nf; ++f) zero_rows_[f] = fixed[f] || !m.own_face[a][f];
+    FaceStencil owned_rows = op;
+    owned_rows.fixed = zero_rows_.data();
+    DividedMomentumSystem system{owned_rows, nf, rhs_.data(), inv_diag_.data(), ax_.data(), z_.data(), m, a};
     res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
   } else {
     MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};

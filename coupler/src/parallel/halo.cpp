@@ -68,23 +68,33 @@ Halo::Region Halo::region(int a, int side, bool owned_layers) const
   return r;
 }
 
-void Halo::pack(const Region &r, const double *v, int ncomp, std::vector<double> &buf) const
+void Halo::pack(const Region &r, const double *v, int ncomp, std::vector<double> &buf, const std::size_t *map) const
 {
   buf.clear();
   for (int k = r.lo[2]; k < r.hi[2]; ++k)
     for (int j = r.lo[1]; j < r.hi[1]; ++j)
       for (int i = r.lo[0]; i < r.hi[0]; ++i) {
+        if (map) {
+          buf.push_back(v[map[local_.index(i, j, k)]]);
+          continue;
+        }
         const double *c = v + ncomp * local_.index(i, j, k);
         buf.insert(buf.end(), c, c + ncomp);
       }
 }
 
-void Halo::unpack(const Region &r, double *v, int ncomp, const std::vector<double> &buf, bool add) const
+void Halo::unpack(const Region &r, double *v, int ncomp, const std::vector<double> &buf, bool add,
+                  const std::size_t *map) const
 {
   std::size_t at = 0;
   for (int k = r.lo[2]; k < r.hi[2]; ++k)
     for (int j = r.lo[1]; j < r.hi[1]; ++j)
       for (int i = r.lo[0]; i < r.hi[0]; ++i) {
+        if (map) {
+          double &c = v[map[local_.index(i, j, k)]];
+          c = add ? c + buf[at++] : buf[at++];
+          continue;
+        }
         double *c = v + ncomp * local_.index(i, j, k);
         for (int q = 0; q < ncomp; ++q, ++at) c[q] = add ? c[q] + buf[at] : buf[at];
       }
@@ -109,7 +119,11 @@ std::size_t region_size(const std::array<int, 3> &lo, const std::array<int, 3> &
 
 }    // namespace
 
-void Halo::fill(double *v, int ncomp) const
+void Halo::fill(double *v, int ncomp) const { fill_impl(v, ncomp, nullptr); }
+
+void Halo::fill_mapped(double *v, const std::size_t *map) const { fill_impl(v, 1, map); }
+
+void Halo::fill_impl(double *v, int ncomp, const std::size_t *map) const
 {
   for (int a = 0; a < 3; ++a) {
     if (width_[a][0] + width_[a][1] == 0) continue;
@@ -118,12 +132,12 @@ void Halo::fill(double *v, int ncomp) const
       // of the other side.
       const int to = neighbour_[a][side], from = neighbour_[a][1 - side];
       const Region out = region(a, side, true), in = region(a, 1 - side, false);
-      pack(out, v, ncomp, send_[side]);
+      pack(out, v, ncomp, send_[side], map);
       recv_[side].resize(ncomp * region_size(in.lo, in.hi));
       MPI_Sendrecv(send_[side].data(), static_cast<int>(send_[side].size()), MPI_DOUBLE, to, 10 + side,
                    recv_[side].data(), static_cast<int>(recv_[side].size()), MPI_DOUBLE, from, 10 + side, comm_,
                    MPI_STATUS_IGNORE);
-      if (from != MPI_PROC_NULL) unpack(in, v, ncomp, recv_[side], false);
+      if (from != MPI_PROC_NULL) unpack(in, v, ncomp, recv_[side], false, map);
     }
   }
 }

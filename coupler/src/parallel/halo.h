@@ -52,6 +52,10 @@ class Halo {
   int neighbour(int a, int side) const { return neighbour_[a][side]; }
 
   void fill(double *v, int ncomp = 1) const;
+  // fill of a field whose entry for the local cell c is v[map[c]] (one value per cell; a
+  // face field seen as the field of the cells above its faces): only the exchanged entries
+  // are read and written.
+  void fill_mapped(double *v, const std::size_t *map) const;
   void sum_to_owners(double *v, int ncomp = 1) const;
   // Owned cells between a compact array (owned() order) and a local() array.
   void to_local(const double *owned, double *local, int ncomp = 1) const;
@@ -68,8 +72,12 @@ class Halo {
     std::array<int, 3> lo, hi;
   };
   Region region(int a, int side, bool owned_layers) const;
-  void pack(const Region &r, const double *v, int ncomp, std::vector<double> &buf) const;
-  void unpack(const Region &r, double *v, int ncomp, const std::vector<double> &buf, bool add) const;
+  // map: the entry of local cell c is v[map[c]] (ncomp 1), or nullptr: v[ncomp c + q].
+  void pack(const Region &r, const double *v, int ncomp, std::vector<double> &buf,
+            const std::size_t *map = nullptr) const;
+  void unpack(const Region &r, double *v, int ncomp, const std::vector<double> &buf, bool add,
+              const std::size_t *map = nullptr) const;
+  void fill_impl(double *v, int ncomp, const std::size_t *map) const;
   void zero(const Region &r, double *v, int ncomp) const;
 
   BlockLayout layout_;

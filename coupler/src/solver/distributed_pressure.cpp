@@ -2,6 +2,7 @@
 
 #include "parallel/halo.h"
 #include "solver/distributed_fft_poisson.h"
+#include "solver/fft_poisson.h"
 #include "solver/krylov.h"
 #include "solver/pcg_solve.h"
 #include "solver/pressure_kernels.h"
@@ -11,7 +12,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <numeric>
 #include <optional>
+#include <string>
 
 namespace cfddem {
 
@@ -164,6 +168,94 @@ class BlockOperator {
   std::vector<double> boundary_, weight_;
 };
 
+// L^-1 of the unit-coefficient Laplacian on the whole grid on every process: the blocks of the
+// residual gathered into the whole grid (one MPI_Allgatherv), the whole-grid FftPoisson, this
+// process's block of the result. Every process plans with rank 0's FFTW wisdom, so all run the
+// same transforms on the same gathered residual and get the same z, r.z and r.r, bit for bit.
+class GatheredFftPoisson {
+ public:
+  GatheredFftPoisson(const parallel::BlockLayout &layout, const PressureProblem &problem, MPI_Comm comm)
+      : comm_(comm)
+  {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    rank_ = rank;
+    block_ = layout.block(rank);
+    const Grid &g = layout.grid();
+    counts_.resize(size);
+    displs_.resize(size);
+    for (int r = 0; r < size; ++r) {
+      const flow::Box b = layout.block(r);
+      counts_[r] = static_cast<int>(b.size());
+      displs_[r] = r == 0 ? 0 : displs_[r - 1] + counts_[r - 1];
+      flow::for_each_index(b, [&](int i, int j, int k, std::size_t) {
+        whole_index_.push_back(g.index(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k));
+      });
+    }
+    gathered_.resize(whole_index_.size());
+    r_.resize(g.cells());
+    z_.resize(g.cells());
+    PressureProblem unit;
+    unit.grid = g;
+    unit.bc = problem.bc;
+    // Rank 0 measures the plans; the others take its wisdom, so the transforms are the same.
+    if (rank == 0) poisson_ = std::make_unique<FftPoisson>(unit);
+    std::string wisdom;
+    if (size > 1) {
+      if (rank == 0) {
+        char *w = fftw_export_wisdom_to_string();
+        wisdom = w;
+        std::free(w);
+      }
+      long length = static_cast<long>(wisdom.size());
+      MPI_Bcast(&length, 1, MPI_LONG, 0, comm);
+      wisdom.resize(static_cast<std::size_t>(length));
+      MPI_Bcast(&wisdom[0], static_cast<int>(length), MPI_CHAR, 0, comm);
+      if (rank != 0) {
+        CFDDEM_CHECK(fftw_import_wisdom_from_string(wisdom.c_str()), SolverError,
+                     "pressure solver fft (distributed): FFTW could not read rank 0's plans");
+        poisson_ = std::make_unique<FftPoisson>(unit, FFTW_MEASURE | FFTW_WISDOM_ONLY);
+      }
+    }
+  }
+
+  // The whole residual from the blocks of r (collective); returns its r.r.
+  double gather(const double *r)
+  {
+    MPI_Allgatherv(r, counts_[rank_], MPI_DOUBLE, gathered_.data(),
+                   counts_.data(), displs_.data(), MPI_DOUBLE, comm_);
+    for (std::size_t e = 0; e < gathered_.size(); ++e) r_[whole_index_[e]] = gathered_[e];
+    double rr = 0;
+    for (double v : r_) rr += v * v;
+    return rr;
+  }
+  // z (the block) = factor L^-1 r of the last gather, projected onto zero mean when singular;
+  // returns the whole grid's r.z.
+  double apply(double *z, double factor, bool singular)
+  {
+    poisson_->apply(r_.data(), z_.data(), factor);
+    if (singular) {
+      const double mean = std::accumulate(z_.begin(), z_.end(), 0.0) / static_cast<double>(z_.size());
+      for (double &v : z_) v -= mean;
+    }
+    double rz = 0;
+    for (std::size_t c = 0; c < z_.size(); ++c) rz += r_[c] * z_[c];
+    const std::size_t first = static_cast<std::size_t>(displs_[rank_]);
+    for (std::size_t e = 0; e < block_.size(); ++e) z[e] = z_[whole_index_[first + e]];
+    return rz;
+  }
+
+ private:
+  MPI_Comm comm_;
+  int rank_ = 0;
+  flow::Box block_;
+  std::vector<int> counts_, displs_;
+  std::vector<std::size_t> whole_index_;    // per gathered entry (blocks in rank order): its whole-grid cell
+  std::vector<double> gathered_, r_, z_;
+  std::unique_ptr<FftPoisson> poisson_;
+};
+
 double local_dot(const double *a, const double *b, std::size_t n)
 {
   double s = 0;
@@ -198,7 +290,10 @@ class DistributedPcgSolver : public PressureSolver {
       const int faces = problem.grid.is2d() ? 4 : 6;
       for (int f = 0; f < faces; ++f) singular_ = singular_ && problem.bc[f] != PressureBC::Dirichlet;
       if (kind_ == Preconditioner::Fft) {
-        poisson_ = std::make_unique<DistributedFftPoisson>(layout_, problem.bc, comm_);
+        if (static_cast<long>(problem.grid.cells()) <= options_.fft_gather_cells)
+          gathered_ = std::make_unique<GatheredFftPoisson>(layout_, problem, comm_);
+        else
+          poisson_ = std::make_unique<DistributedFftPoisson>(layout_, problem.bc, comm_);
         op_.diagonal(*problem_, true, unit_diag_.data());
       }
     }
@@ -247,11 +342,18 @@ class DistributedPcgSolver : public PressureSolver {
     {
       s.op_.apply(x, r);
       for (std::size_t c = 0; c < size(); ++c) r[c] = b[c] - r[c];
+      s.r_gathered_ = false;
       return std::sqrt(s.dot(r, r));
     }
     double precondition(const double *r, double *z)
     {
       const std::size_t n = size();
+      if (s.gathered_) {
+        // The residual of residual_step is gathered already (the loop's r).
+        if (!s.r_gathered_) s.gathered_->gather(r);
+        s.r_gathered_ = false;
+        return s.gathered_->apply(z, s.inverse_cbar_, s.singular_);
+      }
       if (s.kind_ == Preconditioner::Jacobi) {
         for (std::size_t c = 0; c < n; ++c) z[c] = s.inverse_diag_[c] * r[c];
         if (!s.singular_) return s.dot(r, z);
@@ -283,7 +385,10 @@ class DistributedPcgSolver : public PressureSolver {
     double residual_step(double alpha, const double *q, double *r)
     {
       for (std::size_t c = 0; c < size(); ++c) r[c] -= alpha * q[c];
-      return s.dot(r, r);
+      if (!s.gathered_) return s.dot(r, r);
+      // r.r from the gathered residual, which the preconditioner then takes: one collective.
+      s.r_gathered_ = true;
+      return s.gathered_->gather(r);
     }
     void add_scaled(double alpha, const double *p, double *x)
     {
@@ -312,6 +417,8 @@ class DistributedPcgSolver : public PressureSolver {
   std::optional<PressureProblem> problem_;
   bool singular_ = false;
   std::unique_ptr<DistributedFftPoisson> poisson_;
+  std::unique_ptr<GatheredFftPoisson> gathered_;    // instead of poisson_ on a small grid
+  bool r_gathered_ = false;                          // gathered_ holds the loop's current r
   double inverse_cbar_ = 1;
   std::vector<double> diag_, inverse_diag_, unit_diag_, b_, r_, z_, p_, q_, zscratch_;
 };

@@ -18,7 +18,12 @@
 //            the blocks are redistributed to FFTW's slabs along the slowest axis (y in 2D, z in
 //            3D), transformed by FFTW's MPI r2r transforms (the kinds of fft_poisson.h per
 //            pair of face conditions along every axis), divided by the eigenvalues and
-//            transformed and redistributed back (distributed_fft_poisson.h).
+//            transformed and redistributed back (distributed_fft_poisson.h); or, on a grid
+//            of at most SolverOptions::fft_gather_cells cells, the whole-grid FftPoisson on
+//            the residual gathered on every process (one MPI_Allgatherv per iteration instead
+//            of the slabs' four redistributions; the gathered residual also gives r.r, and
+//            the plans are rank 0's, so every process computes the same z and r.z and the
+//            iteration needs no other sum than p.Ap).
 // Other names throw ConfigError naming the solver and the ones that run distributed.
 #ifndef CFDDEM_SOLVER_DISTRIBUTED_PRESSURE_H
 #define CFDDEM_SOLVER_DISTRIBUTED_PRESSURE_H

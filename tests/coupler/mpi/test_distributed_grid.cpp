@@ -367,15 +367,18 @@ TEST(DistributedPressure, FftPoissonEqualsTheWholeGridOne)
 }
 
 // jacobi and fft on the blocks reach the whole-grid solution of the same solver to 1e-10, fft
-// in the same number of iterations (its preconditioner is the same operator).
+// in the same number of iterations (its preconditioner is the same operator), whether fft
+// applies it on slabs (gather_cells 0) or to the gathered whole residual (the default on these
+// small grids).
 void check_solver(const std::string &name, const Grid &g, const std::array<int, 3> &procs,
-                  const std::array<PressureBC, 6> &bc)
+                  const std::array<PressureBC, 6> &bc, long gather_cells = SolverOptions().fft_gather_cells)
 {
   const BlockLayout layout = lammps_like_layout(g, procs, 1, true);
   const Halo halo(layout, MPI_COMM_WORLD, 1);
   SolverOptions options;
   options.tol = 1e-12;
   options.maxiter = 20000;
+  options.fft_gather_cells = gather_cells;
   const PressureProblem whole = blocky_pressure_problem(g, bc, 100, 9);
   const std::vector<double> b = random_vector(g.cells(), 13);
   std::unique_ptr<PressureSolver> serial = make_pressure_solver(name, options);
@@ -394,7 +397,7 @@ void check_solver(const std::string &name, const Grid &g, const std::array<int, 
     d = dist->solve(block_of(halo, b, g), xb);
   }
   EXPECT_TRUE(d.converged);
-  EXPECT_LT(block_difference(halo, xb, x, g), 1e-10) << name << " nz " << g.nz();
+  EXPECT_LT(block_difference(halo, xb, x, g), 1e-10) << name << " nz " << g.nz() << " gather_cells " << gather_cells;
   if (name == "fft") EXPECT_NEAR(d.iterations, s.iterations, 2) << "serial " << s.iterations;
   // The distributed solution's own residual on the whole grid.
   std::vector<double> y(xb.size());
@@ -427,6 +430,11 @@ TEST(DistributedPressure, FftEqualsTheWholeGridSolve)
   check_solver("fft", paper_grid(), paper_procs(world_size()), kAllNeumann);
   check_solver("fft", grid_3d(), procs_3d(world_size()), kScene);
   check_solver("fft", Grid({6, 3, 1}, {0, 0, 0}, {0.6, 0.3, 0.01}), paper_procs(world_size()), kScene);
+  // The same on FFTW's slabs.
+  check_solver("fft", paper_grid(), paper_procs(world_size()), kScene, 0);
+  check_solver("fft", paper_grid(), paper_procs(world_size()), kAllNeumann, 0);
+  check_solver("fft", grid_3d(), procs_3d(world_size()), kScene, 0);
+  check_solver("fft", Grid({6, 3, 1}, {0, 0, 0}, {0.6, 0.3, 0.01}), paper_procs(world_size()), kScene, 0);
 }
 
 TEST(DistributedPressure, OtherSolversSayWhatRunsDistributed)
