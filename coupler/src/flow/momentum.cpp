@@ -73,21 +73,19 @@ struct MomentumSystem {
   bool flexible() const { return false; }
 };
 
-// The same system on the part of a divided grid (mac_grid.h): the operator's rows off the faces
-// this process owns are zero (op.fixed marks them with the prescribed faces), so r, z and q stay
-// zero there and the sums need no mask; the halo of each vector the operator takes is refilled
-// from the owners first; every sum is over the processes. r.r and the next r.z are summed in one
-// reduction (residual_step computes z = M^-1 r with them, precondition then returns the sum).
-// The iterates are those of the whole-grid CG up to the order of the sums.
+// The same system on the part of a divided grid (mac_grid.h), for the single-reduction CG
+// (krylov::conjugate_gradient_single_sum: one sum over the processes per iteration): the
+// operator's rows off the faces this process owns are zero (op.fixed marks them with the
+// prescribed faces), so r, w and q stay zero there and the sums need no mask; the halo of each
+// vector the operator takes is refilled from the owners first. The iterates are those of the
+// whole-grid CG up to round-off.
 struct DividedMomentumSystem {
   const FaceStencil &op;
   std::size_t n;
   const double *b, *inv_diag;
-  double *ax, *zw;    // scratch for A x; the loop's z (krylov::Work::z)
+  double *ax;    // scratch for A x
   const MacGrid &grid;
   int axis;
-  double rz_next = 0;
-  bool have_rz = false;
 
   std::size_t size() const { return n; }
   void apply(double *x, double *y)
@@ -99,67 +97,38 @@ struct DividedMomentumSystem {
   {
     apply(x, ax);
     const double *bb = b, *axx = ax;
-    have_rz = false;
     return std::sqrt(grid.sum(split_sum(n, [=](std::size_t f) {
       r[f] = bb[f] - axx[f];
       return r[f] * r[f];
     })));
   }
-  double precondition(const double *r, double *z)
+  void precondition_apply(const double *r, double *u, double *w, double sums[3])
   {
-    if (have_rz && z == zw) {
-      have_rz = false;
-      return rz_next;
-    }
     const double *id = inv_diag;
-    return grid.sum(split_sum(n, [=](std::size_t f) {
-      z[f] = r[f] * id[f];
-      return r[f] * z[f];
-    }));
+    sums[0] = split_sum(n, [=](std::size_t f) {
+      u[f] = r[f] * id[f];
+      return r[f] * u[f];
+    });
+    apply(u, w);
+    const double *uu = u, *ww = w;
+    sums[1] = split_sum(n, [=](std::size_t f) { return ww[f] * uu[f]; });
+    sums[2] = split_sum(n, [=](std::size_t f) { return r[f] * r[f]; });
+    grid.sum(sums, 3);
   }
-  double first_direction(const double *z, double *p, double *q)
-  {
-    for (std::size_t f = 0; f < n; ++f) p[f] = z[f];
-    apply(p, q);
-    return dot(p, q);
-  }
-  double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+  void update(double alpha, const double *p, const double *q, double *x, double *r)
   {
     for (std::size_t f = 0; f < n; ++f) {
       x[f] += alpha * p[f];
-      p[f] = z[f] + beta * p[f];
+      r[f] -= alpha * q[f];
     }
-    apply(p, q);
-    return dot(p, q);
   }
-  double residual_step(double alpha, const double *q, double *r)
+  void directions(double beta, const double *u, const double *w, double *p, double *q)
   {
-    const double *id = inv_diag;
-    double *z = zw;
-    double s[2] = {split_sum(n,
-                             [=](std::size_t f) {
-                               r[f] -= alpha * q[f];
-                               return r[f] * r[f];
-                             }),
-                   split_sum(n, [=](std::size_t f) {
-                     z[f] = r[f] * id[f];
-                     return r[f] * z[f];
-                   })};
-    grid.sum(s, 2);
-    rz_next = s[1];
-    have_rz = true;
-    return s[0];
+    for (std::size_t f = 0; f < n; ++f) {
+      p[f] = u[f] + beta * p[f];
+      q[f] = w[f] + beta * q[f];
+    }
   }
-  void add_scaled(double alpha, const double *p, double *x)
-  {
-    for (std::size_t f = 0; f < n; ++f) x[f] += alpha * p[f];
-  }
-  double dot(const double *u, const double *v) const
-  {
-    return grid.sum(split_sum(n, [=](std::size_t f) { return u[f] * v[f]; }));
-  }
-  bool correct_start(const double *, double *) { return false; }
-  bool flexible() const { return false; }
 };
 
 }    // namespace
@@ -285,8 +254,11 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
     for (std::size_t f = 0; f < nf; ++f) zero_rows_[f] = fixed[f] || !m.own_face[a][f];
     FaceStencil owned_rows = op;
     owned_rows.fixed = zero_rows_.data();
-    DividedMomentumSystem system{owned_rows, nf, rhs_.data(), inv_diag_.data(), ax_.data(), z_.data(), m, a};
-    res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
+    DividedMomentumSystem system{owned_rows, nf, rhs_.data(), inv_diag_.data(), ax_.data(), m, a};
+    w_.resize(nf);
+    const krylov::SingleSumWork vectors{r_.data(), z_.data(), w_.data(), d_.data(), q_.data()};
+    res = krylov::conjugate_gradient_single_sum(system, x_.data(), vectors, tol_ * bnorm, maxiter_, name_[a], tol_,
+                                                bnorm);
   } else {
     MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};
     res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);

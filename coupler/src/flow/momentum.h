@@ -59,6 +59,7 @@ class MomentumPredictor {
   // System of one component (rebuilt per pass): diagonal, couplings to the + neighbour along
   // each axis, right-hand side; CG work vectors.
   std::vector<double> diag_, coef_[3], rhs_, r_, z_, d_, q_, x_, ax_, inv_diag_;
+  std::vector<double> w_;          // divided grid: A u of the single-reduction CG
   std::vector<char> zero_rows_;    // divided grid: the rows the CG zeroes (prescribed or not owned)
   // The lagged transposed part of div(tau) per face (layout[a]), per volume (N/m^3).
   std::vector<double> transposed_[3];

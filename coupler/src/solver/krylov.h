@@ -96,6 +96,65 @@ Result conjugate_gradient(System &s, double *x, Work w, double target, int maxit
   return res;
 }
 
+// Single-reduction CG (Chronopoulos and Gear 1989), for a System whose sums are over processes:
+// the iterates of conjugate_gradient in exact arithmetic, with the sums of an iteration (r.u,
+// (A u).u and r.r, u = M^-1 r) in one reduction instead of two or three. The direction p and its
+// product q = A p follow from recurrences (p = u + beta p, q = A u + beta q), so an iteration
+// still takes one product, and alpha = gamma / (delta - beta gamma / alpha_old) with gamma = r.u,
+// delta = (A u).u. The same stopping rule, checks and restart from the true residual as
+// conjugate_gradient. A System provides size(), residual(x, r) (as above) and
+//   void precondition_apply(const double *r, double *u, double *w, double sums[3])
+//                            u = M^-1 r, w = A u, sums = {r.u, w.u, r.r} (one reduction)
+//   void update(double alpha, const double *p, const double *q, double *x, double *r)
+//                            x += alpha p, r -= alpha q
+//   void directions(double beta, const double *u, const double *w, double *p, double *q)
+//                            p = u + beta p, q = w + beta q (beta = 0: p = u, q = w)
+struct SingleSumWork {
+  double *r, *u, *w, *p, *q;
+};
+
+template <class System>
+Result conjugate_gradient_single_sum(System &s, double *x, SingleSumWork v, double target, int maxiter,
+                                     const std::string &who, double tol, double bnorm)
+{
+  double rnorm = s.residual(x, v.r);
+  int it = 0;
+  while (rnorm > target && it < maxiter) {
+    double sums[3];
+    s.precondition_apply(v.r, v.u, v.w, sums);
+    double gamma = sums[0], delta = sums[1];
+    double alpha = gamma / delta;
+    s.directions(0.0, v.u, v.w, v.p, v.q);
+    while (true) {
+      CFDDEM_CHECK(std::isfinite(alpha) && alpha > 0 && std::isfinite(gamma) && gamma > 0, SolverError,
+                   who << ": breakdown after " << it << " iterations (r.z = " << gamma << ", step " << alpha
+                       << "), residual " << rnorm / bnorm << " > tol " << tol);
+      s.update(alpha, v.p, v.q, x, v.r);
+      ++it;
+      s.precondition_apply(v.r, v.u, v.w, sums);
+      rnorm = std::sqrt(sums[2]);
+      if (!(rnorm > target) || it >= maxiter) break;
+      const double beta = sums[0] / gamma;
+      gamma = sums[0];
+      delta = sums[1];
+      alpha = gamma / (delta - beta * gamma / alpha);
+      s.directions(beta, v.u, v.w, v.p, v.q);
+    }
+    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
+                 who << ": residual became " << rnorm << " after " << it << " iterations");
+    const double recursive = rnorm;
+    rnorm = s.residual(x, v.r);
+    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
+                 who << ": residual drift after " << it << " iterations, residual " << rnorm / bnorm << " > tol "
+                     << tol);
+  }
+  Result res;
+  res.iterations = it;
+  res.residual = rnorm;
+  res.converged = rnorm <= target;
+  return res;
+}
+
 }    // namespace krylov
 }    // namespace cfddem
 
