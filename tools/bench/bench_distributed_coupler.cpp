@@ -431,6 +431,41 @@ int main(int argc, char **argv)
       std::printf("\n");
     }
   }
+  if (size > 1) {
+    // The cost of one synchronisation between the processes of this run, for a model of the
+    // divided step: an MPI_Allreduce of 3 doubles (the CG's sums) and an MPI_Sendrecv with the
+    // next and previous rank of 8 bytes and of 25.6 kB (a 2-layer halo of a 40 x 40 face), wall
+    // microseconds per call, the median of 5 rounds of 200 calls.
+    const int calls = 200;
+    auto per_call = [&](auto &&call) {
+      std::vector<double> t;
+      for (int round = 0; round < 5; ++round) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        const double t0 = MPI_Wtime();
+        for (int i = 0; i < calls; ++i) call();
+        double dt = (MPI_Wtime() - t0) / calls;
+        MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+        t.push_back(dt);
+      }
+      std::sort(t.begin(), t.end());
+      return 1e6 * t[t.size() / 2];
+    };
+    double sums[3] = {1, 2, 3};
+    const double allreduce = per_call([&] { MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD); });
+    const int next = (rank + 1) % size, prev = (rank + size - 1) % size;
+    std::vector<double> out(3200, 1.0), in(3200);
+    const double small = per_call([&] {
+      MPI_Sendrecv(out.data(), 1, MPI_DOUBLE, next, 1, in.data(), 1, MPI_DOUBLE, prev, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    });
+    const double halo = per_call([&] {
+      MPI_Sendrecv(out.data(), 3200, MPI_DOUBLE, next, 2, in.data(), 3200, MPI_DOUBLE, prev, 2, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE);
+    });
+    if (rank == 0)
+      std::printf("latency on %d processes (wall us per call): MPI_Allreduce of 3 doubles %.2f, MPI_Sendrecv of 8 B %.2f, "
+                  "of 25.6 kB %.2f\n",
+                  size, allreduce, small, halo);
+  }
   MPI_Finalize();
   return 0;
 }

@@ -32,7 +32,11 @@ MacGrid::MacGrid(const Grid &grid, const parallel::Halo *part_halo) : MacGrid(gr
   });
   for (int a = 0; a < dims; ++a) {
     face_of_cell_[a].resize(cells.size());
-    for_each_index(cells, [&](int i, int j, int k, std::size_t c) { face_of_cell_[a][c] = layout[a].index(i, j, k); });
+    face_above_cell_[a].resize(cells.size());
+    for_each_index(cells, [&](int i, int j, int k, std::size_t c) {
+      face_of_cell_[a][c] = layout[a].index(i, j, k);
+      face_above_cell_[a][c] = face_of_cell_[a][c] + layout[a].stride(a);
+    });
     own_face[a].assign(layout[a].size(), 0);
     for_each_face(layout[a], [&](int i, int j, int k, std::size_t f) {
       const int gi[3] = {i + offset[0], j + offset[1], k + offset[2]};
@@ -57,7 +61,6 @@ void MacGrid::fill_faces(int a, double *v) const
   if (!halo || alone_) return;    // no neighbour: no halo to fill
   // Face i along a is the low face of cell i: the faces of the cells of the local box are
   // refilled as a cell field (the owner of a face is the owner of that cell).
-  const FaceLayout &L = layout[a];
   halo->fill_mapped(v, face_of_cell_[a].data());
   // The last layer along a: the outermost face of a halo (never read), or the box's high face,
   // whose entries beside a tangential neighbour are that neighbour's: refilled as the high face
@@ -67,17 +70,9 @@ void MacGrid::fill_faces(int a, double *v) const
   for (int b = 0; b < dims; ++b)
     if (b != a) tangential = tangential || halo->layout().procs()[b] > 1;
   if (!tangential) return;
-  std::vector<double> &scratch = fill_scratch_;
-  scratch.resize(cells.size());
-  const bool top = box_face(static_cast<Face>(2 * a + 1));
-  const std::size_t up = L.stride(a);
-  for_each_index(cells, [&](int i, int j, int k, std::size_t c) { scratch[c] = v[L.index(i, j, k) + up]; });
-  halo->fill(scratch.data(), 1);
-  const int last = g.n[a] - 1;
-  for_each_index(cells, [&](int i, int j, int k, std::size_t c) {
-    const int at[3] = {i, j, k};
-    if (top && at[a] == last) v[L.index(i, j, k) + up] = scratch[c];
-  });
+  // (Every halo cell's high face gets its owner's value: below the last layer that is the value
+  // the first pass gave it, the low face of the cell above.)
+  halo->fill_mapped(v, face_above_cell_[a].data());
 }
 
 double MacGrid::sum(double v) const { return halo ? halo->sum(v) : v; }

@@ -72,9 +72,9 @@ struct MacGrid {
   double min(double v) const;
 
  private:
-  mutable std::vector<double> fill_scratch_;
   bool alone_ = false;    // a divided grid of one process
-  std::vector<std::size_t> face_of_cell_[3];    // per axis: the face below each cell (fill_faces)
+  // Per axis: the face below and the face above each cell (fill_faces).
+  std::vector<std::size_t> face_of_cell_[3], face_above_cell_[3];
 
  public:
 
