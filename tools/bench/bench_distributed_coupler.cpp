@@ -54,6 +54,7 @@ struct MpiTraffic {
   double collectives = 0;      // collective calls
   double collective_bytes = 0; // what this process contributed to them
   double cpu_seconds = 0;      // CPU time inside the calls
+  double message_cpu = 0;      // ... of which inside the point-to-point calls (halo exchanges)
 };
 MpiTraffic traffic;
 
@@ -65,8 +66,14 @@ int type_bytes(MPI_Datatype t)
 }
 
 struct InMpi {
+  bool point_to_point = false;
   double t0 = thread_cpu_seconds();
-  ~InMpi() { traffic.cpu_seconds += thread_cpu_seconds() - t0; }
+  ~InMpi()
+  {
+    const double t = thread_cpu_seconds() - t0;
+    traffic.cpu_seconds += t;
+    if (point_to_point) traffic.message_cpu += t;
+  }
 };
 
 void count_collective(double bytes)
@@ -236,6 +243,7 @@ Figures run(const Scene &s, MPI_Comm comm, int k, bool divided, int steps, int r
     r.mpi.message_bytes /= steps;
     r.mpi.collective_bytes /= steps;
     r.mpi.cpu_seconds /= steps;
+    r.mpi.message_cpu /= steps;
     MPI_Allreduce(MPI_IN_PLACE, &r.wall, 1, MPI_DOUBLE, MPI_MAX, comm);
     const cfddem::CouplerTimers &t = fluid->timers();
     const double before[4] = {t_before.mapping, t_before.momentum, t_before.pressure, t_before.forces};
@@ -293,7 +301,7 @@ extern "C" {
 int MPI_Sendrecv(const void *sb, int sc, MPI_Datatype st, int dest, int stag, void *rb, int rc, MPI_Datatype rt,
                  int src, int rtag, MPI_Comm comm, MPI_Status *status)
 {
-  InMpi in;
+  InMpi in{true};
   if (dest != MPI_PROC_NULL) {
     ++traffic.messages;
     traffic.message_bytes += static_cast<double>(sc) * type_bytes(st);
@@ -302,7 +310,7 @@ int MPI_Sendrecv(const void *sb, int sc, MPI_Datatype st, int dest, int stag, vo
 }
 int MPI_Send(const void *b, int c, MPI_Datatype t, int dest, int tag, MPI_Comm comm)
 {
-  InMpi in;
+  InMpi in{true};
   if (dest != MPI_PROC_NULL) {
     ++traffic.messages;
     traffic.message_bytes += static_cast<double>(c) * type_bytes(t);
@@ -311,7 +319,7 @@ int MPI_Send(const void *b, int c, MPI_Datatype t, int dest, int tag, MPI_Comm c
 }
 int MPI_Recv(void *b, int c, MPI_Datatype t, int src, int tag, MPI_Comm comm, MPI_Status *status)
 {
-  InMpi in;
+  InMpi in{true};
   return PMPI_Recv(b, c, t, src, tag, comm, status);
 }
 int MPI_Allreduce(const void *sb, void *rb, int c, MPI_Datatype t, MPI_Op op, MPI_Comm comm)
@@ -413,10 +421,11 @@ int main(int argc, char **argv)
                       d ? "distributed" : "replicated", 1e3 * fig.wall, fig.p_inlet);
           std::printf("    rank 0: mapping %.2f, momentum %.2f, pressure %.2f, forces %.2f ms; %.1f Picard passes, "
                       "%.1f momentum and %.1f pressure iterations; %.0f messages (%.1f kB), %.0f collectives "
-                      "(%.1f kB); CPU %.2f ms, %.2f in MPI\n",
+                      "(%.1f kB); CPU %.2f ms, %.2f in MPI (%.2f in point-to-point calls)\n",
                       1e3 * ph[0], 1e3 * ph[1], 1e3 * ph[2], 1e3 * ph[3], fig.picard_passes, fig.momentum_iterations,
                       fig.pressure_iterations, fig.mpi.messages, fig.mpi.message_bytes / 1e3, fig.mpi.collectives,
-                      fig.mpi.collective_bytes / 1e3, 1e3 * fig.cpu, 1e3 * fig.mpi.cpu_seconds);
+                      fig.mpi.collective_bytes / 1e3, 1e3 * fig.cpu, 1e3 * fig.mpi.cpu_seconds,
+                      1e3 * fig.mpi.message_cpu);
         }
         if (d == 1 && k == size && sub != MPI_COMM_NULL) print_rank_table(fig, sub);
       }
