@@ -400,11 +400,20 @@ TEST(FixCfdCouplingParallel, DividedGridOnOneToFourRanksEqualsReplicated)
   ASSERT_EQ(replicated.forces.size(), 9u);
   ASSERT_EQ(replicated.fields.size(), 5u);
   ASSERT_EQ(replicated.vector_rows.size(), 41u);
+  // The run's shear-rate bound hits (the fix's summary of the run) count each cell of the whole
+  // grid once, whatever the division.
+  auto bound_hits = [](const std::string &log) {
+    std::smatch m;
+    return std::regex_search(log, m, std::regex("(\\d+) shear-rate clamp")) ? std::stol(m[1]) : -1L;
+  };
+  const long hits = bound_hits(replicated.log);
+  EXPECT_GT(hits, 0) << replicated.log;
   for (int nprocs : {1, 2, 3, 4}) {
     const RunOutput divided = run_falling(falling_on_grid(400, true), nprocs);
     EXPECT_NE(divided.log.find("fluid grid divided among " + std::to_string(nprocs) + " rank(s)"), std::string::npos)
         << divided.log;
     expect_same(replicated, divided, "grid divided among " + std::to_string(nprocs) + " rank(s)", 9, 5, 41);
+    EXPECT_EQ(bound_hits(divided.log), hits) << nprocs << " rank(s)";
   }
 }
 
