@@ -73,83 +73,62 @@ struct MomentumSystem {
   bool flexible() const { return false; }
 };
 
-// The same system on the part of a divided grid (mac_grid.h): the rows of the faces this
-// process owns, the others kept at zero in r, z and q; the halo of each vector the operator
-// takes is refilled from the owners first; every sum is over the processes. The iterates are
-// those of the whole-grid CG up to the order of the sums.
+// The same system on the part of a divided grid (mac_grid.h), for the single-reduction CG
+// (krylov::conjugate_gradient_single_sum: one sum over the processes per iteration): the
+// operator's rows off the faces this process owns are zero (op.fixed marks them with the
+// prescribed faces), so r, w and q stay zero there and the sums need no mask; the halo of each
+// vector the operator takes is refilled from the owners first. The iterates are those of the
+// whole-grid CG up to round-off.
 struct DividedMomentumSystem {
   const FaceStencil &op;
   std::size_t n;
   const double *b, *inv_diag;
-  double *ax;
+  double *ax;    // scratch for A x
   const MacGrid &grid;
   int axis;
-  const char *own;
 
   std::size_t size() const { return n; }
   void apply(double *x, double *y)
   {
     grid.fill_faces(axis, x);
     apply_face_stencil(op, x, y);
-    for (std::size_t f = 0; f < n; ++f)
-      if (!own[f]) y[f] = 0;
   }
   double residual(double *x, double *r)
   {
     apply(x, ax);
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      r[f] = own[f] ? b[f] - ax[f] : 0.0;
-      s += r[f] * r[f];
-    }
-    return std::sqrt(grid.sum(s));
+    const double *bb = b, *axx = ax;
+    return std::sqrt(grid.sum(split_sum(n, [=](std::size_t f) {
+      r[f] = bb[f] - axx[f];
+      return r[f] * r[f];
+    })));
   }
-  double precondition(const double *r, double *z)
+  void precondition_apply(const double *r, double *u, double *w, double sums[3])
   {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-      z[f] = r[f] * inv_diag[f];
-      s += r[f] * z[f];
-    }
-    return grid.sum(s);
+    const double *id = inv_diag;
+    sums[0] = split_sum(n, [=](std::size_t f) {
+      u[f] = r[f] * id[f];
+      return r[f] * u[f];
+    });
+    apply(u, w);
+    const double *uu = u, *ww = w;
+    sums[1] = split_sum(n, [=](std::size_t f) { return ww[f] * uu[f]; });
+    sums[2] = split_sum(n, [=](std::size_t f) { return r[f] * r[f]; });
+    grid.sum(sums, 3);
   }
-  double first_direction(const double *z, double *p, double *q)
-  {
-    for (std::size_t f = 0; f < n; ++f) p[f] = z[f];
-    apply(p, q);
-    return dot(p, q);
-  }
-  double next_direction(double alpha, double *x, const double *z, double beta, double *p, double *q)
+  void update(double alpha, const double *p, const double *q, double *x, double *r)
   {
     for (std::size_t f = 0; f < n; ++f) {
       x[f] += alpha * p[f];
-      p[f] = z[f] + beta * p[f];
-    }
-    apply(p, q);
-    return dot(p, q);
-  }
-  double residual_step(double alpha, const double *q, double *r)
-  {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) {
       r[f] -= alpha * q[f];
-      s += r[f] * r[f];
     }
-    return grid.sum(s);
   }
-  void add_scaled(double alpha, const double *p, double *x)
+  void directions(double beta, const double *u, const double *w, double *p, double *q)
   {
-    for (std::size_t f = 0; f < n; ++f) x[f] += alpha * p[f];
+    for (std::size_t f = 0; f < n; ++f) {
+      p[f] = u[f] + beta * p[f];
+      q[f] = w[f] + beta * q[f];
+    }
   }
-  // One of the two vectors is zero off the owned faces (q, r or z).
-  double dot(const double *u, const double *v) const
-  {
-    double s = 0;
-    for (std::size_t f = 0; f < n; ++f) s += own[f] ? u[f] * v[f] : 0.0;
-    return grid.sum(s);
-  }
-  bool correct_start(const double *, double *) { return false; }
-  bool flexible() const { return false; }
 };
 
 }    // namespace
@@ -270,8 +249,16 @@ int MomentumPredictor::solve(int a, std::vector<double> &x)
   const krylov::Work work{r_.data(), z_.data(), d_.data(), q_.data()};
   krylov::Result res;
   if (m.divided()) {
-    DividedMomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data(), m, a, m.own_face[a].data()};
-    res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
+    // Rows without an equation here: the prescribed faces and those another process owns.
+    zero_rows_.resize(nf);
+    for (std::size_t f = 0; f < nf; ++f) zero_rows_[f] = fixed[f] || !m.own_face[a][f];
+    FaceStencil owned_rows = op;
+    owned_rows.fixed = zero_rows_.data();
+    DividedMomentumSystem system{owned_rows, nf, rhs_.data(), inv_diag_.data(), ax_.data(), m, a};
+    w_.resize(nf);
+    const krylov::SingleSumWork vectors{r_.data(), z_.data(), w_.data(), d_.data(), q_.data()};
+    res = krylov::conjugate_gradient_single_sum(system, x_.data(), vectors, tol_ * bnorm, maxiter_, name_[a], tol_,
+                                                bnorm);
   } else {
     MomentumSystem system{op, nf, rhs_.data(), inv_diag_.data(), ax_.data()};
     res = krylov::conjugate_gradient(system, x_.data(), work, tol_ * bnorm, maxiter_, name_[a], tol_, bnorm);
