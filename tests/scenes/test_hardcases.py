@@ -154,7 +154,14 @@ def common(case, proc, cols, params, p_bound, alpha_min=0.2):
             check(all(t == total[0] for t in total),
                   f"{case}: no particle left, so intact + broken stays constant ({total[0]:.0f})")
     steps = num["f_cfd[19]"]
-    check(steps[-1] - steps[0] == len(steps) - 1, f"{case}: one fluid step per row ({steps[-1]:.0f} done)")
+    # thermo every `every` steps: one fluid step per row. When the fluid stage does not start
+    # at a multiple of `every`, the rows (multiples of `every`) sit a few steps off the fluid
+    # steps (counted from the stage's start): the first row after the setup's may come before
+    # the first fluid step, and the last row (the run's end) after the last one.
+    gaps = [b - a for a, b in zip(steps, steps[1:])]
+    check(all(g == 1 for g in gaps[1:-1]) and all(g in (0, 1) for g in gaps[:1] + gaps[-1:])
+          and steps[-1] - steps[0] >= len(steps) - 2,
+          f"{case}: one fluid step per row ({steps[-1]:.0f} done)")
     sc, n = sign_changes(p[1:]), len(p) - 2
     check(sc <= SIGN_FRACTION * n,
           f"{case}: {sc} sign changes of p_inlet in {n} fluid-step pairs (<= {SIGN_FRACTION:.0%})")
