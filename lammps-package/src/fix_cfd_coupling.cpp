@@ -233,8 +233,12 @@ FixCfdCoupling::~FixCfdCoupling()
 {
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(step_);
-  memory->destroy(response_);
+  memory->destroy(step_force_);
+  memory->destroy(last_v_);
+  memory->destroy(applied_sum_);
+  memory->destroy(target_);
+  memory->destroy(step_gain_);
+  memory->destroy(step_hold_);
   memory->destroy(interval_);
   memory->destroy(history_atom_);
 }
@@ -465,8 +469,8 @@ void FixCfdCoupling::post_force(int)
     for (int i = 0; i < atom->nlocal; ++i)
       if (mask[i] & groupbit)
         for (int a = 0; a < 3; ++a) {
-          f[i][a] += step_[i][Force + a];
-          step_[i][LastV + a] = v[i][a];
+          f[i][a] += step_force_[i][a];
+          last_v_[i][a] = v[i][a];
         }
     last_call_in_setup_ = true;
   } else {
@@ -491,6 +495,41 @@ void FixCfdCoupling::post_force(int)
 // force and fix applied, in any fix order. The fluid is given T Base; the difference, a
 // transient while F departs from its mean, is not returned to it. kick = false at a setup that
 // starts an interval: that force gets half a kick and is Base.
+// The vector form of drag_response's loop: GCC's vector extensions on x86-64 (elsewhere the
+// scalar form does every atom).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define CFDDEM_FIX_CFD_AVX2 1
+#else
+#define CFDDEM_FIX_CFD_AVX2 0
+#endif
+
+namespace {
+
+// The fluid force of one DEM step on one component of a member that responds (drag_response):
+// the non-fluid force of the last step, other = mdt (v - v_last) - F_last, then
+// f = gain (target - v) - hold other. T is double, or 4 of them (the vector form; by reference,
+// so no vector crosses a call boundary).
+template <class T>
+inline __attribute__((always_inline)) void step_drag_force(const T &mdt, const T &gain, const T &hold,
+                                                           const T &target, const T &v, const T &last_v,
+                                                           const T &last_force, T &out)
+{
+  const T other = mdt * (v - last_v) - last_force;
+  out = gain * (target - v) - hold * other;
+}
+
+bool cpu_has_avx2()
+{
+#if CFDDEM_FIX_CFD_AVX2
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
+
+}    // namespace
+
 void FixCfdCoupling::drag_response(bool kick)
 {
   const int nlocal = atom->nlocal;
@@ -501,8 +540,7 @@ void FixCfdCoupling::drag_response(bool kick)
   // The per-atom arrays are contiguous (memory->grow): flat pointers, no row pointers to load.
   double *f = &atom->f[0][0];
   const double *v = &atom->v[0][0];
-  double *state = &step_[0][0];
-  const double *rmass = atom->rmass;
+  double *force = &step_force_[0][0];
   const int *mask = atom->mask;
   // Group "all" (index 0) holds every atom: no mask test.
   const bool all = igroup == 0;
@@ -512,7 +550,7 @@ void FixCfdCoupling::drag_response(bool kick)
     last_call_in_setup_ = !kick;
     for (int i = 0; i < nlocal; ++i)
       if (all || (mask[i] & groupbit))
-        for (int a = 0; a < 3; ++a) f[3 * i + a] += state[kStepColumns * i + Force + a];
+        for (int a = 0; a < 3; ++a) f[3 * i + a] += force[3 * i + a];
     return;
   }
   // m (v - v_last)/dt is the whole last force, or half of it after a setup (full-step v)
@@ -521,37 +559,94 @@ void FixCfdCoupling::drag_response(bool kick)
   const double share_per_dt = last_share / update->dt;
   const double weight = kick ? 1.0 : 0.5;
   const bool respond = kick;
-  const double *resp = &response_[0][0];
-  for (int i = 0; i < nlocal; ++i) {
-    if (!all && !(mask[i] & groupbit)) continue;
-    double *s = state + kStepColumns * static_cast<size_t>(i);
-    const double *r = resp + kResponseColumns * static_cast<size_t>(i);
-    const double *vi = v + 3 * static_cast<size_t>(i);
-    double *fi = f + 3 * static_cast<size_t>(i);
-    // StepGain > 0 only for atoms that were in the group at the last fluid step (scatter_forces
-    // sets it for those alone, zero for atoms created or added since).
-    if (respond && r[StepGain] > 0) {
-      const double gain = r[StepGain], hold = r[StepHold], mdt = rmass[i] * share_per_dt;
+  const double *rmass = atom->rmass;
+  double *last_v = &last_v_[0][0], *applied = &applied_sum_[0][0];
+  const double *target = &target_[0][0], *gain = step_gain_, *hold = step_hold_;
+  // Runs of members that respond go through the vector form when the CPU has AVX2 (group
+  // all: every atom a member); the scalar form takes the atoms where a run stops.
+  const bool vector = respond && all && cpu_has_avx2();
+  int i = 0;
+  while (i < nlocal) {
+    if (vector) {
+      i = step_drag_avx2(i, nlocal, share_per_dt, weight);
+      if (i >= nlocal) break;
+    }
+    if (!all && !(mask[i] & groupbit)) {
+      ++i;
+      continue;
+    }
+    const size_t k = 3 * static_cast<size_t>(i);
+    // step_gain_ > 0 only for atoms that were in the group at the last fluid step
+    // (scatter_forces sets it for those alone, zero for atoms created or added since).
+    if (respond && gain[i] > 0) {
+      const double g = gain[i], h = hold[i], mdt = rmass[i] * share_per_dt;
       for (int a = 0; a < 3; ++a) {
-        const double other = mdt * (vi[a] - s[LastV + a]) - s[Force + a];
-        const double fl = gain * (r[Target + a] - vi[a]) - hold * other;
-        s[Force + a] = fl;
-        fi[a] += fl;
-        s[AppliedSum + a] += weight * fl;
-        s[LastV + a] = vi[a];
+        const double vi = v[k + a];
+        double fl;
+        step_drag_force(mdt, g, h, target[k + a], vi, last_v[k + a], force[k + a], fl);
+        force[k + a] = fl;
+        f[k + a] += fl;
+        applied[k + a] += weight * fl;
+        last_v[k + a] = vi;
       }
     } else {
       const double *base = interval_[i] + Base;
       for (int a = 0; a < 3; ++a) {
         const double fl = base[a];
-        s[Force + a] = fl;
-        fi[a] += fl;
-        s[AppliedSum + a] += weight * fl;
-        s[LastV + a] = vi[a];
+        force[k + a] = fl;
+        f[k + a] += fl;
+        applied[k + a] += weight * fl;
+        last_v[k + a] = v[k + a];
       }
     }
+    ++i;
   }
 }
+
+#if CFDDEM_FIX_CFD_AVX2
+// Blocks of 4 atoms (12 values of each 3-vector quantity: 3 vectors of 4) while every atom of
+// the block responds (step_gain_ > 0); the per-atom scalars (m share/dt, gain, hold) of the 4
+// atoms spread over the 3 vectors as (0 0 0 1), (1 1 2 2), (2 3 3 3). The operations are
+// step_drag_force's, value by value, in IEEE double without fused multiply-add (the target
+// is avx2 alone): the same bits as the scalar form.
+__attribute__((target("avx2"))) int FixCfdCoupling::step_drag_avx2(int begin, int end, double share_per_dt,
+                                                                   double weight)
+{
+  typedef double V4 __attribute__((vector_size(32)));
+  typedef double V4u __attribute__((vector_size(32), aligned(8), may_alias));
+  typedef long long I4 __attribute__((vector_size(32)));
+  double *f = &atom->f[0][0];
+  const double *v = &atom->v[0][0];
+  const double *rmass = atom->rmass;
+  double *force = &step_force_[0][0], *last_v = &last_v_[0][0], *applied = &applied_sum_[0][0];
+  const double *target = &target_[0][0], *gain = step_gain_, *hold = step_hold_;
+  const V4 w = {weight, weight, weight, weight}, share = {share_per_dt, share_per_dt, share_per_dt, share_per_dt};
+  const I4 spread[3] = {{0, 0, 0, 1}, {1, 1, 2, 2}, {2, 3, 3, 3}};
+  int i = begin;
+  for (; i + 4 <= end; i += 4) {
+    if (!(gain[i] > 0 && gain[i + 1] > 0 && gain[i + 2] > 0 && gain[i + 3] > 0)) break;
+    const V4 m4 = *reinterpret_cast<const V4u *>(rmass + i) * share;
+    const V4 g4 = *reinterpret_cast<const V4u *>(gain + i), h4 = *reinterpret_cast<const V4u *>(hold + i);
+    const size_t k0 = 3 * static_cast<size_t>(i);
+    for (int q = 0; q < 3; ++q) {
+      const size_t k = k0 + 4 * static_cast<size_t>(q);
+      const V4 mdt = __builtin_shuffle(m4, spread[q]), g = __builtin_shuffle(g4, spread[q]),
+               h = __builtin_shuffle(h4, spread[q]);
+      const V4 vi = *reinterpret_cast<const V4u *>(v + k), tg = *reinterpret_cast<const V4u *>(target + k),
+               lv = *reinterpret_cast<const V4u *>(last_v + k), lf = *reinterpret_cast<const V4u *>(force + k);
+      V4 fl;
+      step_drag_force(mdt, g, h, tg, vi, lv, lf, fl);
+      *reinterpret_cast<V4u *>(force + k) = fl;
+      *reinterpret_cast<V4u *>(f + k) = *reinterpret_cast<const V4u *>(f + k) + fl;
+      *reinterpret_cast<V4u *>(applied + k) = *reinterpret_cast<const V4u *>(applied + k) + w * fl;
+      *reinterpret_cast<V4u *>(last_v + k) = vi;
+    }
+  }
+  return i;
+}
+#else
+int FixCfdCoupling::step_drag_avx2(int begin, int, double, double) { return begin; }
+#endif
 
 // The mean non-fluid force of the interval that ends now, on local atom i (N): the momentum
 // the particle gained, m (v - v_start)/T, minus this fix's constant force over it. v is taken
@@ -579,7 +674,7 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
   const double m = atom->rmass[i] * inv_span;
   const double kick = update->dt * inv_span;    // the weighted sums' share of the span
   const double *vi = atom->v[i];
-  const double *applied = step_[i] + AppliedSum;
+  const double *applied = applied_sum_[i];
   for (int a = 0; a < 3; ++a) out[a] = m * (vi[a] - s[StartV + a]) - kick * applied[a];
 }
 
@@ -588,11 +683,11 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
 // measurement of the last interval); atoms outside the group have no interval.
 void FixCfdCoupling::restart_interval(int i)
 {
-  double *t = interval_[i], *s = step_[i];
+  double *t = interval_[i], *s = applied_sum_[i];
   const double *vi = atom->v[i];
   for (int a = 0; a < 3; ++a) {
     t[StartV + a] = vi[a];
-    s[AppliedSum + a] = 0.0;
+    s[a] = 0.0;
   }
   t[InGroup] = 1.0;
 }
@@ -603,10 +698,10 @@ void FixCfdCoupling::interval_start()
   if (igroup != 0)    // group "all" has no atoms outside it
     for (int i = 0; i < atom->nlocal; ++i) {
       if (mask[i] & groupbit) continue;
-      double *t = interval_[i], *s = step_[i];
+      double *t = interval_[i], *s = applied_sum_[i];
       for (int a = 0; a < 3; ++a) {
         t[StartV + a] = 0.0;
-        s[AppliedSum + a] = 0.0;
+        s[a] = 0.0;
       }
       t[InGroup] = 0.0;
       t[HaveHistory] = 0.0;
@@ -859,12 +954,12 @@ void FixCfdCoupling::scatter_forces()
   if (igroup != 0)
     for (int i = 0; i < nlocal; ++i) {
       if (mask[i] & groupbit) continue;
-      double *s = step_[i], *r = response_[i], *t = interval_[i];
+      double *t = interval_[i];
       for (int a = 0; a < 3; ++a) {
-        t[Base + a] = r[Target + a] = 0.0;
-        if (!respond) s[Force + a] = 0.0;
+        t[Base + a] = target_[i][a] = 0.0;
+        if (!respond) step_force_[i][a] = 0.0;
       }
-      r[StepGain] = r[StepHold] = 0.0;
+      step_gain_[i] = step_hold_[i] = 0.0;
     }
   // beta of this rank's particles, their beta_eff over the interval (the coupler's K, the same
   // bits as effective_drag_coefficient with the span) and over one DEM step (a vectorised
@@ -882,18 +977,18 @@ void FixCfdCoupling::scatter_forces()
   }
   for (size_t j = 0; j < nown; ++j) {
     const double *fs = &force_[3 * j];
-    double *s = step_[local_index_[j]];
-    double *r = response_[local_index_[j]];
-    double *t = interval_[local_index_[j]];
+    const int i = local_index_[j];
+    double *s = step_force_[i], *tg = target_[i];
+    double *t = interval_[i];
     for (int a = 0; a < 3; ++a) {
       t[Base + a] = fs[a];
-      r[Target + a] = 0.0;
+      tg[a] = 0.0;
     }
-    r[StepGain] = r[StepHold] = 0.0;
+    step_gain_[i] = step_hold_[i] = 0.0;
     // Held over the interval where nothing responds (drag_response adds Force); else Force
     // keeps the last step's force until drag_response has measured with it.
     if (!respond) {
-      for (int a = 0; a < 3; ++a) s[Force + a] = fs[a];
+      for (int a = 0; a < 3; ++a) s[a] = fs[a];
       continue;
     }
     if (!(beta[j] > 0)) continue;
@@ -902,9 +997,9 @@ void FixCfdCoupling::scatter_forces()
     const double hold = cfddem::held_fraction(beta[j], beta_eff);
     const double inv_beta_eff = 1.0 / beta_eff;
     for (int a = 0; a < 3; ++a)
-      r[Target + a] = v_[3 * j + a] + (fs[a] + hold * other_[3 * j + a]) * inv_beta_eff;
-    r[StepGain] = gain_step[j];
-    r[StepHold] = cfddem::held_fraction(beta[j], r[StepGain]);
+      tg[a] = v_[3 * j + a] + (fs[a] + hold * other_[3 * j + a]) * inv_beta_eff;
+    step_gain_[i] = gain_step[j];
+    step_hold_[i] = cfddem::held_fraction(beta[j], step_gain_[i]);
   }
 }
 
@@ -1228,25 +1323,35 @@ double FixCfdCoupling::memory_usage()
 
 void FixCfdCoupling::grow_arrays(int nmax)
 {
-  memory->grow(step_, nmax, kStepColumns, "cfd/coupling:step");
-  memory->grow(response_, nmax, kResponseColumns, "cfd/coupling:response");
+  memory->grow(step_force_, nmax, 3, "cfd/coupling:step_force");
+  memory->grow(last_v_, nmax, 3, "cfd/coupling:last_v");
+  memory->grow(applied_sum_, nmax, 3, "cfd/coupling:applied_sum");
+  memory->grow(target_, nmax, 3, "cfd/coupling:target");
+  memory->grow(step_gain_, nmax, "cfd/coupling:step_gain");
+  memory->grow(step_hold_, nmax, "cfd/coupling:step_hold");
   memory->grow(interval_, nmax, kIntervalColumns, "cfd/coupling:interval");
   memory->grow(history_atom_, nmax, kHistoryColumns, "cfd/coupling:history");
-  array_atom = step_;    // columns 0-2: the fluid force (size_peratom_cols = 3)
+  array_atom = step_force_;    // the fluid force (size_peratom_cols = 3)
 }
 
 void FixCfdCoupling::copy_arrays(int i, int j, int)
 {
-  for (int a = 0; a < kStepColumns; ++a) step_[j][a] = step_[i][a];
-  for (int a = 0; a < kResponseColumns; ++a) response_[j][a] = response_[i][a];
+  for (int a = 0; a < 3; ++a) {
+    step_force_[j][a] = step_force_[i][a];
+    last_v_[j][a] = last_v_[i][a];
+    applied_sum_[j][a] = applied_sum_[i][a];
+    target_[j][a] = target_[i][a];
+  }
+  step_gain_[j] = step_gain_[i];
+  step_hold_[j] = step_hold_[i];
   for (int a = 0; a < kIntervalColumns; ++a) interval_[j][a] = interval_[i][a];
   for (int a = 0; a < kHistoryColumns; ++a) history_atom_[j][a] = history_atom_[i][a];
 }
 
 void FixCfdCoupling::set_arrays(int i)
 {
-  for (int a = 0; a < kStepColumns; ++a) step_[i][a] = 0;
-  for (int a = 0; a < kResponseColumns; ++a) response_[i][a] = 0;
+  for (int a = 0; a < 3; ++a) step_force_[i][a] = last_v_[i][a] = applied_sum_[i][a] = target_[i][a] = 0;
+  step_gain_[i] = step_hold_[i] = 0;
   for (int a = 0; a < kIntervalColumns; ++a) interval_[i][a] = 0;
   for (int a = 0; a < kHistoryColumns; ++a) history_atom_[i][a] = 0;
   // No position, slot or history yet: the next fluid step sees it as moved, new and without
@@ -1262,15 +1367,15 @@ void FixCfdCoupling::set_arrays(int i)
 // the particle history.
 void FixCfdCoupling::pack_atom(int i, double *buf) const
 {
-  const double *s = step_[i], *r = response_[i], *t = interval_[i];
+  const double *t = interval_[i];
   int m = 0;
-  for (int a = 0; a < 3; ++a) buf[m++] = s[Force + a];
+  for (int a = 0; a < 3; ++a) buf[m++] = step_force_[i][a];
   for (int a = 0; a < HaveHistory; ++a) buf[m++] = t[a];
-  for (int a = 0; a < 3; ++a) buf[m++] = r[Target + a];
-  for (int a = 0; a < 3; ++a) buf[m++] = s[LastV + a];
-  for (int a = 0; a < 3; ++a) buf[m++] = s[AppliedSum + a];
-  buf[m++] = r[StepGain];
-  buf[m++] = r[StepHold];
+  for (int a = 0; a < 3; ++a) buf[m++] = target_[i][a];
+  for (int a = 0; a < 3; ++a) buf[m++] = last_v_[i][a];
+  for (int a = 0; a < 3; ++a) buf[m++] = applied_sum_[i][a];
+  buf[m++] = step_gain_[i];
+  buf[m++] = step_hold_[i];
   for (int a = HaveHistory; a < kIntervalColumns; ++a) buf[m++] = t[a];
   for (int a = 0; a < kHistoryColumns; ++a) buf[m++] = history_atom_[i][a];
 }
@@ -1279,15 +1384,15 @@ void FixCfdCoupling::pack_atom(int i, double *buf) const
 // as for a new atom).
 void FixCfdCoupling::unpack_atom(int i, const double *buf, int count)
 {
-  double *s = step_[i], *r = response_[i], *t = interval_[i];
+  double *t = interval_[i];
   int m = 0;
-  for (int a = 0; a < 3; ++a) s[Force + a] = buf[m++];
+  for (int a = 0; a < 3; ++a) step_force_[i][a] = buf[m++];
   for (int a = 0; a < HaveHistory; ++a) t[a] = buf[m++];
-  for (int a = 0; a < 3; ++a) r[Target + a] = buf[m++];
-  for (int a = 0; a < 3; ++a) s[LastV + a] = buf[m++];
-  for (int a = 0; a < 3; ++a) s[AppliedSum + a] = buf[m++];
-  r[StepGain] = buf[m++];
-  r[StepHold] = buf[m++];
+  for (int a = 0; a < 3; ++a) target_[i][a] = buf[m++];
+  for (int a = 0; a < 3; ++a) last_v_[i][a] = buf[m++];
+  for (int a = 0; a < 3; ++a) applied_sum_[i][a] = buf[m++];
+  step_gain_[i] = buf[m++];
+  step_hold_[i] = buf[m++];
   double *h = history_atom_[i];
   if (count >= kAtomValues) {
     for (int a = HaveHistory; a < kIntervalColumns; ++a) t[a] = buf[m++];

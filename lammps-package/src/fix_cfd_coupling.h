@@ -137,16 +137,17 @@ class FixCfdCoupling : public Fix {
   std::string vtk_prefix_;
   std::unique_ptr<cfddem::PvdWriter> pvd_;
 
-  // Per atom, three arrays (they move with the atoms; pack_atom/unpack_atom give the record of
-  // exchange and restart), apart so that the loop of drag_response at every DEM step streams
-  // only what it needs and writes back only what it changes (it is memory-bound: 45000 atoms
-  // of state do not stay in cache beside the pair style's data).
-  // step_, read and written at every DEM step: Force (3) the fluid force applied at the last
-  //   DEM step (N; the per-atom output array, columns 0-2); LastV (3) the velocity at this
-  //   fix's last post_force (m/s); AppliedSum (3) the fluid force applied over this interval
-  //   (N, weighted as the kicks).
-  // response_, read at every DEM step, written at fluid steps: StepGain beta_dt (kg/s) and
-  //   StepHold 1 - beta_dt/beta of one DEM step; Target (3) the velocity
+  // Per atom (the arrays move with the atoms; pack_atom/unpack_atom give the record of
+  // exchange and restart): what the loop of drag_response reads at every DEM step, each
+  // quantity an array of its own in the layout of LAMMPS's x, v and f (3 contiguous values per
+  // atom, one per scalar), so that the loop runs over blocks of atoms in vector registers and
+  // writes back only what it changes; the rest, used at fluid steps only, in interval_.
+  // Read and written at every DEM step: step_force_ (3) the fluid force applied at the last
+  //   DEM step (N; the per-atom output array); last_v_ (3) the velocity at this fix's last
+  //   post_force (m/s); applied_sum_ (3) the fluid force applied over this interval (N,
+  //   weighted as the kicks).
+  // Read at every DEM step, written at fluid steps: step_gain_ beta_dt (kg/s) and step_hold_
+  //   1 - beta_dt/beta of one DEM step; target_ (3) the velocity
   //   w = u + (non-drag fluid force)/beta the drag pulls the particle to (m/s).
   // interval_, used at fluid steps only: StartV (3) the velocity at the last fluid step (m/s);
   //   InGroup 1 if the atom was in the group then (0: created since, no interval to measure);
@@ -158,8 +159,8 @@ class FixCfdCoupling : public Fix {
   // history_atom_ (kHistoryColumns): the coupler's particle history of the last fluid step
   //   (cfddem::Coupler::particle_history), rows in the coupler's layout so that with group all
   //   the coupler reads and writes the array itself.
-  enum StepColumn { Force = 0, LastV = 3, AppliedSum = 6, kStepColumns = 9 };
-  enum ResponseColumn { StepGain = 0, StepHold = 1, Target = 2, kResponseColumns = 5 };
+  static constexpr int kStepColumns = 9;        // step_force_, last_v_, applied_sum_
+  static constexpr int kResponseColumns = 5;    // step_gain_, step_hold_, target_
   enum IntervalColumn {
     StartV = 0,
     InGroup = 3,
@@ -176,12 +177,20 @@ class FixCfdCoupling : public Fix {
   static constexpr int kAtomValuesV6 = kStepColumns + kResponseColumns + HaveHistory;
   void pack_atom(int i, double *buf) const;
   void unpack_atom(int i, const double *buf, int count);
-  double **step_ = nullptr;
-  double **response_ = nullptr;
+  double **step_force_ = nullptr;
+  double **last_v_ = nullptr;
+  double **applied_sum_ = nullptr;
+  double **target_ = nullptr;
+  double *step_gain_ = nullptr;
+  double *step_hold_ = nullptr;
   double **interval_ = nullptr;
   double **history_atom_ = nullptr;
-  bool last_call_in_setup_ = false;    // LastV is a full-step velocity: half a kick since
+  bool last_call_in_setup_ = false;    // last_v_ is a full-step velocity: half a kick since
   void drag_response(bool kick);    // adds the fluid force of this step to f (see the .cpp)
+  // drag_response's step drag of local atoms [begin, end), every one a member that responds:
+  // 4 atoms at a time in AVX2 registers (3 vectors of 4 per quantity), the same operations per
+  // value as the scalar form; returns the first atom it left (the scalar form does the rest).
+  int step_drag_avx2(int begin, int end, double share_per_dt, double weight);
   bigint last_fluid_step_ = -1;                  // time step of the last fluid advance
   long nfluid_steps_ = 0;
   long nremap_requests_ = 0;                     // fluid steps on which particles had moved
