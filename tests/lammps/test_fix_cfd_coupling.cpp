@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -518,4 +520,58 @@ TEST(FixCfdCoupling, RestartContinuesAsIfNeverStopped)
   ASSERT_EQ(f_straight.size(), f_restarted.size());
   for (const auto &[tag, values] : f_straight)
     for (int c = 0; c < 6; ++c) EXPECT_EQ(values[c], f_restarted[tag][c]) << "atom " << tag;
+}
+
+// The per-DEM-step drag of a group "all" runs over blocks of 4 atoms in vector registers
+// (where the CPU has AVX2); for any other group it takes the atoms one by one. With the same
+// atoms in both (a group holding every atom), the two forms must give the same bits: every
+// atom's fluid force, position and velocity after 6 coupling intervals, for atoms of 5
+// diameters (5 gains), moving, under gravity and springs (a non-fluid force that changes
+// every step), 46 of them (the last two after the blocks of 4).
+TEST(FixCfdCoupling, VectorStepDragGivesTheBitsOfTheAtomByAtomForm)
+{
+  auto run = [](const char *group) {
+    LammpsInstance lmp;
+    lmp.commands(box_script(0.03, 0.02, 0.002));
+    lmp.commands("lattice sc 0.0035 origin 0.5 0.5 0.5\n"
+                 "region fill block 0 0.03 0.003 0.02 0 0.002 units box\n"
+                 "create_atoms 1 region fill\n"
+                 "create_atoms 1 single 0.0281 0.0012 0.001 units box\n");
+    lmp.commands(kParticleSetup);
+    lmp.commands("variable dia atom 0.0012+0.0002*(id%5)\n"
+                 "set group all diameter v_dia\n"
+                 "variable vx atom 2e-3*sin(id)\n"
+                 "variable vy atom 1e-3*cos(3*id)\n"
+                 "set group all vx v_vx vy v_vy\n"
+                 "group grains type 1\n"
+                 "fix move all nve\n"
+                 "fix grav all gravity 9.81 vector 0 -1 0\n"
+                 "fix tie all spring/self 2e-2\n");
+    lmp.commands(std::string("fix cfd ") + group +
+                 " cfd/coupling every 10 grid 6 4 1 density 1000 rheology powerlaw 11 0.41 "
+                 "drag powerlaw forces drag gradp buoyancy inlet xhi velocity 1e-3 patch y 0.006 0.014 "
+                 "outlet xlo outlet ylo outlet yhi\n"
+                 "run 60 post no\n");
+    FixCfdCoupling *fix = coupling_fix(lmp, "cfd");
+    std::map<int, std::array<double, 9>> out;
+    auto *atom = lmp.lmp()->atom;
+    for (int i = 0; i < atom->nlocal; ++i) {
+      std::array<double, 9> &r = out[static_cast<int>(atom->tag[i])];
+      for (int a = 0; a < 3; ++a) {
+        r[a] = fix->array_atom[i][a];
+        r[3 + a] = atom->x[i][a];
+        r[6 + a] = atom->v[i][a];
+      }
+    }
+    return out;
+  };
+  const auto blocks = run("all"), one_by_one = run("grains");
+  ASSERT_EQ(blocks.size(), 46u);
+  ASSERT_EQ(one_by_one.size(), 46u);
+  double largest = 0;
+  for (const auto &[tag, values] : blocks) {
+    largest = std::max(largest, std::abs(values[1]));
+    for (int c = 0; c < 9; ++c) EXPECT_EQ(values[c], one_by_one.at(tag)[c]) << "atom " << tag << " value " << c;
+  }
+  EXPECT_GT(largest, 0) << "the fluid force must act";
 }
