@@ -664,7 +664,9 @@ double FixCfdCoupling::interval_inverse_span() const
   return last_fluid_step_ >= 0 && span > 0 ? 1.0 / span : 0.0;
 }
 
-void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) const
+// non_fluid_force, restart_interval and wrap_periodic run per atom in collect_particles:
+// inline, so that the shared library does not call them through its PLT for every atom.
+inline void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) const
 {
   const double *s = interval_[i];
   if (!(s[InGroup] > 0) || inv_span == 0) {
@@ -681,7 +683,7 @@ void FixCfdCoupling::non_fluid_force(int i, double inv_span, double out[3]) cons
 // A new interval starts at this fluid step: collect_particles remembered every member's
 // velocity and restarted its sum of the applied fluid force (restart_interval, after the
 // measurement of the last interval); atoms outside the group have no interval.
-void FixCfdCoupling::restart_interval(int i)
+inline void FixCfdCoupling::restart_interval(int i)
 {
   double *t = interval_[i], *s = applied_sum_[i];
   const double *vi = atom->v[i];
@@ -1020,7 +1022,7 @@ void FixCfdCoupling::check_box() const
 
 // Between reneighborings an atom of a periodic axis may have crossed the box face without
 // being wrapped back yet: it belongs to the cell of its periodic image, not to the edge cell.
-void FixCfdCoupling::wrap_periodic(double x[3]) const
+inline void FixCfdCoupling::wrap_periodic(double x[3]) const
 {
   const cfddem::Grid &g = config_->grid;
   for (int a = 0; a < 3; ++a) {
