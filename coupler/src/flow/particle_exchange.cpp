@@ -173,44 +173,6 @@ void ParticleExchange::map_particles()
   ++counters.remaps;
 }
 
-namespace {
-
-// A particle's ncomp terms q into the cells of its weight entries [begin, end):
-// cells[ncomp c + k] += w q[k]. With ncomp known at compile time the loop over k is unrolled
-// and vectorised (pairs of values); the same multiply and add per value, so the same bits.
-template <int N>
-inline void spread_fixed(const double *q, std::size_t begin, std::size_t end, const double *wt,
-                         const std::size_t *wcell, double *cells)
-{
-  for (std::size_t e = begin; e < end; ++e) {
-    const double we = wt[e];
-    double *dst = cells + N * wcell[e];
-    for (int k = 0; k < N; ++k) dst[k] += we * q[k];
-  }
-}
-
-// The counts drag_coefficients spreads: drag 7 or 8 (with the held gradp share), the solid
-// terms 6, or both.
-inline void spread_terms(int ncomp, const double *q, std::size_t begin, std::size_t end, const double *wt,
-                         const std::size_t *wcell, double *cells)
-{
-  switch (ncomp) {
-    case 6: return spread_fixed<6>(q, begin, end, wt, wcell, cells);
-    case 7: return spread_fixed<7>(q, begin, end, wt, wcell, cells);
-    case 8: return spread_fixed<8>(q, begin, end, wt, wcell, cells);
-    case 7 + flow::kSolidComponents: return spread_fixed<7 + flow::kSolidComponents>(q, begin, end, wt, wcell, cells);
-    case 8 + flow::kSolidComponents: return spread_fixed<8 + flow::kSolidComponents>(q, begin, end, wt, wcell, cells);
-    default:
-      for (std::size_t e = begin; e < end; ++e) {
-        const double we = wt[e];
-        double *dst = cells + static_cast<std::size_t>(ncomp) * wcell[e];
-        for (int k = 0; k < ncomp; ++k) dst[k] += we * q[k];
-      }
-  }
-}
-
-}    // namespace
-
 void ParticleExchange::drag_coefficients(double dt, bool new_step)
 {
   const std::size_t nc = grid.g.cells(), n = static_cast<std::size_t>(np);
@@ -315,7 +277,11 @@ void ParticleExchange::drag_coefficients(double dt, bool new_step)
       qs += ndrag;
     }
     if (solid_terms) solid_particle_terms(sources, i, vp[i], qs);
-    spread_terms(ncomp, qi, woff[i], woff[i + 1], wt, wcell, xc);
+    for (std::size_t e = woff[i]; e < woff[i + 1]; ++e) {
+      const double we = wt[e];
+      double *dst = xc + ncomp * wcell[e];
+      for (int k = 0; k < ncomp; ++k) dst[k] += we * qi[k];
+    }
   }
   reduce_cells(xc, ncomp);    // the cell sums of every process's particles
   if (drag_on) {
