@@ -51,6 +51,22 @@ struct Work {
 // and, if round-off made them drift apart, CG restarts from it. who names the solver in the
 // messages of the SolverErrors (breakdown, non-finite residual, drift); tol and bnorm only
 // enter those messages (target = tol * bnorm).
+// The end of an inner loop: the recursion's residual must be finite; the true residual is
+// formed in r, and a restart from it is allowed only if the recursion was honest to a factor
+// (otherwise the solve stops with the numbers). Returns the true residual norm.
+template <class System>
+double true_residual_after(System &s, double *x, double *r, double recursive, int it, double target,
+                           const std::string &who, double tol, double bnorm)
+{
+  CFDDEM_CHECK(std::isfinite(recursive), SolverError,
+               who << ": residual became " << recursive << " after " << it << " iterations");
+  const double rnorm = s.residual(x, r);
+  CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
+               who << ": residual drift after " << it << " iterations, residual " << rnorm / bnorm << " > tol "
+                   << tol);
+  return rnorm;
+}
+
 template <class System>
 Result conjugate_gradient(System &s, double *x, Work w, double target, int maxiter, const std::string &who,
                           double tol, double bnorm)
@@ -80,20 +96,9 @@ Result conjugate_gradient(System &s, double *x, Work w, double target, int maxit
       rz = rz_new;
       pq = s.next_direction(alpha, x, w.z, beta, w.p, w.q);
     }
-    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
-                 who << ": residual became " << rnorm << " after " << it << " iterations");
-    const double recursive = rnorm;
-    rnorm = s.residual(x, w.r);
-    // Restart only if the recursion was honest to a factor: otherwise stop with the numbers.
-    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
-                 who << ": residual drift after " << it << " iterations, residual " << rnorm / bnorm << " > tol "
-                     << tol);
+    rnorm = true_residual_after(s, x, w.r, rnorm, it, target, who, tol, bnorm);
   }
-  Result res;
-  res.iterations = it;
-  res.residual = rnorm;
-  res.converged = rnorm <= target;
-  return res;
+  return Result{it, rnorm, rnorm <= target};
 }
 
 // Single-reduction CG (Chronopoulos and Gear 1989), for a System whose sums are over processes:
@@ -140,19 +145,9 @@ Result conjugate_gradient_single_sum(System &s, double *x, SingleSumWork v, doub
       alpha = gamma / (delta - beta * gamma / alpha);
       s.directions(beta, v.u, v.w, v.p, v.q);
     }
-    CFDDEM_CHECK(std::isfinite(rnorm), SolverError,
-                 who << ": residual became " << rnorm << " after " << it << " iterations");
-    const double recursive = rnorm;
-    rnorm = s.residual(x, v.r);
-    CFDDEM_CHECK(rnorm <= target || recursive > target || rnorm < 1e3 * target, SolverError,
-                 who << ": residual drift after " << it << " iterations, residual " << rnorm / bnorm << " > tol "
-                     << tol);
+    rnorm = true_residual_after(s, x, v.r, rnorm, it, target, who, tol, bnorm);
   }
-  Result res;
-  res.iterations = it;
-  res.residual = rnorm;
-  res.converged = rnorm <= target;
-  return res;
+  return Result{it, rnorm, rnorm <= target};
 }
 
 }    // namespace krylov
