@@ -29,6 +29,8 @@ BAD = [
     ("every", "0", "must be an integer >= 1"),
     ("every", "2.5", "must be an integer >= 1"),
     ("dt", "-1e-5", "must be > 0 s"),
+    ("k", "-1", "> 0 m^2, or 0 (not measured"),
+    ("follow", "maybe", "follow must be yes or no"),
     ("fluid", "honey", "unknown fluid honey"),
     ("stage", "both", "unknown stage both"),
 ]
