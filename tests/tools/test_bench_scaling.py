@@ -64,13 +64,15 @@ class EndToEnd(unittest.TestCase):
             out = io.StringIO()
             with contextlib.redirect_stdout(out):
                 bench_scaling.main(["--lmp", LMP, "--scales", "0.1", "0.15", "--np", "1",
-                                    "--warmup", "20", "--steps", "40", "-o", png])
+                                    "--warmup", "20", "--steps", "400", "-o", png])
             rows = [line.split() for line in out.getvalue().splitlines()
                     if line.split()[:1] in (["0.1"], ["0.15"])]
             self.assertEqual([r[0] for r in rows], ["0.1", "0.15"])
             # the square lattice of 2 mm spheres fills 0.6 s x 0.3 s
             self.assertEqual(int(rows[0][1]), round(0.06 / 0.002) * round(0.03 / 0.002))
             self.assertEqual(int(rows[1][1]), round(0.09 / 0.002) * round(0.045 / 0.002))
+            # (400 steps: LAMMPS's "% CPU use" of a loop shorter than the CPU clock's tick can
+            # read 0, which the tool reports as an unmeasured nan)
             for r in rows:
                 self.assertGreater(float(r[7]), 0.0)    # coupled CPU ms per step
             self.assertGreater(os.path.getsize(png), 1000)
